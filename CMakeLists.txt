@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.20)
+project(plc LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PLC_BUILD_TESTS "Build tests" ON)
+option(PLC_BUILD_BENCH "Build benchmarks" ON)
+option(PLC_SANITIZE "Build with ASan+UBSan" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(PLC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+file(GLOB_RECURSE PLC_LIB_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/scene/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/accel/*.cpp ${CMAKE_SOURCE_DIR}/src/vpl/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/lightcuts/*.cpp ${CMAKE_SOURCE_DIR}/src/render/*.cpp
+     ${CMAKE_SOURCE_DIR}/src/image/*.cpp)
+add_library(plc_lib STATIC ${PLC_LIB_SOURCES})
+target_include_directories(plc_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloader::tinyobjloader
+                      nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB)
+
+file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(plc ${PLC_CLI_SOURCES})
+target_link_libraries(plc PRIVATE plc_lib CLI11::CLI11)
+
+# Kept honest for the GPU: with nvcc present, one CUDA TU instantiates the kernel headers.
+include(CheckLanguage)
+check_language(CUDA)
+if(CMAKE_CUDA_COMPILER AND EXISTS ${CMAKE_SOURCE_DIR}/src/cuda/kernel_check.cu)
+  enable_language(CUDA)
+  set(CMAKE_CUDA_ARCHITECTURES 90)
+  set(CMAKE_CUDA_STANDARD 20)
+  add_library(plc_cuda_check OBJECT ${CMAKE_SOURCE_DIR}/src/cuda/kernel_check.cu)
+  target_include_directories(plc_cuda_check PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  message(STATUS "plc: nvcc found, compiling the CUDA kernel-header check for sm_90")
+endif()
+
+if(PLC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PLC_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,6 @@
+file(GLOB PLC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(PLC_BENCH_SOURCES)
+  add_executable(plc_bench ${PLC_BENCH_SOURCES})
+  target_link_libraries(plc_bench PRIVATE plc_lib benchmark::benchmark)
+  target_compile_definitions(plc_bench PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

@@ -1,0 +1,94 @@
+// Embree 3 backend of Tracer.
+#include <embree3/rtcore.h>
+
+#include <string>
+
+#include "accel/tracer.h"
+#include "core/error.h"
+#include "scene/scene.h"
+
+namespace plc {
+
+struct Tracer::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+};
+
+Tracer::Tracer(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
+  m_impl->device = rtcNewDevice(nullptr);
+  if (!m_impl->device) throw Error("embree: cannot create device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+  m_impl->scene = rtcNewScene(m_impl->device);
+  rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(m_impl->scene, RTC_BUILD_QUALITY_HIGH);
+
+  RTCGeometry geom = rtcNewGeometry(m_impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  // Embree reads vertex buffers with 16-byte loads: its own buffers carry that padding.
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), scene.positions.size()));
+  for (size_t i = 0; i < scene.positions.size(); ++i) {
+    v[3 * i] = scene.positions[i].x;
+    v[3 * i + 1] = scene.positions[i].y;
+    v[3 * i + 2] = scene.positions[i].z;
+  }
+  auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                             3 * sizeof(uint32_t), scene.triangleCount()));
+  std::copy(scene.indices.begin(), scene.indices.end(), idx);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(m_impl->scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(m_impl->scene);
+  RTCError e = rtcGetDeviceError(m_impl->device);
+  if (e != RTC_ERROR_NONE) throw Error("embree: scene build failed (error " + std::to_string(int(e)) + ")");
+}
+
+Tracer::~Tracer() {
+  if (m_impl->scene) rtcReleaseScene(m_impl->scene);
+  if (m_impl->device) rtcReleaseDevice(m_impl->device);
+}
+
+bool Tracer::intersect(const Ray& ray, Hit& hit) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = ray.o.x;
+  rh.ray.org_y = ray.o.y;
+  rh.ray.org_z = ray.o.z;
+  rh.ray.dir_x = ray.d.x;
+  rh.ray.dir_y = ray.d.y;
+  rh.ray.dir_z = ray.d.z;
+  rh.ray.tnear = 0.f;
+  rh.ray.tfar = ray.tmax;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0.f;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(m_impl->scene, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  hit.t = rh.ray.tfar;
+  hit.prim = rh.hit.primID;
+  hit.b1 = rh.hit.u;
+  hit.b2 = rh.hit.v;
+  return true;
+}
+
+bool Tracer::occluded(const Ray& ray) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r;
+  r.org_x = ray.o.x;
+  r.org_y = ray.o.y;
+  r.org_z = ray.o.z;
+  r.dir_x = ray.d.x;
+  r.dir_y = ray.d.y;
+  r.dir_z = ray.d.z;
+  r.tnear = 0.f;
+  r.tfar = ray.tmax;
+  r.mask = 0xffffffffu;
+  r.flags = 0;
+  r.time = 0.f;
+  rtcOccluded1(m_impl->scene, &ctx, &r);
+  return r.tfar < 0.f;  // Embree sets tfar to -inf on a hit
+}
+
+}  // namespace plc

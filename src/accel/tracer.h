@@ -1,0 +1,29 @@
+#pragma once
+// The ray-tracing interface: closest hit and occlusion. Embree 3 on the CPU; a CUDA
+// backend will implement the same two calls.
+#include <memory>
+
+#include "accel/ray.h"
+
+namespace plc {
+
+struct Scene;
+
+class Tracer {
+ public:
+  explicit Tracer(const Scene& scene);
+  ~Tracer();
+  Tracer(const Tracer&) = delete;
+  Tracer& operator=(const Tracer&) = delete;
+
+  // Closest hit along the ray within (0, ray.tmax); false when nothing is hit.
+  bool intersect(const Ray& ray, Hit& hit) const;
+  // True when anything blocks the ray within (0, ray.tmax).
+  bool occluded(const Ray& ray) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace plc

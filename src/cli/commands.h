@@ -1,0 +1,33 @@
+#pragma once
+// The plc subcommands. Each returns the process exit code.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace plc {
+struct LoadedScene;
+}
+
+namespace plc::cli {
+
+struct RenderOptions {
+  std::string scene;
+  std::vector<std::string> outputs;  // default: out/<scene>.exr and out/<scene>.png
+  std::string integrator = "path";
+  int spp = 1;
+  int iterations = 0;  // 0: 16 passes unless --time is given
+  double time = 0.0;
+  uint64_t seed = 0;
+  int threads = 0;  // 0: all cores
+  int width = 0, height = 0;  // 0: the camera's
+  int maxDepth = -1;
+  float exposure = 0.f;
+  bool quiet = false;
+};
+
+// The scene is loaded by the caller, which first applies its "render" defaults to opt.
+int runRender(const RenderOptions& opt, LoadedScene& loaded);
+int runInfo(const std::string& scene);
+int runCompare(const std::string& a, const std::string& b, const std::string& diff);
+
+}  // namespace plc::cli

@@ -1,0 +1,9 @@
+#pragma once
+// One macro makes a plain header usable from CPU and CUDA (pbrt-v4's PBRT_CPU_GPU idea).
+#if defined(__CUDACC__)
+#define PLC_HOST_DEVICE __host__ __device__
+#define PLC_INLINE __forceinline__
+#else
+#define PLC_HOST_DEVICE
+#define PLC_INLINE inline
+#endif

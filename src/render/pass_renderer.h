@@ -1,0 +1,23 @@
+#pragma once
+// One integrator's pass: what the progressive driver calls once per pass/iteration.
+#include <cstdint>
+#include <string>
+
+#include "image/image.h"
+
+namespace plc {
+
+struct PassResult {
+  Image image;
+  uint64_t rays = 0;
+};
+
+class PassRenderer {
+ public:
+  virtual ~PassRenderer() = default;
+  // Renders pass `index` (0-based); independent of every other pass.
+  virtual PassResult renderPass(int index) = 0;
+  virtual std::string name() const = 0;
+};
+
+}  // namespace plc

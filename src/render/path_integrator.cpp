@@ -1,0 +1,136 @@
+#include "render/path_integrator.h"
+
+#include "render/surface.h"
+
+namespace plc {
+namespace {
+
+// One light sample by the scene's power distribution (next-event estimation), with the
+// MIS weight against BSDF sampling for area and environment lights.
+RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings& s, const SurfacePoint& sp,
+                   Vec3f ng, const Bsdf& bsdf, Vec3f wo, Pcg32& rng, uint64_t& rays) {
+  int li = sampleCdf(scene.lightCdf.data(), int(scene.lights.size()), rng.next());
+  float pmf = scene.lightPmf[li];
+  float u1 = rng.next(), u2 = rng.next();
+  if (!(pmf > 0.f)) return RGB{};
+  const LightRef& light = scene.lights[li];
+  Vec3f wi;
+  RGB radiance;     // incident radiance (or intensity / irradiance) before the pdf
+  float pdf = pmf;  // solid-angle pdf for area/environment, the pmf otherwise
+  bool mis = false;
+  Ray shadow;
+  switch (light.kind) {
+    case LightRef::Area: {
+      size_t tri = size_t(light.index);
+      Vec2f b = sampleTriangleBarycentrics(u1, u2);
+      Vec3f y = scene.vertex(tri, 0) * (1.f - b.x - b.y) + scene.vertex(tri, 1) * b.x + scene.vertex(tri, 2) * b.y;
+      Vec3f ny = scene.geometricNormal(tri);
+      Vec3f d = y - sp.p;
+      float dist2 = lengthSquared(d);
+      if (!(dist2 > 0.f)) return RGB{};
+      wi = d * (1.f / sqrtf(dist2));
+      float cosL = -dot(wi, ny);
+      if (cosL <= 0.f) return RGB{};  // emitters emit from the front face only
+      pdf = pmf / scene.triangleArea(tri) * dist2 / cosL;
+      radiance = scene.material(tri).ke;
+      shadow = spawnShadowRay(sp.p, ng, y, ny);
+      mis = true;
+      break;
+    }
+    case LightRef::Point: {
+      const PointLight& pl = scene.pointLights[light.index];
+      Vec3f d = pl.position - sp.p;
+      float dist2 = lengthSquared(d);
+      if (!(dist2 > 0.f)) return RGB{};
+      wi = d * (1.f / sqrtf(dist2));
+      radiance = pl.intensity / dist2;
+      shadow = spawnShadowRay(sp.p, ng, pl.position, Vec3f{});
+      break;
+    }
+    case LightRef::Directional: {
+      const DirectionalLight& dl = scene.directionalLights[light.index];
+      wi = -dl.direction;
+      radiance = dl.irradiance;
+      shadow = spawnRay(sp.p, ng, wi);
+      break;
+    }
+    case LightRef::Environment: {
+      // Cosine-weighted about the shading normal: the part of the sky a diffuse surface sees.
+      Vec3f local = sampleCosineHemisphere(u1, u2);
+      wi = bsdf.frame.toWorld(local);
+      pdf = pmf * cosineHemispherePdf(local.z);
+      radiance = scene.environment.radiance;
+      shadow = spawnRay(sp.p, ng, wi);
+      mis = true;
+      break;
+    }
+  }
+  if (!(pdf > 0.f) || dot(wi, ng) <= 0.f) return RGB{};
+  RGB f = bsdf.eval(wo, wi);
+  if (isBlack(f)) return RGB{};
+  ++rays;
+  if (tracer.occluded(shadow)) return RGB{};
+  float w = (mis && s.bsdfSampling) ? powerHeuristic(pdf, bsdf.pdf(wo, wi)) : 1.f;
+  return f * radiance * (dot(wi, bsdf.frame.n) * w / pdf);
+}
+
+}  // namespace
+
+RGB pathRadiance(const Scene& scene, const Tracer& tracer, const PathSettings& s, Ray ray, Pcg32& rng,
+                 uint64_t& rays) {
+  RGB L{}, beta = rgb(1.f);
+  float prevPdf = 0.f;  // solid-angle pdf of the BSDF sample that made the current ray
+  Vec3f prevN{};        // shading normal where that sample was taken
+  for (int depth = 0;; ++depth) {
+    Hit hit;
+    ++rays;
+    if (!tracer.intersect(ray, hit)) {
+      if (scene.hasEnvironment && (depth == 0 || s.bsdfSampling)) {
+        float w = 1.f;
+        if (depth > 0 && s.lightSampling)
+          w = powerHeuristic(prevPdf, scene.environmentPmf() * cosineHemispherePdf(dot(prevN, ray.d)));
+        L += beta * scene.environment.radiance * w;
+      }
+      break;
+    }
+    SurfacePoint sp = surfacePoint(scene, ray, hit);
+    const Material& m = *sp.material;
+    if (sp.frontFace && !isBlack(m.ke) && (depth == 0 || s.bsdfSampling)) {
+      float w = 1.f;
+      if (depth > 0 && s.lightSampling) {
+        float cosL = -dot(ray.d, sp.ng);
+        float lightPdf = scene.areaLightPmf(hit.prim) / scene.triangleArea(hit.prim) * hit.t * hit.t / cosL;
+        w = powerHeuristic(prevPdf, lightPdf);
+      }
+      L += beta * m.ke * w;
+    }
+    if (s.maxDepth >= 0 && depth >= s.maxDepth) break;
+
+    Vec3f wo = -ray.d;
+    Bsdf bsdf = surfaceBsdf(scene, sp, hit, wo);
+    if (bsdf.isZero()) break;
+    Vec3f ng = facingNormal(sp.ng, wo);
+    if (s.lightSampling && !scene.lights.empty()) L += beta * sampleOneLight(scene, tracer, s, sp, ng, bsdf, wo, rng, rays);
+
+    float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
+    Vec3f wi;
+    float pdf;
+    if (!bsdf.sample(wo, uLobe, u1, u2, wi, pdf) || dot(wi, ng) <= 0.f) break;
+    beta *= bsdf.eval(wo, wi) * (dot(wi, bsdf.frame.n) / pdf);
+    if (isBlack(beta) || !isFinite(beta)) break;
+    prevPdf = pdf;
+    prevN = bsdf.frame.n;
+    // Russian roulette (pbrt-v3): survive with the throughput's largest component.
+    if (depth >= 2) {
+      float q = maxComponent(beta);
+      if (q < 1.f) {
+        if (rng.next() >= q) break;
+        beta = beta / q;
+      }
+    }
+    ray = spawnRay(sp.p, ng, wi);
+  }
+  return L;
+}
+
+}  // namespace plc

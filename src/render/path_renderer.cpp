@@ -1,0 +1,28 @@
+#include "render/path_renderer.h"
+
+#include "render/parallel.h"
+
+namespace plc {
+
+PassResult PathRenderer::renderPass(int index) {
+  const Camera& cam = m_scene.camera;
+  PassResult out;
+  out.image = Image(cam.width, cam.height);
+  out.rays = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
+    uint64_t rays = 0;
+    RGB sum{};
+    uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
+    for (int s = 0; s < m_spp; ++s) {
+      Pcg32 rng = makeRng(m_seed, uint64_t(index), pixel, uint64_t(s));
+      float px = float(x) + rng.next(), py = float(y) + rng.next();
+      Ray ray{cam.eye, cam.direction(px, py), kInfinity};
+      RGB L = pathRadiance(m_scene, m_tracer, m_settings, ray, rng, rays);
+      if (isFinite(L)) sum += L;
+    }
+    out.image.at(x, y) = sum / float(m_spp);
+    return rays;
+  });
+  return out;
+}
+
+}  // namespace plc

@@ -1,0 +1,43 @@
+#include "render/progressive.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace plc {
+
+ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const StopCondition& stop,
+                                    const std::function<void(const PassEvent&, const Film&)>& onPass) {
+  using Clock = std::chrono::steady_clock;
+  auto start = Clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  ProgressiveResult res;
+  double longestPass = 0.0;
+  for (int pass = 0;; ++pass) {
+    if (stop.passes > 0 && pass >= stop.passes) break;
+    // Keep whole passes: skip a pass that would likely end past the budget (never the first).
+    if (stop.seconds > 0 && pass > 0 && seconds() + longestPass > stop.seconds) break;
+    double t0 = seconds();
+    PassResult r = renderer.renderPass(pass);
+    longestPass = std::max(longestPass, seconds() - t0);
+    film.addPass(r.image);
+    res.passes = pass + 1;
+    res.rays += r.rays;
+    res.seconds = seconds();
+    if (onPass) {
+      PassEvent ev;
+      ev.pass = res.passes;
+      ev.totalPasses = stop.passes > 0 ? stop.passes : 0;
+      ev.elapsed = res.seconds;
+      double perPass = res.seconds / res.passes;
+      if (stop.passes > 0) ev.eta = perPass * (stop.passes - res.passes);
+      if (stop.seconds > 0) ev.eta = std::max(0.0, stop.seconds - res.seconds);
+      if (stop.passes > 0 && stop.seconds > 0) ev.eta = std::min(perPass * (stop.passes - res.passes), std::max(0.0, stop.seconds - res.seconds));
+      ev.mraysPerSecond = res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0;
+      ev.rays = res.rays;
+      onPass(ev, film);
+    }
+  }
+  return res;
+}
+
+}  // namespace plc

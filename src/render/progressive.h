@@ -1,0 +1,35 @@
+#pragma once
+// The progressive loop: renders passes until the pass count or the time budget is reached,
+// averaging whole passes into a Film.
+#include <functional>
+
+#include "render/film.h"
+#include "render/pass_renderer.h"
+
+namespace plc {
+
+struct StopCondition {
+  int passes = 0;        // > 0: stop after this many passes
+  double seconds = 0.0;  // > 0: stop before a pass that would end past this wall time
+};
+
+struct PassEvent {
+  int pass = 0;          // passes done
+  int totalPasses = 0;   // 0 if unknown (time-limited)
+  double elapsed = 0.0;  // seconds since the start
+  double eta = -1.0;     // seconds left, -1 if unknown
+  double mraysPerSecond = 0.0;
+  uint64_t rays = 0;     // all rays so far
+};
+
+struct ProgressiveResult {
+  int passes = 0;
+  double seconds = 0.0;
+  uint64_t rays = 0;
+};
+
+// onPass runs after every pass with the film as it stands.
+ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const StopCondition& stop,
+                                    const std::function<void(const PassEvent&, const Film&)>& onPass = {});
+
+}  // namespace plc

@@ -1,0 +1,55 @@
+#pragma once
+// The shading point at a ray hit: position, normals, material and BSDF.
+#include "accel/ray.h"
+#include "scene/scene.h"
+
+namespace plc {
+
+struct SurfacePoint {
+  Vec3f p;
+  Vec3f ng;        // geometric normal, the triangle's front side
+  Vec3f ns;        // shading normal on the same side as ng
+  bool frontFace;  // the ray arrived at the front side
+  const Material* material;
+  uint32_t prim;
+};
+
+inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& hit) {
+  SurfacePoint sp;
+  size_t t = hit.prim;
+  Vec3f v0 = scene.vertex(t, 0), v1 = scene.vertex(t, 1), v2 = scene.vertex(t, 2);
+  float b0 = 1.f - hit.b1 - hit.b2;
+  sp.p = v0 * b0 + v1 * hit.b1 + v2 * hit.b2;
+  sp.ng = normalize(cross(v1 - v0, v2 - v0));
+  sp.ns = sp.ng;
+  const Vec3f* cn = &scene.cornerNormals[3 * t];
+  if (lengthSquared(cn[0]) > 0.f && lengthSquared(cn[1]) > 0.f && lengthSquared(cn[2]) > 0.f) {
+    Vec3f n = normalize(cn[0] * b0 + cn[1] * hit.b1 + cn[2] * hit.b2);
+    if (isFinite(n) && lengthSquared(n) > 0.f) sp.ns = dot(n, sp.ng) < 0.f ? -n : n;
+  }
+  sp.frontFace = dot(ray.d, sp.ng) < 0.f;
+  sp.material = &scene.materials[scene.triMaterial[t]];
+  sp.prim = hit.prim;
+  return sp;
+}
+
+inline RGB diffuseAlbedo(const Scene& scene, const SurfacePoint& sp, const Hit& hit) {
+  const Material& m = *sp.material;
+  if (m.kdTexture < 0) return m.kd;
+  const Vec2f* uv = &scene.cornerUVs[3 * sp.prim];
+  float b0 = 1.f - hit.b1 - hit.b2;
+  float u = uv[0].x * b0 + uv[1].x * hit.b1 + uv[2].x * hit.b2;
+  float v = uv[0].y * b0 + uv[1].y * hit.b1 + uv[2].y * hit.b2;
+  return m.kd * scene.textures[m.kdTexture].lookup(u, v);
+}
+
+// BSDF at the hit, with normals flipped toward wo (two-sided reflection).
+inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& hit, Vec3f wo) {
+  Vec3f ns = dot(wo, sp.ng) >= 0.f ? sp.ns : -sp.ns;
+  return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), sp.material->ks, sp.material->ns);
+}
+
+// The side of ng that wo lies on.
+inline Vec3f facingNormal(Vec3f ng, Vec3f wo) { return dot(wo, ng) >= 0.f ? ng : -ng; }
+
+}  // namespace plc

@@ -1,0 +1,96 @@
+#include "scene/scene.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace plc {
+
+RGB Texture::lookup(float u, float v) const {
+  if (width <= 0 || height <= 0) return rgb(1.f);
+  // Texel centers at half-integers; OBJ's v runs bottom to top, image rows top to bottom.
+  float x = (u - floorf(u)) * float(width) - 0.5f;
+  float y = (1.f - (v - floorf(v))) * float(height) - 0.5f;
+  int x0 = int(floorf(x)), y0 = int(floorf(y));
+  float fx = x - float(x0), fy = y - float(y0);
+  auto texel = [&](int xi, int yi) {
+    xi = ((xi % width) + width) % width;
+    yi = ((yi % height) + height) % height;
+    return texels[size_t(yi) * size_t(width) + size_t(xi)];
+  };
+  return (texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx) * (1 - fy) +
+         (texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx) * fy;
+}
+
+float Scene::triangleArea(size_t tri) const {
+  return 0.5f * length(cross(vertex(tri, 1) - vertex(tri, 0), vertex(tri, 2) - vertex(tri, 0)));
+}
+
+Vec3f Scene::geometricNormal(size_t tri) const {
+  return normalize(cross(vertex(tri, 1) - vertex(tri, 0), vertex(tri, 2) - vertex(tri, 0)));
+}
+
+float Scene::environmentPmf() const {
+  for (size_t i = 0; i < lights.size(); ++i)
+    if (lights[i].kind == LightRef::Environment) return lightPmf[i];
+  return 0.f;
+}
+
+void Scene::finalize() {
+  bounds = Bounds3f{};
+  for (const Vec3f& p : positions) bounds.expand(p);
+  for (const PointLight& l : pointLights) bounds.expand(l.position);
+  if (bounds.empty()) bounds.expand(Vec3f{0, 0, 0});
+
+  emitters.clear();
+  lights.clear();
+  triLightIndex.assign(triangleCount(), -1);
+  std::vector<double> power;
+  // Power estimates as in pbrt's PowerLightSampler: exact for area and point lights,
+  // a scene-disk estimate for infinite lights.
+  for (size_t t = 0; t < triangleCount(); ++t) {
+    const Material& m = material(t);
+    if (isBlack(m.ke)) continue;
+    float area = triangleArea(t);
+    if (!(area > 0.f)) continue;
+    emitters.push_back(int(t));
+    triLightIndex[t] = int(lights.size());
+    lights.push_back({LightRef::Area, int(t)});
+    power.push_back(double(luminance(m.ke)) * area * kPi);
+  }
+  for (size_t i = 0; i < pointLights.size(); ++i) {
+    lights.push_back({LightRef::Point, int(i)});
+    power.push_back(4.0 * kPi * luminance(pointLights[i].intensity));
+  }
+  float r = std::max(sceneRadius(), 1e-3f);
+  for (size_t i = 0; i < directionalLights.size(); ++i) {
+    lights.push_back({LightRef::Directional, int(i)});
+    power.push_back(double(kPi) * r * r * luminance(directionalLights[i].irradiance));
+  }
+  if (hasEnvironment && !isBlack(environment.radiance)) {
+    lights.push_back({LightRef::Environment, 0});
+    power.push_back(4.0 * kPi * kPi * r * r * luminance(environment.radiance));
+  }
+  double total = 0;
+  for (double& p : power) {
+    p = std::max(p, 0.0);
+    total += p;
+  }
+  lightCdf.assign(lights.size() + 1, 0.f);
+  lightPmf.assign(lights.size(), 0.f);
+  if (total <= 0) {
+    // Lights with zero luminance but non-zero color: fall back to uniform selection.
+    for (double& p : power) p = 1.0;
+    total = double(power.size());
+  }
+  double acc = 0;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    acc += power[i];
+    lightCdf[i + 1] = float(acc / total);
+  }
+  if (!lights.empty()) lightCdf.back() = 1.f;
+  // The pmf is read off the float CDF so that sampling and evaluation agree exactly.
+  for (size_t i = 0; i < lights.size(); ++i) lightPmf[i] = lightCdf[i + 1] - lightCdf[i];
+}
+
+}  // namespace plc

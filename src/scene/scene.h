@@ -1,0 +1,84 @@
+#pragma once
+// The committed scene: flat triangle arrays, materials, lights and camera. Built by the
+// loader (scene_loader.h) or by code, then finalize() derives emitters and light sampling.
+#include <string>
+#include <vector>
+
+#include "core/bbox.h"
+#include "core/rgb.h"
+#include "scene/camera.h"
+#include "scene/material.h"
+
+namespace plc {
+
+struct PointLight {
+  Vec3f position;
+  RGB intensity;  // W/sr
+};
+
+struct DirectionalLight {
+  Vec3f direction;  // the direction light travels (unit)
+  RGB irradiance;   // W/m^2 on a surface facing the light
+};
+
+struct EnvironmentLight {
+  RGB radiance;  // uniform sky radiance seen by rays that leave the scene
+};
+
+struct Texture {
+  int width = 0, height = 0;
+  std::vector<RGB> texels;  // linear RGB, row 0 at the top of the image
+  RGB lookup(float u, float v) const;  // bilinear, repeat wrap, v = 0 at the bottom (OBJ)
+};
+
+// One entry of the light-sampling distribution used by next-event estimation.
+struct LightRef {
+  enum Kind : int { Area, Point, Directional, Environment } kind;
+  int index;  // triangle index, point/directional light index, or 0
+};
+
+struct Scene {
+  // Geometry: vertex k of triangle t is positions[indices[3t+k]].
+  std::vector<Vec3f> positions;
+  std::vector<uint32_t> indices;
+  std::vector<int> triMaterial;
+  // Per-corner attributes, 3 per triangle.
+  std::vector<Vec3f> cornerNormals;  // zero vector = use the geometric normal (flat)
+  std::vector<Vec2f> cornerUVs;
+
+  std::vector<Material> materials;
+  std::vector<std::string> materialNames;
+  std::vector<Texture> textures;
+
+  std::vector<PointLight> pointLights;
+  std::vector<DirectionalLight> directionalLights;
+  bool hasEnvironment = false;
+  EnvironmentLight environment;
+
+  Camera camera;
+  std::string sourcePath;  // scene file, for messages
+
+  // Derived by finalize().
+  Bounds3f bounds;
+  std::vector<int> emitters;          // emissive triangle indices (front face emits Ke)
+  std::vector<LightRef> lights;       // all lights for next-event estimation
+  std::vector<float> lightCdf;        // lights.size()+1 entries, by estimated power
+  std::vector<float> lightPmf;        // per light
+  std::vector<int> triLightIndex;     // triangle -> index in lights, or -1
+
+  size_t triangleCount() const { return triMaterial.size(); }
+  Vec3f vertex(size_t tri, int k) const { return positions[indices[3 * tri + k]]; }
+  float triangleArea(size_t tri) const;
+  Vec3f geometricNormal(size_t tri) const;  // normalize(cross(v1-v0, v2-v0)): the front side
+  const Material& material(size_t tri) const { return materials[triMaterial[tri]]; }
+  // Radius of the bounding sphere, for the power of infinite lights.
+  float sceneRadius() const { return 0.5f * bounds.diagonal(); }
+
+  // Recomputes bounds, emitters and the light distribution. Call after any edit.
+  void finalize();
+  // Pmf of sampling the light for triangle tri (0 if not an emitter).
+  float areaLightPmf(size_t tri) const { return triLightIndex[tri] >= 0 ? lightPmf[triLightIndex[tri]] : 0.f; }
+  float environmentPmf() const;
+};
+
+}  // namespace plc

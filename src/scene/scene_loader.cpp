@@ -1,0 +1,159 @@
+// The JSON scene file: camera, meshes (OBJ), lights and render defaults. Every key is
+// known or an error naming it; every number must be finite.
+#include "scene/scene_loader.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace plc {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kMaxResolution = 16384;
+
+struct JsonReader {
+  std::string path;
+
+  Error err(const std::string& where, const std::string& what) const { return fileError(path, where + ": " + what); }
+
+  void onlyKeys(const json& j, const std::string& where, std::initializer_list<const char*> allowed) const {
+    if (!j.is_object()) throw err(where, "expected an object");
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (!ok.count(it.key())) throw err(where, "unknown key '" + it.key() + "'");
+  }
+  const json& need(const json& j, const std::string& where, const char* key) const {
+    if (!j.contains(key)) throw err(where, std::string("missing key '") + key + "'");
+    return j.at(key);
+  }
+  float number(const json& v, const std::string& where) const {
+    if (!v.is_number()) throw err(where, "expected a number");
+    double d = v.get<double>();
+    if (!std::isfinite(d) || std::fabs(d) > 1e30) throw err(where, "number is not finite");
+    return float(d);
+  }
+  int integer(const json& v, const std::string& where) const {
+    if (!v.is_number_integer()) throw err(where, "expected an integer");
+    auto i = v.get<int64_t>();
+    if (i < INT32_MIN || i > INT32_MAX) throw err(where, "integer out of range");
+    return int(i);
+  }
+  Vec3f vec3(const json& v, const std::string& where) const {
+    if (!v.is_array() || v.size() != 3) throw err(where, "expected an array of 3 numbers");
+    return Vec3f{number(v[0], where), number(v[1], where), number(v[2], where)};
+  }
+  RGB color(const json& v, const std::string& where) const {
+    Vec3f c = vec3(v, where);
+    if (c.x < 0 || c.y < 0 || c.z < 0) throw err(where, "must not be negative");
+    return RGB{c.x, c.y, c.z};
+  }
+};
+
+void parseCamera(const JsonReader& r, const json& j, Scene& scene) {
+  r.onlyKeys(j, "camera", {"eye", "target", "up", "fov_y", "width", "height"});
+  Vec3f eye = r.vec3(r.need(j, "camera", "eye"), "camera.eye");
+  Vec3f target = r.vec3(r.need(j, "camera", "target"), "camera.target");
+  Vec3f up = j.contains("up") ? r.vec3(j["up"], "camera.up") : Vec3f{0, 0, 1};
+  float fov = r.number(r.need(j, "camera", "fov_y"), "camera.fov_y");
+  int w = r.integer(r.need(j, "camera", "width"), "camera.width");
+  int h = r.integer(r.need(j, "camera", "height"), "camera.height");
+  if (!(fov > 0.f && fov < 180.f)) throw r.err("camera.fov_y", "must be between 0 and 180 degrees");
+  checkResolution(r.path, w, h);
+  Vec3f fwd = target - eye;
+  if (!(length(fwd) > 0.f)) throw r.err("camera", "eye and target coincide");
+  if (!(length(cross(normalize(fwd), normalize(up))) > 1e-6f)) throw r.err("camera.up", "is parallel to the view direction");
+  scene.camera = Camera::lookAt(eye, target, up, fov, w, h);
+}
+
+void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) {
+  std::string where = "lights[" + std::to_string(index) + "]";
+  if (!j.is_object()) throw r.err(where, "expected an object");
+  const json& type = r.need(j, where, "type");
+  if (!type.is_string()) throw r.err(where + ".type", "expected a string");
+  std::string t = type.get<std::string>();
+  if (t == "point") {
+    r.onlyKeys(j, where, {"type", "position", "intensity"});
+    scene.pointLights.push_back({r.vec3(r.need(j, where, "position"), where + ".position"),
+                                 r.color(r.need(j, where, "intensity"), where + ".intensity")});
+  } else if (t == "directional") {
+    r.onlyKeys(j, where, {"type", "direction", "irradiance"});
+    Vec3f d = r.vec3(r.need(j, where, "direction"), where + ".direction");
+    if (!(length(d) > 0.f)) throw r.err(where + ".direction", "must not be zero");
+    scene.directionalLights.push_back({normalize(d), r.color(r.need(j, where, "irradiance"), where + ".irradiance")});
+  } else if (t == "environment") {
+    r.onlyKeys(j, where, {"type", "radiance"});
+    if (scene.hasEnvironment) throw r.err(where, "only one environment light is allowed");
+    scene.hasEnvironment = true;
+    scene.environment.radiance = r.color(r.need(j, where, "radiance"), where + ".radiance");
+  } else {
+    throw r.err(where + ".type", "unknown light type '" + t + "' (use point, directional or environment)");
+  }
+}
+
+}  // namespace
+
+void checkResolution(const std::string& path, int width, int height) {
+  if (width <= 0 || height <= 0 || width > kMaxResolution || height > kMaxResolution)
+    throw fileError(path, "resolution " + std::to_string(width) + "x" + std::to_string(height) +
+                              " is out of range (1 to " + std::to_string(kMaxResolution) + " per side)");
+}
+
+LoadedScene loadScene(const std::string& path) {
+  if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw fileError(path, std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+
+  json root;
+  try {
+    root = json::parse(ss.str());
+  } catch (const json::parse_error& e) {
+    std::string msg = e.what();
+    auto pos = msg.find("parse error");
+    throw fileError(path, "invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+  }
+  JsonReader r{path};
+  LoadedScene out;
+  out.files.push_back(path);
+  Scene& scene = out.scene;
+  scene.sourcePath = path;
+  r.onlyKeys(root, "scene", {"camera", "meshes", "lights", "render"});
+  parseCamera(r, r.need(root, "scene", "camera"), scene);
+
+  const json& meshes = r.need(root, "scene", "meshes");
+  if (!meshes.is_array()) throw r.err("meshes", "expected an array");
+  fs::path dir = fs::path(path).parent_path();
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    std::string where = "meshes[" + std::to_string(i) + "]";
+    r.onlyKeys(meshes[i], where, {"obj"});
+    const json& obj = r.need(meshes[i], where, "obj");
+    if (!obj.is_string()) throw r.err(where + ".obj", "expected a file name");
+    std::string objPath = (dir / obj.get<std::string>()).string();
+    if (!fs::exists(objPath)) throw r.err(where + ".obj", "file '" + objPath + "' not found");
+    appendObj(scene, objPath, &out.files);
+  }
+
+  if (root.contains("lights")) {
+    const json& lights = root["lights"];
+    if (!lights.is_array()) throw r.err("lights", "expected an array");
+    for (size_t i = 0; i < lights.size(); ++i) parseLight(r, lights[i], i, scene);
+  }
+  if (root.contains("render")) {
+    if (!root["render"].is_object()) throw r.err("render", "expected an object");
+    out.renderDefaults = root["render"];
+  }
+  scene.finalize();
+  if (scene.lights.empty()) throw fileError(path, "scene has no lights (no emissive triangles, point, directional or environment lights)");
+  return out;
+}
+
+}  // namespace plc

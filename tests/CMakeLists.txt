@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Each folder is one test binary; its tests carry the folder's name as a ctest label.
+# tests/slow holds the long statistical runs: label "slow", run by `make test-slow` only.
+function(plc_test_binary name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_util.cpp)
+  target_link_libraries(${name} PRIVATE plc_lib GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                             PLC_BINARY="$<TARGET_FILE:plc>")
+  add_dependencies(${name} plc)
+  gtest_discover_tests(${name} TEST_PREFIX "${dir}." PROPERTIES LABELS ${dir} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+plc_test_binary(plc_unit_tests unit)
+plc_test_binary(plc_stat_tests stat)
+plc_test_binary(plc_golden_tests golden)
+plc_test_binary(plc_slow_tests slow)
