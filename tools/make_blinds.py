@@ -47,6 +47,12 @@ def cross(a, b): return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a
 def norm(a): n = math.sqrt(dot(a, a)); return (a[0] / n, a[1] / n, a[2] / n)
 
 
+def need(cond, msg):
+    """Self-check that also runs under python -O (unlike assert)."""
+    if not cond:
+        raise SystemExit("make_blinds: check failed: " + msg)
+
+
 class Mesh:
     """Indexed triangles in named groups; each triangle carries a 'part' tag for the checks."""
 
@@ -189,7 +195,7 @@ def open_edges(m, tris):
     seen = set()
     for a, b, c in tris:
         for e in ((a, b), (b, c), (c, a)):
-            assert e not in seen, "edge used twice with the same direction: %s" % (e,)
+            need(e not in seen, "edge used twice with the same direction: %s" % (e,))
             seen.add(e)
     return [e for e in seen if (e[1], e[0]) not in seen]
 
@@ -265,7 +271,7 @@ def sun_study(m, sun, skip=(), nx=20, nz=240):
             p = (WX0 + (i + 0.5) / nx * (WX1 - WX0), RY + WALL_T, WZ0 + (k + 0.5) / nz * (WZ1 - WZ0))
             o = (p[0] - 0.5 * sun[0], p[1] - 0.5 * sun[1], p[2] - 0.5 * sun[2])
             t, tri = trace(bvh, tris, o, sun, skip)
-            assert tri is not None, "sun ray through the window escaped the room: leak"
+            need(tri is not None, "sun ray through the window escaped the room: leak")
             name = names[tris[tri][3]]
             hits[name] = hits.get(name, 0) + 1
             if name == "room_floor":
@@ -273,48 +279,57 @@ def sun_study(m, sun, skip=(), nx=20, nz=240):
     return {n: c / (nx * nz) for n, c in sorted(hits.items())}, floor_pts, (bvh, tris)
 
 
-def check(m, sun):
+def check(m):
     total, counts = 0, []
     for name, _, ts in m.groups:
         counts.append((name, len(ts))); total += len(ts)
     for p in m.verts:
-        assert all(math.isfinite(c) for c in p), "non-finite vertex"
+        need(all(math.isfinite(c) for c in p), "non-finite vertex")
     by_part = {}
     for _, _, ts in m.groups:
         for a, b, c, part in ts:
             n = cross(sub(m.verts[b], m.verts[a]), sub(m.verts[c], m.verts[a]))
-            assert dot(n, n) > 1e-20, "zero-area triangle in %s" % part
+            need(dot(n, n) > 1e-20, "zero-area triangle in %s" % part)
             by_part.setdefault(part, []).append((a, b, c))
     # The room cavity (floor, ceiling, walls, window-wall room side, reveal) must be consistently
     # wound and closed except for exactly the window's outer rim: the only way in for light.
     cav = [t for p in ("floor", "ceiling", "walls", "inner", "reveal") for t in by_part[p]]
     rim = open_edges(m, cav)
-    assert len(rim) == 4 and all(m.verts[v][1] == round(RY + WALL_T, 6) for e in rim for v in e), rim
+    need(len(rim) == 4 and all(m.verts[v][1] == round(RY + WALL_T, 6) for e in rim for v in e),
+         "room is open somewhere other than the window: %s" % rim)
     # The wall slab and every furniture/blind piece must be a closed, outward-facing solid.
     solids = [by_part["inner"] + by_part["reveal"] + by_part["slab"]]
     solids += [ts for p, ts in by_part.items() if p.startswith(("slat", "box"))]
     for ts in solids:
-        assert not open_edges(m, ts), "open solid"
+        need(not open_edges(m, ts), "open solid")
         vol = sum(dot(m.verts[a], cross(m.verts[b], m.verts[c])) for a, b, c in ts) / 6
-        assert vol > 0, "solid faces inward"
+        need(vol > 0, "solid faces inward")
     f = [m.verts[v] for v in m.groups[0][2][0][:3]]
-    assert cross(sub(f[1], f[0]), sub(f[2], f[0]))[2] > 0, "floor must face up"
+    need(cross(sub(f[1], f[0]), sub(f[2], f[0]))[2] > 0, "floor must face up")
     # Camera strictly inside the room and outside all furniture boxes.
     e = CAM["eye"]
-    assert 0 < e[0] < RX and 0 < e[1] < RY and 0 < e[2] < RZ, "camera outside room"
+    need(0 < e[0] < RX and 0 < e[1] < RY and 0 < e[2] < RZ, "camera outside room")
     for lo, hi in m.boxes:
-        assert not all(lo[k] <= e[k] <= hi[k] for k in range(3)), "camera inside furniture"
+        need(not all(lo[k] <= e[k] <= hi[k] for k in range(3)), "camera inside furniture")
+    # The whole window (hence all the blinds) and the table must be in frame.
+    for p in [(x, RY, z) for x in (WX0, WX1) for z in (WZ0, WZ1)] + [(2.6, 2.0, 0.76)]:
+        need(in_frame(p), "not in frame: %s" % (p,))
     return total, counts
 
 
-def camera_sees(p, accel):
-    """Is world point p inside the camera frustum and unoccluded from the eye?"""
+def in_frame(p):
+    """Does world point p project inside the (square) image?"""
     eye, fwd = CAM["eye"], norm(sub(CAM["target"], CAM["eye"]))
     right = norm(cross(fwd, CAM["up"])); up = cross(right, fwd)
     q = sub(p, eye); z = dot(q, fwd); th = math.tan(math.radians(CAM["fov_y"]) / 2)
-    if z <= 0 or abs(dot(q, right) / z) > th or abs(dot(q, up) / z) > th:
+    return z > 0 and abs(dot(q, right) / z) <= th and abs(dot(q, up) / z) <= th
+
+
+def camera_sees(p, accel):
+    """Is world point p in frame and unoccluded from the eye?"""
+    if not in_frame(p):
         return False
-    dist = math.sqrt(dot(q, q))
+    eye = CAM["eye"]; q = sub(p, eye); dist = math.sqrt(dot(q, q))
     t, _ = trace(accel[0], accel[1], eye, norm(q))
     return t > dist - 1e-4
 
@@ -352,7 +367,7 @@ def write(out, m, sun, total, counts, study, bare, seen):
         f.write(README % dict(total=total, rows=rows, sun=sun, elev=SUN_ELEV, azim=SUN_AZIM,
                               frac=100 * fr.get("room_floor", 0), others=others, patch=box(pts),
                               cx=sum(p[0] for p in pts) / len(pts), cy=sum(p[1] for p in pts) / len(pts),
-                              bare=box(bare), seen=100 * seen, E=SUN_E, **CAM, L=SKY_L))
+                              bare=box(bare), seen=100 * seen, period=100 * SLAT_PITCH * abs(sun[1] / sun[2]), E=SUN_E, **CAM, L=SKY_L))
 
 
 README = """# blinds: room lit through venetian blinds
@@ -394,7 +409,7 @@ Computed at generation time by tracing a 20 x 240 grid of sun rays (equal flux e
 outer window opening against the mesh (grid estimates, so a few per cent of aliasing):
 
 - %(frac).1f%% of the sun flux entering the window reaches the floor directly, in stripes
-  (one per slat gap, about 4.5 cm apart along y) between the slat shadows, within
+  (one per slat gap, period %(period).1f cm along y) between the slat shadows, within
   %(patch)s (centroid x %(cx).2f, y %(cy).2f). The table top also gets stripes.
 - First hits by group: %(others)s. No ray escapes (none hits nothing).
 - Without the blinds the patch would be %(bare)s.
@@ -412,10 +427,10 @@ def main():
     sun = [round(c, 6) + 0.0 for c in (math.cos(el) * math.sin(az), -math.cos(el) * math.cos(az), -math.sin(el))]
     m = Mesh()
     build_room(m); build_blinds(m); build_furniture(m)
-    total, counts = check(m, sun)
+    total, counts = check(m)
     fr, pts, accel = sun_study(m, sun)
     bare = sun_study(m, sun, ("blind_slats", "blind_cords", "blind_headrail"))[1]
-    assert fr.get("room_floor", 0) > 0.05 and pts, "sun does not reach the floor past the slats"
+    need(fr.get("room_floor", 0) > 0.05 and pts, "sun does not reach the floor past the slats")
     seen = sum(camera_sees((p[0], p[1], 1e-3), accel) for p in pts[::7]) / len(pts[::7])
     write(args.out, m, sun, total, counts, (fr, pts), bare, seen)
     print("make_blinds: %d tris (%s); sun->floor %.1f%% of window flux; wrote %s" % (

@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   CLI::App app{"plc: a progressive Lightcuts renderer"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "plc 0.1");
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("plc: error: ") + e.what() + " (see plc --help)\n";
+  });
 
   plc::cli::RenderOptions ro;
   CLI::App* render = app.add_subcommand("render", "Render a scene");

@@ -41,11 +41,9 @@ std::string oneLine(std::string s) {
 }
 
 void checkImage(const std::string& path, const Image& img) {
-  if (img.width <= 0 || img.height <= 0 || img.width > kMaxDimension ||
-      img.height > kMaxDimension ||
+  if (img.width <= 0 || img.height <= 0 || img.width > kMaxDimension || img.height > kMaxDimension ||
       img.pixels.size() != size_t(img.width) * size_t(img.height))
-    throw fileError(path, "invalid image: " + std::to_string(img.width) + "x" +
-                              std::to_string(img.height) + " with " +
+    throw fileError(path, "invalid image: " + std::to_string(img.width) + "x" + std::to_string(img.height) + " with " +
                               std::to_string(img.pixels.size()) + " pixels");
 }
 
@@ -110,8 +108,7 @@ std::string encodePng(const std::string& path, const Image& img, float exposureS
       bytes[3 * i + size_t(c)] = (unsigned char)std::lround(srgbEncode(v) * 255.f);
     }
   std::string out;
-  if (!stbi_write_png_to_func(appendBytes, &out, img.width, img.height, 3, bytes.data(),
-                              img.width * 3))
+  if (!stbi_write_png_to_func(appendBytes, &out, img.width, img.height, 3, bytes.data(), img.width * 3))
     throw fileError(path, "cannot encode PNG");
   return out;
 }
@@ -122,8 +119,7 @@ std::string encodePng(const std::string& path, const Image& img, float exposureS
 // one directory is atomic on POSIX, so readers see the old file or the new one, never a mix.
 void writeFileAtomic(const std::string& path, const std::string& bytes) {
   static std::atomic<unsigned> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
+  const std::string tmp = path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw fileError(path, "cannot write: " + errnoText());
   bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
@@ -168,8 +164,7 @@ Image decodeExr(const std::string& path, const std::string& bytes) {
     const Imath::Box2i dw = file.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
     if (w <= 0 || h <= 0 || w > kMaxDimension || h > kMaxDimension || w * h > kMaxPixels)
-      throw fileError(path, "unsupported EXR data window " + std::to_string(w) + "x" +
-                                std::to_string(h));
+      throw fileError(path, "unsupported EXR data window " + std::to_string(w) + "x" + std::to_string(h));
     for (const char* name : {"R", "G", "B"}) {
       const Imf::Channel* ch = file.header().channels().findChannel(name);
       if (!ch) throw fileError(path, std::string("EXR has no channel '") + name + "'");
@@ -230,8 +225,8 @@ Image decodePfm(const std::string& path, std::string_view s) {
   ++pos;
   const size_t needed = size_t(w) * size_t(h) * size_t(channels) * 4;
   if (s.size() - pos < needed)
-    throw fileError(path, "truncated PFM data: " + std::to_string(s.size() - pos) + " of " +
-                              std::to_string(needed) + " bytes");
+    throw fileError(
+        path, "truncated PFM data: " + std::to_string(s.size() - pos) + " of " + std::to_string(needed) + " bytes");
   const bool littleEndian = scale < 0.f;
   const unsigned char* p = reinterpret_cast<const unsigned char*>(s.data() + pos);
   auto nextFloat = [&]() {

@@ -12,8 +12,7 @@ namespace {
 // Checks both the declared size and the pixel vectors, so the loops below never overrun.
 void checkSameSize(const Image& a, const Image& b) {
   if (a.width != b.width || a.height != b.height || a.pixels.size() != b.pixels.size())
-    throw Error(fmt::format("image sizes differ: {}x{} vs {}x{}", a.width, a.height, b.width,
-                            b.height));
+    throw Error(fmt::format("image sizes differ: {}x{} vs {}x{}", a.width, a.height, b.width, b.height));
 }
 
 }  // namespace
@@ -75,8 +74,7 @@ double imageMean(const Image& img) {
 }
 
 std::string formatComparison(const ImageComparison& c) {
-  return fmt::format("rms={:.6g} relmse={:.6g} mean_a={:.6g} mean_b={:.6g}", c.rms, c.relmse,
-                     c.meanA, c.meanB);
+  return fmt::format("rms={:.6g} relmse={:.6g} mean_a={:.6g} mean_b={:.6g}", c.rms, c.relmse, c.meanA, c.meanB);
 }
 
 }  // namespace plc

@@ -116,10 +116,10 @@ LoadedScene loadScene(const std::string& path) {
   json root;
   try {
     root = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers too large for a double
     std::string msg = e.what();
-    auto pos = msg.find("parse error");
-    throw fileError(path, "invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos)));
+    auto pos = msg.find("] ");
+    throw fileError(path, "invalid JSON: " + (pos == std::string::npos ? msg : msg.substr(pos + 2)));
   }
   JsonReader r{path};
   LoadedScene out;

@@ -31,8 +31,7 @@ class ImageIoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("plc_image_io_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    dir_ = fs::temp_directory_path() / ("plc_image_io_" + std::string(info->name()) + "_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -245,8 +244,7 @@ TEST_F(ImageIoTest, UnknownExtensionIsAnError) {
     writeImage(path("a.xyz"), Image(2, 2));
     ADD_FAILURE() << "no exception";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              path("a.xyz") + ": unknown image extension '.xyz' (use .exr, .pfm or .png)");
+    EXPECT_EQ(std::string(e.what()), path("a.xyz") + ": unknown image extension '.xyz' (use .exr, .pfm or .png)");
   }
   EXPECT_TRUE(dirEntries().empty());
 }

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -99,8 +99,7 @@ TEST(Metrics, FormatIsOneLine) {
     EXPECT_GT(fields[i].size(), keys[i].size()) << s;
     EXPECT_EQ(fields[i].find_first_of("\t\n\r\f\v"), std::string::npos) << s;
   }
-  EXPECT_EQ(formatComparison(ImageComparison{0.5, 1e-7, 0.25, 2.0}),
-            "rms=0.5 relmse=1e-07 mean_a=0.25 mean_b=2");
+  EXPECT_EQ(formatComparison(ImageComparison{0.5, 1e-7, 0.25, 2.0}), "rms=0.5 relmse=1e-07 mean_a=0.25 mean_b=2");
 }
 
 }  // namespace

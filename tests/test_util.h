@@ -1,0 +1,41 @@
+#pragma once
+// Shared helpers for plc's tests.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "image/image.h"
+#include "render/path_integrator.h"
+#include "scene/scene.h"
+
+namespace plc::test {
+
+// A fresh directory under the system temp dir, removed with the object.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return m_path; }
+  std::string file(const std::string& name) const { return (m_path / name).string(); }
+
+ private:
+  std::filesystem::path m_path;
+};
+
+void writeFile(const std::string& path, const std::string& text);
+std::string readFile(const std::string& path);
+
+// Path to a file of the source tree, e.g. sourcePath("scenes/furnace/furnace.json").
+std::string sourcePath(const std::string& relative);
+
+// Path-traced image of `scene`: passes x spp samples, averaged.
+Image renderPath(const Scene& scene, int spp, int passes, uint64_t seed, PathSettings settings = {});
+
+// Runs the plc binary with the given arguments; returns its exit code, and stdout and stderr.
+struct CommandResult {
+  int exitCode = -1;
+  std::string out, err;
+};
+CommandResult runPlc(const std::string& args);
+
+}  // namespace plc::test

@@ -1,0 +1,100 @@
+// The plc command as a user runs it: outputs, errors, determinism across thread counts.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "image/image_io.h"
+#include "test_util.h"
+
+namespace plc {
+namespace {
+
+using test::runPlc;
+using test::TempDir;
+
+const std::string kFurnace = test::sourcePath("scenes/furnace/furnace.json");
+
+TEST(Cli, RenderWritesEveryOutputAndCompareReportsOneLine) {
+  TempDir dir;
+  auto r = runPlc("render " + kFurnace + " --spp 2 --iterations 2 -q -o " + dir.file("a.exr") + " -o " + dir.file("a.pfm") +
+                  " -o " + dir.file("sub/a.png"));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("a.exr")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("a.pfm")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("sub/a.png")));
+  auto c = runPlc("compare " + dir.file("a.exr") + " " + dir.file("a.pfm") + " --diff " + dir.file("d.exr"));
+  ASSERT_EQ(c.exitCode, 0) << c.err;
+  EXPECT_TRUE(std::regex_match(c.out, std::regex("rms=0 relmse=0 mean_a=\\S+ mean_b=\\S+\n"))) << c.out;
+  Image d = readImage(dir.file("d.exr"));
+  EXPECT_EQ(d.width, 64);
+}
+
+TEST(Cli, SameSeedSameImageForAnyThreadCount) {
+  TempDir dir;
+  std::string common = " render " + kFurnace + " --spp 3 --iterations 2 -q ";
+  ASSERT_EQ(runPlc(common + "--threads 1 --seed 9 -o " + dir.file("t1.pfm")).exitCode, 0);
+  ASSERT_EQ(runPlc(common + "--threads 2 --seed 9 -o " + dir.file("t2.pfm")).exitCode, 0);
+  ASSERT_EQ(runPlc(common + "--threads 2 --seed 10 -o " + dir.file("s10.pfm")).exitCode, 0);
+  EXPECT_EQ(test::readFile(dir.file("t1.pfm")), test::readFile(dir.file("t2.pfm")));
+  EXPECT_NE(test::readFile(dir.file("t1.pfm")), test::readFile(dir.file("s10.pfm")));
+}
+
+TEST(Cli, ResolutionOverrideAndSceneRenderDefaults) {
+  TempDir dir;
+  // furnace.json sets "spp": 16 in its render block; --width/--height override the camera.
+  auto r = runPlc("render " + kFurnace + " --iterations 1 --width 20 --height 10 -o " + dir.file("x.exr"));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  Image img = readImage(dir.file("x.exr"));
+  EXPECT_EQ(img.width, 20);
+  EXPECT_EQ(img.height, 10);
+  EXPECT_NE(r.err.find("x 16 spp"), std::string::npos) << r.err;
+}
+
+TEST(Cli, InfoPrintsSceneStatistics) {
+  auto r = runPlc("info " + test::sourcePath("scenes/cornell-box/cornell-box.json"));
+  ASSERT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.out.find("triangles: 20"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("emitters: 2 triangles"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bounds:"), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLineAndLeavesOutputsAlone) {
+  TempDir dir;
+  test::writeFile(dir.file("bad.json"), "{\"camera\": ");
+  test::writeFile(dir.file("keep.exr"), "precious");
+  struct Case {
+    std::string args, mention;
+  } cases[] = {
+      {"render " + dir.file("bad.json") + " -o " + dir.file("keep.exr"), "bad.json"},
+      {"render " + dir.file("missing.json") + " -o " + dir.file("keep.exr"), "missing.json"},
+      {"render " + kFurnace + " -o " + dir.file("out.jpg"), "out.jpg"},
+      {"render " + kFurnace + " --width 0", "width"},
+      {"render " + kFurnace + " --spp -3", "spp"},
+      {"compare " + dir.file("keep.exr") + " " + dir.file("keep.exr"), "keep.exr"},
+      {"info " + dir.path().string(), "directory"},
+  };
+  for (const Case& c : cases) {
+    auto r = runPlc(c.args);
+    EXPECT_EQ(r.exitCode, 2) << c.args;
+    EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+  }
+  EXPECT_EQ(test::readFile(dir.file("keep.exr")), "precious");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.jpg")));
+}
+
+TEST(Cli, RenderBlockUnknownKeyIsAnError) {
+  TempDir dir;
+  std::string scene = test::readFile(kFurnace);
+  scene.replace(scene.find("\"spp\": 16"), 9, "\"sppp\": 16");
+  std::filesystem::copy(test::sourcePath("scenes/furnace/furnace.obj"), dir.file("furnace.obj"));
+  std::filesystem::copy(test::sourcePath("scenes/furnace/furnace.mtl"), dir.file("furnace.mtl"));
+  test::writeFile(dir.file("f.json"), scene);
+  auto r = runPlc("render " + dir.file("f.json") + " -o " + dir.file("o.exr"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("unknown key 'sppp'"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace plc

@@ -1,0 +1,184 @@
+// Sampling routines and the BSDF: pdfs integrate to one and match sample histograms
+// (chi-square), and the Phong lobe conserves energy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "scene/material.h"
+
+namespace plc {
+namespace {
+
+// Chi-square statistic of sampled directions against a pdf over (cos theta, phi) bins of
+// the full sphere; the expected counts come from integrating the pdf numerically.
+template <typename SampleFn, typename PdfFn>
+double chiSquareSphere(SampleFn sample, PdfFn pdf, int n, int thetaBins, int phiBins, int* dof) {
+  std::vector<double> observed(size_t(thetaBins * phiBins), 0.0), expected(observed.size(), 0.0);
+  Pcg32 rng = makeRng(7, 1);
+  for (int i = 0; i < n; ++i) {
+    Vec3f w;
+    if (!sample(rng, w)) continue;
+    float ct = clampf(w.z, -1.f, 1.f);
+    float phi = atan2f(w.y, w.x);
+    if (phi < 0) phi += 2 * kPi;
+    int tb = std::min(thetaBins - 1, int((1.f - ct) * 0.5f * thetaBins));
+    int pb = std::min(phiBins - 1, int(phi / (2 * kPi) * phiBins));
+    observed[size_t(tb * phiBins + pb)] += 1;
+  }
+  const int sub = 16;
+  for (int tb = 0; tb < thetaBins; ++tb)
+    for (int pb = 0; pb < phiBins; ++pb) {
+      double acc = 0;
+      for (int a = 0; a < sub; ++a)
+        for (int b = 0; b < sub; ++b) {
+          double ct = 1.0 - 2.0 * (tb + (a + 0.5) / sub) / thetaBins;
+          double phi = 2 * M_PI * (pb + (b + 0.5) / sub) / phiBins;
+          double st = std::sqrt(std::max(0.0, 1 - ct * ct));
+          acc += pdf(Vec3f{float(st * std::cos(phi)), float(st * std::sin(phi)), float(ct)});
+        }
+      // Each (cos theta, phi) cell has solid angle (2/thetaBins) * (2 pi/phiBins).
+      expected[size_t(tb * phiBins + pb)] = acc / (sub * sub) * (2.0 / thetaBins) * (2 * M_PI / phiBins) * n;
+    }
+  // Pool cells with small expected counts, as usual for chi-square.
+  double chi2 = 0, pooledObs = 0, pooledExp = 0;
+  int cells = 0;
+  for (size_t i = 0; i < observed.size(); ++i) {
+    if (expected[i] < 5) {
+      pooledObs += observed[i];
+      pooledExp += expected[i];
+      continue;
+    }
+    chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+    ++cells;
+  }
+  if (pooledExp >= 5) {
+    chi2 += (pooledObs - pooledExp) * (pooledObs - pooledExp) / pooledExp;
+    ++cells;
+  }
+  *dof = cells - 1;
+  return chi2;
+}
+
+// Upper bound on chi-square for a tiny false-alarm rate: mean + 6 standard deviations.
+double chiSquareLimit(int dof) { return dof + 6.0 * std::sqrt(2.0 * dof); }
+
+TEST(Sampling, CosineHemisphereMatchesPdf) {
+  int dof;
+  double chi2 = chiSquareSphere(
+      [](Pcg32& r, Vec3f& w) {
+        w = sampleCosineHemisphere(r.next(), r.next());
+        return true;
+      },
+      [](Vec3f w) { return cosineHemispherePdf(w.z); }, 400000, 20, 20, &dof);
+  EXPECT_LT(chi2, chiSquareLimit(dof)) << "dof " << dof;
+}
+
+TEST(Sampling, UniformSphereMatchesPdf) {
+  int dof;
+  double chi2 = chiSquareSphere(
+      [](Pcg32& r, Vec3f& w) {
+        w = sampleUniformSphere(r.next(), r.next());
+        return true;
+      },
+      [](Vec3f) { return double(kInv4Pi); }, 400000, 20, 20, &dof);
+  EXPECT_LT(chi2, chiSquareLimit(dof));
+}
+
+TEST(Sampling, PhongLobeMatchesPdf) {
+  for (float ns : {1.f, 10.f, 90.f}) {
+    int dof;
+    double chi2 = chiSquareSphere(
+        [ns](Pcg32& r, Vec3f& w) {
+          w = samplePhongLobe(r.next(), r.next(), ns);
+          return true;
+        },
+        [ns](Vec3f w) { return double(phongLobePdf(w.z, ns)); }, 400000, 40, 10, &dof);
+    EXPECT_LT(chi2, chiSquareLimit(dof)) << "Ns " << ns;
+  }
+}
+
+TEST(Sampling, BsdfSamplingMatchesItsPdf) {
+  Vec3f n = normalize(Vec3f{0.f, 0.f, 1.f});
+  Vec3f wo = normalize(Vec3f{0.5f, 0.2f, 0.6f});
+  Bsdf bsdf = Bsdf::make(n, rgb(0.3f), rgb(0.5f), 20.f);
+  int dof;
+  double chi2 = chiSquareSphere(
+      [&](Pcg32& r, Vec3f& w) {
+        float pdf;
+        float a = r.next(), b = r.next(), c = r.next();
+        return bsdf.sample(wo, a, b, c, w, pdf);
+      },
+      [&](Vec3f w) { return double(bsdf.pdf(wo, w)); }, 600000, 30, 30, &dof);
+  EXPECT_LT(chi2, chiSquareLimit(dof));
+}
+
+TEST(Sampling, BsdfPdfIntegratesToAtMostOneAndAlbedoBounded) {
+  // Monte Carlo over the sphere with uniform directions: integral of pdf (<= 1: samples under
+  // the surface are lost) and directional albedo integral of f cos (<= 1, energy conservation).
+  Pcg32 rng = makeRng(3, 3);
+  for (float ns : {1.f, 20.f, 90.f}) {
+    Bsdf bsdf = Bsdf::make(Vec3f{0, 0, 1}, rgb(0.2f), rgb(0.8f), ns);
+    Vec3f wo = normalize(Vec3f{0.1f, 0.f, 1.f});
+    const int n = 2000000;
+    double pdfSum = 0, albedo = 0;
+    for (int i = 0; i < n; ++i) {
+      Vec3f w = sampleUniformSphere(rng.next(), rng.next());
+      pdfSum += bsdf.pdf(wo, w) / kInv4Pi;
+      albedo += average(bsdf.eval(wo, w)) * std::max(0.f, w.z) / kInv4Pi;
+    }
+    pdfSum /= n;
+    albedo /= n;
+    EXPECT_LT(pdfSum, 1.02) << ns;
+    EXPECT_GT(pdfSum, 0.9) << ns;
+    EXPECT_LT(albedo, 1.01) << ns;
+  }
+}
+
+TEST(Sampling, LambertianBsdfIsRhoOverPi) {
+  Bsdf bsdf = Bsdf::make(Vec3f{0, 0, 1}, rgb(0.6f), RGB{}, 1.f);
+  RGB f = bsdf.eval(normalize(Vec3f{1, 2, 3}), normalize(Vec3f{-1, 0, 2}));
+  EXPECT_FLOAT_EQ(f.r, 0.6f / kPi);
+  EXPECT_TRUE(isBlack(bsdf.eval(Vec3f{0, 0, 1}, Vec3f{0, 0, -1})));  // below the surface
+}
+
+TEST(Sampling, CdfSamplingSkipsZeroEntries) {
+  float cdf[5] = {0.f, 0.25f, 0.25f, 0.75f, 1.f};
+  EXPECT_EQ(sampleCdf(cdf, 4, 0.f), 0);
+  EXPECT_EQ(sampleCdf(cdf, 4, 0.2499f), 0);
+  EXPECT_EQ(sampleCdf(cdf, 4, 0.25f), 2);
+  EXPECT_EQ(sampleCdf(cdf, 4, 0.9999f), 3);
+}
+
+TEST(Rng, SameCountersSameStreamDifferentCountersDiffer) {
+  Pcg32 a = makeRng(42, 1, 2, 3), b = makeRng(42, 1, 2, 3), c = makeRng(42, 1, 2, 4), d = makeRng(43, 1, 2, 3);
+  bool diffC = false, diffD = false;
+  for (int i = 0; i < 16; ++i) {
+    uint32_t x = a.nextU32();
+    EXPECT_EQ(x, b.nextU32());
+    diffC |= x != c.nextU32();
+    diffD |= x != d.nextU32();
+  }
+  EXPECT_TRUE(diffC);
+  EXPECT_TRUE(diffD);
+}
+
+TEST(Rng, UniformFloatsInUnitInterval) {
+  Pcg32 r = makeRng(1, 2);
+  std::vector<int> bins(32, 0);
+  const int n = 320000;
+  for (int i = 0; i < n; ++i) {
+    float u = r.next();
+    ASSERT_GE(u, 0.f);
+    ASSERT_LT(u, 1.f);
+    bins[size_t(u * 32)]++;
+  }
+  double chi2 = 0, e = n / 32.0;
+  for (int b : bins) chi2 += (b - e) * (b - e) / e;
+  EXPECT_LT(chi2, chiSquareLimit(31));
+}
+
+}  // namespace
+}  // namespace plc

@@ -1,0 +1,156 @@
+// Scene files: the bundled scenes load as described, and every kind of bad input is one
+// plc::Error naming the file and the problem.
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "scene/scene_loader.h"
+#include "test_util.h"
+
+namespace plc {
+namespace {
+
+using test::TempDir;
+using test::writeFile;
+
+const char* kTriangleObj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n";
+const char* kMtl = "newmtl white\nKd 0.5 0.5 0.5\n";
+const char* kCamera = R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40, "width": 8, "height": 8})";
+
+std::string sceneJson(const std::string& extra = "", const std::string& camera = kCamera) {
+  return "{" + camera + R"(, "meshes": [{"obj": "t.obj"}], "lights": [{"type": "point", "position": [0, 0, 1], "intensity": [1, 1, 1]}])" +
+         extra + "}";
+}
+
+// Writes a scene (t.json, t.obj, m.mtl) and returns the error message of loading it.
+std::string loadError(TempDir& dir, const std::string& json, const std::string& obj = kTriangleObj,
+                      const std::string& mtl = kMtl) {
+  writeFile(dir.file("t.json"), json);
+  writeFile(dir.file("t.obj"), obj);
+  writeFile(dir.file("m.mtl"), mtl);
+  try {
+    loadScene(dir.file("t.json"));
+  } catch (const Error& e) {
+    std::string msg = e.what();
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+    return msg;
+  }
+  return "";
+}
+
+TEST(SceneLoader, CornellBoxLoads) {
+  LoadedScene l = loadScene(test::sourcePath("scenes/cornell-box/cornell-box.json"));
+  EXPECT_EQ(l.scene.triangleCount(), 20u);
+  EXPECT_EQ(l.scene.emitters.size(), 2u);
+  EXPECT_EQ(l.scene.camera.width, 512);
+  // Power of the light: pi * A * Le per channel (scene README).
+  double power = 0;
+  for (int t : l.scene.emitters) power += l.scene.triangleArea(size_t(t)) * kPi * l.scene.material(size_t(t)).ke.r;
+  EXPECT_NEAR(power, 19.6611, 1e-3);
+  // The emitter faces down (-Z): its front side is the room.
+  EXPECT_NEAR(l.scene.geometricNormal(size_t(l.scene.emitters[0])).z, -1.f, 1e-6f);
+}
+
+TEST(SceneLoader, BundledScenesLoad) {
+  for (const char* s : {"scenes/cornell-point/cornell-point.json", "scenes/cornell-glossy/cornell-glossy.json",
+                        "scenes/furnace/furnace.json", "scenes/blinds/blinds.json"}) {
+    EXPECT_NO_THROW(loadScene(test::sourcePath(s))) << s;
+  }
+  Scene glossy = loadScene(test::sourcePath("scenes/cornell-glossy/cornell-glossy.json")).scene;
+  bool found = false;
+  for (size_t i = 0; i < glossy.materials.size(); ++i)
+    if (glossy.materialNames[i] == "glossy_floor") {
+      EXPECT_FLOAT_EQ(glossy.materials[i].ns, 90.f);
+      EXPECT_FLOAT_EQ(glossy.materials[i].ks.r, 0.7f);
+      found = true;
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(SceneLoader, ValidSceneWithRenderBlock) {
+  TempDir dir;
+  EXPECT_EQ(loadError(dir, sceneJson(R"(, "render": {"spp": 3})")), "");
+  LoadedScene l = loadScene(dir.file("t.json"));
+  EXPECT_EQ(l.renderDefaults["spp"], 3);
+  EXPECT_EQ(l.files.size(), 3u);  // json, obj, mtl
+}
+
+struct BadCase {
+  const char* name;
+  std::string json, obj, mtl;
+  const char* fileInMessage;  // t.json, t.obj or m.mtl
+  const char* problem;        // a substring of the message
+};
+
+TEST(SceneLoader, BadInputsGiveOneLineNamingFileAndProblem) {
+  std::vector<BadCase> cases = {
+      {"truncated JSON", R"({"camera": {"eye": [0, 0)", kTriangleObj, kMtl, "t.json", "invalid JSON"},
+      {"unknown top-level key", sceneJson(R"(, "colour": 1)"), kTriangleObj, kMtl, "t.json", "unknown key 'colour'"},
+      {"unknown camera key",
+       sceneJson("", R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "fov": 40, "fov_y": 40, "width": 8, "height": 8})"),
+       kTriangleObj, kMtl, "t.json", "unknown key 'fov'"},
+      {"wrong type", sceneJson("", R"("camera": {"eye": "here", "target": [0, 0, 0], "fov_y": 40, "width": 8, "height": 8})"),
+       kTriangleObj, kMtl, "t.json", "camera.eye"},
+      {"infinite number", sceneJson("", R"("camera": {"eye": [0, 0, 1e999], "target": [0, 0, 0], "fov_y": 40, "width": 8, "height": 8})"),
+       kTriangleObj, kMtl, "t.json", "1e999"},
+      {"zero resolution", sceneJson("", R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "fov_y": 40, "width": 0, "height": 8})"),
+       kTriangleObj, kMtl, "t.json", "resolution"},
+      {"absurd resolution", sceneJson("", R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "fov_y": 40, "width": 100000, "height": 8})"),
+       kTriangleObj, kMtl, "t.json", "resolution"},
+      {"absurd fov", sceneJson("", R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "fov_y": 180, "width": 8, "height": 8})"),
+       kTriangleObj, kMtl, "t.json", "fov_y"},
+      {"negative light", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}], "lights": [{"type": "point", "position": [0, 0, 1], "intensity": [1, -1, 1]}]})",
+       kTriangleObj, kMtl, "t.json", "negative"},
+      {"unknown light type", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}], "lights": [{"type": "spot"}]})",
+       kTriangleObj, kMtl, "t.json", "unknown light type 'spot'"},
+      {"missing obj", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "nope.obj"}]})", kTriangleObj, kMtl, "t.json", "not found"},
+      {"garbage OBJ line", sceneJson(), std::string(kTriangleObj) + "banana 1 2\n", kMtl, "t.obj", "unknown statement 'banana'"},
+      {"NaN vertex", sceneJson(), "mtllib m.mtl\nv 0 0 nan\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n", kMtl, "t.obj", "finite"},
+      {"face index out of range", sceneJson(), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 9\n", kMtl, "t.obj",
+       "does not exist"},
+      {"empty mesh", sceneJson(), "v 0 0 0\n", kMtl, "t.obj", "no faces"},
+      {"only degenerate triangles", sceneJson(), "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", kMtl, "t.obj", "non-zero area"},
+      {"missing mtl", sceneJson(), "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", kMtl, "t.obj", "'gone.mtl' not found"},
+      {"unknown material key", sceneJson(), kTriangleObj, "newmtl white\nKd 0.5 0.5 0.5\nPr 0.3\n", "m.mtl",
+       "unknown material key 'Pr'"},
+      {"usemtl of missing material", sceneJson(), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n", kMtl, "t.obj",
+       "usemtl 'red'"},
+      {"missing texture", sceneJson(), kTriangleObj, "newmtl white\nKd 1 1 1\nmap_Kd wood.png\n", "m.mtl", "wood.png"},
+      {"energy-creating material", sceneJson(), kTriangleObj, "newmtl white\nKd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\n", "m.mtl",
+       "exceeds 1"},
+      {"no lights", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}]})", kTriangleObj, kMtl, "t.json", "no lights"},
+  };
+  for (const BadCase& c : cases) {
+    TempDir dir;
+    std::string msg = loadError(dir, c.json, c.obj, c.mtl);
+    EXPECT_NE(msg.find(c.fileInMessage), std::string::npos) << c.name << ": " << msg;
+    EXPECT_NE(msg.find(c.problem), std::string::npos) << c.name << ": " << msg;
+  }
+}
+
+TEST(SceneLoader, MissingFileAndDirectory) {
+  TempDir dir;
+  try {
+    loadScene(dir.file("absent.json"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("absent.json: cannot open"), std::string::npos) << e.what();
+  }
+  try {
+    loadScene(dir.path().string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneLoader, DegenerateTrianglesAreDroppedAndQuadsTriangulated) {
+  TempDir dir;
+  std::string obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nusemtl white\nf 1 2 3 4\nf 1 2 5\n";
+  EXPECT_EQ(loadError(dir, sceneJson(), obj), "");
+  Scene s = loadScene(dir.file("t.json")).scene;
+  EXPECT_EQ(s.triangleCount(), 2u);
+  EXPECT_NEAR(s.triangleArea(0) + s.triangleArea(1), 1.f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace plc
