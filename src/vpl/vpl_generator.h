@@ -1,0 +1,21 @@
+#pragma once
+// VPL generation by light tracing (instant radiosity, Keller 1997): light paths start on
+// lights chosen by power and leave an indirect VPL at every diffuse hit, with Russian
+// roulette. Indirect VPLs emit with the diffuse (Kd) part of the surface only.
+#include <cstdint>
+
+#include "accel/tracer.h"
+#include "scene/scene.h"
+#include "vpl/vpl.h"
+
+namespace plc {
+
+struct VplSettings {
+  size_t count = 100000;  // target total, direct lights included
+  uint64_t seed = 0;
+  uint64_t iteration = 0;  // each iteration draws an independent set
+};
+
+VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings& settings);
+
+}  // namespace plc
