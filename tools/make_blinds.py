@@ -37,7 +37,7 @@ MATERIALS = [  # name, Kd, extra lines.  Only keys the loader accepts; no Ke any
     ("slat", (0.75, 0.75, 0.72), ["Ks 0.1 0.1 0.1", "Ns 20", "illum 2"]),
     ("cord", (0.70, 0.70, 0.66), []), ("wood", (0.55, 0.38, 0.24), []),
     ("fabric", (0.25, 0.35, 0.55), []), ("cardboard", (0.62, 0.48, 0.30), []),
-    ("shelf", (0.60, 0.60, 0.56), []), ("ground", (0.30, 0.30, 0.30), []),
+    ("shelf", (0.60, 0.60, 0.56), []),
 ]
 
 
@@ -120,8 +120,8 @@ def build_room(m):
     grid_rects(m, 1, yo, xs, zs, +1, skip=(1, 1))
     grid_rects(m, 0, 0.0, [RY, yo], zs, -1); grid_rects(m, 0, RX, [RY, yo], zs, +1)
     grid_rects(m, 2, 0.0, xs, [RY, yo], -1); grid_rects(m, 2, RZ, xs, [RY, yo], +1)
-    m.group("ground", "ground"); m.part = "ground"          # outside only (y > slab), never under the room
-    m.rect(2, 0.0, (-17.5, yo), (22.5, yo + 40.0), +1)
+    # No ground outside: light paths from the sun and sky start on a disk around the scene's
+    # bounding sphere, and a large ground would make that disk (and the wasted paths) huge.
 
 
 def slat_section():
@@ -394,8 +394,9 @@ Regenerate (deterministic, same bytes every run): `python3 tools/make_blinds.py`
   1.5 mm crown (8 arc segments), pitch 38 mm, tilted 35 deg with the room-side edge up;
   3 ladders (2 strings of 3 mm each) and a head rail.
 - Furniture: table (x 2.0..3.2, y 1.6..2.4, top at 0.76 m), sofa on the right wall, two stacked
-  boxes left of the window, a bookshelf right of the window. Ground outside: 40 m x 40 m at z = 0
-  for y 4.2..44.2 (never under the room), albedo 0.3.
+  boxes left of the window, a bookshelf right of the window. No ground outside (the sky is seen
+  below the horizon too): light paths from sun and sky start on a disk around the scene's
+  bounding sphere, which a large ground would make mostly wasted.
 - Camera: eye %(eye)s, target %(target)s, up +z, fov_y %(fov_y).0f deg, %(width)dx%(height)d.
 
 ## Triangles: %(total)d

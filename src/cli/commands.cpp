@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
+#include "render/lightcuts_renderer.h"
 #include "render/path_renderer.h"
 #include "render/progress.h"
 #include "render/progressive.h"
@@ -30,6 +31,38 @@ void prepareOutput(const std::string& path) {
     fs::create_directories(parent, ec);
     if (ec) throw fileError(path, "cannot create directory '" + parent.string() + "': " + ec.message());
   }
+}
+
+// Running totals over iterations for --stats.
+void accumulate(IterationStats& total, const IterationStats& it, int passesDone) {
+  for (int k = 0; k < kLightKinds; ++k) total.vplsByKind[k] = it.vplsByKind[k];
+  total.indirectVpls = it.indirectVpls;
+  total.vplSeconds += it.vplSeconds;
+  total.buildSeconds += it.buildSeconds;
+  total.renderSeconds += it.renderSeconds;
+  total.treeBytes = std::max(total.treeBytes, it.treeBytes);
+  total.meanCut += (it.meanCut - total.meanCut) / passesDone;
+  total.maxCut = std::max(total.maxCut, it.maxCut);
+  total.shadowRays += it.shadowRays;
+}
+
+std::string statsJson(const std::string& name, const IterationStats& t, const ProgressiveResult& res, float clamp) {
+  size_t vpls = t.vplsByKind[0] + t.vplsByKind[1] + t.vplsByKind[2];
+  return fmt::format(
+      "{{\"integrator\": \"{}\", \"iterations\": {}, \"vpls\": {}, \"vpls_omni\": {}, \"vpls_oriented\": {}, "
+      "\"vpls_directional\": {}, \"vpls_indirect\": {}, \"clamp\": {:.6g}, \"vpl_seconds\": {:.4f}, "
+      "\"tree_build_seconds\": {:.4f}, \"tree_bytes\": {}, \"bytes_per_vpl\": {:.1f}, \"mean_cut\": {:.2f}, "
+      "\"max_cut\": {}, \"shadow_rays\": {}, \"render_seconds\": {:.4f}, \"total_seconds\": {:.4f}}}",
+      name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.indirectVpls, clamp, t.vplSeconds,
+      t.buildSeconds, t.treeBytes, vpls > 0 ? double(t.treeBytes) / double(vpls) : 0.0, t.meanCut, t.maxCut,
+      t.shadowRays, t.renderSeconds, res.seconds);
+}
+
+// out/x.exr + cutsize -> out/x_cutsize.exr
+std::string aovOutput(const std::string& main, const std::string& aov) {
+  fs::path p(main);
+  std::string ext = lowerExtension(main) == ".png" ? ".exr" : p.extension().string();
+  return (p.parent_path() / (p.stem().string() + "_" + aov + ext)).string();
 }
 
 }  // namespace
@@ -56,24 +89,59 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded) {
 
   Tracer tracer(scene);
   std::unique_ptr<PassRenderer> renderer;
+  LightcutsRenderer* lightcuts = nullptr;
   if (opt.integrator == "path") {
     PathSettings ps;
     ps.maxDepth = opt.maxDepth;
     renderer = std::make_unique<PathRenderer>(scene, tracer, ps, opt.spp, opt.seed);
+  } else if (opt.integrator == "lightcuts" || opt.integrator == "vpl") {
+    LightcutsSettings ls;
+    ls.vpls = opt.vpls;
+    ls.errorRatio = opt.error;
+    ls.maxCut = opt.maxCut;
+    ls.clamp = opt.clamp;
+    ls.bruteForce = opt.integrator == "vpl";
+    ls.spp = opt.spp;
+    ls.seed = opt.seed;
+    ls.cutSizeAov = opt.aov == "cutsize";
+    auto lc = std::make_unique<LightcutsRenderer>(scene, tracer, ls);
+    lightcuts = lc.get();
+    renderer = std::move(lc);
   } else {
-    throw Error("unknown integrator '" + opt.integrator + "' (available: path)");
+    throw Error("unknown integrator '" + opt.integrator + "' (available: path, lightcuts, vpl)");
   }
+  if (!opt.aov.empty() && !lightcuts) throw Error("--aov " + opt.aov + " needs --integrator lightcuts or vpl");
 
   StopCondition stop;
   stop.seconds = opt.time;
   stop.passes = opt.iterations > 0 ? opt.iterations : (opt.time > 0 ? 0 : 16);
   Film film(scene.camera.width, scene.camera.height);
+  Film cutFilm(scene.camera.width, scene.camera.height);
   ProgressReporter progress(opt.quiet);
-  ProgressiveResult res = renderProgressive(*renderer, film, stop, [&](const PassEvent& ev, const Film&) { progress.update(ev); });
+  IterationStats total;
+  ProgressiveResult res = renderProgressive(*renderer, film, stop, [&](const PassEvent& ev, const Film&) {
+    if (lightcuts) {
+      accumulate(total, lightcuts->lastStats(), ev.pass);
+      if (!opt.aov.empty()) cutFilm.addPass(lightcuts->cutSizeImage());
+    }
+    progress.update(ev);
+  });
   progress.finish();
 
   Image img = film.average();
   for (const std::string& o : outputs) writeImage(o, img, opt.exposure);
+  if (!opt.aov.empty()) {
+    std::string aovPath = aovOutput(outputs.front(), opt.aov);
+    writeImage(aovPath, cutFilm.average());
+    outputs.push_back(aovPath);
+  }
+  if (opt.stats) {
+    if (lightcuts)
+      fmt::print("{}\n", statsJson(renderer->name(), total, res, lightcuts->clamp()));
+    else
+      fmt::print("{{\"integrator\": \"{}\", \"passes\": {}, \"render_seconds\": {:.4f}, \"rays\": {}}}\n",
+                 renderer->name(), res.passes, res.seconds, res.rays);
+  }
   if (!opt.quiet) {
     fmt::print(stderr, "{}: {} passes x {} spp in {:.2f}s, {:.2f} Mrays/s; wrote", renderer->name(), res.passes, opt.spp,
                res.seconds, res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0);

@@ -23,6 +23,13 @@ struct RenderOptions {
   int maxDepth = -1;
   float exposure = 0.f;
   bool quiet = false;
+  // Lightcuts and brute-force VPL integrators.
+  size_t vpls = 100000;
+  float error = 0.02f;
+  int maxCut = 1000;
+  float clamp = 0.f;  // 0: scene-scale default
+  bool stats = false;
+  std::string aov;  // "cutsize"
 };
 
 // The scene is loaded by the caller, which first applies its "render" defaults to opt.

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "Render a scene");
   render->add_option("scene", ro.scene, "Scene file (.json)")->required();
   render->add_option("-o,--output", ro.outputs, "Output image(s): .exr, .pfm or .png (repeatable)");
-  render->add_option("--integrator", ro.integrator, "Integrator: path")->check(CLI::IsMember({"path"}));
+  render->add_option("--integrator", ro.integrator, "Integrator: path, lightcuts or vpl (brute force)")
+      ->check(CLI::IsMember({"path", "lightcuts", "vpl"}));
   render->add_option("--spp", ro.spp, "Samples per pixel per pass")->check(CLI::Range(1, 1 << 20));
   render->add_option("--iterations", ro.iterations, "Number of passes (default 16 without --time)")
       ->check(CLI::Range(1, 1 << 30));
@@ -57,6 +58,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-1, 1 << 20));
   render->add_option("--exposure", ro.exposure, "PNG exposure in stops")->check(CLI::Range(-100.0, 100.0));
   render->add_flag("-q,--quiet", ro.quiet, "No progress output");
+  render->add_option("--vpls", ro.vpls, "VPLs per iteration, direct lights included")->check(CLI::Range(1, 1 << 30));
+  render->add_option("--error", ro.error, "Lightcut error ratio")->check(CLI::Range(0.0, 1.0));
+  render->add_option("--max-cut", ro.maxCut, "Largest cut size")->check(CLI::Range(1, 1 << 20));
+  render->add_option("--clamp", ro.clamp, "Bound on the VPL geometry term (0: 1/(0.05 D)^2, D the visible scene size)")
+      ->check(CLI::Range(0.0, 1e30));
+  render->add_flag("--stats", ro.stats, "Print a JSON line of statistics on stdout");
+  render->add_option("--aov", ro.aov, "Also write an AOV image: cutsize")->check(CLI::IsMember({"cutsize"}));
 
   std::string infoScene;
   CLI::App* info = app.add_subcommand("info", "Print scene statistics");

@@ -1,0 +1,97 @@
+#pragma once
+// The light tree (Walter 2005 sec. 4): a binary tree over one kind of VPL. Internal nodes
+// hold a bounding box, a cone of normals (oriented) or directions (directional), the
+// summed intensity, and a representative light picked at random in proportion to
+// intensity. Flat arrays of PODs, read as they are by CPU and GPU kernels.
+#include <cstdint>
+#include <vector>
+
+#include "core/bbox.h"
+#include "core/cone.h"
+#include "vpl/vpl.h"
+
+namespace plc {
+
+// A child reference: >= 0 an internal node, < 0 the leaf holding light ~ref.
+using NodeRef = int32_t;
+PLC_HOST_DEVICE PLC_INLINE bool isLeaf(NodeRef r) { return r < 0; }
+PLC_HOST_DEVICE PLC_INLINE int32_t leafLight(NodeRef r) { return ~r; }
+PLC_HOST_DEVICE PLC_INLINE NodeRef leafRef(int32_t light) { return ~light; }
+
+struct LightTreeNode {  // 56 bytes
+  Bounds3f box;         // positions; for directional lights the direction vectors
+  DirectionCone cone;   // normals (oriented), directions (directional), unused (omni)
+  float intensity;      // sum over the lights of maxComponent(power)
+  int32_t rep;          // representative light
+  NodeRef child[2];
+};
+
+// The scalar intensity that clusters sum and representatives are drawn by: the largest
+// channel, so that every channel of a cluster's summed power is at most the sum.
+PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const Vpl& v) { return maxComponent(v.power); }
+
+// What the kernels read.
+struct LightTreeView {
+  LightKind kind = LightKind::Omni;
+  const Vpl* lights = nullptr;
+  const LightTreeNode* nodes = nullptr;
+  int32_t lightCount = 0;
+  NodeRef root = 0;
+};
+
+// The cluster a reference stands for (a leaf is a cluster of one light).
+struct Cluster {
+  Bounds3f box;
+  DirectionCone cone;
+  float intensity;
+  int32_t rep;
+};
+
+PLC_HOST_DEVICE PLC_INLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) {
+  Cluster c;
+  if (isLeaf(r)) {
+    const Vpl& v = t.lights[leafLight(r)];
+    Vec3f key = t.kind == LightKind::Directional ? v.n : v.p;
+    c.box.lo = key;
+    c.box.hi = key;
+    c.cone = DirectionCone{v.n, 1.f};
+    c.intensity = lightIntensity(v);
+    c.rep = leafLight(r);
+  } else {
+    const LightTreeNode& n = t.nodes[r];
+    c.box = n.box;
+    c.cone = n.cone;
+    c.intensity = n.intensity;
+    c.rep = n.rep;
+  }
+  return c;
+}
+
+struct LightTreeStats {
+  size_t lights = 0, nodes = 0, bytes = 0;
+  int depth = 0;
+  double buildSeconds = 0;
+};
+
+class LightTree {
+ public:
+  // Builds over `lights` (reordered into leaf order; lights of zero power are dropped).
+  // The representatives are drawn from `seed`: a fresh seed gives a fresh tree.
+  static LightTree build(std::vector<Vpl> lights, LightKind kind, uint64_t seed);
+
+  LightTreeView view() const;
+  LightKind kind() const { return m_kind; }
+  const std::vector<Vpl>& lights() const { return m_lights; }
+  const std::vector<LightTreeNode>& nodes() const { return m_nodes; }
+  NodeRef root() const { return m_root; }
+  const LightTreeStats& stats() const { return m_stats; }
+
+ private:
+  LightKind m_kind = LightKind::Omni;
+  std::vector<Vpl> m_lights;
+  std::vector<LightTreeNode> m_nodes;
+  NodeRef m_root = 0;
+  LightTreeStats m_stats;
+};
+
+}  // namespace plc

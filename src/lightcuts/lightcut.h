@@ -1,0 +1,176 @@
+#pragma once
+// Cut selection and cluster shading (Walter 2005 sec. 4): start from the roots of the
+// trees, keep a max-heap on the clusters' error bounds, and refine the largest while it
+// exceeds errorRatio times the current estimate, up to maxCut clusters. Each cluster is
+// shaded by a representative j: estimate = (f_j G_j V_j power_j / I_j) * I_cluster, an
+// unbiased estimate of the cluster's sum when P(j) = I_j / I_cluster. A refined node's
+// representative lives on in one child, so a refinement costs one new shadow ray.
+//
+// The cut itself depends on the representatives' values (a low estimate refines further,
+// a high one stops early), so shading the final cut with the same representatives that chose
+// it is biased upward; tests/stat measures it at about 0.2% of the pixel value at a 2% error
+// ratio. With freshRepresentatives (the default) each cluster of the final cut is shaded by
+// a new representative, drawn per shading point by descending its subtree in proportion to
+// intensity: independent of the cut, hence unbiased, at up to one more shadow ray per cluster.
+//
+// Kernel code: no allocation, the heap lives in caller-provided memory; visibility is a
+// callable so that each backend brings its own ray tracer.
+#include "core/rng.h"
+#include "lightcuts/bounds.h"
+
+namespace plc {
+
+struct CutSettings {
+  float errorRatio = 0.02f;
+  int maxCut = 1000;
+  float clamp = kInfinity;  // bound b on the geometry term
+  bool freshRepresentatives = true;
+};
+
+struct CutEntry {
+  float bound;
+  NodeRef ref;
+  int32_t tree;
+  int32_t rep;
+  RGB perIntensity;  // f G V power / I of the representative
+};
+
+struct CutWorkspace {
+  CutEntry* heap;
+  int capacity;  // at least maxCut + number of trees
+};
+
+struct CutResult {
+  RGB radiance;
+  int cutSize = 0;
+  int shadowRays = 0;
+};
+
+namespace detail {
+
+PLC_HOST_DEVICE PLC_INLINE void heapPush(CutEntry* h, int& n, const CutEntry& e) {
+  int i = n++;
+  while (i > 0) {
+    int parent = (i - 1) / 2;
+    if (h[parent].bound >= e.bound) break;
+    h[i] = h[parent];
+    i = parent;
+  }
+  h[i] = e;
+}
+
+PLC_HOST_DEVICE PLC_INLINE CutEntry heapPop(CutEntry* h, int& n) {
+  CutEntry top = h[0];
+  CutEntry last = h[--n];
+  int i = 0;
+  while (true) {
+    int c = 2 * i + 1;
+    if (c >= n) break;
+    if (c + 1 < n && h[c + 1].bound > h[c].bound) ++c;
+    if (h[c].bound <= last.bound) break;
+    h[i] = h[c];
+    i = c;
+  }
+  if (n > 0) h[i] = last;
+  return top;
+}
+
+// f G V power / I for light j, tracing its shadow ray only when it could contribute.
+template <typename Visibility>
+PLC_HOST_DEVICE PLC_INLINE RGB perIntensity(const LightTreeView& t, int32_t j, const ShadingPoint& sp, float clamp,
+                                            const Visibility& visible, int& shadowRays) {
+  const Vpl& v = t.lights[j];
+  RGB c = vplContribution(sp, v, t.kind, clamp);
+  if (isBlack(c)) return RGB{};
+  ++shadowRays;
+  if (!visible(vplShadowRay(sp, v, t.kind))) return RGB{};
+  return c * (1.f / lightIntensity(v));
+}
+
+// A light of the subtree at r, drawn with probability I_j / I_r.
+PLC_HOST_DEVICE PLC_INLINE int32_t sampleRepresentative(const LightTreeView& t, NodeRef r, Pcg32& rng) {
+  while (!isLeaf(r)) {
+    const LightTreeNode& n = t.nodes[r];
+    float il = clusterOf(t, n.child[0]).intensity, ir = clusterOf(t, n.child[1]).intensity;
+    r = rng.next() * (il + ir) < il ? n.child[0] : n.child[1];
+  }
+  return leafLight(r);
+}
+
+}  // namespace detail
+
+template <typename Visibility>
+PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, const ShadingPoint& sp,
+                                   const CutSettings& s, CutWorkspace ws, Pcg32& rng, const Visibility& visible) {
+  CutResult res;
+  RGB total{};
+  int n = 0;
+  for (int t = 0; t < treeCount; ++t) {
+    if (trees[t].lightCount == 0) continue;
+    Cluster c = clusterOf(trees[t], trees[t].root);
+    float bound = clusterErrorBound(c, trees[t].kind, sp, s.clamp);
+    ++res.cutSize;
+    if (!(bound > 0.f)) continue;  // nothing in this tree can reach the point
+    RGB u = detail::perIntensity(trees[t], c.rep, sp, s.clamp, visible, res.shadowRays);
+    total += u * c.intensity;
+    if (!isLeaf(trees[t].root)) detail::heapPush(ws.heap, n, CutEntry{bound, trees[t].root, t, c.rep, u});
+  }
+  while (n > 0 && res.cutSize < s.maxCut && n + 2 <= ws.capacity) {
+    if (ws.heap[0].bound <= s.errorRatio * maxComponent(total)) break;
+    CutEntry e = detail::heapPop(ws.heap, n);
+    const LightTreeView& tree = trees[e.tree];
+    const LightTreeNode& node = tree.nodes[e.ref];
+    total = total - e.perIntensity * node.intensity;
+    for (int k = 0; k < 2; ++k) {
+      NodeRef r = node.child[k];
+      Cluster c = clusterOf(tree, r);
+      float bound = clusterErrorBound(c, tree.kind, sp, s.clamp);
+      RGB u{};
+      if (c.rep == e.rep)
+        u = e.perIntensity;  // the inherited representative: no new shadow ray
+      else if (bound > 0.f)
+        u = detail::perIntensity(tree, c.rep, sp, s.clamp, visible, res.shadowRays);
+      total += u * c.intensity;
+      if (!isLeaf(r) && bound > 0.f) detail::heapPush(ws.heap, n, CutEntry{bound, r, e.tree, c.rep, u});
+    }
+    ++res.cutSize;
+  }
+  if (s.freshRepresentatives) {
+    // The heap holds exactly the cut's clusters that are neither leaves (exact) nor bounded
+    // by zero (contributing nothing): shade each with an independent representative.
+    for (int i = 0; i < n; ++i) {
+      const CutEntry& e = ws.heap[i];
+      const LightTreeView& tree = trees[e.tree];
+      int32_t j = detail::sampleRepresentative(tree, e.ref, rng);
+      if (j == e.rep) continue;
+      float intensity = tree.nodes[e.ref].intensity;
+      total = total - e.perIntensity * intensity +
+              detail::perIntensity(tree, j, sp, s.clamp, visible, res.shadowRays) * intensity;
+    }
+  }
+  // Rounding in the running sum can leave tiny negatives.
+  res.radiance = RGB{maxf(total.r, 0.f), maxf(total.g, 0.f), maxf(total.b, 0.f)};
+  return res;
+}
+
+// Every light of every tree, each with its own shadow ray: the ground truth of the cut.
+template <typename Visibility>
+PLC_HOST_DEVICE CutResult bruteForceVpls(const LightTreeView* trees, int treeCount, const ShadingPoint& sp, float clamp,
+                                         const Visibility& visible) {
+  CutResult res;
+  RGB total{};
+  for (int t = 0; t < treeCount; ++t)
+    for (int32_t j = 0; j < trees[t].lightCount; ++j) {
+      const Vpl& v = trees[t].lights[j];
+      RGB c = vplContribution(sp, v, trees[t].kind, clamp);
+      if (isBlack(c)) continue;
+      ++res.shadowRays;
+      if (visible(vplShadowRay(sp, v, trees[t].kind))) total += c;
+    }
+  res.cutSize = 0;
+  for (int t = 0; t < treeCount; ++t) res.cutSize += trees[t].lightCount;
+  res.radiance = total;
+  return res;
+}
+
+}  // namespace plc

@@ -1,0 +1,66 @@
+#pragma once
+// Lightcuts over VPLs, one iteration per pass: a fresh VPL set and fresh trees (built,
+// used, freed whole), every pixel shaded by its lightcut. With bruteForce, every VPL of the
+// same set is evaluated instead (the `vpl` integrator, the cut's ground truth).
+#include <cstdint>
+
+#include "accel/tracer.h"
+#include "lightcuts/lightcut.h"
+#include "render/pass_renderer.h"
+#include "scene/scene.h"
+
+namespace plc {
+
+struct LightcutsSettings {
+  size_t vpls = 100000;
+  float errorRatio = 0.02f;
+  int maxCut = 1000;
+  float clamp = 0.f;  // bound b on the geometry term; 0: defaultClamp(scene)
+  bool bruteForce = false;
+  int spp = 1;
+  uint64_t seed = 0;
+  bool cutSizeAov = false;
+  // Every pass reuses the VPL set of pass 0 and only rebuilds the trees with fresh
+  // representatives: the mean over passes then converges to the brute-force image of that
+  // one set (how the tests check that lightcuts is unbiased).
+  bool sameVplSet = false;
+  bool freshRepresentatives = true;  // false: Walter 2005's shading by the cut's own representatives
+};
+
+struct IterationStats {
+  size_t vplsByKind[kLightKinds] = {0, 0, 0};
+  size_t indirectVpls = 0;
+  double vplSeconds = 0, buildSeconds = 0, renderSeconds = 0;
+  size_t treeBytes = 0;
+  double meanCut = 0;
+  int maxCut = 0;
+  uint64_t shadowRays = 0;
+  float clamp = 0;
+};
+
+// The scene-scale default clamp: b = 1 / (0.05 D)^2, D the diagonal of the (2%-98%
+// percentile) box of what the camera sees: a VPL counts as if it were no closer than 5% of
+// the visible scene (for a receiver and light facing each other).
+float defaultClamp(const Scene& scene, const Tracer& tracer);
+
+class LightcutsRenderer : public PassRenderer {
+ public:
+  LightcutsRenderer(const Scene& scene, const Tracer& tracer, LightcutsSettings settings);
+  PassResult renderPass(int index) override;
+  std::string name() const override { return m_settings.bruteForce ? "vpl" : "lightcuts"; }
+
+  const IterationStats& lastStats() const { return m_last; }
+  // Per-pixel mean cut size of the last pass (with cutSizeAov).
+  const Image& cutSizeImage() const { return m_cutSize; }
+  float clamp() const { return m_clamp; }
+
+ private:
+  const Scene& m_scene;
+  const Tracer& m_tracer;
+  LightcutsSettings m_settings;
+  float m_clamp;
+  IterationStats m_last;
+  Image m_cutSize;
+};
+
+}  // namespace plc

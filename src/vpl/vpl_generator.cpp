@@ -1,0 +1,165 @@
+#include "vpl/vpl_generator.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "render/surface.h"
+
+namespace plc {
+namespace {
+
+constexpr uint64_t kPathStream = 0x4c69676874506174ull;   // "LightPat"
+constexpr uint64_t kPilotStream = 0x50696c6f74506174ull;  // "PilotPat"
+constexpr int kMaxBounces = 256;
+
+struct PathOutput {
+  std::vector<Vpl>* oriented = nullptr;  // null: count only (pilot)
+  std::vector<Vpl>* directional = nullptr;
+  size_t direct = 0, indirect = 0;
+};
+
+void emit(std::vector<Vpl>* out, const Vpl& v) {
+  if (out) out->push_back(v);
+}
+
+// One light path. `weight` is 1/(number of paths): each path's VPLs carry that share.
+void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float weight, PathOutput& out) {
+  if (scene.lights.empty()) return;
+  int li = sampleCdf(scene.lightCdf.data(), int(scene.lights.size()), rng.next());
+  float pmf = scene.lightPmf[li];
+  if (!(pmf > 0.f)) return;
+  const LightRef& light = scene.lights[li];
+  float w = weight / pmf;
+  Ray ray;
+  RGB flux;  // power carried by the path (W), already divided by the sampling pdfs
+  Vec3f c = scene.bounds.center();
+  float r = std::max(scene.sceneRadius(), 1e-3f);
+  float u1 = rng.next(), u2 = rng.next(), u3 = rng.next(), u4 = rng.next();
+  switch (light.kind) {
+    case LightRef::Area: {
+      size_t tri = size_t(light.index);
+      Vec2f b = sampleTriangleBarycentrics(u1, u2);
+      Vec3f y = scene.vertex(tri, 0) * (1.f - b.x - b.y) + scene.vertex(tri, 1) * b.x + scene.vertex(tri, 2) * b.y;
+      Vec3f ny = scene.geometricNormal(tri);
+      RGB le = scene.material(tri).ke;
+      float area = scene.triangleArea(tri);
+      // Direct light: a cosine emitter with I0 = Le * A / pdf.
+      emit(out.oriented, Vpl{y, ny, le * (area * w)});
+      ++out.direct;
+      Vec3f d = Frame::fromNormal(ny).toWorld(sampleCosineHemisphere(u3, u4));
+      ray = spawnRay(y, ny, d);
+      flux = le * (kPi * area * w);  // Le cos / (pdf_A * cos/pi)
+      break;
+    }
+    case LightRef::Point: {
+      const PointLight& pl = scene.pointLights[light.index];
+      ray = Ray{pl.position, sampleUniformSphere(u3, u4), kInfinity};
+      flux = pl.intensity * (4.f * kPi * w);
+      break;
+    }
+    case LightRef::Directional: {
+      // Paths start on a disk perpendicular to the light, covering the scene's bounding sphere.
+      const DirectionalLight& dl = scene.directionalLights[light.index];
+      Frame f = Frame::fromNormal(dl.direction);
+      Vec2f disk = sampleConcentricDisk(u3, u4);
+      Vec3f o = c - dl.direction * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
+      ray = Ray{o, dl.direction, kInfinity};
+      flux = dl.irradiance * (kPi * r * r * w);
+      break;
+    }
+    case LightRef::Environment: {
+      // A direction toward the sky: the direct light is a directional VPL, and the path
+      // starts on a disk facing that direction.
+      Vec3f toSky = sampleUniformSphere(u1, u2);
+      RGB le = scene.environment.radiance;
+      emit(out.directional, Vpl{Vec3f{}, -toSky, le * (4.f * kPi * w)});
+      ++out.direct;
+      Frame f = Frame::fromNormal(toSky);
+      Vec2f disk = sampleConcentricDisk(u3, u4);
+      Vec3f o = c + toSky * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
+      ray = Ray{o, -toSky, kInfinity};
+      flux = le * (4.f * kPi * kPi * r * r * w);
+      break;
+    }
+  }
+
+  for (int bounce = 0; bounce < kMaxBounces; ++bounce) {
+    Hit hit;
+    if (!tracer.intersect(ray, hit)) break;
+    SurfacePoint sp = surfacePoint(scene, ray, hit);
+    Vec3f wo = -ray.d;
+    Bsdf bsdf = surfaceBsdf(scene, sp, hit, wo);
+    if (bsdf.isZero()) break;
+    if (!isBlack(bsdf.kd)) {
+      // The VPL re-emits the arriving flux with the diffuse lobe: I(w) = flux Kd/pi cos.
+      emit(out.oriented, Vpl{sp.p, bsdf.frame.n, flux * bsdf.kd * kInvPi});
+      ++out.indirect;
+    }
+    float uLobe = rng.next(), v1 = rng.next(), v2 = rng.next(), uRR = rng.next();
+    Vec3f wi;
+    float pdf;
+    Vec3f ng = facingNormal(sp.ng, wo);
+    if (!bsdf.sample(wo, uLobe, v1, v2, wi, pdf) || dot(wi, ng) <= 0.f) break;
+    RGB ratio = bsdf.eval(wo, wi) * (dot(wi, bsdf.frame.n) / pdf);
+    // Russian roulette on the path's albedo: survivors carry flux / q.
+    float q = std::min(1.f, maxComponent(ratio));
+    if (!(q > 0.f) || uRR >= q) break;
+    flux = flux * ratio / q;
+    ray = spawnRay(sp.p, ng, wi);
+  }
+}
+
+}  // namespace
+
+VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings& s) {
+  VplSet set;
+  // Point and directional lights are exact as single VPLs.
+  for (const PointLight& pl : scene.pointLights) set.of(LightKind::Omni).push_back(Vpl{pl.position, Vec3f{}, pl.intensity});
+  for (const DirectionalLight& dl : scene.directionalLights)
+    set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, dl.direction, dl.irradiance});
+  size_t exact = set.size();
+  if (s.count <= exact) return set;
+
+  // A pilot run estimates VPLs per path, so the path count gives about s.count VPLs in all.
+  const int pilot = 1024;
+  PathOutput counts;
+  for (int k = 0; k < pilot; ++k) {
+    Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(k), kPilotStream);
+    traceLightPath(scene, tracer, rng, 1.f, counts);
+  }
+  double perPath = double(counts.direct + counts.indirect) / pilot;
+  if (perPath <= 0.0) return set;  // light never reaches a diffuse surface
+  size_t paths = std::max<size_t>(1, size_t(double(s.count - exact) / perPath));
+  float weight = 1.f / float(paths);
+
+  // Paths in chunks, each chunk's VPLs appended in chunk order: the same set for any
+  // thread count.
+  const size_t chunk = 512;
+  size_t chunks = (paths + chunk - 1) / chunk;
+  std::vector<std::vector<Vpl>> oriented(chunks), directional(chunks);
+  std::vector<size_t> indirect(chunks, 0);
+  tbb::parallel_for(size_t(0), chunks, [&](size_t ci) {
+    PathOutput out;
+    out.oriented = &oriented[ci];
+    out.directional = &directional[ci];
+    for (size_t k = ci * chunk; k < std::min(paths, (ci + 1) * chunk); ++k) {
+      Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(k), kPathStream);
+      traceLightPath(scene, tracer, rng, weight, out);
+    }
+    indirect[ci] = out.indirect;
+  });
+  for (size_t ci = 0; ci < chunks; ++ci) {
+    auto& o = set.of(LightKind::Oriented);
+    o.insert(o.end(), oriented[ci].begin(), oriented[ci].end());
+    auto& d = set.of(LightKind::Directional);
+    d.insert(d.end(), directional[ci].begin(), directional[ci].end());
+    set.indirect += indirect[ci];
+  }
+  set.lightPaths = paths;
+  return set;
+}
+
+}  // namespace plc
