@@ -19,7 +19,7 @@ PLC_HOST_DEVICE PLC_INLINE DirectionCone coneUnion(const DirectionCone& a, const
   if (a.isSphere() || b.isSphere()) return DirectionCone::sphere();
   float thetaA = acosf(clampf(a.cosTheta, -1.f, 1.f));
   float thetaB = acosf(clampf(b.cosTheta, -1.f, 1.f));
-  float thetaD = acosf(clampf(dot(a.axis, b.axis), -1.f, 1.f));
+  float thetaD = angleBetween(a.axis, b.axis);
   if (thetaD + thetaB <= thetaA) return a;
   if (thetaD + thetaA <= thetaB) return b;
   float thetaO = 0.5f * (thetaA + thetaD + thetaB);
@@ -32,8 +32,9 @@ PLC_HOST_DEVICE PLC_INLINE DirectionCone coneUnion(const DirectionCone& a, const
   perp = perp * (1.f / pl);
   DirectionCone out;
   out.axis = normalize(a.axis * cosf(thetaR) + perp * sinf(thetaR));
-  // Float slack so that both input cones stay inside.
-  out.cosTheta = cosf(fminf(thetaO * (1.f + 1e-5f) + 1e-6f, kPi));
+  // Slack so that both input cones stay inside: a float cosine near 1 resolves angles only
+  // to about 3e-4 rad, so lower it by a few ulps' worth as well.
+  out.cosTheta = fmaxf(-1.f, cosf(fminf(thetaO * (1.f + 1e-5f) + 1e-6f, kPi)) - 2e-6f);
   return out;
 }
 

@@ -56,6 +56,9 @@ PLC_HOST_DEVICE PLC_INLINE Vec3f vmax(Vec3f a, Vec3f b) { return {maxf(a.x, b.x)
 PLC_HOST_DEVICE PLC_INLINE Vec3f vabs(Vec3f a) { return {fabsf(a.x), fabsf(a.y), fabsf(a.z)}; }
 PLC_HOST_DEVICE PLC_INLINE float maxComponent(Vec3f a) { return maxf(a.x, maxf(a.y, a.z)); }
 PLC_HOST_DEVICE PLC_INLINE bool isFinite(Vec3f a) { return isFiniteF(a.x) && isFiniteF(a.y) && isFiniteF(a.z); }
+// Angle between two unit vectors, accurate for small angles too (acos of a float dot
+// product only resolves about 3e-4 rad near 0).
+PLC_HOST_DEVICE PLC_INLINE float angleBetween(Vec3f a, Vec3f b) { return atan2f(length(cross(a, b)), dot(a, b)); }
 // Mirror direction of w about n (both pointing away from the surface).
 PLC_HOST_DEVICE PLC_INLINE Vec3f reflect(Vec3f w, Vec3f n) { return 2.f * dot(w, n) * n - w; }
 

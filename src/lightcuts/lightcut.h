@@ -38,6 +38,10 @@ struct CutEntry {
 struct CutWorkspace {
   CutEntry* heap;
   int capacity;  // at least maxCut + number of trees
+  // Optional: the final cut's clusters (tree, ref), for tests and visualisation.
+  int32_t* cutTrees = nullptr;
+  NodeRef* cutRefs = nullptr;
+  int* cutCount = nullptr;
 };
 
 struct CutResult {
@@ -87,6 +91,13 @@ PLC_HOST_DEVICE PLC_INLINE RGB perIntensity(const LightTreeView& t, int32_t j, c
   return c * (1.f / lightIntensity(v));
 }
 
+PLC_HOST_DEVICE PLC_INLINE void recordCluster(const CutWorkspace& ws, int32_t tree, NodeRef ref) {
+  if (!ws.cutCount) return;
+  ws.cutTrees[*ws.cutCount] = tree;
+  ws.cutRefs[*ws.cutCount] = ref;
+  ++*ws.cutCount;
+}
+
 // A light of the subtree at r, drawn with probability I_j / I_r.
 PLC_HOST_DEVICE PLC_INLINE int32_t sampleRepresentative(const LightTreeView& t, NodeRef r, Pcg32& rng) {
   while (!isLeaf(r)) {
@@ -105,15 +116,22 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
   CutResult res;
   RGB total{};
   int n = 0;
+  if (ws.cutCount) *ws.cutCount = 0;
   for (int t = 0; t < treeCount; ++t) {
     if (trees[t].lightCount == 0) continue;
     Cluster c = clusterOf(trees[t], trees[t].root);
     float bound = clusterErrorBound(c, trees[t].kind, sp, s.clamp);
     ++res.cutSize;
-    if (!(bound > 0.f)) continue;  // nothing in this tree can reach the point
+    if (!(bound > 0.f)) {  // nothing in this tree can reach the point
+      detail::recordCluster(ws, t, trees[t].root);
+      continue;
+    }
     RGB u = detail::perIntensity(trees[t], c.rep, sp, s.clamp, visible, res.shadowRays);
     total += u * c.intensity;
-    if (!isLeaf(trees[t].root)) detail::heapPush(ws.heap, n, CutEntry{bound, trees[t].root, t, c.rep, u});
+    if (!isLeaf(trees[t].root))
+      detail::heapPush(ws.heap, n, CutEntry{bound, trees[t].root, t, c.rep, u});
+    else
+      detail::recordCluster(ws, t, trees[t].root);
   }
   while (n > 0 && res.cutSize < s.maxCut && n + 2 <= ws.capacity) {
     if (ws.heap[0].bound <= s.errorRatio * maxComponent(total)) break;
@@ -131,7 +149,10 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       else if (bound > 0.f)
         u = detail::perIntensity(tree, c.rep, sp, s.clamp, visible, res.shadowRays);
       total += u * c.intensity;
-      if (!isLeaf(r) && bound > 0.f) detail::heapPush(ws.heap, n, CutEntry{bound, r, e.tree, c.rep, u});
+      if (!isLeaf(r) && bound > 0.f)
+        detail::heapPush(ws.heap, n, CutEntry{bound, r, e.tree, c.rep, u});
+      else
+        detail::recordCluster(ws, e.tree, r);  // settled: exact, or contributing nothing
     }
     ++res.cutSize;
   }
@@ -140,6 +161,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     // by zero (contributing nothing): shade each with an independent representative.
     for (int i = 0; i < n; ++i) {
       const CutEntry& e = ws.heap[i];
+      detail::recordCluster(ws, e.tree, e.ref);
       const LightTreeView& tree = trees[e.tree];
       int32_t j = detail::sampleRepresentative(tree, e.ref, rng);
       if (j == e.rep) continue;
@@ -148,6 +170,8 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
               detail::perIntensity(tree, j, sp, s.clamp, visible, res.shadowRays) * intensity;
     }
   }
+  else
+    for (int i = 0; i < n; ++i) detail::recordCluster(ws, ws.heap[i].tree, ws.heap[i].ref);
   // Rounding in the running sum can leave tiny negatives.
   res.radiance = RGB{maxf(total.r, 0.f), maxf(total.g, 0.f), maxf(total.b, 0.f)};
   return res;

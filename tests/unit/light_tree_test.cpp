@@ -1,0 +1,211 @@
+// Light tree and cut invariants: nodes contain their children; representatives are drawn
+// in proportion to intensity; bounds are never below the truth; a cut is a partition.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "accel/tracer.h"
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "lightcuts/lightcut.h"
+#include "render/surface.h"
+#include "scene/scene_loader.h"
+#include "test_util.h"
+#include "vpl/vpl_generator.h"
+
+namespace plc {
+namespace {
+
+std::vector<Vpl> randomLights(LightKind kind, int n, uint64_t seed) {
+  Pcg32 rng = makeRng(seed, 1);
+  std::vector<Vpl> out;
+  for (int i = 0; i < n; ++i) {
+    Vpl v;
+    v.p = Vec3f{rng.next() * 4 - 2, rng.next() * 4 - 2, rng.next() * 4 - 2};
+    v.n = sampleUniformSphere(rng.next(), rng.next());
+    if (kind == LightKind::Oriented && rng.next() < 0.5f) v.n = normalize(Vec3f{0.1f, 0.2f, 1.f});  // clustered normals
+    float s = rng.next() < 0.1f ? 20.f : 1.f;  // a few bright ones
+    v.power = RGB{rng.next() * s, rng.next() * s, rng.next() * s};
+    out.push_back(v);
+  }
+  return out;
+}
+
+// Collects the lights under ref.
+void leavesUnder(const LightTreeView& t, NodeRef r, std::vector<int32_t>& out) {
+  if (isLeaf(r)) {
+    out.push_back(leafLight(r));
+    return;
+  }
+  leavesUnder(t, t.nodes[r].child[0], out);
+  leavesUnder(t, t.nodes[r].child[1], out);
+}
+
+TEST(LightTree, NodesContainTheirChildren) {
+  for (LightKind kind : {LightKind::Omni, LightKind::Oriented, LightKind::Directional}) {
+    LightTree tree = LightTree::build(randomLights(kind, 3000, 1), kind, 7);
+    LightTreeView v = tree.view();
+    ASSERT_EQ(tree.nodes().size(), tree.lights().size() - 1);
+    size_t visited = 0;
+    for (size_t i = 0; i < tree.nodes().size(); ++i) {
+      const LightTreeNode& n = tree.nodes()[i];
+      float sum = 0;
+      for (NodeRef c : n.child) {
+        Cluster cl = clusterOf(v, c);
+        EXPECT_TRUE(n.box.contains(cl.box)) << "node " << i;
+        sum += cl.intensity;
+        if (kind != LightKind::Omni && !n.cone.isSphere()) {
+          // The child's cone lies inside: angle(axes) + child half-angle <= half-angle.
+          float a = angleBetween(n.cone.axis, cl.cone.axis) + acosf(clampf(cl.cone.cosTheta, -1, 1));
+          EXPECT_LE(a, acosf(clampf(n.cone.cosTheta, -1, 1)) + 1e-4f) << "node " << i;
+        }
+      }
+      EXPECT_NEAR(n.intensity, sum, 1e-5f * sum) << "node " << i;
+      // The representative is one of the node's lights, and one child's representative.
+      std::vector<int32_t> lights;
+      leavesUnder(v, NodeRef(i), lights);
+      EXPECT_NE(std::find(lights.begin(), lights.end(), n.rep), lights.end());
+      EXPECT_TRUE(clusterOf(v, n.child[0]).rep == n.rep || clusterOf(v, n.child[1]).rep == n.rep);
+      ++visited;
+    }
+    // Every light is a leaf exactly once.
+    std::vector<int32_t> all;
+    leavesUnder(v, v.root, all);
+    std::sort(all.begin(), all.end());
+    ASSERT_EQ(all.size(), tree.lights().size());
+    for (size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i], int32_t(i));
+    EXPECT_EQ(visited, tree.nodes().size());
+  }
+}
+
+TEST(LightTree, SameSeedSameTreeFreshSeedFreshRepresentatives) {
+  auto lights = randomLights(LightKind::Oriented, 20000, 2);
+  LightTree a = LightTree::build(lights, LightKind::Oriented, 5), b = LightTree::build(lights, LightKind::Oriented, 5),
+            c = LightTree::build(lights, LightKind::Oriented, 6);
+  ASSERT_EQ(a.nodes().size(), b.nodes().size());
+  size_t differ = 0;
+  for (size_t i = 0; i < a.nodes().size(); ++i) {
+    EXPECT_EQ(a.nodes()[i].rep, b.nodes()[i].rep);
+    differ += a.nodes()[i].rep != c.nodes()[i].rep;
+  }
+  EXPECT_GT(differ, a.nodes().size() / 10);
+}
+
+TEST(LightTree, RepresentativeFrequencyMatchesIntensity) {
+  // Chi-square of the root's representative over many builds against I_j / sum I.
+  std::vector<Vpl> lights;
+  const float powers[] = {1, 2, 3, 4, 5, 6, 7, 12};
+  for (int i = 0; i < 8; ++i) lights.push_back(Vpl{Vec3f{float(i), float(i % 3), 0}, Vec3f{0, 0, 1}, rgb(powers[i])});
+  const int builds = 20000;
+  std::map<int, int> count;
+  LightTree first = LightTree::build(lights, LightKind::Omni, 0);
+  for (int s = 0; s < builds; ++s) {
+    LightTree t = LightTree::build(lights, LightKind::Omni, uint64_t(s));
+    count[t.nodes()[size_t(t.root())].rep]++;
+  }
+  double total = 0;
+  for (const Vpl& v : first.lights()) total += v.power.r;
+  double chi2 = 0;
+  for (int j = 0; j < 8; ++j) {
+    double e = builds * first.lights()[size_t(j)].power.r / total;
+    chi2 += (count[j] - e) * (count[j] - e) / e;
+  }
+  EXPECT_LT(chi2, 7 + 6 * std::sqrt(14.0)) << "7 dof";
+}
+
+ShadingPoint randomReceiver(Pcg32& rng) {
+  ShadingPoint sp;
+  sp.p = Vec3f{rng.next() * 6 - 3, rng.next() * 6 - 3, rng.next() * 6 - 3};
+  Vec3f n = sampleUniformSphere(rng.next(), rng.next());
+  sp.ng = n;
+  sp.wo = Frame::fromNormal(n).toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
+  bool glossy = rng.next() < 0.5f;
+  sp.bsdf = Bsdf::make(n, RGB{rng.next() * 0.5f, rng.next() * 0.5f, rng.next() * 0.5f},
+                       glossy ? rgb(0.4f) : RGB{}, glossy ? 1.f + rng.next() * 100.f : 1.f);
+  return sp;
+}
+
+TEST(Bounds, NeverBelowTheTrueContributionOfAnyLightInTheCluster) {
+  Pcg32 rng = makeRng(11, 11);
+  for (LightKind kind : {LightKind::Omni, LightKind::Oriented, LightKind::Directional}) {
+    LightTree tree = LightTree::build(randomLights(kind, 2000, 3), kind, 1);
+    LightTreeView v = tree.view();
+    int nonzero = 0;
+    for (float clamp : {kInfinity, 5.f}) {
+      for (int trial = 0; trial < 300; ++trial) {
+        ShadingPoint sp = randomReceiver(rng);
+        NodeRef r = NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
+        Cluster c = clusterOf(v, r);
+        float bound = clusterErrorBound(c, kind, sp, clamp);
+        std::vector<int32_t> lights;
+        leavesUnder(v, r, lights);
+        RGB sum{};
+        for (int32_t j : lights) {
+          RGB cj = vplContribution(sp, v.lights[j], kind, clamp);
+          sum += cj;
+          // Any light may be the representative: its estimate must be within the bound too.
+          float asRep = maxComponent(cj) * c.intensity / lightIntensity(v.lights[j]);
+          ASSERT_LE(asRep, bound * (1 + 1e-4f) + 1e-12f) << "kind " << int(kind) << " trial " << trial;
+        }
+        ASSERT_LE(maxComponent(sum), bound * (1 + 1e-4f) + 1e-12f);
+        nonzero += maxComponent(sum) > 0.f;
+      }
+    }
+    EXPECT_GT(nonzero, 100) << "the receivers must actually see light, kind " << int(kind);
+  }
+}
+
+TEST(Lightcut, CutIsAPartitionOfTheLights) {
+  Scene scene = loadScene(test::sourcePath("scenes/cornell-glossy/cornell-glossy.json")).scene;
+  scene.pointLights.push_back({Vec3f{0.3f, 0.2f, 1.f}, rgb(2.f)});
+  scene.hasEnvironment = true;  // the open front lets some sky in
+  scene.environment.radiance = rgb(0.3f);
+  scene.finalize();
+  Tracer tracer(scene);
+  VplSettings vs;
+  vs.count = 5000;
+  VplSet set = generateVpls(scene, tracer, vs);
+  LightTree trees[kLightKinds];
+  LightTreeView views[kLightKinds];
+  for (int k = 0; k < kLightKinds; ++k) {
+    trees[k] = LightTree::build(set.lights[k], LightKind(k), 3);
+    views[k] = trees[k].view();
+    ASSERT_GT(trees[k].lights().size(), 0u) << k;
+  }
+  CutSettings cs;
+  cs.clamp = 20.f;
+  std::vector<CutEntry> heap(cs.maxCut + 8);
+  std::vector<int32_t> cutTrees(cs.maxCut + 8);
+  std::vector<NodeRef> cutRefs(cs.maxCut + 8);
+  int cutCount = 0;
+  CutWorkspace ws{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
+  auto visible = [&](const Ray& r) { return !tracer.occluded(r); };
+  Pcg32 rng = makeRng(4, 4);
+  for (int i = 0; i < 50; ++i) {
+    Ray ray{scene.camera.eye, scene.camera.direction(rng.next() * 512, rng.next() * 512), kInfinity};
+    Hit hit;
+    if (!tracer.intersect(ray, hit)) continue;
+    SurfacePoint surf = surfacePoint(scene, ray, hit);
+    ShadingPoint sp{surf.p, facingNormal(surf.ng, -ray.d), -ray.d, surfaceBsdf(scene, surf, hit, -ray.d)};
+    if (sp.bsdf.isZero()) continue;
+    for (bool fresh : {true, false}) {
+      cs.freshRepresentatives = fresh;
+      CutResult r = lightcut(views, kLightKinds, sp, cs, ws, rng, visible);
+      EXPECT_EQ(cutCount, r.cutSize);
+      std::vector<int> seen[kLightKinds];
+      for (int k = 0; k < kLightKinds; ++k) seen[k].assign(trees[k].lights().size(), 0);
+      for (int c = 0; c < cutCount; ++c) {
+        std::vector<int32_t> lights;
+        leavesUnder(views[cutTrees[c]], cutRefs[c], lights);
+        for (int32_t j : lights) seen[cutTrees[c]][size_t(j)]++;
+      }
+      for (int k = 0; k < kLightKinds; ++k)
+        for (size_t j = 0; j < seen[k].size(); ++j) ASSERT_EQ(seen[k][j], 1) << "tree " << k << " light " << j;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace plc
