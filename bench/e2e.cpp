@@ -1,41 +1,112 @@
-// End-to-end benchmark: renders a scene with an integrator and prints one JSON object.
-//   plc_e2e [scene.json] [passes] [width]
+// End-to-end benchmarks; each prints JSON lines.
+//   plc_e2e path [scene.json] [passes] [width]
+//       path tracer Mrays/s
+//   plc_e2e lightcuts [scene.json] [stride] [vpls ...]
+//       lightcuts against brute force on the same VPL set at the scene's resolution, on the
+//       pixels whose x and y are multiples of stride (brute force over every pixel at 100k
+//       VPLs would take most of an hour): time ratio, mean relative error, cut sizes.
 #include <fmt/core.h>
 
 #include <chrono>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "accel/tracer.h"
 #include "render/film.h"
+#include "render/lightcuts_renderer.h"
 #include "render/path_renderer.h"
 #include "render/progressive.h"
 #include "scene/scene_loader.h"
 
-int main(int argc, char** argv) {
-  using namespace plc;
-  std::string path = argc > 1 ? argv[1] : std::string(PLC_SOURCE_DIR) + "/scenes/blinds/blinds.json";
-  int passes = argc > 2 ? std::stoi(argv[2]) : 8;
-  int width = argc > 3 ? std::stoi(argv[3]) : 256;
-  try {
-    Scene scene = loadScene(path).scene;
-    scene.camera.height = int(double(width) * scene.camera.height / scene.camera.width);
-    scene.camera.width = width;
-    auto t0 = std::chrono::steady_clock::now();
-    Tracer tracer(scene);
-    double buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    PathRenderer renderer(scene, tracer, PathSettings{}, 1, 0);
-    Film film(scene.camera.width, scene.camera.height);
-    StopCondition stop;
-    stop.passes = passes;
-    ProgressiveResult r = renderProgressive(renderer, film, stop);
+namespace {
+
+using namespace plc;
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int benchPath(const std::string& path, int passes, int width) {
+  Scene scene = loadScene(path).scene;
+  scene.camera.height = int(double(width) * scene.camera.height / scene.camera.width);
+  scene.camera.width = width;
+  auto t0 = std::chrono::steady_clock::now();
+  Tracer tracer(scene);
+  double buildSeconds = seconds(t0);
+  PathRenderer renderer(scene, tracer, PathSettings{}, 1, 0);
+  Film film(scene.camera.width, scene.camera.height);
+  StopCondition stop;
+  stop.passes = passes;
+  ProgressiveResult r = renderProgressive(renderer, film, stop);
+  fmt::print(
+      "{{\"bench\": \"path\", \"scene\": \"{}\", \"width\": {}, \"height\": {}, \"spp\": {}, "
+      "\"bvh_build_seconds\": {:.4f}, \"render_seconds\": {:.4f}, \"rays\": {}, \"mrays_per_second\": {:.3f}}}\n",
+      path, scene.camera.width, scene.camera.height, r.passes, buildSeconds, r.seconds, r.rays,
+      double(r.rays) / r.seconds * 1e-6);
+  return 0;
+}
+
+int benchLightcuts(const std::string& path, int stride, const std::vector<size_t>& counts) {
+  Scene scene = loadScene(path).scene;
+  Tracer tracer(scene);
+  for (size_t n : counts) {
+    LightcutsSettings ls;
+    ls.vpls = n;
+    ls.pixelStride = stride;
+    LightcutsRenderer lc(scene, tracer, ls);
+    ls.bruteForce = true;
+    LightcutsRenderer bf(scene, tracer, ls);
+    PassResult a = lc.renderPass(0);
+    IterationStats sa = lc.lastStats();
+    PassResult b = bf.renderPass(0);
+    IterationStats sb = bf.lastStats();
+    double relSum = 0, relMax = 0;
+    size_t count = 0, over = 0;
+    for (size_t i = 0; i < a.image.pixels.size(); ++i) {
+      double ref = luminance(b.image.pixels[i]);
+      if (ref <= 1e-4) continue;
+      double rel = std::fabs(luminance(a.image.pixels[i]) - ref) / ref;
+      relSum += rel;
+      relMax = std::max(relMax, rel);
+      over += rel > ls.errorRatio;
+      ++count;
+    }
+    size_t vpls = sa.vplsByKind[0] + sa.vplsByKind[1] + sa.vplsByKind[2];
     fmt::print(
-        "{{\"scene\": \"{}\", \"integrator\": \"path\", \"width\": {}, \"height\": {}, \"passes\": {}, \"spp\": {}, "
-        "\"bvh_build_seconds\": {:.4f}, \"render_seconds\": {:.4f}, \"rays\": {}, \"mrays_per_second\": {:.3f}}}\n",
-        path, scene.camera.width, scene.camera.height, r.passes, r.passes, buildSeconds, r.seconds, r.rays,
-        double(r.rays) / r.seconds * 1e-6);
+        "{{\"bench\": \"lightcuts_vs_brute_force\", \"scene\": \"{}\", \"width\": {}, \"height\": {}, "
+        "\"pixel_stride\": {}, \"pixels\": {}, \"vpls\": {}, \"error_ratio\": {}, \"mean_cut\": {:.1f}, \"max_cut\": {}, "
+        "\"lightcuts_seconds\": {:.4f}, \"brute_force_seconds\": {:.4f}, \"speedup\": {:.1f}, "
+        "\"lightcuts_shadow_rays\": {}, \"brute_force_shadow_rays\": {}, \"mean_rel_error\": {:.5f}, "
+        "\"max_rel_error\": {:.4f}, \"pixels_over_error_ratio\": {:.4f}, \"tree_build_seconds\": {:.4f}, "
+        "\"bytes_per_vpl\": {:.1f}}}\n",
+        path, scene.camera.width, scene.camera.height, stride, count, vpls, ls.errorRatio, sa.meanCut, sa.maxCut,
+        sa.renderSeconds, sb.renderSeconds, sb.renderSeconds / sa.renderSeconds, sa.shadowRays, sb.shadowRays,
+        count ? relSum / count : 0.0, relMax, count ? double(over) / count : 0.0, sa.buildSeconds,
+        vpls ? double(sa.treeBytes) / double(vpls) : 0.0);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string mode = argc > 1 ? argv[1] : "path";
+  std::string scene = argc > 2 ? argv[2] : std::string(PLC_SOURCE_DIR) + "/scenes/blinds/blinds.json";
+  try {
+    if (mode == "path") return benchPath(scene, argc > 3 ? std::stoi(argv[3]) : 8, argc > 4 ? std::stoi(argv[4]) : 256);
+    if (mode == "lightcuts") {
+      int stride = argc > 3 ? std::stoi(argv[3]) : 16;
+      std::vector<size_t> counts;
+      for (int i = 4; i < argc; ++i) counts.push_back(size_t(std::stoull(argv[i])));
+      if (counts.empty()) counts = {10000, 100000};
+      return benchLightcuts(scene, stride, counts);
+    }
+    fmt::print(stderr, "plc_e2e: unknown mode '{}' (path, lightcuts)\n", mode);
+    return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "plc_e2e: error: {}\n", e.what());
     return 2;
   }
-  return 0;
 }

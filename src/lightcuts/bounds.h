@@ -8,25 +8,30 @@
 
 namespace plc {
 
-// Upper bound on cos(axis, v) over every vector v in the box (vectors from the origin):
-// in the axis frame, cos_max = z_max / sqrt(x_min^2 + y_min^2 + z_max^2), with x_min, y_min
-// the smallest magnitudes over the box (0 where it spans the axis).
-PLC_HOST_DEVICE PLC_INLINE float boxCosineBound(const Bounds3f& b, Vec3f axis) {
+// Upper bound on cos(z axis of f, v) over every vector v in the box (vectors from the
+// origin): in the frame, cos_max = z_max / sqrt(x_min^2 + y_min^2 + z_max^2), with x_min,
+// y_min the smallest magnitudes over the box (0 where it spans the axis). The box in the
+// frame is the rotated box's own bounding box: center +- |R| half-extent.
+PLC_HOST_DEVICE PLC_INLINE float boxCosineBound(const Bounds3f& b, const Frame& f) {
   if (b.contains(Vec3f{0, 0, 0})) return 1.f;
-  Frame f = Frame::fromNormal(axis);
-  Bounds3f r;
-  for (int i = 0; i < 8; ++i) {
-    Vec3f c{(i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z};
-    r.expand(f.toLocal(c));
-  }
-  float xMin = (r.lo.x <= 0.f && r.hi.x >= 0.f) ? 0.f : minf(fabsf(r.lo.x), fabsf(r.hi.x));
-  float yMin = (r.lo.y <= 0.f && r.hi.y >= 0.f) ? 0.f : minf(fabsf(r.lo.y), fabsf(r.hi.y));
-  if (r.hi.z > 0.f) return r.hi.z / sqrtf(xMin * xMin + yMin * yMin + r.hi.z * r.hi.z);
+  Vec3f c = b.center(), h = b.extent() * 0.5f;
+  Vec3f lc = f.toLocal(c);
+  Vec3f lh{fabsf(f.s.x) * h.x + fabsf(f.s.y) * h.y + fabsf(f.s.z) * h.z,
+           fabsf(f.t.x) * h.x + fabsf(f.t.y) * h.y + fabsf(f.t.z) * h.z,
+           fabsf(f.n.x) * h.x + fabsf(f.n.y) * h.y + fabsf(f.n.z) * h.z};
+  Vec3f lo = lc - lh, hi = lc + lh;
+  float xMin = (lo.x <= 0.f && hi.x >= 0.f) ? 0.f : minf(fabsf(lo.x), fabsf(hi.x));
+  float yMin = (lo.y <= 0.f && hi.y >= 0.f) ? 0.f : minf(fabsf(lo.y), fabsf(hi.y));
+  if (hi.z > 0.f) return hi.z / sqrtf(xMin * xMin + yMin * yMin + hi.z * hi.z);
   // Every vector points away from the axis: the largest cosine is that of the vector with
   // the least negative z and the widest sideways reach.
-  float xMax = maxf(fabsf(r.lo.x), fabsf(r.hi.x)), yMax = maxf(fabsf(r.lo.y), fabsf(r.hi.y));
-  float len = sqrtf(xMax * xMax + yMax * yMax + r.hi.z * r.hi.z);
-  return len > 0.f ? r.hi.z / len : 1.f;
+  float xMax = maxf(fabsf(lo.x), fabsf(hi.x)), yMax = maxf(fabsf(lo.y), fabsf(hi.y));
+  float len = sqrtf(xMax * xMax + yMax * yMax + hi.z * hi.z);
+  return len > 0.f ? hi.z / len : 1.f;
+}
+
+PLC_HOST_DEVICE PLC_INLINE float boxCosineBound(const Bounds3f& b, Vec3f axis) {
+  return boxCosineBound(b, Frame::fromNormal(axis));
 }
 
 // cos(max(0, theta - thetaCone)) from cos(theta) and the cone's cosine: Walter's widening of
@@ -37,25 +42,42 @@ PLC_HOST_DEVICE PLC_INLINE float widenCosine(float cosTheta, float cosCone) {
   return maxf(0.f, cosTheta * cosCone + sinTheta * sinCone);
 }
 
-// Bound on the cosine between `axis` and the incident directions from the cluster.
-PLC_HOST_DEVICE PLC_INLINE float incidentCosineBound(const Cluster& c, LightKind kind, Vec3f x, Vec3f axis) {
+// What bounding needs of a receiver, computed once per shading point.
+struct Receiver {
+  const ShadingPoint* sp;
+  Frame normal;  // the shading normal's frame
+  Frame mirror;  // the mirror direction's frame (glossy only)
+  bool glossy;
+
+  PLC_HOST_DEVICE static Receiver make(const ShadingPoint& sp) {
+    Receiver r;
+    r.sp = &sp;
+    r.normal = sp.bsdf.frame;
+    r.glossy = sp.bsdf.hasGlossy();
+    if (r.glossy) r.mirror = Frame::fromNormal(reflect(sp.wo, sp.bsdf.frame.n));
+    return r;
+  }
+};
+
+// Bound on the cosine between f's axis and the incident directions from the cluster.
+PLC_HOST_DEVICE PLC_INLINE float incidentCosineBound(const Cluster& c, LightKind kind, Vec3f x, const Frame& f) {
   if (kind == LightKind::Directional) {
     // Incident directions are -d over the cluster's directions d.
     Bounds3f neg{-c.box.hi, -c.box.lo};
-    float byBox = boxCosineBound(neg, axis);
-    float byCone = widenCosine(clampf(-dot(c.cone.axis, axis), -1.f, 1.f), c.cone.cosTheta);
+    float byBox = boxCosineBound(neg, f);
+    float byCone = widenCosine(clampf(-dot(c.cone.axis, f.n), -1.f, 1.f), c.cone.cosTheta);
     return minf(byBox, byCone);
   }
   Bounds3f toLights{c.box.lo - x, c.box.hi - x};
-  return boxCosineBound(toLights, axis);
+  return boxCosineBound(toLights, f);
 }
 
 // Upper bound on max over channels of sum_{j in C} f_j G_j power_j (unoccluded), given that
 // every light's power is at most its intensity in every channel.
-PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind kind, const ShadingPoint& sp,
-                                                   float clamp) {
+PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind kind, const Receiver& rc, float clamp) {
+  const ShadingPoint& sp = *rc.sp;
   const Bsdf& b = sp.bsdf;
-  float cosX = incidentCosineBound(c, kind, sp.p, b.frame.n);
+  float cosX = incidentCosineBound(c, kind, sp.p, rc.normal);
   if (cosX <= 0.f) return 0.f;
   float g;
   if (kind == LightKind::Directional) {
@@ -63,7 +85,7 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
   } else {
     float d2 = c.box.distanceSquared(sp.p);
     float cosY = 1.f;
-    if (kind == LightKind::Oriented) {
+    if (kind == LightKind::Oriented && c.cone.cosTheta > -1.f) {
       Bounds3f fromLights{sp.p - c.box.hi, sp.p - c.box.lo};
       cosY = widenCosine(boxCosineBound(fromLights, c.cone.axis), c.cone.cosTheta);
       if (cosY <= 0.f) return 0.f;
@@ -72,11 +94,15 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
   }
   // Material bound: Kd/pi plus the Phong lobe at the best cosine to the mirror direction.
   RGB m = b.kd * kInvPi;
-  if (b.hasGlossy()) {
-    float cosR = incidentCosineBound(c, kind, sp.p, reflect(sp.wo, b.frame.n));
+  if (rc.glossy) {
+    float cosR = incidentCosineBound(c, kind, sp.p, rc.mirror);
     if (cosR > 0.f) m += b.ks * ((b.ns + 2.f) * kInv2Pi * powf(cosR, b.ns));
   }
   return c.intensity * maxComponent(m) * g;
+}
+
+PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind kind, const ShadingPoint& sp, float clamp) {
+  return clusterErrorBound(c, kind, Receiver::make(sp), clamp);
 }
 
 }  // namespace plc

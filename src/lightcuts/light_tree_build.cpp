@@ -8,7 +8,7 @@
 #include <chrono>
 
 #include "core/rng.h"
-#include "lightcuts/light_tree.h"
+#include "lightcuts/light_tree_builder.h"
 
 namespace plc {
 namespace {

@@ -117,10 +117,11 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
   RGB total{};
   int n = 0;
   if (ws.cutCount) *ws.cutCount = 0;
+  Receiver rc = Receiver::make(sp);
   for (int t = 0; t < treeCount; ++t) {
     if (trees[t].lightCount == 0) continue;
     Cluster c = clusterOf(trees[t], trees[t].root);
-    float bound = clusterErrorBound(c, trees[t].kind, sp, s.clamp);
+    float bound = clusterErrorBound(c, trees[t].kind, rc, s.clamp);
     ++res.cutSize;
     if (!(bound > 0.f)) {  // nothing in this tree can reach the point
       detail::recordCluster(ws, t, trees[t].root);
@@ -142,7 +143,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     for (int k = 0; k < 2; ++k) {
       NodeRef r = node.child[k];
       Cluster c = clusterOf(tree, r);
-      float bound = clusterErrorBound(c, tree.kind, sp, s.clamp);
+      float bound = clusterErrorBound(c, tree.kind, rc, s.clamp);
       RGB u{};
       if (c.rep == e.rep)
         u = e.perIntensity;  // the inherited representative: no new shadow ray

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/rng.h"
+#include "lightcuts/light_tree_builder.h"
 #include "render/parallel.h"
 #include "render/surface.h"
 #include "vpl/vpl_generator.h"
@@ -95,6 +96,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   std::atomic<int> cutMax{0};
   auto visible = [this](const Ray& r) { return !m_tracer.occluded(r); };
   out.rays = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
+    if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return uint64_t(0);
     CutWorkspace ws{heaps.local().data(), capacity};
     uint64_t rays = 0, localCut = 0, localShadow = 0, localShaded = 0;
     int localMax = 0;

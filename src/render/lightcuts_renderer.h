@@ -25,6 +25,7 @@ struct LightcutsSettings {
   // one set (how the tests check that lightcuts is unbiased).
   bool sameVplSet = false;
   bool freshRepresentatives = true;  // false: Walter 2005's shading by the cut's own representatives
+  int pixelStride = 1;  // > 1: only pixels with x and y multiples of it (benchmarks); others black
 };
 
 struct IterationStats {

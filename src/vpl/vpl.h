@@ -7,7 +7,6 @@
 //   directional a direction of travel d and irradiance E: the directional light, and
 //               directions sampled from the environment
 #include <cstdint>
-#include <vector>
 
 #include "core/rgb.h"
 
@@ -21,18 +20,6 @@ struct Vpl {
   Vec3f p;    // position (unused for directional)
   Vec3f n;    // oriented: the emitting normal; directional: the direction light travels
   RGB power;  // omni: intensity; oriented: I0 along n; directional: irradiance
-};
-
-// Everything one iteration's VPLs take: built, used and freed whole.
-struct VplSet {
-  std::vector<Vpl> lights[kLightKinds];
-  size_t indirect = 0;  // how many of the oriented VPLs are indirect
-  size_t lightPaths = 0;
-
-  std::vector<Vpl>& of(LightKind k) { return lights[int(k)]; }
-  const std::vector<Vpl>& of(LightKind k) const { return lights[int(k)]; }
-  size_t size() const { return lights[0].size() + lights[1].size() + lights[2].size(); }
-  size_t bytes() const { return size() * sizeof(Vpl); }
 };
 
 }  // namespace plc

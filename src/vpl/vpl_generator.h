@@ -6,7 +6,7 @@
 
 #include "accel/tracer.h"
 #include "scene/scene.h"
-#include "vpl/vpl.h"
+#include "vpl/vpl_set.h"
 
 namespace plc {
 

@@ -9,6 +9,7 @@
 #include "accel/tracer.h"
 #include "core/rng.h"
 #include "core/sampling.h"
+#include "lightcuts/light_tree_builder.h"
 #include "lightcuts/lightcut.h"
 #include "render/surface.h"
 #include "scene/scene_loader.h"

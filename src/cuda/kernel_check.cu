@@ -1,0 +1,41 @@
+// Kept honest for the GPU: instantiates the kernel headers (bounds, cut selection, cluster
+// shading, VPL shading, BSDF evaluation and sampling, RNG) inside __global__ functions, so
+// that any STL container, virtual call or exception in kernel code breaks the build. A
+// compile check only; the CUDA backend is a later issue. Visibility is the one thing a
+// backend brings: here a stand-in that sees everything.
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "lightcuts/bounds.h"
+#include "lightcuts/light_tree.h"
+#include "lightcuts/lightcut.h"
+#include "lightcuts/vpl_shading.h"
+#include "scene/material.h"
+
+namespace {
+
+struct SeesEverything {
+  __device__ bool operator()(const plc::Ray& ray) const { return ray.tmax > 0.f; }
+};
+
+}  // namespace
+
+__global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::ShadingPoint* points,
+                                 plc::CutEntry* heaps, int capacity, plc::RGB* out, int n) {
+  int i = int(blockIdx.x * blockDim.x + threadIdx.x);
+  if (i >= n) return;
+  plc::Pcg32 rng = plc::makeRng(1, uint64_t(i));
+  plc::CutSettings settings;
+  plc::CutWorkspace ws{heaps + size_t(i) * size_t(capacity), capacity};
+  plc::CutResult cut = plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, rng, SeesEverything{});
+  plc::CutResult brute = plc::bruteForceVpls(trees, plc::kLightKinds, points[i], settings.clamp, SeesEverything{});
+  plc::Cluster c = plc::clusterOf(trees[0], trees[0].root);
+  float bound = plc::clusterErrorBound(c, trees[0].kind, points[i], settings.clamp);
+  plc::Vec3f wi;
+  float pdf = 0.f;
+  plc::RGB f;
+  if (points[i].bsdf.sample(points[i].wo, rng.next(), rng.next(), rng.next(), wi, pdf))
+    f = points[i].bsdf.eval(points[i].wo, wi) / pdf;
+  plc::Vec3f d = plc::sampleUniformSphere(rng.next(), rng.next());
+  plc::Vec2f b = plc::sampleTriangleBarycentrics(rng.next(), rng.next());
+  out[i] = cut.radiance + brute.radiance + f + plc::rgb(bound + d.x + b.x);
+}
