@@ -1,8 +1,12 @@
 // Top-down binned light-tree build (12 bins per axis, pbrt-v4 style), with Walter 2005's
 // cluster metric as the split cost: intensity * (diagonal^2 + c^2 * spread-of-normals^2).
-// O(n log n), parallel over subtrees. Internal nodes are indexed by the gap between the two
-// leaf ranges they split, so the layout is the same for any thread count.
+// O(n log n), parallel over subtrees and, for large ranges, within the binning pass. The
+// VPLs themselves are partitioned (no index indirection: the passes stream through memory).
+// Internal nodes are indexed by the gap between the two leaf ranges they split, so the
+// layout is the same for any thread count.
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,11 +18,19 @@ namespace plc {
 namespace {
 
 constexpr int kBins = 12;
-constexpr uint32_t kParallelRange = 4096;
+constexpr uint32_t kParallelRange = 4096;      // subtrees built as parallel tasks
+constexpr uint32_t kParallelBinning = 131072;  // ranges binned by a parallel reduction
+constexpr uint32_t kBinSamples = 4096;         // larger ranges choose their split from a stride sample
+// Small ranges split at the median of their widest coordinate: binning's fixed cost per node
+// (72 bins) would dominate the build there.
+constexpr uint32_t kMedianRange = 32;
+// Split coordinates: the 3 position axes, and for oriented lights the normal's 3 axes too,
+// so that lights at one place facing apart (two sides of a wall) land in different subtrees.
+constexpr int kMaxAxes = 6;
 
 struct BinInfo {
   Bounds3f box, normals;
-  double intensity = 0;
+  float intensity = 0;
   uint32_t count = 0;
   void add(const BinInfo& o) {
     box.expand(o.box);
@@ -28,113 +40,179 @@ struct BinInfo {
   }
 };
 
+struct Bins {
+  BinInfo bin[kMaxAxes][kBins];
+};
+
 struct Builder {
   LightKind kind;
-  const std::vector<Vpl>& lights;
-  std::vector<uint32_t>& order;
+  std::vector<Vpl>& lights;
   std::vector<LightTreeNode>& nodes;
   uint64_t seed;
   float orientWeight;  // c^2 of Walter's metric: the root box diagonal squared
 
-  Vec3f key(uint32_t i) const { return kind == LightKind::Directional ? lights[i].n : lights[i].p; }
-  // Split coordinates: position axes, and for oriented lights also the normal's axes, so
-  // that lights at one place facing apart (two sides of a wall) land in different subtrees.
-  int splitAxes() const { return kind == LightKind::Oriented ? 6 : 3; }
-  float coord(uint32_t i, int axis) const { return axis < 3 ? key(i)[axis] : lights[i].n[axis - 3]; }
+  int axes() const { return kind == LightKind::Oriented ? 6 : 3; }
+  Vec3f key(const Vpl& v) const { return kind == LightKind::Directional ? v.n : v.p; }
+  float coord(const Vpl& v, int axis) const { return axis < 3 ? key(v)[axis] : v.n[axis - 3]; }
 
   double metric(const BinInfo& b) const {
     if (b.count == 0) return 0;
-    Vec3f e = b.box.extent();
-    double m = double(lengthSquared(e));
+    double m = double(lengthSquared(b.box.extent()));
     if (kind == LightKind::Oriented) m += double(orientWeight) * 0.25 * double(lengthSquared(b.normals.extent()));
-    return b.intensity * m;
+    return double(b.intensity) * m;
   }
 
-  // Partitions order[b, e) and returns the split position m, b < m < e.
-  uint32_t split(uint32_t b, uint32_t e) {
-    float cmin[6], cmax[6];
-    for (int a = 0; a < 6; ++a) {
-      cmin[a] = kInfinity;
-      cmax[a] = -kInfinity;
+  // The split coordinates' bounds of a range.
+  struct CoordBounds {
+    float lo[kMaxAxes], hi[kMaxAxes];
+  };
+  CoordBounds boundsOf(const BinInfo& b) const {
+    CoordBounds c;
+    for (int a = 0; a < 3; ++a) {
+      c.lo[a] = b.box.lo[a];
+      c.hi[a] = b.box.hi[a];
+      c.lo[a + 3] = b.normals.lo[a];
+      c.hi[a + 3] = b.normals.hi[a];
     }
-    for (uint32_t i = b; i < e; ++i)
-      for (int a = 0; a < splitAxes(); ++a) {
-        float c = coord(order[i], a);
-        cmin[a] = std::min(cmin[a], c);
-        cmax[a] = std::max(cmax[a], c);
+    return c;
+  }
+
+  int binOf(const Vpl& v, int axis, const float* lo, const float* scale) const {
+    return std::min(kBins - 1, std::max(0, int((coord(v, axis) - lo[axis]) * scale[axis])));
+  }
+
+  // Partitions lights[b, e) (whose coordinate bounds are cb) and returns the split position
+  // m, b < m < e, with the bounds of both sides.
+  uint32_t split(uint32_t b, uint32_t e, const CoordBounds& cb, CoordBounds& leftBounds, CoordBounds& rightBounds) {
+    if (e - b <= kMedianRange) return medianSplit(b, e, cb, leftBounds, rightBounds);
+    const float* lo = cb.lo;
+    float scale[kMaxAxes];
+    for (int a = 0; a < kMaxAxes; ++a) scale[a] = a < axes() && cb.hi[a] > lo[a] ? kBins / (cb.hi[a] - lo[a]) : 0.f;
+    uint32_t stride = std::max<uint32_t>(1, (e - b) / kBinSamples);
+    auto fill = [&](uint32_t from, uint32_t to, Bins& bins) {
+      for (uint32_t i = from; i < to; i += stride) {
+        const Vpl& v = lights[i];
+        Vec3f k = key(v);
+        float in = lightIntensity(v);
+        for (int a = 0; a < axes(); ++a) {
+          if (scale[a] == 0.f) continue;
+          BinInfo& bi = bins.bin[a][binOf(v, a, lo, scale)];
+          bi.box.expand(k);
+          bi.normals.expand(v.n);
+          bi.intensity += in;
+          bi.count++;
+        }
       }
+    };
+    Bins bins;
+    fill(b, e, bins);
     double bestCost = 1e300;
     int bestAxis = -1, bestBin = 0;
-    for (int axis = 0; axis < splitAxes(); ++axis) {
-      float lo = cmin[axis], ext = cmax[axis] - cmin[axis];
-      if (!(ext > 0.f)) continue;
-      BinInfo bins[kBins];
-      float scale = kBins / ext;
-      for (uint32_t i = b; i < e; ++i) {
-        const Vpl& v = lights[order[i]];
-        int bi = std::min(kBins - 1, int((coord(order[i], axis) - lo) * scale));
-        bins[bi].box.expand(key(order[i]));
-        bins[bi].normals.expand(v.n);
-        bins[bi].intensity += lightIntensity(v);
-        bins[bi].count++;
-      }
+    for (int a = 0; a < axes(); ++a) {
+      if (scale[a] == 0.f) continue;
       BinInfo right[kBins];
-      right[kBins - 1] = bins[kBins - 1];
+      right[kBins - 1] = bins.bin[a][kBins - 1];
       for (int i = kBins - 2; i >= 0; --i) {
         right[i] = right[i + 1];
-        right[i].add(bins[i]);
+        right[i].add(bins.bin[a][i]);
       }
       BinInfo left;
       for (int i = 0; i < kBins - 1; ++i) {
-        left.add(bins[i]);
+        left.add(bins.bin[a][i]);
         if (left.count == 0 || right[i + 1].count == 0) continue;
         double cost = metric(left) + metric(right[i + 1]);
         if (cost < bestCost) {
           bestCost = cost;
-          bestAxis = axis;
+          bestAxis = a;
           bestBin = i;
         }
       }
     }
     uint32_t m = b + (e - b) / 2;
+    bool byBins = false;
     if (bestAxis >= 0) {
-      float lo = cmin[bestAxis], scale = kBins / (cmax[bestAxis] - cmin[bestAxis]);
-      auto* mid = std::partition(order.data() + b, order.data() + e, [&](uint32_t i) {
-        return std::min(kBins - 1, int((coord(i, bestAxis) - lo) * scale)) <= bestBin;
-      });
-      m = uint32_t(mid - order.data());
+      auto* mid = std::partition(lights.data() + b, lights.data() + e,
+                                 [&](const Vpl& v) { return binOf(v, bestAxis, lo, scale) <= bestBin; });
+      uint32_t pm = uint32_t(mid - lights.data());
+      byBins = pm > b && pm < e;
+      if (byBins) m = pm;
     }
-    if (m <= b || m >= e) m = b + (e - b) / 2;  // all keys equal: any split is as good
+    // Each side's exact bounds: from the bins when every light was binned, else a pass.
+    if (byBins && stride == 1) {
+      BinInfo l, r;
+      for (int i = 0; i < kBins; ++i) (i <= bestBin ? l : r).add(bins.bin[bestAxis][i]);
+      leftBounds = boundsOf(l);
+      rightBounds = boundsOf(r);
+    } else {
+      leftBounds = scan(b, m);
+      rightBounds = scan(m, e);
+    }
     return m;
   }
 
-  Cluster clusterAt(NodeRef r) const {
-    Cluster c;
-    if (isLeaf(r)) {
-      const Vpl& v = lights[order[uint32_t(leafLight(r))]];
-      c.box.lo = c.box.hi = key(order[uint32_t(leafLight(r))]);
-      c.cone = DirectionCone{v.n, 1.f};
-      c.intensity = lightIntensity(v);
-      c.rep = leafLight(r);
-    } else {
-      const LightTreeNode& n = nodes[size_t(r)];
-      c = Cluster{n.box, n.cone, n.intensity, n.rep};
+  uint32_t medianSplit(uint32_t b, uint32_t e, const CoordBounds& cb, CoordBounds& leftBounds,
+                       CoordBounds& rightBounds) {
+    // Widest coordinate, normals weighted as in the metric (c/2 per unit of normal spread).
+    float normalScale = kind == LightKind::Oriented ? 0.5f * sqrtf(orientWeight) : 0.f;
+    int axis = 0;
+    float widest = -1.f;
+    for (int a = 0; a < axes(); ++a) {
+      float w = (cb.hi[a] - cb.lo[a]) * (a < 3 ? 1.f : normalScale);
+      if (w > widest) {
+        widest = w;
+        axis = a;
+      }
     }
-    return c;
+    uint32_t m = b + (e - b) / 2;
+    std::nth_element(lights.data() + b, lights.data() + m, lights.data() + e,
+                     [&](const Vpl& x, const Vpl& y) { return coord(x, axis) < coord(y, axis); });
+    leftBounds = scan(b, m);
+    rightBounds = scan(m, e);
+    return m;
   }
 
-  NodeRef build(uint32_t b, uint32_t e) {
+  // Bounds by a pass over the range (parallel when large).
+  CoordBounds scan(uint32_t b, uint32_t e) const {
+    auto one = [&](uint32_t from, uint32_t to) {
+      BinInfo bi;
+      for (uint32_t i = from; i < to; ++i) {
+        bi.box.expand(key(lights[i]));
+        bi.normals.expand(lights[i].n);
+      }
+      return bi;
+    };
+    BinInfo all = e - b >= kParallelBinning
+                      ? tbb::parallel_reduce(
+                            tbb::blocked_range<uint32_t>(b, e, 16384), BinInfo{},
+                            [&](const tbb::blocked_range<uint32_t>& br, BinInfo acc) {
+                              acc.add(one(br.begin(), br.end()));
+                              return acc;
+                            },
+                            [](BinInfo x, const BinInfo& y) {
+                              x.add(y);
+                              return x;
+                            })
+                      : one(b, e);
+    return boundsOf(all);
+  }
+
+  NodeRef build(uint32_t b, uint32_t e, const CoordBounds& cb) {
     if (e - b == 1) return leafRef(int32_t(b));
-    uint32_t m = split(b, e);
+    CoordBounds lb, rb;
+    uint32_t m = split(b, e, cb, lb, rb);
     NodeRef l, r;
     if (e - b > kParallelRange)
-      tbb::parallel_invoke([&] { l = build(b, m); }, [&] { r = build(m, e); });
+      tbb::parallel_invoke([&] { l = build(b, m, lb); }, [&] { r = build(m, e, rb); });
     else {
-      l = build(b, m);
-      r = build(m, e);
+      l = build(b, m, lb);
+      r = build(m, e, rb);
     }
     int32_t k = int32_t(m - 1);
-    Cluster cl = clusterAt(l), cr = clusterAt(r);
+    LightTreeView view;
+    view.kind = kind;
+    view.lights = lights.data();
+    view.nodes = nodes.data();
+    Cluster cl = clusterOf(view, l), cr = clusterOf(view, r);
     LightTreeNode& n = nodes[size_t(k)];
     n.box = cl.box;
     n.box.expand(cr.box);
@@ -143,8 +221,7 @@ struct Builder {
     // Walter 2005 sec. 4: keep a child's representative with probability proportional to
     // its intensity, so each light represents the node with probability I_j / I_node.
     Pcg32 rng = makeRng(seed, uint64_t(kind), uint64_t(k));
-    float pl = cl.intensity / (cl.intensity + cr.intensity);
-    n.rep = rng.next() < pl ? cl.rep : cr.rep;
+    n.rep = rng.next() * n.intensity < cl.intensity ? cl.rep : cr.rep;
     n.child[0] = l;
     n.child[1] = r;
     return k;
@@ -166,15 +243,12 @@ LightTree LightTree::build(std::vector<Vpl> lights, LightKind kind, uint64_t see
                lights.end());
   uint32_t n = uint32_t(lights.size());
   if (n > 0) {
-    std::vector<uint32_t> order(n);
-    for (uint32_t i = 0; i < n; ++i) order[i] = i;
     tree.m_nodes.resize(n - 1);
     Bounds3f all;
     for (const Vpl& v : lights) all.expand(kind == LightKind::Directional ? v.n : v.p);
-    Builder b{kind, lights, order, tree.m_nodes, seed, lengthSquared(all.extent())};
-    tree.m_root = b.build(0, n);
-    tree.m_lights.resize(n);
-    for (uint32_t i = 0; i < n; ++i) tree.m_lights[i] = lights[order[i]];
+    Builder b{kind, lights, tree.m_nodes, seed, lengthSquared(all.extent())};
+    tree.m_root = b.build(0, n, b.scan(0, n));
+    tree.m_lights = std::move(lights);
   }
   tree.m_stats.lights = n;
   tree.m_stats.nodes = tree.m_nodes.size();
