@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/rng.h"
 #include "core/sampling.h"
@@ -13,6 +14,7 @@ namespace {
 
 constexpr uint64_t kPathStream = 0x4c69676874506174ull;   // "LightPat"
 constexpr uint64_t kPilotStream = 0x50696c6f74506174ull;  // "PilotPat"
+constexpr uint64_t kEnvironmentStream = 0x456e764469727321ull;  // "EnvDirs!"
 constexpr int kMaxBounces = 256;
 
 struct PathOutput {
@@ -71,12 +73,11 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       break;
     }
     case LightRef::Environment: {
-      // A direction toward the sky: the direct light is a directional VPL, and the path
-      // starts on a disk facing that direction.
+      // A direction toward the sky; the path starts on a disk facing it.
+      // The direct sky light is a fixed set of stratified directions (generateVpls); the
+      // path carries the sky's light to its first diffuse hit and beyond.
       Vec3f toSky = sampleUniformSphere(u1, u2);
       RGB le = scene.environment.radiance;
-      emit(out.directional, Vpl{Vec3f{}, -toSky, le * (4.f * kPi * w)});
-      ++out.direct;
       Frame f = Frame::fromNormal(toSky);
       Vec2f disk = sampleConcentricDisk(u3, u4);
       Vec3f o = c + toSky * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
@@ -120,6 +121,19 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   for (const PointLight& pl : scene.pointLights) set.of(LightKind::Omni).push_back(Vpl{pl.position, Vec3f{}, pl.intensity});
   for (const DirectionalLight& dl : scene.directionalLights)
     set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, dl.direction, dl.irradiance});
+  // The environment's direct light: directional VPLs in stratified directions (equal-area
+  // cells of the sphere, jittered), a fixed count as Walter 2005 converts environment maps.
+  if (scene.hasEnvironment && !isBlack(scene.environment.radiance)) {
+    size_t m = s.environmentDirections > 0 ? s.environmentDirections : std::clamp<size_t>(s.count / 16, 64, 4096);
+    int g = std::max(1, int(std::lround(std::sqrt(double(m)))));
+    Pcg32 rng = makeRng(s.seed, s.iteration, 0, kEnvironmentStream);
+    RGB e = scene.environment.radiance * (4.f * kPi / float(g * g));
+    for (int i = 0; i < g; ++i)
+      for (int j = 0; j < g; ++j) {
+        Vec3f toSky = sampleUniformSphere((float(i) + rng.next()) / float(g), (float(j) + rng.next()) / float(g));
+        set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, -toSky, e});
+      }
+  }
   size_t exact = set.size();
   if (s.count <= exact) return set;
 

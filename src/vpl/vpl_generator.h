@@ -2,6 +2,9 @@
 // VPL generation by light tracing (instant radiosity, Keller 1997): light paths start on
 // lights chosen by power and leave an indirect VPL at every diffuse hit, with Russian
 // roulette. Indirect VPLs emit with the diffuse (Kd) part of the surface only.
+// Direct lights: each point and directional light is one exact VPL; each path from an area
+// light leaves a cosine VPL at its start; the environment is a fixed set of stratified
+// directional VPLs.
 #include <cstdint>
 
 #include "accel/tracer.h"
@@ -14,6 +17,8 @@ struct VplSettings {
   size_t count = 100000;  // target total, direct lights included
   uint64_t seed = 0;
   uint64_t iteration = 0;  // each iteration draws an independent set
+  // Directional VPLs for the environment's direct light; 0: count/16, between 64 and 4096.
+  size_t environmentDirections = 0;
 };
 
 VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings& settings);
