@@ -42,6 +42,7 @@ target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloa
 file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(plc ${PLC_CLI_SOURCES})
 target_link_libraries(plc PRIVATE plc_lib CLI11::CLI11)
+target_compile_definitions(plc PRIVATE PLC_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 
 # Kept honest for the GPU: with nvcc present, one CUDA TU instantiates the kernel headers.
 # It is a compile check only (no GPU is needed); -Werror makes a host-only call from kernel

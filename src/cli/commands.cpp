@@ -1,17 +1,22 @@
+// plc render, reference, info and compare.
 #include "cli/commands.h"
 
 #include <fmt/core.h>
 #include <tbb/global_control.h>
+#include <tbb/info.h>
 
+#include <chrono>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
 #include "accel/tracer.h"
+#include "cli/cli_util.h"
 #include "core/error.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
-#include "render/lightcuts_renderer.h"
-#include "render/path_renderer.h"
 #include "render/progress.h"
 #include "render/progressive.h"
 #include "scene/scene_loader.h"
@@ -21,18 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void prepareOutput(const std::string& path) {
-  std::string ext = lowerExtension(path);
-  if (ext != ".exr" && ext != ".pfm" && ext != ".png")
-    throw fileError(path, "unknown image extension '" + ext + "' (use .exr, .pfm or .png)");
-  fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    if (ec) throw fileError(path, "cannot create directory '" + parent.string() + "': " + ec.message());
-  }
-}
-
 // Running totals over iterations for --stats.
 void accumulate(IterationStats& total, const IterationStats& it, int passesDone) {
   for (int k = 0; k < kLightKinds; ++k) total.vplsByKind[k] = it.vplsByKind[k];
@@ -40,22 +33,24 @@ void accumulate(IterationStats& total, const IterationStats& it, int passesDone)
   total.vplSeconds += it.vplSeconds;
   total.buildSeconds += it.buildSeconds;
   total.renderSeconds += it.renderSeconds;
-  total.treeBytes = std::max(total.treeBytes, it.treeBytes);
+  total.treeBytes = it.treeBytes;  // the last iteration's, matching its VPL count
   total.meanCut += (it.meanCut - total.meanCut) / passesDone;
   total.maxCut = std::max(total.maxCut, it.maxCut);
   total.shadowRays += it.shadowRays;
+  total.clamp = it.clamp;
 }
 
-std::string statsJson(const std::string& name, const IterationStats& t, const ProgressiveResult& res, float clamp) {
+std::string statsJson(const std::string& name, const IterationStats& t, const ProgressiveResult& res, float b1) {
   size_t vpls = t.vplsByKind[0] + t.vplsByKind[1] + t.vplsByKind[2];
   return fmt::format(
       "{{\"integrator\": \"{}\", \"iterations\": {}, \"vpls\": {}, \"vpls_omni\": {}, \"vpls_oriented\": {}, "
-      "\"vpls_directional\": {}, \"vpls_indirect\": {}, \"clamp\": {:.6g}, \"vpl_seconds\": {:.4f}, "
-      "\"tree_build_seconds\": {:.4f}, \"tree_bytes\": {}, \"bytes_per_vpl\": {:.1f}, \"mean_cut\": {:.2f}, "
-      "\"max_cut\": {}, \"shadow_rays\": {}, \"render_seconds\": {:.4f}, \"total_seconds\": {:.4f}}}",
-      name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.indirectVpls, clamp, t.vplSeconds,
-      t.buildSeconds, t.treeBytes, vpls > 0 ? double(t.treeBytes) / double(vpls) : 0.0, t.meanCut, t.maxCut,
-      t.shadowRays, t.renderSeconds, res.seconds);
+      "\"vpls_directional\": {}, \"vpls_indirect\": {}, \"clamp_first\": {:.6g}, \"clamp_last\": {:.6g}, "
+      "\"vpl_seconds\": {:.4f}, \"tree_build_seconds\": {:.4f}, \"tree_bytes\": {}, \"bytes_per_vpl\": {:.1f}, "
+      "\"mean_cut\": {:.2f}, \"max_cut\": {}, \"shadow_rays\": {}, \"render_seconds\": {:.4f}, "
+      "\"total_seconds\": {:.4f}, \"peak_rss_bytes\": {}}}",
+      name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.indirectVpls, b1, t.clamp,
+      t.vplSeconds, t.buildSeconds, t.treeBytes, vpls > 0 ? double(t.treeBytes) / double(vpls) : 0.0, t.meanCut,
+      t.maxCut, t.shadowRays, t.renderSeconds, res.seconds, peakRssBytes());
 }
 
 // out/x.exr + cutsize -> out/x_cutsize.exr
@@ -65,87 +60,121 @@ std::string aovOutput(const std::string& main, const std::string& aov) {
   return (p.parent_path() / (p.stem().string() + "_" + aov + ext)).string();
 }
 
+// The --log CSV: one row per iteration, flushed as it goes so a crash keeps what was done.
+class IterationLog {
+ public:
+  IterationLog(const std::string& path, bool withReference) : m_path(path) {
+    if (path.empty()) return;
+    fs::path parent = fs::path(path).parent_path();
+    if (!parent.empty()) fs::create_directories(parent);
+    m_file = std::fopen(path.c_str(), "w");
+    if (!m_file) throw fileError(path, std::string("cannot write: ") + std::strerror(errno));
+    std::fprintf(m_file, "iteration,seconds,clamp,vpls,mean_cut%s\n", withReference ? ",rms,relmse" : "");
+  }
+  ~IterationLog() {
+    if (m_file) std::fclose(m_file);
+  }
+  void row(int iteration, double seconds, float clamp, size_t vpls, double meanCut, const ImageComparison* cmp) {
+    if (!m_file) return;
+    std::fprintf(m_file, "%d,%.4f,%.6g,%zu,%.2f", iteration, seconds, clamp, vpls, meanCut);
+    if (cmp) std::fprintf(m_file, ",%.8g,%.8g", cmp->rms, cmp->relmse);
+    std::fprintf(m_file, "\n");
+    std::fflush(m_file);
+  }
+
+ private:
+  std::string m_path;
+  std::FILE* m_file = nullptr;
+};
+
 }  // namespace
 
 int runRender(const RenderOptions& opt, LoadedScene& loaded) {
   Scene& scene = loaded.scene;
-  if (opt.width > 0 || opt.height > 0) {
-    int w = opt.width > 0 ? opt.width : scene.camera.width;
-    int h = opt.height > 0 ? opt.height : scene.camera.height;
-    checkResolution(opt.scene, w, h);
-    scene.camera.width = w;
-    scene.camera.height = h;
-  }
+  applyResolution(opt, scene);
   std::vector<std::string> outputs = opt.outputs;
   if (outputs.empty()) {
     std::string stem = fs::path(opt.scene).stem().string();
     outputs = {"out/" + stem + ".exr", "out/" + stem + ".png"};
   }
   for (const std::string& o : outputs) prepareOutput(o);
+  if (!opt.aov.empty() && opt.integrator == "path")
+    throw Error("--aov " + opt.aov + " needs --integrator lightcuts or vpl");
+  Image reference;
+  if (!opt.reference.empty()) {
+    reference = readImage(opt.reference);
+    if (reference.width != scene.camera.width || reference.height != scene.camera.height)
+      throw fileError(opt.reference, fmt::format("reference is {}x{}, the render {}x{}", reference.width,
+                                                 reference.height, scene.camera.width, scene.camera.height));
+  }
 
   std::unique_ptr<tbb::global_control> threads;
   if (opt.threads > 0)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(opt.threads));
+  int threadCount = opt.threads > 0 ? opt.threads : tbb::info::default_concurrency();
 
   Tracer tracer(scene);
-  std::unique_ptr<PassRenderer> renderer;
-  LightcutsRenderer* lightcuts = nullptr;
-  if (opt.integrator == "path") {
-    PathSettings ps;
-    ps.maxDepth = opt.maxDepth;
-    renderer = std::make_unique<PathRenderer>(scene, tracer, ps, opt.spp, opt.seed);
-  } else if (opt.integrator == "lightcuts" || opt.integrator == "vpl") {
-    LightcutsSettings ls;
-    ls.vpls = opt.vpls;
-    ls.errorRatio = opt.error;
-    ls.maxCut = opt.maxCut;
-    ls.clamp = opt.clamp;
-    ls.bruteForce = opt.integrator == "vpl";
-    ls.spp = opt.spp;
-    ls.seed = opt.seed;
-    ls.cutSizeAov = opt.aov == "cutsize";
-    auto lc = std::make_unique<LightcutsRenderer>(scene, tracer, ls);
-    lightcuts = lc.get();
-    renderer = std::move(lc);
-  } else {
-    throw Error("unknown integrator '" + opt.integrator + "' (available: path, lightcuts, vpl)");
-  }
-  if (!opt.aov.empty() && !lightcuts) throw Error("--aov " + opt.aov + " needs --integrator lightcuts or vpl");
+  RendererSetup setup = makeRenderer(opt, scene, tracer, threadCount);
+  PassRenderer& renderer = *setup.renderer;
+  LightcutsRenderer* lightcuts = setup.lightcuts;
 
   StopCondition stop;
   stop.seconds = opt.time;
   stop.passes = opt.iterations > 0 ? opt.iterations : (opt.time > 0 ? 0 : 16);
   Film film(scene.camera.width, scene.camera.height);
-  Film cutFilm(scene.camera.width, scene.camera.height);
+  std::unique_ptr<Film> cutFilm;
+  if (!opt.aov.empty()) cutFilm = std::make_unique<Film>(scene.camera.width, scene.camera.height);
+  std::string aovPath = opt.aov.empty() ? std::string() : aovOutput(outputs.front(), opt.aov);
   ProgressReporter progress(opt.quiet);
+  IterationLog log(opt.log, !reference.pixels.empty());
   IterationStats total;
-  ProgressiveResult res = renderProgressive(*renderer, film, stop, [&](const PassEvent& ev, const Film&) {
+  auto writeAll = [&]() {
+    Image img = film.average();
+    for (const std::string& o : outputs) writeImage(o, img, opt.exposure);
+    if (cutFilm) writeImage(aovPath, cutFilm->average());
+  };
+  auto lastWrite = std::chrono::steady_clock::now();
+  ProgressiveResult res = renderProgressive(renderer, film, stop, [&](const PassEvent& ev, const Film& f) {
+    IterationStats it;
     if (lightcuts) {
-      accumulate(total, lightcuts->lastStats(), ev.pass);
-      if (!opt.aov.empty()) cutFilm.addPass(lightcuts->cutSizeImage());
+      it = lightcuts->lastStats();
+      accumulate(total, it, ev.pass);
+      if (cutFilm) cutFilm->addPass(lightcuts->cutSizeImage());
+    }
+    if (!opt.log.empty()) {
+      ImageComparison cmp;
+      if (!reference.pixels.empty()) cmp = compareImages(f.average(), reference);
+      size_t vpls = it.vplsByKind[0] + it.vplsByKind[1] + it.vplsByKind[2];
+      log.row(ev.pass, ev.elapsed, it.clamp, vpls, it.meanCut, reference.pixels.empty() ? nullptr : &cmp);
+    }
+    // Rewrite the outputs as the image converges: every K passes, or about every 10 s.
+    bool due = opt.writeEvery > 0 ? ev.pass % opt.writeEvery == 0
+                                  : std::chrono::steady_clock::now() - lastWrite > std::chrono::seconds(10);
+    if (due && !(ev.totalPasses > 0 && ev.pass == ev.totalPasses)) {
+      writeAll();
+      lastWrite = std::chrono::steady_clock::now();
     }
     progress.update(ev);
   });
   progress.finish();
+  writeAll();
+  if (cutFilm) outputs.push_back(aovPath);
 
-  Image img = film.average();
-  for (const std::string& o : outputs) writeImage(o, img, opt.exposure);
-  if (!opt.aov.empty()) {
-    std::string aovPath = aovOutput(outputs.front(), opt.aov);
-    writeImage(aovPath, cutFilm.average());
-    outputs.push_back(aovPath);
-  }
   if (opt.stats) {
     if (lightcuts)
-      fmt::print("{}\n", statsJson(renderer->name(), total, res, lightcuts->clamp()));
+      fmt::print("{}\n", statsJson(renderer.name(), total, res, lightcuts->clamp()));
     else
-      fmt::print("{{\"integrator\": \"{}\", \"passes\": {}, \"render_seconds\": {:.4f}, \"rays\": {}}}\n",
-                 renderer->name(), res.passes, res.seconds, res.rays);
+      fmt::print("{{\"integrator\": \"{}\", \"passes\": {}, \"render_seconds\": {:.4f}, \"rays\": {}, "
+                 "\"peak_rss_bytes\": {}}}\n",
+                 renderer.name(), res.passes, res.seconds, res.rays, peakRssBytes());
+    std::fflush(stdout);
   }
   if (!opt.quiet) {
-    fmt::print(stderr, "{}: {} passes x {} spp in {:.2f}s, {:.2f} Mrays/s; wrote", renderer->name(), res.passes, opt.spp,
-               res.seconds, res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0);
+    fmt::print(stderr, "{}: {} {} x {} spp in {:.2f}s, {:.2f} Mrays/s; wrote", renderer.name(), res.passes,
+               lightcuts ? "iterations" : "passes", opt.spp, res.seconds,
+               res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0);
     for (const std::string& o : outputs) fmt::print(stderr, " {}", o);
+    if (!opt.log.empty()) fmt::print(stderr, "; log {}", opt.log);
     fmt::print(stderr, "\n");
   }
   return 0;

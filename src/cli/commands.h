@@ -25,15 +25,33 @@ struct RenderOptions {
   bool quiet = false;
   // Lightcuts and brute-force VPL integrators.
   size_t vpls = 100000;
+  bool vplsGiven = false;  // --vpls was set (on the command line or in the scene)
   float error = 0.02f;
   int maxCut = 1000;
   float clamp = 0.f;  // 0: scene-scale default
   bool stats = false;
   std::string aov;  // "cutsize"
+  // Progressive lightcuts.
+  float alpha = 2.f / 3.f;
+  std::string memoryBudget;  // e.g. "1.5G"; empty: none
+  int writeEvery = 0;        // rewrite outputs every K passes; 0: about every 10 s
+  std::string log;           // CSV, one row per iteration
+  std::string reference;     // image for the log's RMS / relMSE
+};
+
+struct ConvergeOptions {
+  RenderOptions render;  // integrator settings shared by every configuration
+  std::string reference;
+  std::vector<float> alphas = {0.f, 1.f / 3.f, 2.f / 3.f, 1.f, 1.5f};
+  double time = 60.0;  // seconds per configuration
+  bool withPath = false;
+  std::string csv = "out/converge.csv";
+  std::string plot;  // default: the CSV's name with .png
 };
 
 // The scene is loaded by the caller, which first applies its "render" defaults to opt.
 int runRender(const RenderOptions& opt, LoadedScene& loaded);
+int runConverge(const ConvergeOptions& opt, LoadedScene& loaded);
 int runInfo(const std::string& scene);
 int runCompare(const std::string& a, const std::string& b, const std::string& diff);
 

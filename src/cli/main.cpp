@@ -3,6 +3,10 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+#include <sstream>
 
 #include "cli/commands.h"
 #include "core/error.h"
@@ -10,14 +14,44 @@
 
 namespace {
 
-// The scene's "render" block gives defaults for options not given on the command line;
-// its keys are the long option names.
-void applySceneDefaults(CLI::App& app, const nlohmann::json& defaults, const std::string& scenePath) {
+using plc::cli::RenderOptions;
+
+// Options shared by render, reference and converge.
+void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts) {
+  app->add_option("scene", ro.scene, "Scene file (.json)")->required();
+  app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration")->check(CLI::Range(1, 1 << 20));
+  app->add_option("--seed", ro.seed, "Random seed");
+  app->add_option("--threads", ro.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  app->add_option("--width", ro.width, "Image width (overrides the camera)")->check(CLI::Range(1, 16384));
+  app->add_option("--height", ro.height, "Image height (overrides the camera)")->check(CLI::Range(1, 16384));
+  app->add_option("--max-depth", ro.maxDepth, "Path tracer: maximum bounces (-1 = unlimited, Russian roulette)")
+      ->check(CLI::Range(-1, 1 << 20));
+  app->add_flag("-q,--quiet", ro.quiet, "No progress output");
+  if (!lightcuts) return;
+  app->add_option("--vpls", ro.vpls, "VPLs per iteration, direct lights included (default 100000)")
+      ->check(CLI::Range(1, 1 << 30))
+      ->each([&ro](const std::string&) { ro.vplsGiven = true; });
+  app->add_option("--error", ro.error, "Lightcut error ratio")->check(CLI::Range(0.0, 1.0));
+  app->add_option("--max-cut", ro.maxCut, "Largest cut size")->check(CLI::Range(1, 1 << 20));
+  app->add_option("--clamp", ro.clamp,
+                  "First iteration's bound b1 on the VPL geometry term (0: 1/(0.05 D)^2, D the visible scene size)")
+      ->check(CLI::Range(0.0, 1e30));
+  app->add_option("--alpha", ro.alpha, "Clamp relaxation b_i = b1 * i^alpha (0: none)")->check(CLI::Range(0.0, 10.0));
+  app->add_option("--memory-budget", ro.memoryBudget,
+                  "Memory for one iteration's VPLs, trees and buffers, e.g. 1.5G: sets the VPL count");
+}
+
+// The scene's "render" block gives defaults for options not given on the command line; its
+// keys are the long option names of `plc render`. Keys that this subcommand does not take
+// are ignored; keys that `plc render` does not know are errors.
+void applySceneDefaults(CLI::App& app, const CLI::App& render, const nlohmann::json& defaults,
+                        const std::string& scenePath) {
   for (auto it = defaults.begin(); it != defaults.end(); ++it) {
     const std::string& key = it.key();
-    CLI::Option* opt = key == "scene" || key == "help" ? nullptr : app.get_option_no_throw("--" + key);
-    if (!opt) throw plc::fileError(scenePath, "render: unknown key '" + key + "'");
-    if (opt->count() > 0) continue;  // the command line wins
+    bool known = key != "scene" && key != "help" && render.get_option_no_throw("--" + key) != nullptr;
+    if (!known) throw plc::fileError(scenePath, "render: unknown key '" + key + "'");
+    CLI::Option* opt = app.get_option_no_throw("--" + key);
+    if (!opt || opt->count() > 0) continue;  // not for this command, or the command line wins
     const nlohmann::json& v = it.value();
     std::string s = v.is_string() ? v.get<std::string>() : v.dump();
     try {
@@ -29,9 +63,32 @@ void applySceneDefaults(CLI::App& app, const nlohmann::json& defaults, const std
   }
 }
 
+std::vector<float> parseAlphas(const std::string& text) {
+  std::vector<float> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t pos = 0;
+      float a = std::stof(item, &pos);
+      if (pos != item.size() || !(a >= 0.f && a <= 10.f)) throw std::invalid_argument(item);
+      out.push_back(a);
+    } catch (const std::exception&) {
+      throw plc::Error("--alphas: '" + item + "' is not a number between 0 and 10");
+    }
+  }
+  if (out.empty()) throw plc::Error("--alphas: give at least one value, e.g. 0,0.333,0.667,1,1.5");
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Large blocks (VPL sets, trees, images) always come from mmap and go back on free: glibc's
+  // adaptive threshold would otherwise move them into arenas that fragment over iterations.
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+#endif
   CLI::App app{"plc: a progressive Lightcuts renderer"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "plc 0.1");
@@ -39,32 +96,41 @@ int main(int argc, char** argv) {
     return std::string("plc: error: ") + e.what() + " (see plc --help)\n";
   });
 
-  plc::cli::RenderOptions ro;
+  RenderOptions ro;
   CLI::App* render = app.add_subcommand("render", "Render a scene");
-  render->add_option("scene", ro.scene, "Scene file (.json)")->required();
+  addRenderOptions(render, ro, true);
   render->add_option("-o,--output", ro.outputs, "Output image(s): .exr, .pfm or .png (repeatable)");
-  render->add_option("--integrator", ro.integrator, "Integrator: path, lightcuts or vpl (brute force)")
+  render->add_option("--integrator", ro.integrator, "path, lightcuts (progressive) or vpl (brute force)")
       ->check(CLI::IsMember({"path", "lightcuts", "vpl"}));
-  render->add_option("--spp", ro.spp, "Samples per pixel per pass")->check(CLI::Range(1, 1 << 20));
-  render->add_option("--iterations", ro.iterations, "Number of passes (default 16 without --time)")
+  render->add_option("--iterations", ro.iterations, "Passes / iterations (default 16 without --time)")
       ->check(CLI::Range(1, 1 << 30));
-  render->add_option("--time", ro.time, "Stop after this many seconds, keeping whole passes")
-      ->check(CLI::Range(0.0, 1e9));
-  render->add_option("--seed", ro.seed, "Random seed");
-  render->add_option("--threads", ro.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
-  render->add_option("--width", ro.width, "Image width (overrides the camera)")->check(CLI::Range(1, 16384));
-  render->add_option("--height", ro.height, "Image height (overrides the camera)")->check(CLI::Range(1, 16384));
-  render->add_option("--max-depth", ro.maxDepth, "Maximum bounces (-1 = unlimited, Russian roulette)")
-      ->check(CLI::Range(-1, 1 << 20));
+  render->add_option("--time", ro.time, "Stop after this many seconds, keeping whole passes")->check(CLI::Range(0.0, 1e9));
   render->add_option("--exposure", ro.exposure, "PNG exposure in stops")->check(CLI::Range(-100.0, 100.0));
-  render->add_flag("-q,--quiet", ro.quiet, "No progress output");
-  render->add_option("--vpls", ro.vpls, "VPLs per iteration, direct lights included")->check(CLI::Range(1, 1 << 30));
-  render->add_option("--error", ro.error, "Lightcut error ratio")->check(CLI::Range(0.0, 1.0));
-  render->add_option("--max-cut", ro.maxCut, "Largest cut size")->check(CLI::Range(1, 1 << 20));
-  render->add_option("--clamp", ro.clamp, "Bound on the VPL geometry term (0: 1/(0.05 D)^2, D the visible scene size)")
-      ->check(CLI::Range(0.0, 1e30));
+  render->add_option("--write-every", ro.writeEvery, "Rewrite the outputs every K iterations (0: about every 10 s)")
+      ->check(CLI::Range(0, 1 << 30));
+  render->add_option("--log", ro.log, "CSV log, one row per iteration");
+  render->add_option("--reference", ro.reference, "Reference image (.exr/.pfm): the log gets RMS and relMSE");
   render->add_flag("--stats", ro.stats, "Print a JSON line of statistics on stdout");
   render->add_option("--aov", ro.aov, "Also write an AOV image: cutsize")->check(CLI::IsMember({"cutsize"}));
+
+  RenderOptions refo;
+  refo.spp = 4;
+  refo.time = 600;
+  CLI::App* reference = app.add_subcommand("reference", "Long path-traced render, the reference for converge");
+  addRenderOptions(reference, refo, false);
+  reference->add_option("-o,--output", refo.outputs, "Output image(s)")->required();
+  reference->add_option("--time", refo.time, "Seconds to render (default 600)")->check(CLI::Range(0.0, 1e9));
+
+  plc::cli::ConvergeOptions co;
+  std::string alphas = "0,0.333,0.667,1,1.5";
+  CLI::App* converge = app.add_subcommand("converge", "RMS against a reference over time, per alpha");
+  addRenderOptions(converge, co.render, true);
+  converge->add_option("--reference", co.reference, "Reference image (.exr/.pfm)")->required();
+  converge->add_option("--alphas", alphas, "Clamp relaxation exponents, comma-separated");
+  converge->add_option("--time", co.time, "Seconds per configuration")->check(CLI::Range(0.001, 1e9));
+  converge->add_flag("--with-path", co.withPath, "Also run the path tracer for the same time");
+  converge->add_option("-o,--output", co.csv, "CSV output (default out/converge.csv)");
+  converge->add_option("--plot", co.plot, "PNG plot (default: the CSV's name with .png)");
 
   std::string infoScene;
   CLI::App* info = app.add_subcommand("info", "Print scene statistics");
@@ -83,10 +149,20 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    if (*render) {
-      plc::LoadedScene loaded = plc::loadScene(ro.scene);
-      applySceneDefaults(*render, loaded.renderDefaults, ro.scene);
-      return plc::cli::runRender(ro, loaded);
+    if (*render || *reference) {
+      CLI::App* sub = *render ? render : reference;
+      RenderOptions& o = *render ? ro : refo;
+      if (*reference) o.integrator = "path";
+      plc::LoadedScene loaded = plc::loadScene(o.scene);
+      applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
+      if (*reference) o.integrator = "path";  // whatever the scene's render block says
+      return plc::cli::runRender(o, loaded);
+    }
+    if (*converge) {
+      co.alphas = parseAlphas(alphas);
+      plc::LoadedScene loaded = plc::loadScene(co.render.scene);
+      applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
+      return plc::cli::runConverge(co, loaded);
     }
     if (*info) return plc::cli::runInfo(infoScene);
     if (*compare) return plc::cli::runCompare(cmpA, cmpB, cmpDiff);

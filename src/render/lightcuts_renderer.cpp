@@ -50,15 +50,24 @@ float defaultClamp(const Scene& scene, const Tracer& tracer) {
   return 1.f / sqr(0.05f * d);
 }
 
+size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads) {
+  size_t pixels = size_t(width) * size_t(height);
+  size_t perPixel = 3 * sizeof(double) + 3 * sizeof(float);  // film sum + pass image
+  if (cutSizeAov) perPixel *= 2;
+  return pixels * perPixel + size_t(threads) * size_t(maxCut + 8) * sizeof(CutEntry);
+}
+
 LightcutsRenderer::LightcutsRenderer(const Scene& scene, const Tracer& tracer, LightcutsSettings settings)
     : m_scene(scene), m_tracer(tracer), m_settings(settings) {
-  m_clamp = settings.clamp > 0.f ? settings.clamp : defaultClamp(scene, tracer);
+  m_schedule.b1 = settings.clamp > 0.f ? settings.clamp : defaultClamp(scene, tracer);
+  m_schedule.alpha = settings.alpha;
 }
 
 PassResult LightcutsRenderer::renderPass(int index) {
   auto t0 = std::chrono::steady_clock::now();
   IterationStats st;
-  st.clamp = m_clamp;
+  const float clamp = m_schedule.bound(index + 1);
+  st.clamp = clamp;
   VplSettings vs;
   vs.count = m_settings.vpls;
   vs.seed = m_settings.seed;
@@ -88,7 +97,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   CutSettings cs;
   cs.errorRatio = m_settings.errorRatio;
   cs.maxCut = m_settings.maxCut;
-  cs.clamp = m_clamp;
+  cs.clamp = clamp;
   cs.freshRepresentatives = m_settings.freshRepresentatives;
   int capacity = m_settings.maxCut + kLightKinds + 2;
   tbb::enumerable_thread_specific<std::vector<CutEntry>> heaps([capacity] { return std::vector<CutEntry>(size_t(capacity)); });
@@ -120,7 +129,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       sp.ng = facingNormal(surf.ng, sp.wo);
       sp.bsdf = surfaceBsdf(m_scene, surf, hit, sp.wo);
       if (sp.bsdf.isZero()) continue;
-      CutResult r = m_settings.bruteForce ? bruteForceVpls(views, kLightKinds, sp, m_clamp, visible)
+      CutResult r = m_settings.bruteForce ? bruteForceVpls(views, kLightKinds, sp, clamp, visible)
                                           : lightcut(views, kLightKinds, sp, cs, ws, rng, visible);
       if (isFinite(r.radiance)) sum += r.radiance;
       localCut += uint64_t(r.cutSize);

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "accel/tracer.h"
+#include "lightcuts/clamp_schedule.h"
 #include "lightcuts/lightcut.h"
 #include "render/pass_renderer.h"
 #include "scene/scene.h"
@@ -15,7 +16,8 @@ struct LightcutsSettings {
   size_t vpls = 100000;
   float errorRatio = 0.02f;
   int maxCut = 1000;
-  float clamp = 0.f;  // bound b on the geometry term; 0: defaultClamp(scene)
+  float clamp = 0.f;  // b_1, the first iteration's bound on the geometry term; 0: defaultClamp(scene)
+  float alpha = 2.f / 3.f;  // clamping relaxation b_i = b_1 i^alpha (0: none)
   bool bruteForce = false;
   int spp = 1;
   uint64_t seed = 0;
@@ -44,6 +46,13 @@ struct IterationStats {
 // the visible scene (for a receiver and light facing each other).
 float defaultClamp(const Scene& scene, const Tracer& tracer);
 
+// Peak bytes one VPL takes during an iteration (generation, then the tree: 36-byte VPL plus
+// 56-byte node), with a margin for the generator's overshoot of its target count.
+constexpr double kPeakBytesPerVpl = 1.1 * (36.0 + 56.0);
+
+// Bytes of the per-iteration and film buffers of a width x height render.
+size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads);
+
 class LightcutsRenderer : public PassRenderer {
  public:
   LightcutsRenderer(const Scene& scene, const Tracer& tracer, LightcutsSettings settings);
@@ -53,13 +62,15 @@ class LightcutsRenderer : public PassRenderer {
   const IterationStats& lastStats() const { return m_last; }
   // Per-pixel mean cut size of the last pass (with cutSizeAov).
   const Image& cutSizeImage() const { return m_cutSize; }
-  float clamp() const { return m_clamp; }
+  // b_1 and the schedule in use.
+  float clamp() const { return m_schedule.b1; }
+  const ClampSchedule& schedule() const { return m_schedule; }
 
  private:
   const Scene& m_scene;
   const Tracer& m_tracer;
   LightcutsSettings m_settings;
-  float m_clamp;
+  ClampSchedule m_schedule;
   IterationStats m_last;
   Image m_cutSize;
 };

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace plc {
 
@@ -9,7 +12,8 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
                                     const std::function<void(const PassEvent&, const Film&)>& onPass) {
   using Clock = std::chrono::steady_clock;
   auto start = Clock::now();
-  auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  double paused = 0.0;  // time spent in onPass (writing images, logging) is not render time
+  auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count() - paused; };
   ProgressiveResult res;
   double longestPass = 0.0;
   for (int pass = 0;; ++pass) {
@@ -20,6 +24,12 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
     PassResult r = renderer.renderPass(pass);
     longestPass = std::max(longestPass, seconds() - t0);
     film.addPass(r.image);
+    r = PassResult{};
+#if defined(__GLIBC__)
+    // An iteration frees its VPLs and trees whole; hand the pages back so that worker-thread
+    // arenas do not keep growing the process from one iteration to the next.
+    malloc_trim(0);
+#endif
     res.passes = pass + 1;
     res.rays += r.rays;
     res.seconds = seconds();
@@ -34,7 +44,9 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
       if (stop.passes > 0 && stop.seconds > 0) ev.eta = std::min(perPass * (stop.passes - res.passes), std::max(0.0, stop.seconds - res.seconds));
       ev.mraysPerSecond = res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0;
       ev.rays = res.rays;
+      auto t1 = Clock::now();
       onPass(ev, film);
+      paused += std::chrono::duration<double>(Clock::now() - t1).count();
     }
   }
   return res;

@@ -28,7 +28,8 @@ struct ProgressiveResult {
   uint64_t rays = 0;
 };
 
-// onPass runs after every pass with the film as it stands.
+// onPass runs after every pass with the film as it stands; its own time is not counted
+// as render time (elapsed, --time).
 ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const StopCondition& stop,
                                     const std::function<void(const PassEvent&, const Film&)>& onPass = {});
 

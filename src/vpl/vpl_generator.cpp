@@ -165,9 +165,18 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
     }
     indirect[ci] = out.indirect;
   });
+  // Reserve first: growing by doubling would briefly hold up to twice the set.
+  size_t no = set.of(LightKind::Oriented).size(), nd = set.of(LightKind::Directional).size();
+  for (size_t ci = 0; ci < chunks; ++ci) {
+    no += oriented[ci].size();
+    nd += directional[ci].size();
+  }
+  set.of(LightKind::Oriented).reserve(no);
+  set.of(LightKind::Directional).reserve(nd);
   for (size_t ci = 0; ci < chunks; ++ci) {
     auto& o = set.of(LightKind::Oriented);
     o.insert(o.end(), oriented[ci].begin(), oriented[ci].end());
+    std::vector<Vpl>().swap(oriented[ci]);
     auto& d = set.of(LightKind::Directional);
     d.insert(d.end(), directional[ci].begin(), directional[ci].end());
     set.indirect += indirect[ci];

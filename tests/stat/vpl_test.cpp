@@ -32,6 +32,7 @@ double furnaceMean(const Scene& s, float clamp, int passes, size_t vpls, bool br
   ls.vpls = vpls;
   ls.clamp = clamp;
   ls.bruteForce = brute;
+  ls.alpha = 0.f;  // a fixed clamp: these tests measure one bound
   ls.seed = 3;
   LightcutsRenderer r(s, tracer, ls);
   Film film(s.camera.width, s.camera.height);
