@@ -1,15 +1,21 @@
 # plc: the two commands a user types are `make render` and `make test`.
 BUILD ?= build
 JOBS ?= $(shell nproc)
-SCENE ?= scenes/cornell-box/cornell-box.json
-RENDER_ARGS ?=
+SCENE ?= scenes/blinds/blinds.json
+RENDER_TIME ?= 60
+RENDER_ARGS ?= --time $(RENDER_TIME) --log out/$(basename $(notdir $(SCENE))).csv
+REF_TIME ?= 3600
+CONVERGE_TIME ?= 120
 
-.PHONY: all deps configure build render test test-slow bench clean
+.PHONY: all deps plot-deps configure build render test test-slow test-asan bench experiment clean
 
 all: build
 
 deps:
 	@bash scripts/deps.sh
+
+plot-deps:
+	@bash scripts/deps.sh --plot
 
 configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > /dev/null
@@ -17,6 +23,7 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# Progressive lightcuts on the default scene for about a minute: out/<scene>.exr, .png, .csv.
 render: build
 	@mkdir -p out
 	$(BUILD)/plc render $(SCENE) $(RENDER_ARGS)
@@ -27,8 +34,25 @@ test: build
 test-slow: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L slow
 
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build tree.
+test-asan: deps
+	@cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLC_SANITIZE=ON -DPLC_CUDA_CHECK=OFF \
+	    -DPLC_BUILD_BENCH=OFF > /dev/null
+	@cmake --build $(BUILD)-asan -j $(JOBS)
+	@cd $(BUILD)-asan && ctest --output-on-failure -j $(JOBS)
+
 bench: build
 	@$(BUILD)/bench/plc_bench
+	@$(BUILD)/bench/plc_e2e path
+	@$(BUILD)/bench/plc_e2e lightcuts scenes/cornell-box/cornell-box.json 16 10000 100000
+
+# The convergence experiment (the paper's Figure 1, right) on the default scene: a long
+# path-traced reference (kept once made), then RMS over time per alpha and for path tracing.
+experiment: build plot-deps
+	@mkdir -p out
+	@test -f out/blinds-ref.exr || $(BUILD)/plc reference scenes/blinds/blinds.json --time $(REF_TIME) -o out/blinds-ref.exr
+	$(BUILD)/plc converge scenes/blinds/blinds.json --reference out/blinds-ref.exr --time $(CONVERGE_TIME) \
+	    --with-path -o out/converge.csv
 
 clean:
 	rm -rf $(BUILD)

@@ -4,6 +4,8 @@ set -euo pipefail
 PKGS=(cmake g++ make pkg-config libembree-dev libtbb-dev libopenexr-dev libstb-dev
       libtinyobjloader-dev nlohmann-json3-dev libcli11-dev libfmt-dev
       libgtest-dev libbenchmark-dev)
+# --plot: also what tools/plot_convergence.py needs (Debian's matplotlib for /usr/bin/python3).
+if [ "${1:-}" = "--plot" ]; then PKGS+=(python3 python3-matplotlib); fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -357,7 +357,10 @@ def write(out, m, sun, total, counts, study, bare, seen):
         f.write('{\n  "camera": %s,\n  "meshes": [%s],\n  "lights": [\n    %s,\n    %s\n  ],\n  "render": %s\n}\n' % (
             d(CAM), d({"obj": "blinds.obj"}),
             d({"type": "directional", "direction": sun, "irradiance": SUN_E}),
-            d({"type": "environment", "radiance": SKY_L}), d({"spp": 1})))
+            d({"type": "environment", "radiance": SKY_L}),
+            # Progressive lightcuts by default, in cheap iterations (20k VPLs, cuts of at most 100
+            # clusters: about 4 s each at 512x512 on 2 cores), so a minute averages a dozen.
+            d({"integrator": "lightcuts", "vpls": 20000, "max-cut": 100, "spp": 1})))
     fr, pts = study
     box = lambda ps: "x %.2f..%.2f m, y %.2f..%.2f m" % (min(p[0] for p in ps), max(p[0] for p in ps),
                                                          min(p[1] for p in ps), max(p[1] for p in ps))
