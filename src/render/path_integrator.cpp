@@ -23,7 +23,7 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
     case LightRef::Area: {
       size_t tri = size_t(light.index);
       Vec2f b = sampleTriangleBarycentrics(u1, u2);
-      Vec3f y = scene.vertex(tri, 0) * (1.f - b.x - b.y) + scene.vertex(tri, 1) * b.x + scene.vertex(tri, 2) * b.y;
+      Vec3f y = scene.pointAt(tri, b.x, b.y);
       Vec3f ny = scene.geometricNormal(tri);
       Vec3f d = y - sp.p;
       float dist2 = lengthSquared(d);

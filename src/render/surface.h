@@ -19,7 +19,7 @@ inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& 
   size_t t = hit.prim;
   Vec3f v0 = scene.vertex(t, 0), v1 = scene.vertex(t, 1), v2 = scene.vertex(t, 2);
   float b0 = 1.f - hit.b1 - hit.b2;
-  sp.p = v0 * b0 + v1 * hit.b1 + v2 * hit.b2;
+  sp.p = scene.pointAt(t, hit.b1, hit.b2);
   sp.ng = normalize(cross(v1 - v0, v2 - v0));
   sp.ns = sp.ng;
   const Vec3f* cn = &scene.cornerNormals[3 * t];

@@ -35,6 +35,21 @@ bool parseFloatToken(const std::string& s, float& v) {
   return end != s.c_str() && *end == '\0' && errno != ERANGE && std::isfinite(v);
 }
 
+// Calls fn(lineNo, tokens, line) for every line with a statement (not blank, not a comment).
+template <typename Fn>
+void forEachStatement(const std::string& text, Fn fn) {
+  std::istringstream in(text);
+  std::string line;
+  int lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> toks = splitWs(line);
+    if (toks.empty() || toks[0][0] == '#') continue;
+    fn(lineNo, toks, line);
+  }
+}
+
 std::string readTextFile(const std::string& path) {
   if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
@@ -53,15 +68,8 @@ struct ObjRefs {
 ObjRefs validateObj(const std::string& path, const std::string& text) {
   ObjRefs refs;
   std::vector<std::string>& mtllibs = refs.mtllibs;
-  std::istringstream in(text);
-  std::string line;
-  int lineNo = 0;
   size_t faces = 0;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    auto toks = splitWs(line);
-    if (toks.empty() || toks[0][0] == '#') continue;
+  forEachStatement(text, [&](int lineNo, const std::vector<std::string>& toks, const std::string& line) {
     const std::string& k = toks[0];
     auto where = [&](const std::string& what) { return fileError(path, "line " + std::to_string(lineNo) + ": " + what); };
     if (k == "v" || k == "vn" || k == "vt") {
@@ -108,7 +116,7 @@ ObjRefs validateObj(const std::string& path, const std::string& text) {
     } else {
       throw where("unknown statement '" + k + "'");
     }
-  }
+  });
   if (faces == 0) throw fileError(path, "no faces (an OBJ mesh needs at least one 'f' line)");
   return refs;
 }
@@ -137,14 +145,7 @@ std::map<std::string, MtlEntry> parseMtl(const std::string& path) {
   std::string text = readTextFile(path);
   std::map<std::string, MtlEntry> out;
   MtlEntry* cur = nullptr;
-  std::istringstream in(text);
-  std::string line;
-  int lineNo = 0;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    auto toks = splitWs(line);
-    if (toks.empty() || toks[0][0] == '#') continue;
+  forEachStatement(text, [&](int lineNo, const std::vector<std::string>& toks, const std::string&) {
     const std::string& k = toks[0];
     auto where = [&](const std::string& what) { return fileError(path, "line " + std::to_string(lineNo) + ": " + what); };
     auto numbers = [&](size_t minCount, size_t maxCount) {
@@ -190,7 +191,7 @@ std::map<std::string, MtlEntry> parseMtl(const std::string& path) {
     } else {
       throw where("unknown material key '" + k + "'");
     }
-  }
+  });
   for (auto& [name, e] : out) {
     if (e.material.ns > 1e6f) throw fileError(path, "material '" + name + "': Ns is absurdly large");
     float maxAlbedo = maxComponent(e.material.kd + e.material.ks);

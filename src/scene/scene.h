@@ -70,6 +70,10 @@ struct Scene {
   Vec3f vertex(size_t tri, int k) const { return positions[indices[3 * tri + k]]; }
   float triangleArea(size_t tri) const;
   Vec3f geometricNormal(size_t tri) const;  // normalize(cross(v1-v0, v2-v0)): the front side
+  // Point at barycentrics (b1, b2): (1-b1-b2) v0 + b1 v1 + b2 v2.
+  Vec3f pointAt(size_t tri, float b1, float b2) const {
+    return vertex(tri, 0) * (1.f - b1 - b2) + vertex(tri, 1) * b1 + vertex(tri, 2) * b2;
+  }
   const Material& material(size_t tri) const { return materials[triMaterial[tri]]; }
   // Radius of the bounding sphere, for the power of infinite lights.
   float sceneRadius() const { return 0.5f * bounds.diagonal(); }

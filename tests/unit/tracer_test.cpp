@@ -40,7 +40,7 @@ TEST(Tracer, SpawnedRaysDoNotSelfIntersect) {
   for (int i = 0; i < n; ++i) {
     size_t tri = rng.nextBounded(uint32_t(s.triangleCount()));
     Vec2f b = sampleTriangleBarycentrics(rng.next(), rng.next());
-    Vec3f p = s.vertex(tri, 0) * (1 - b.x - b.y) + s.vertex(tri, 1) * b.x + s.vertex(tri, 2) * b.y;
+    Vec3f p = s.pointAt(tri, b.x, b.y);
     Vec3f ng = s.geometricNormal(tri);
     Vec3f local = sampleCosineHemisphere(rng.next(), rng.next());
     Vec3f side = rng.next() < 0.5f ? ng : -ng;
