@@ -47,10 +47,10 @@ std::string statsJson(const std::string& name, const IterationStats& t, const Pr
       "\"vpls_directional\": {}, \"vpls_indirect\": {}, \"clamp_first\": {:.6g}, \"clamp_last\": {:.6g}, "
       "\"vpl_seconds\": {:.4f}, \"tree_build_seconds\": {:.4f}, \"tree_bytes\": {}, \"bytes_per_vpl\": {:.1f}, "
       "\"mean_cut\": {:.2f}, \"max_cut\": {}, \"shadow_rays\": {}, \"render_seconds\": {:.4f}, "
-      "\"total_seconds\": {:.4f}, \"peak_rss_bytes\": {}}}",
+      "\"total_seconds\": {:.4f}, \"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}",
       name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.indirectVpls, b1, t.clamp,
       t.vplSeconds, t.buildSeconds, t.treeBytes, vpls > 0 ? double(t.treeBytes) / double(vpls) : 0.0, t.meanCut,
-      t.maxCut, t.shadowRays, t.renderSeconds, res.seconds, peakRssBytes());
+      t.maxCut, t.shadowRays, t.renderSeconds, res.seconds, res.nonFinite, peakRssBytes());
 }
 
 // out/x.exr + cutsize -> out/x_cutsize.exr
@@ -165,8 +165,8 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded) {
       fmt::print("{}\n", statsJson(renderer.name(), total, res, lightcuts->clamp()));
     else
       fmt::print("{{\"integrator\": \"{}\", \"passes\": {}, \"render_seconds\": {:.4f}, \"rays\": {}, "
-                 "\"peak_rss_bytes\": {}}}\n",
-                 renderer.name(), res.passes, res.seconds, res.rays, peakRssBytes());
+                 "\"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}\n",
+                 renderer.name(), res.passes, res.seconds, res.rays, res.nonFinite, peakRssBytes());
     std::fflush(stdout);
   }
   if (!opt.quiet) {

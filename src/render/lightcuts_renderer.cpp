@@ -104,10 +104,10 @@ PassResult LightcutsRenderer::renderPass(int index) {
   std::atomic<uint64_t> cutSum{0}, shadowRays{0}, shaded{0};
   std::atomic<int> cutMax{0};
   auto visible = [this](const Ray& r) { return !m_tracer.occluded(r); };
-  out.rays = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
-    if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return uint64_t(0);
+  PixelCount count = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
+    if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return PixelCount{};
     CutWorkspace ws{heaps.local().data(), capacity};
-    uint64_t rays = 0, localCut = 0, localShadow = 0, localShaded = 0;
+    uint64_t rays = 0, localCut = 0, localShadow = 0, localShaded = 0, nonFinite = 0;
     int localMax = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
@@ -131,7 +131,10 @@ PassResult LightcutsRenderer::renderPass(int index) {
       if (sp.bsdf.isZero()) continue;
       CutResult r = m_settings.bruteForce ? bruteForceVpls(views, kLightKinds, sp, clamp, visible)
                                           : lightcut(views, kLightKinds, sp, cs, ws, rng, visible);
-      if (isFinite(r.radiance)) sum += r.radiance;
+      if (isFinite(r.radiance))
+        sum += r.radiance;
+      else
+        ++nonFinite;  // never enters the film
       localCut += uint64_t(r.cutSize);
       ++localShaded;
       localMax = std::max(localMax, r.cutSize);
@@ -145,8 +148,10 @@ PassResult LightcutsRenderer::renderPass(int index) {
     int prev = cutMax.load();
     while (localMax > prev && !cutMax.compare_exchange_weak(prev, localMax)) {
     }
-    return rays + localShadow;
+    return PixelCount{rays + localShadow, nonFinite};
   });
+  out.rays = count.rays;
+  out.nonFinite = count.nonFinite;
   st.renderSeconds = since(t2);
   st.shadowRays = shadowRays.load();
   st.maxCut = cutMax.load();

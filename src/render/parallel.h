@@ -9,17 +9,28 @@
 
 namespace plc {
 
-// body(x, y) returns the number of rays it traced; the total is returned.
+// What a pixel's work reports.
+struct PixelCount {
+  uint64_t rays = 0;
+  uint64_t nonFinite = 0;
+};
+
+// body(x, y) returns its PixelCount; the totals are returned.
 template <typename Body>
-uint64_t parallelForPixels(int width, int height, const Body& body) {
-  std::atomic<uint64_t> rays{0};
+PixelCount parallelForPixels(int width, int height, const Body& body) {
+  std::atomic<uint64_t> rays{0}, nonFinite{0};
   tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 16, 0, width, 16), [&](const tbb::blocked_range2d<int>& r) {
-    uint64_t local = 0;
+    PixelCount local;
     for (int y = r.rows().begin(); y < r.rows().end(); ++y)
-      for (int x = r.cols().begin(); x < r.cols().end(); ++x) local += body(x, y);
-    rays.fetch_add(local, std::memory_order_relaxed);
+      for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
+        PixelCount c = body(x, y);
+        local.rays += c.rays;
+        local.nonFinite += c.nonFinite;
+      }
+    rays.fetch_add(local.rays, std::memory_order_relaxed);
+    nonFinite.fetch_add(local.nonFinite, std::memory_order_relaxed);
   });
-  return rays.load();
+  return PixelCount{rays.load(), nonFinite.load()};
 }
 
 }  // namespace plc

@@ -10,6 +10,7 @@ namespace plc {
 struct PassResult {
   Image image;
   uint64_t rays = 0;
+  uint64_t nonFinite = 0;  // samples dropped because they were NaN or infinite
 };
 
 class PassRenderer {

@@ -8,8 +8,8 @@ PassResult PathRenderer::renderPass(int index) {
   const Camera& cam = m_scene.camera;
   PassResult out;
   out.image = Image(cam.width, cam.height);
-  out.rays = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
-    uint64_t rays = 0;
+  PixelCount count = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
+    uint64_t rays = 0, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
     for (int s = 0; s < m_spp; ++s) {
@@ -17,11 +17,17 @@ PassResult PathRenderer::renderPass(int index) {
       float px = float(x) + rng.next(), py = float(y) + rng.next();
       Ray ray{cam.eye, cam.direction(px, py), kInfinity};
       RGB L = pathRadiance(m_scene, m_tracer, m_settings, ray, rng, rays);
-      if (isFinite(L)) sum += L;
+      // A NaN or infinite sample never enters the film; it is counted instead.
+      if (isFinite(L))
+        sum += L;
+      else
+        ++nonFinite;
     }
     out.image.at(x, y) = sum / float(m_spp);
-    return rays;
+    return PixelCount{rays, nonFinite};
   });
+  out.rays = count.rays;
+  out.nonFinite = count.nonFinite;
   return out;
 }
 

@@ -32,6 +32,7 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
 #endif
     res.passes = pass + 1;
     res.rays += r.rays;
+    res.nonFinite += r.nonFinite;
     res.seconds = seconds();
     if (onPass) {
       PassEvent ev;

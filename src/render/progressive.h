@@ -26,6 +26,7 @@ struct ProgressiveResult {
   int passes = 0;
   double seconds = 0.0;
   uint64_t rays = 0;
+  uint64_t nonFinite = 0;  // NaN/infinite samples dropped
 };
 
 // onPass runs after every pass with the film as it stands; its own time is not counted
