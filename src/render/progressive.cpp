@@ -24,15 +24,15 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
     PassResult r = renderer.renderPass(pass);
     longestPass = std::max(longestPass, seconds() - t0);
     film.addPass(r.image);
+    res.passes = pass + 1;
+    res.rays += r.rays;
+    res.nonFinite += r.nonFinite;
     r = PassResult{};
 #if defined(__GLIBC__)
     // An iteration frees its VPLs and trees whole; hand the pages back so that worker-thread
     // arenas do not keep growing the process from one iteration to the next.
     malloc_trim(0);
 #endif
-    res.passes = pass + 1;
-    res.rays += r.rays;
-    res.nonFinite += r.nonFinite;
     res.seconds = seconds();
     if (onPass) {
       PassEvent ev;

@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "image/image_io.h"
+#include "image/metrics.h"
 #include "test_util.h"
 
 namespace plc {
@@ -49,6 +50,23 @@ TEST(Cli, ResolutionOverrideAndSceneRenderDefaults) {
   EXPECT_EQ(img.width, 20);
   EXPECT_EQ(img.height, 10);
   EXPECT_NE(r.err.find("x 16 spp"), std::string::npos) << r.err;
+}
+
+TEST(Cli, StatsReportRaysAndTheLightcutsIteration) {
+  TempDir dir;
+  auto p = runPlc("render " + kFurnace + " --iterations 2 --spp 1 --stats -q -o " + dir.file("p.exr"));
+  ASSERT_EQ(p.exitCode, 0) << p.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(p.out, m, std::regex("\"rays\": ([0-9]+)"))) << p.out;
+  EXPECT_GE(std::stoull(m[1]), 2u * 64 * 64);  // at least the camera rays
+  auto l = runPlc("render " + kFurnace + " --integrator lightcuts --vpls 3000 --iterations 2 --stats -q -o " +
+                  dir.file("l.exr") + " --aov cutsize");
+  ASSERT_EQ(l.exitCode, 0) << l.err;
+  for (const char* key : {"\"vpls_oriented\": [1-9]", "\"tree_build_seconds\": ", "\"mean_cut\": [1-9]",
+                          "\"shadow_rays\": [1-9]", "\"bytes_per_vpl\": 9", "\"nonfinite_samples\": 0"})
+    EXPECT_TRUE(std::regex_search(l.out, std::regex(key))) << key << " in " << l.out;
+  Image cut = readImage(dir.file("l_cutsize.exr"));
+  EXPECT_GT(imageMean(cut), 1.0);
 }
 
 TEST(Cli, InfoPrintsSceneStatistics) {
