@@ -15,8 +15,10 @@ option(PLC_SANITIZE "Build with ASan+UBSan" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(PLC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # Any UBSan finding fails the test that hit it (by default UBSan only prints).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  add_compile_definitions(PLC_SANITIZE=1)
 endif()
 
 find_package(embree 3 REQUIRED)

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/rng.h"
 #include "lightcuts/light_tree_builder.h"
@@ -87,7 +88,11 @@ struct Builder {
     if (e - b <= kMedianRange) return medianSplit(b, e, cb, leftBounds, rightBounds);
     const float* lo = cb.lo;
     float scale[kMaxAxes];
-    for (int a = 0; a < kMaxAxes; ++a) scale[a] = a < axes() && cb.hi[a] > lo[a] ? kBins / (cb.hi[a] - lo[a]) : 0.f;
+    for (int a = 0; a < kMaxAxes; ++a) {
+      // A denormal extent would make the scale infinite and the bin index NaN.
+      float sc = a < axes() && cb.hi[a] > lo[a] ? kBins / (cb.hi[a] - lo[a]) : 0.f;
+      scale[a] = std::isfinite(sc) && sc < 1e30f ? sc : 0.f;
+    }
     uint32_t stride = std::max<uint32_t>(1, (e - b) / kBinSamples);
     auto fill = [&](uint32_t from, uint32_t to, Bins& bins) {
       for (uint32_t i = from; i < to; i += stride) {

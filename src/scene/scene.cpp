@@ -83,6 +83,10 @@ void Scene::finalize() {
     for (double& p : power) p = 1.0;
     total = double(power.size());
   }
+  // 1% of the probability is spread uniformly, so that no light, however dim next to the
+  // others, rounds to a zero probability in the float CDF (it would never start a VPL path).
+  for (double& p : power) p = 0.99 * p / total + 0.01 / double(power.size());
+  total = 1.0;
   double acc = 0;
   for (size_t i = 0; i < lights.size(); ++i) {
     acc += power[i];

@@ -23,6 +23,9 @@ size_t peakRss(int iterations) {
 }
 
 TEST(Memory, PeakRssDoesNotGrowWithIterations) {
+#if defined(PLC_SANITIZE)
+  GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine: RSS says nothing about the renderer";
+#endif
   size_t four = peakRss(4), many = peakRss(64);
   RecordProperty("peak_rss_4", std::to_string(four));
   RecordProperty("peak_rss_64", std::to_string(many));
