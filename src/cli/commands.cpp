@@ -5,11 +5,14 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <unistd.h>
 #include <memory>
 
 #include "accel/tracer.h"
@@ -17,6 +20,7 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
+#include "render/checkpoint.h"
 #include "render/progress.h"
 #include "render/progressive.h"
 #include "scene/scene_loader.h"
@@ -61,15 +65,17 @@ std::string aovOutput(const std::string& main, const std::string& aov) {
 }
 
 // The --log CSV: one row per iteration, flushed as it goes so a crash keeps what was done.
+// A resumed render appends to it.
 class IterationLog {
  public:
-  IterationLog(const std::string& path, bool withReference) : m_path(path) {
+  IterationLog(const std::string& path, bool withReference, bool append) : m_path(path) {
     if (path.empty()) return;
     fs::path parent = fs::path(path).parent_path();
     if (!parent.empty()) fs::create_directories(parent);
-    m_file = std::fopen(path.c_str(), "w");
+    bool fresh = !append || !fs::exists(path);
+    m_file = std::fopen(path.c_str(), fresh ? "w" : "a");
     if (!m_file) throw fileError(path, std::string("cannot write: ") + std::strerror(errno));
-    std::fprintf(m_file, "iteration,seconds,clamp,vpls,mean_cut%s\n", withReference ? ",rms,relmse" : "");
+    if (fresh) std::fprintf(m_file, "iteration,seconds,clamp,vpls,mean_cut%s\n", withReference ? ",rms,relmse" : "");
   }
   ~IterationLog() {
     if (m_file) std::fclose(m_file);
@@ -87,9 +93,28 @@ class IterationLog {
   std::FILE* m_file = nullptr;
 };
 
+// SIGINT/SIGTERM: the first asks the render to stop after the pass in flight and save; the
+// second exits at once (outputs and checkpoints are written atomically, so the last good ones
+// stay intact).
+std::atomic<int> g_interrupts{0};
+
+extern "C" void onInterrupt(int) {
+  if (g_interrupts.fetch_add(1) >= 1) {
+    const char msg[] = "\nplc: interrupted again: exiting now (the last written image and checkpoint are intact)\n";
+    ssize_t ignored = write(2, msg, sizeof msg - 1);
+    (void)ignored;
+    _exit(130);
+  }
+}
+
+std::string defaultCheckpointPath(const std::string& output) {
+  fs::path p(output);
+  return (p.parent_path() / (p.stem().string() + ".ckpt")).string();
+}
+
 }  // namespace
 
-int runRender(const RenderOptions& opt, LoadedScene& loaded) {
+int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* resume) {
   Scene& scene = loaded.scene;
   applyResolution(opt, scene);
   std::vector<std::string> outputs = opt.outputs;
@@ -118,15 +143,46 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded) {
   PassRenderer& renderer = *setup.renderer;
   LightcutsRenderer* lightcuts = setup.lightcuts;
 
+  // What a checkpoint records: the options with the VPL count as resolved (a memory budget
+  // depends on the thread count), and the scene's files.
+  RenderOptions resolved = opt;
+  if (lightcuts) {
+    resolved.vpls = lightcuts->settings().vpls;
+    resolved.vplsGiven = true;
+  }
+  uint64_t sceneHash = hashFiles(loaded.files);
+  if (resume && resume->sceneHash != sceneHash)
+    throw fileError(opt.resume, "the scene files changed since this checkpoint was written (" + opt.scene + ")");
+  std::string checkpointPath = opt.checkpoint.empty() ? defaultCheckpointPath(outputs.front()) : opt.checkpoint;
+
   StopCondition stop;
   stop.seconds = opt.time;
   stop.passes = opt.iterations > 0 ? opt.iterations : (opt.time > 0 ? 0 : 16);
   Film film(scene.camera.width, scene.camera.height);
   std::unique_ptr<Film> cutFilm;
   if (!opt.aov.empty()) cutFilm = std::make_unique<Film>(scene.camera.width, scene.camera.height);
+  if (resume) {
+    if (resume->width != scene.camera.width || resume->height != scene.camera.height ||
+        resume->cutSums.empty() != !cutFilm)
+      throw fileError(opt.resume, "checkpoint does not match the render's resolution or AOVs");
+    film.restore(resume->sums, resume->passes);
+    if (cutFilm) cutFilm->restore(resume->cutSums, resume->passes);
+  }
+  auto saveCheckpoint = [&]() {
+    Checkpoint c;
+    c.scenePath = opt.scene;
+    c.sceneHash = sceneHash;
+    c.options = {{"image", imageOptions(resolved)}, {"run", runOptions(resolved)}};
+    c.passes = film.passes();
+    c.width = film.width();
+    c.height = film.height();
+    c.sums = film.sums();
+    if (cutFilm) c.cutSums = cutFilm->sums();
+    writeCheckpoint(checkpointPath, c);
+  };
   std::string aovPath = opt.aov.empty() ? std::string() : aovOutput(outputs.front(), opt.aov);
   ProgressReporter progress(opt.quiet);
-  IterationLog log(opt.log, !reference.pixels.empty());
+  IterationLog log(opt.log, !reference.pixels.empty(), resume != nullptr);
   IterationStats total;
   auto writeAll = [&]() {
     Image img = film.average();
@@ -134,6 +190,10 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded) {
     if (cutFilm) writeImage(aovPath, cutFilm->average());
   };
   auto lastWrite = std::chrono::steady_clock::now();
+  g_interrupts = 0;
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
+  stop.interrupted = [] { return g_interrupts.load() > 0; };
   ProgressiveResult res = renderProgressive(renderer, film, stop, [&](const PassEvent& ev, const Film& f) {
     IterationStats it;
     if (lightcuts) {
@@ -154,11 +214,18 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded) {
       writeAll();
       lastWrite = std::chrono::steady_clock::now();
     }
+    if (!opt.checkpoint.empty() && ev.pass % std::max(1, opt.checkpointEvery) == 0) saveCheckpoint();
     progress.update(ev);
   });
   progress.finish();
   writeAll();
+  if (!opt.checkpoint.empty() || res.interrupted) saveCheckpoint();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (cutFilm) outputs.push_back(aovPath);
+  if (res.interrupted)
+    fmt::print(stderr, "plc: interrupted after {} iterations; resume with: plc render --resume {}\n", res.passes,
+               checkpointPath);
 
   if (opt.stats) {
     if (lightcuts)

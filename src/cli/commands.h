@@ -1,11 +1,13 @@
 #pragma once
 // The plc subcommands. Each returns the process exit code.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace plc {
 struct LoadedScene;
+struct Checkpoint;
 }
 
 namespace plc::cli {
@@ -37,7 +39,18 @@ struct RenderOptions {
   int writeEvery = 0;        // rewrite outputs every K passes; 0: about every 10 s
   std::string log;           // CSV, one row per iteration
   std::string reference;     // image for the log's RMS / relMSE
+  // Interrupt and resume.
+  std::string checkpoint;  // write checkpoints here (and on an interrupt); empty: out/<scene>.ckpt on interrupt only
+  int checkpointEvery = 1;
+  std::string resume;  // continue from this checkpoint
 };
+
+// The options that shape the image (a resumed render must use the same ones), and the
+// rest of a run (outputs, stopping), as JSON with the long option names as keys.
+nlohmann::json imageOptions(const RenderOptions& o);
+nlohmann::json runOptions(const RenderOptions& o);
+// Sets the options in j (keys as above) on o.
+void setOptions(const nlohmann::json& j, RenderOptions& o);
 
 struct ConvergeOptions {
   RenderOptions render;  // integrator settings shared by every configuration
@@ -50,7 +63,8 @@ struct ConvergeOptions {
 };
 
 // The scene is loaded by the caller, which first applies its "render" defaults to opt.
-int runRender(const RenderOptions& opt, LoadedScene& loaded);
+// With resume, the film starts from the checkpoint (whose options opt already holds).
+int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* resume = nullptr);
 int runConverge(const ConvergeOptions& opt, LoadedScene& loaded);
 int runInfo(const std::string& scene);
 int runCompare(const std::string& a, const std::string& b, const std::string& diff);

@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "render/checkpoint.h"
 #include "scene/scene_loader.h"
 
 namespace {
@@ -17,8 +18,9 @@ namespace {
 using plc::cli::RenderOptions;
 
 // Options shared by render, reference and converge.
-void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts) {
-  app->add_option("scene", ro.scene, "Scene file (.json)")->required();
+void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sceneRequired = true) {
+  CLI::Option* scene = app->add_option("scene", ro.scene, "Scene file (.json)");
+  if (sceneRequired) scene->required();
   app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration")->check(CLI::Range(1, 1 << 20));
   app->add_option("--seed", ro.seed, "Random seed");
   app->add_option("--threads", ro.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
@@ -81,6 +83,34 @@ std::vector<float> parseAlphas(const std::string& text) {
   return out;
 }
 
+// plc render --resume CK [options]: the checkpoint's options, except those given now; an
+// image-shaping option given now must agree with the checkpoint.
+int resumeRender(CLI::App& render, RenderOptions& ro) {
+  plc::Checkpoint ck = plc::readCheckpoint(ro.resume);
+  if (ro.scene.empty()) ro.scene = ck.scenePath;
+  const nlohmann::json& image = ck.options.at("image");
+  nlohmann::json given = plc::cli::imageOptions(ro);
+  for (auto it = image.begin(); it != image.end(); ++it) {
+    CLI::Option* opt = render.get_option_no_throw("--" + it.key());
+    if (opt && opt->count() > 0 && given.contains(it.key()) && given[it.key()] != it.value())
+      throw plc::fileError(ro.resume, "--" + it.key() + " " + given[it.key()].dump() + " is incompatible with the checkpoint (" +
+                                          it.value().dump() + ")");
+  }
+  // Outputs and stopping: what the command line says now wins over the checkpoint.
+  nlohmann::json run = ck.options.at("run");
+  std::vector<std::string> givenNow;
+  for (auto it = run.begin(); it != run.end(); ++it) {
+    CLI::Option* opt = render.get_option_no_throw("--" + it.key());
+    if (opt && opt->count() > 0) givenNow.push_back(it.key());
+  }
+  for (const std::string& k : givenNow) run.erase(k);
+  plc::cli::RenderOptions resumed = ro;
+  plc::cli::setOptions(image, resumed);
+  plc::cli::setOptions(run, resumed);
+  plc::LoadedScene loaded = plc::loadScene(resumed.scene);
+  return plc::cli::runRender(resumed, loaded, &ck);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,7 +128,7 @@ int main(int argc, char** argv) {
 
   RenderOptions ro;
   CLI::App* render = app.add_subcommand("render", "Render a scene");
-  addRenderOptions(render, ro, true);
+  addRenderOptions(render, ro, true, false);  // the scene comes from the checkpoint with --resume
   render->add_option("-o,--output", ro.outputs, "Output image(s): .exr, .pfm or .png (repeatable)");
   render->add_option("--integrator", ro.integrator, "path, lightcuts (progressive) or vpl (brute force)")
       ->check(CLI::IsMember({"path", "lightcuts", "vpl"}));
@@ -112,6 +142,11 @@ int main(int argc, char** argv) {
   render->add_option("--reference", ro.reference, "Reference image (.exr/.pfm): the log gets RMS and relMSE");
   render->add_flag("--stats", ro.stats, "Print a JSON line of statistics on stdout");
   render->add_option("--aov", ro.aov, "Also write an AOV image: cutsize")->check(CLI::IsMember({"cutsize"}));
+  render->add_option("--checkpoint", ro.checkpoint,
+                     "Write a checkpoint here every --checkpoint-every iterations (an interrupt always writes one)");
+  render->add_option("--checkpoint-every", ro.checkpointEvery, "Iterations between checkpoints")
+      ->check(CLI::Range(1, 1 << 30));
+  render->add_option("--resume", ro.resume, "Continue the render saved in this checkpoint");
 
   RenderOptions refo;
   refo.spp = 4;
@@ -149,6 +184,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (*render && !ro.resume.empty()) return resumeRender(*render, ro);
+    if (*render && ro.scene.empty()) throw plc::Error("render: a scene file is required (or --resume CHECKPOINT)");
     if (*render || *reference) {
       CLI::App* sub = *render ? render : reference;
       RenderOptions& o = *render ? ro : refo;

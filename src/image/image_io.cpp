@@ -20,6 +20,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace plc {
 namespace {
@@ -31,7 +32,6 @@ static_assert(sizeof(RGB) == 3 * sizeof(float), "RGB must be three packed floats
 constexpr int64_t kMaxDimension = 65536;
 constexpr int64_t kMaxPixels = int64_t(1) << 28;
 
-std::string errnoText() { return std::strerror(errno); }
 
 // Library messages may span lines; plc::Error promises one.
 std::string oneLine(std::string s) {
@@ -114,45 +114,6 @@ std::string encodePng(const std::string& path, const Image& img, float exposureS
 }
 
 // ---- file access ----
-
-// Writes bytes to a unique temporary beside path, then renames it into place. rename() within
-// one directory is atomic on POSIX, so readers see the old file or the new one, never a mix.
-void writeFileAtomic(const std::string& path, const std::string& bytes) {
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw fileError(path, "cannot write: " + errnoText());
-  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  ok = ok && std::fflush(f) == 0;
-  ok = ok && fsync(fileno(f)) == 0;  // data on disk before the rename makes it visible
-  std::string problem = ok ? "" : errnoText();
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    problem = errnoText();
-  }
-  if (ok && std::rename(tmp.c_str(), path.c_str()) != 0) {
-    ok = false;
-    problem = errnoText();
-  }
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw fileError(path, "cannot write: " + problem);
-  }
-}
-
-std::string readFile(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw fileError(path, "cannot open: " + errnoText());
-  std::string data;
-  char buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) data.append(buf, n);
-  const bool failed = std::ferror(f);
-  const std::string problem = failed ? errnoText() : "";
-  std::fclose(f);
-  if (failed) throw fileError(path, "cannot read: " + problem);
-  return data;
-}
 
 // ---- decoders ----
 
@@ -292,7 +253,7 @@ Image readImage(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".exr" && ext != ".pfm")
     throw fileError(path, "cannot read image extension '" + ext + "' (use .exr or .pfm)");
-  const std::string bytes = readFile(path);
+  const std::string bytes = readWholeFile(path);
   try {
     return ext == ".exr" ? decodeExr(path, bytes) : decodePfm(path, bytes);
   } catch (const std::bad_alloc&) {

@@ -21,6 +21,13 @@ class Film {
     ++m_passes;
   }
 
+  // The raw state, for checkpoints: per-pixel channel sums and the pass count.
+  const std::vector<double>& sums() const { return m_sum; }
+  void restore(std::vector<double> sums, int passes) {
+    m_sum = std::move(sums);
+    m_passes = passes;
+  }
+
   Image average() const {
     Image img(m_width, m_height);
     double inv = m_passes > 0 ? 1.0 / m_passes : 0.0;

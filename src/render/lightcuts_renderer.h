@@ -60,6 +60,7 @@ class LightcutsRenderer : public PassRenderer {
   std::string name() const override { return m_settings.bruteForce ? "vpl" : "lightcuts"; }
 
   const IterationStats& lastStats() const { return m_last; }
+  const LightcutsSettings& settings() const { return m_settings; }
   // Per-pixel mean cut size of the last pass (with cutSizeAov).
   const Image& cutSizeImage() const { return m_cutSize; }
   // b_1 and the schedule in use.

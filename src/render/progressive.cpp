@@ -16,10 +16,16 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
   auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - start).count() - paused; };
   ProgressiveResult res;
   double longestPass = 0.0;
-  for (int pass = 0;; ++pass) {
+  const int first = film.passes();
+  res.passes = first;
+  for (int pass = first;; ++pass) {
     if (stop.passes > 0 && pass >= stop.passes) break;
+    if (stop.interrupted && stop.interrupted()) {
+      res.interrupted = true;
+      break;
+    }
     // Keep whole passes: skip a pass that would likely end past the budget (never the first).
-    if (stop.seconds > 0 && pass > 0 && seconds() + longestPass > stop.seconds) break;
+    if (stop.seconds > 0 && pass > first && seconds() + longestPass > stop.seconds) break;
     double t0 = seconds();
     PassResult r = renderer.renderPass(pass);
     longestPass = std::max(longestPass, seconds() - t0);
@@ -39,7 +45,7 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
       ev.pass = res.passes;
       ev.totalPasses = stop.passes > 0 ? stop.passes : 0;
       ev.elapsed = res.seconds;
-      double perPass = res.seconds / res.passes;
+      double perPass = res.seconds / (res.passes - first);
       if (stop.passes > 0) ev.eta = perPass * (stop.passes - res.passes);
       if (stop.seconds > 0) ev.eta = std::max(0.0, stop.seconds - res.seconds);
       if (stop.passes > 0 && stop.seconds > 0) ev.eta = std::min(perPass * (stop.passes - res.passes), std::max(0.0, stop.seconds - res.seconds));

@@ -9,8 +9,10 @@
 namespace plc {
 
 struct StopCondition {
-  int passes = 0;        // > 0: stop after this many passes
+  int passes = 0;        // > 0: stop after this many passes (counting those already in the film)
   double seconds = 0.0;  // > 0: stop before a pass that would end past this wall time
+  // Checked before each pass: true stops the loop (an interrupt); the pass in flight finishes.
+  std::function<bool()> interrupted;
 };
 
 struct PassEvent {
@@ -23,14 +25,16 @@ struct PassEvent {
 };
 
 struct ProgressiveResult {
-  int passes = 0;
+  int passes = 0;  // passes in the film (with those it held at the start)
+  bool interrupted = false;
   double seconds = 0.0;
   uint64_t rays = 0;
   uint64_t nonFinite = 0;  // NaN/infinite samples dropped
 };
 
 // onPass runs after every pass with the film as it stands; its own time is not counted
-// as render time (elapsed, --time).
+// as render time (elapsed, --time). A film that already holds passes (a resumed render)
+// continues with the next pass index, so the result is the same as an uninterrupted run.
 ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const StopCondition& stop,
                                     const std::function<void(const PassEvent&, const Film&)>& onPass = {});
 

@@ -1,0 +1,55 @@
+// Render options to and from JSON, for checkpoints.
+#include "cli/commands.h"
+
+namespace plc::cli {
+
+nlohmann::json imageOptions(const RenderOptions& o) {
+  nlohmann::json j{{"integrator", o.integrator}, {"spp", o.spp},       {"seed", o.seed},
+                   {"width", o.width},           {"height", o.height}, {"max-depth", o.maxDepth}};
+  if (o.integrator != "path") {
+    j["vpls"] = o.vpls;
+    j["error"] = o.error;
+    j["max-cut"] = o.maxCut;
+    j["clamp"] = o.clamp;
+    j["alpha"] = o.alpha;
+    j["aov"] = o.aov;
+  }
+  return j;
+}
+
+nlohmann::json runOptions(const RenderOptions& o) {
+  return nlohmann::json{{"output", o.outputs},         {"iterations", o.iterations}, {"time", o.time},
+                        {"exposure", o.exposure},      {"write-every", o.writeEvery}, {"log", o.log},
+                        {"reference", o.reference},    {"checkpoint", o.checkpoint},
+                        {"checkpoint-every", o.checkpointEvery}};
+}
+
+void setOptions(const nlohmann::json& j, RenderOptions& o) {
+  auto set = [&j](const char* key, auto& field) {
+    if (j.contains(key)) field = j.at(key).get<std::remove_reference_t<decltype(field)>>();
+  };
+  set("integrator", o.integrator);
+  set("spp", o.spp);
+  set("seed", o.seed);
+  set("width", o.width);
+  set("height", o.height);
+  set("max-depth", o.maxDepth);
+  set("vpls", o.vpls);
+  set("error", o.error);
+  set("max-cut", o.maxCut);
+  set("clamp", o.clamp);
+  set("alpha", o.alpha);
+  set("aov", o.aov);
+  set("output", o.outputs);
+  set("iterations", o.iterations);
+  set("time", o.time);
+  set("exposure", o.exposure);
+  set("write-every", o.writeEvery);
+  set("log", o.log);
+  set("reference", o.reference);
+  set("checkpoint", o.checkpoint);
+  set("checkpoint-every", o.checkpointEvery);
+  if (j.contains("vpls")) o.vplsGiven = true;
+}
+
+}  // namespace plc::cli

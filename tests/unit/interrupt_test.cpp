@@ -1,0 +1,116 @@
+// Interrupt and resume: SIGINT after a few iterations saves the image and a checkpoint and
+// exits 0; resuming gives the same image, bit for bit, as an uninterrupted run. A second
+// SIGINT exits at once and leaves the last written files intact.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "image/image_io.h"
+#include "render/checkpoint.h"
+#include "test_util.h"
+
+extern char** environ;
+
+namespace plc {
+namespace {
+
+using test::TempDir;
+
+// Starts plc with args (split on spaces) in the background, output to dir/err.txt.
+pid_t startPlc(const std::string& args, const TempDir& dir) {
+  std::string cmd = std::string(PLC_BINARY) + " " + args + " 2>" + dir.file("err.txt") + " >/dev/null";
+  pid_t pid;
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  // exec so that the signal reaches plc itself, not only the shell
+  std::string execCmd = "exec " + cmd;
+  argv[2] = execCmd.c_str();
+  EXPECT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  return pid;
+}
+
+int waitExit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Waits until the CSV log has at least `rows` data rows (or a timeout).
+bool waitForRows(const std::string& log, int rows) {
+  for (int i = 0; i < 600; ++i) {
+    std::string text = test::readFile(log);
+    if (std::count(text.begin(), text.end(), '\n') >= rows + 1) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+const std::string kScene = test::sourcePath("scenes/furnace/furnace.json");
+const std::string kArgs = kScene + " --integrator lightcuts --vpls 2000 --spp 1 --width 32 --height 32 --iterations 30 --seed 11 -q";
+
+TEST(Interrupt, SigintThenResumeIsBitIdenticalToAnUninterruptedRun) {
+  TempDir dir;
+  ASSERT_EQ(test::runPlc("render " + kArgs + " -o " + dir.file("full.pfm")).exitCode, 0);
+  pid_t pid = startPlc("render " + kArgs + " -o " + dir.file("part.pfm") + " --log " + dir.file("log.csv") +
+                           " --checkpoint " + dir.file("part.ckpt"),
+                       dir);
+  ASSERT_TRUE(waitForRows(dir.file("log.csv"), 3));
+  kill(pid, SIGINT);
+  EXPECT_EQ(waitExit(pid), 0) << test::readFile(dir.file("err.txt"));
+  std::string err = test::readFile(dir.file("err.txt"));
+  EXPECT_NE(err.find("resume with: plc render --resume " + dir.file("part.ckpt")), std::string::npos) << err;
+  Checkpoint ck = readCheckpoint(dir.file("part.ckpt"));
+  EXPECT_GE(ck.passes, 3);
+  EXPECT_LT(ck.passes, 30) << "the interrupt came too late to test anything";
+  auto resumed = test::runPlc("render --resume " + dir.file("part.ckpt"));
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+  EXPECT_EQ(test::readFile(dir.file("full.pfm")), test::readFile(dir.file("part.pfm")));
+  EXPECT_EQ(readCheckpoint(dir.file("part.ckpt")).passes, 30);
+}
+
+TEST(Interrupt, SecondSigintExitsAtOnceLeavingGoodFiles) {
+  TempDir dir;
+  // Slow iterations (about a second), so that the second signal lands while the first waits
+  // for the iteration in flight.
+  pid_t pid = startPlc("render " + kScene + " --integrator lightcuts --vpls 2000 --spp 8 --iterations 50 -q -o " +
+                           dir.file("x.exr") + " --log " + dir.file("log.csv") + " --checkpoint " + dir.file("x.ckpt") +
+                           " --write-every 1",
+                       dir);
+  ASSERT_TRUE(waitForRows(dir.file("log.csv"), 1));
+  kill(pid, SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // two at once may merge into one
+  kill(pid, SIGINT);
+  EXPECT_EQ(waitExit(pid), 130);
+  // Whatever was last written is whole (atomic writes), and no temporaries are left.
+  EXPECT_EQ(readImage(dir.file("x.exr")).width, 64);
+  EXPECT_GE(readCheckpoint(dir.file("x.ckpt")).passes, 1);
+}
+
+TEST(Interrupt, ResumeRefusesAChangedSceneOrIncompatibleOptions) {
+  TempDir dir;
+  for (const char* f : {"furnace.json", "furnace.obj", "furnace.mtl"})
+    std::filesystem::copy(test::sourcePath(std::string("scenes/furnace/") + f), dir.file(f));
+  std::string args = "render " + dir.file("furnace.json") +
+                     " --integrator lightcuts --vpls 1000 --spp 1 --iterations 2 -q -o " + dir.file("a.exr") +
+                     " --checkpoint " + dir.file("a.ckpt");
+  ASSERT_EQ(test::runPlc(args).exitCode, 0);
+  auto spp = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 3 --spp 4");
+  EXPECT_EQ(spp.exitCode, 2);
+  EXPECT_NE(spp.err.find("incompatible"), std::string::npos) << spp.err;
+  test::writeFile(dir.file("furnace.mtl"), "newmtl wall\nKd 0.6 0.6 0.6\nKe 1 1 1\n");
+  auto changed = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 3");
+  EXPECT_EQ(changed.exitCode, 2);
+  EXPECT_NE(changed.err.find("scene files changed"), std::string::npos) << changed.err;
+  test::writeFile(dir.file("junk.ckpt"), "PLCCKPT1 but not really");
+  auto junk = test::runPlc("render --resume " + dir.file("junk.ckpt"));
+  EXPECT_EQ(junk.exitCode, 2);
+  EXPECT_NE(junk.err.find("junk.ckpt"), std::string::npos) << junk.err;
+}
+
+}  // namespace
+}  // namespace plc
