@@ -7,7 +7,8 @@ RENDER_ARGS ?= --time $(RENDER_TIME) --log out/$(basename $(notdir $(SCENE))).cs
 REF_TIME ?= 3600
 CONVERGE_TIME ?= 120
 
-.PHONY: all deps plot-deps configure build render test test-slow test-asan bench experiment clean
+.PHONY: all deps plot-deps configure build render test test-slow test-asan fuzz fuzz-run bench experiment clean
+FUZZ_TIME ?= 60
 
 all: build
 
@@ -40,6 +41,21 @@ test-asan: deps
 	    -DPLC_BUILD_BENCH=OFF > /dev/null
 	@cmake --build $(BUILD)-asan -j $(JOBS)
 	@cd $(BUILD)-asan && ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer (clang, ASan+UBSan) on the JSON scene loader and the OBJ/MTL path. fuzz-run runs
+# each target for FUZZ_TIME seconds from the seed corpus in fuzz/corpus; crashes land in
+# build-fuzz/crashes (add each, fixed, to tests/bad-inputs).
+fuzz: deps
+	@cmake -S . -B $(BUILD)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLC_FUZZ=ON \
+	    -DPLC_BUILD_TESTS=OFF -DPLC_BUILD_BENCH=OFF -DPLC_CUDA_CHECK=OFF > /dev/null
+	@cmake --build $(BUILD)-fuzz -j $(JOBS) --target scene_json_fuzzer obj_mtl_fuzzer
+
+fuzz-run: fuzz
+	@mkdir -p $(BUILD)-fuzz/crashes $(BUILD)-fuzz/corpus/scene_json $(BUILD)-fuzz/corpus/obj_mtl
+	$(BUILD)-fuzz/fuzz/scene_json_fuzzer -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(BUILD)-fuzz/crashes/ \
+	    $(BUILD)-fuzz/corpus/scene_json fuzz/corpus/scene_json
+	$(BUILD)-fuzz/fuzz/obj_mtl_fuzzer -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(BUILD)-fuzz/crashes/ \
+	    $(BUILD)-fuzz/corpus/obj_mtl fuzz/corpus/obj_mtl
 
 bench: build
 	@$(BUILD)/bench/plc_bench
