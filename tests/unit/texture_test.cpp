@@ -1,0 +1,39 @@
+// map_Kd textures: sRGB-decoded, bilinear, v up (OBJ), multiplied by Kd.
+#include <gtest/gtest.h>
+#include <stb_image_write.h>
+
+#include "image/image_io.h"
+#include "scene/scene_loader.h"
+#include "test_util.h"
+
+namespace plc {
+namespace {
+
+TEST(Texture, MapKdIsLoadedAsLinearAndLookedUpWithVUp) {
+  test::TempDir dir;
+  // 2x2 image: top row red (255,0,0) and black; bottom row 128 grey and white.
+  unsigned char px[12] = {255, 0, 0, 0, 0, 0, 128, 128, 128, 255, 255, 255};
+  ASSERT_NE(stbi_write_png(dir.file("t.png").c_str(), 2, 2, 3, px, 6), 0);
+  test::writeFile(dir.file("m.mtl"), "newmtl tex\nKd 1 1 1\nmap_Kd t.png\n");
+  test::writeFile(dir.file("m.obj"),
+                  "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl tex\nf 1/1 2/2 3/3\n");
+  Scene s;
+  appendObj(s, dir.file("m.obj"));
+  ASSERT_EQ(s.textures.size(), 1u);
+  const Texture& t = s.textures[0];
+  EXPECT_NEAR(t.texels[2].r, srgbDecode(128 / 255.f), 1e-6f);  // row 1 (bottom), x 0
+  // Texel centers: u=0.25, v=0.75 is the top-left texel (v runs up).
+  RGB topLeft = t.lookup(0.25f, 0.75f);
+  EXPECT_NEAR(topLeft.r, 1.f, 1e-5f);
+  EXPECT_NEAR(topLeft.g, 0.f, 1e-5f);
+  RGB bottomRight = t.lookup(0.75f, 0.25f);
+  EXPECT_NEAR(bottomRight.g, 1.f, 1e-5f);
+  // Halfway between the two bottom texels: the mean of their linear values.
+  RGB mid = t.lookup(0.5f, 0.25f);
+  EXPECT_NEAR(mid.g, 0.5f * (srgbDecode(128 / 255.f) + 1.f), 1e-5f);
+  EXPECT_EQ(s.materials[0].kdTexture, 0);
+  EXPECT_NEAR(s.cornerUVs[2].y, 1.f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace plc
