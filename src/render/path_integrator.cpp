@@ -22,8 +22,7 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
   switch (light.kind) {
     case LightRef::Area: {
       size_t tri = size_t(light.index);
-      Vec2f b = sampleTriangleBarycentrics(u1, u2);
-      Vec3f y = scene.pointAt(tri, b.x, b.y);
+      Vec3f y = scene.samplePoint(tri, u1, u2);
       Vec3f ny = scene.geometricNormal(tri);
       Vec3f d = y - sp.p;
       float dist2 = lengthSquared(d);

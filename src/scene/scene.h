@@ -6,6 +6,7 @@
 
 #include "core/bbox.h"
 #include "core/rgb.h"
+#include "core/sampling.h"
 #include "scene/camera.h"
 #include "scene/material.h"
 
@@ -73,6 +74,11 @@ struct Scene {
   // Point at barycentrics (b1, b2): (1-b1-b2) v0 + b1 v1 + b2 v2.
   Vec3f pointAt(size_t tri, float b1, float b2) const {
     return vertex(tri, 0) * (1.f - b1 - b2) + vertex(tri, 1) * b1 + vertex(tri, 2) * b2;
+  }
+  // A point distributed uniformly over the triangle's area (pdf 1/area).
+  Vec3f samplePoint(size_t tri, float u1, float u2) const {
+    Vec2f b = sampleTriangleBarycentrics(u1, u2);
+    return pointAt(tri, b.x, b.y);
   }
   const Material& material(size_t tri) const { return materials[triMaterial[tri]]; }
   // Radius of the bounding sphere, for the power of infinite lights.

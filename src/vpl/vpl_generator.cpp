@@ -43,8 +43,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
   switch (light.kind) {
     case LightRef::Area: {
       size_t tri = size_t(light.index);
-      Vec2f b = sampleTriangleBarycentrics(u1, u2);
-      Vec3f y = scene.pointAt(tri, b.x, b.y);
+      Vec3f y = scene.samplePoint(tri, u1, u2);
       Vec3f ny = scene.geometricNormal(tri);
       RGB le = scene.material(tri).ke;
       float area = scene.triangleArea(tri);

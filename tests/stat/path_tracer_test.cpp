@@ -68,6 +68,14 @@ TEST(Furnace, MaxDepthTruncatesTheNeumannSeries) {
   }
 }
 
+// The path tracer's three estimators: MIS, light sampling only, BSDF sampling only.
+std::vector<PathSettings> allEstimators() {
+  PathSettings nee, bsdf;
+  nee.bsdfSampling = false;
+  bsdf.lightSampling = false;
+  return {PathSettings{}, nee, bsdf};
+}
+
 // A 200 m square plane at z = 0 seen from above through a narrow field of view.
 Scene plane(RGB kd, RGB ks = {}, float ns = 1.f, float fovDegrees = 2.f) {
   Scene s;
@@ -135,10 +143,7 @@ TEST(LightTypes, EnvironmentOnPlaneIsAlbedoTimesSky) {
   // The Phong lobe's albedo is below Ks near grazing angles; near the normal (the camera
   // looks straight down) it is within a fraction of a percent of it.
   double expected = (0.6 + 0.2) * 1.5;
-  PathSettings nee, bsdf;
-  nee.bsdfSampling = false;
-  bsdf.lightSampling = false;
-  for (PathSettings ps : {PathSettings{}, nee, bsdf}) {
+  for (PathSettings ps : allEstimators()) {
     MeanSe m = meanOfPasses(s, 64, 8, 5, ps);
     EXPECT_NEAR(m.mean, expected, 0.01 * expected) << "light " << ps.lightSampling << " bsdf " << ps.bsdfSampling;
   }
@@ -170,10 +175,7 @@ TEST(LightTypes, SquareAreaLightMatchesTheFormFactor) {
                B / std::sqrt(1 + B * B) * std::atan(A / std::sqrt(1 + B * B)));
   double irradiance = M_PI * le * 4 * fq;
   double expected = 0.5 / M_PI * irradiance;
-  PathSettings nee, bsdf;
-  nee.bsdfSampling = false;
-  bsdf.lightSampling = false;
-  for (PathSettings ps : {PathSettings{}, nee, bsdf}) {
+  for (PathSettings ps : allEstimators()) {
     MeanSe m = meanOfPasses(s, 64, 8, 9, ps);
     EXPECT_NEAR(m.mean, expected, 0.01 * expected) << "light " << ps.lightSampling << " bsdf " << ps.bsdfSampling;
   }
