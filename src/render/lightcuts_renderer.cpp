@@ -47,7 +47,7 @@ float defaultClamp(const Scene& scene, const Tracer& tracer) {
     d = length(ext);
   }
   if (!(d > 0.f)) d = 1.f;
-  return 1.f / sqr(0.05f * d);
+  return 1.f / sqr(0.01f * d);
 }
 
 size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads) {

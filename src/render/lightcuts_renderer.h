@@ -41,9 +41,10 @@ struct IterationStats {
   float clamp = 0;
 };
 
-// The scene-scale default clamp: b = 1 / (0.05 D)^2, D the diagonal of the (2%-98%
-// percentile) box of what the camera sees: a VPL counts as if it were no closer than 5% of
-// the visible scene (for a receiver and light facing each other).
+// The scene-scale default clamp: b = 1 / (0.01 D)^2, D the diagonal of the (2%-98%
+// percentile) box of what the camera sees: a VPL counts as if it were no closer than 1% of
+// the visible scene (for a receiver and light facing each other). 5% lost 21% of the blinds
+// scene's energy (its slats are 4 cm apart); 1% loses 9% at the first iteration.
 float defaultClamp(const Scene& scene, const Tracer& tracer);
 
 // Peak bytes one VPL takes during an iteration (generation, then the tree: 36-byte VPL plus

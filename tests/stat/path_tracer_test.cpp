@@ -44,6 +44,7 @@ TEST(Furnace, Albedo03MeanWithinOnePercent) {
   Scene s = furnace(0.3f);
   MeanSe m = meanOfPasses(s, 8, 8, 1);  // 64x64 pixels x 64 spp
   double expected = 1.0 / (1.0 - 0.3);
+  RecordProperty("mean", std::to_string(m.mean) + " se " + std::to_string(m.se));
   EXPECT_NEAR(m.mean, expected, 0.01 * expected) << "se " << m.se;
   EXPECT_LT(m.se, 0.003 * expected);  // the 1% check is over 3 standard errors
 }
@@ -52,6 +53,7 @@ TEST(Furnace, Albedo08MeanWithinOnePercent) {
   Scene s = furnace(0.8f);
   MeanSe m = meanOfPasses(s, 16, 8, 2);  // 64x64 pixels x 128 spp: longer paths, more variance
   double expected = 1.0 / (1.0 - 0.8);
+  RecordProperty("mean", std::to_string(m.mean) + " se " + std::to_string(m.se));
   EXPECT_NEAR(m.mean, expected, 0.01 * expected) << "se " << m.se;
   EXPECT_LT(m.se, 0.003 * expected);  // the 1% check is over 3 standard errors
 }
