@@ -40,23 +40,21 @@ MeanSe meanOfPasses(const Scene& scene, int spp, int passes, uint64_t seed, Path
   return r;
 }
 
-TEST(Furnace, Albedo03MeanWithinOnePercent) {
-  Scene s = furnace(0.3f);
-  MeanSe m = meanOfPasses(s, 8, 8, 1);  // 64x64 pixels x 64 spp
-  double expected = 1.0 / (1.0 - 0.3);
-  RecordProperty("mean", std::to_string(m.mean) + " se " + std::to_string(m.se));
+// The furnace's image mean is Le/(1-rho) within 1%, with a standard error small enough that
+// the 1% check spans over 3 of them. 64x64 pixels x passes x spp samples.
+void checkFurnaceMean(float rho, int spp, uint64_t seed) {
+  Scene s = furnace(rho);
+  MeanSe m = meanOfPasses(s, spp, 8, seed);
+  double expected = 1.0 / (1.0 - rho);
+  ::testing::Test::RecordProperty("mean", std::to_string(m.mean) + " se " + std::to_string(m.se));
   EXPECT_NEAR(m.mean, expected, 0.01 * expected) << "se " << m.se;
-  EXPECT_LT(m.se, 0.003 * expected);  // the 1% check is over 3 standard errors
+  EXPECT_LT(m.se, 0.003 * expected);
 }
 
-TEST(Furnace, Albedo08MeanWithinOnePercent) {
-  Scene s = furnace(0.8f);
-  MeanSe m = meanOfPasses(s, 16, 8, 2);  // 64x64 pixels x 128 spp: longer paths, more variance
-  double expected = 1.0 / (1.0 - 0.8);
-  RecordProperty("mean", std::to_string(m.mean) + " se " + std::to_string(m.se));
-  EXPECT_NEAR(m.mean, expected, 0.01 * expected) << "se " << m.se;
-  EXPECT_LT(m.se, 0.003 * expected);  // the 1% check is over 3 standard errors
-}
+TEST(Furnace, Albedo03MeanWithinOnePercent) { checkFurnaceMean(0.3f, 8, 1); }
+
+// Longer paths, more variance: 128 spp.
+TEST(Furnace, Albedo08MeanWithinOnePercent) { checkFurnaceMean(0.8f, 16, 2); }
 
 TEST(Furnace, MaxDepthTruncatesTheNeumannSeries) {
   // With at most D bounces the radiance is sum_{k<=D} rho^k Le: a check of --max-depth.
