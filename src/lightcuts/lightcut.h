@@ -8,10 +8,10 @@
 //
 // The cut itself depends on the representatives' values (a low estimate refines further,
 // a high one stops early), so shading the final cut with the same representatives that chose
-// it is biased upward; tests/stat measures it at about 0.2% of the pixel value at a 2% error
-// ratio. With freshRepresentatives (the default) each cluster of the final cut is shaded by
-// a new representative, drawn per shading point by descending its subtree in proportion to
-// intensity: independent of the cut, hence unbiased, at up to one more shadow ray per cluster.
+// it is biased upward (tests/stat/lightcuts_test.cpp measures it). With freshRepresentatives
+// (the default) each cluster of the final cut is shaded by a new representative, drawn per
+// shading point by descending its subtree in proportion to intensity: independent of the cut,
+// hence unbiased, at up to one more shadow ray per cluster.
 //
 // Kernel code: no allocation, the heap lives in caller-provided memory; visibility is a
 // callable so that each backend brings its own ray tracer.
