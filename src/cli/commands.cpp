@@ -99,7 +99,11 @@ class IterationLog {
 std::atomic<int> g_interrupts{0};
 
 extern "C" void onInterrupt(int) {
-  if (g_interrupts.fetch_add(1) >= 1) {
+  if (g_interrupts.fetch_add(1) == 0) {
+    const char msg[] = "\nplc: interrupted: finishing the iteration in flight (interrupt again to quit at once)\n";
+    ssize_t ignored = write(2, msg, sizeof msg - 1);
+    (void)ignored;
+  } else {
     const char msg[] = "\nplc: interrupted again: exiting now (the last written image and checkpoint are intact)\n";
     ssize_t ignored = write(2, msg, sizeof msg - 1);
     (void)ignored;

@@ -75,15 +75,17 @@ TEST(Interrupt, SigintThenResumeIsBitIdenticalToAnUninterruptedRun) {
 
 TEST(Interrupt, SecondSigintExitsAtOnceLeavingGoodFiles) {
   TempDir dir;
-  // Slow iterations (about a second), so that the second signal lands while the first waits
-  // for the iteration in flight.
-  pid_t pid = startPlc("render " + kScene + " --integrator lightcuts --vpls 2000 --spp 8 --iterations 50 -q -o " +
+  // Slow iterations (seconds), so that the second signal lands while the first waits for the
+  // iteration in flight.
+  pid_t pid = startPlc("render " + kScene + " --integrator lightcuts --vpls 2000 --spp 32 --iterations 50 -q -o " +
                            dir.file("x.exr") + " --log " + dir.file("log.csv") + " --checkpoint " + dir.file("x.ckpt") +
                            " --write-every 1",
                        dir);
   ASSERT_TRUE(waitForRows(dir.file("log.csv"), 1));
   kill(pid, SIGINT);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // two at once may merge into one
+  // Two signals sent at once may merge into one: send the second once plc says it has the first.
+  for (int i = 0; i < 500 && test::readFile(dir.file("err.txt")).find("interrupted:") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   kill(pid, SIGINT);
   EXPECT_EQ(waitExit(pid), 130);
   // Whatever was last written is whole (atomic writes), and no temporaries are left.
