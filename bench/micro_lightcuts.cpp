@@ -78,7 +78,7 @@ void BM_CutSelection(benchmark::State& state) {
     Hit hit;
     if (!f.tracer->intersect(ray, hit)) continue;
     SurfacePoint s = surfacePoint(f.scene, ray, hit);
-    points.push_back(ShadingPoint{s.p, facingNormal(s.ng, -ray.d), -ray.d, surfaceBsdf(f.scene, s, hit, -ray.d)});
+    points.push_back(shadingPoint(f.scene, s, hit, ray));
   }
   CutSettings cs;
   cs.clamp = 10.f;

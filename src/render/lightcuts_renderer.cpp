@@ -79,9 +79,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
   auto t1 = std::chrono::steady_clock::now();
   LightTree trees[kLightKinds];
   LightTreeView views[kLightKinds];
+  const uint64_t treeSeed = hashCombine(hashCombine(m_settings.seed, uint64_t(index)), 0x7472656573ull);
   for (int k = 0; k < kLightKinds; ++k) {
     st.vplsByKind[k] = set.lights[k].size();
-    uint64_t treeSeed = hashCombine(hashCombine(m_settings.seed, uint64_t(index)), 0x7472656573ull);
     trees[k] = LightTree::build(std::move(set.lights[k]), LightKind(k), treeSeed);
     views[k] = trees[k].view();
     st.treeBytes += trees[k].stats().bytes;
@@ -113,8 +113,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
     for (int s = 0; s < m_settings.spp; ++s) {
       Pcg32 rng = makeRng(m_settings.seed, uint64_t(index), pixel, uint64_t(s));
-      float px = float(x) + rng.next(), py = float(y) + rng.next();
-      Ray ray{cam.eye, cam.direction(px, py), kInfinity};
+      Ray ray = cam.jitteredRay(x, y, rng);
       Hit hit;
       ++rays;
       if (!m_tracer.intersect(ray, hit)) {
@@ -123,11 +122,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       }
       SurfacePoint surf = surfacePoint(m_scene, ray, hit);
       if (surf.frontFace) sum += surf.material->ke;
-      ShadingPoint sp;
-      sp.p = surf.p;
-      sp.wo = -ray.d;
-      sp.ng = facingNormal(surf.ng, sp.wo);
-      sp.bsdf = surfaceBsdf(m_scene, surf, hit, sp.wo);
+      ShadingPoint sp = shadingPoint(m_scene, surf, hit, ray);
       if (sp.bsdf.isZero()) continue;
       CutResult r = m_settings.bruteForce ? bruteForceVpls(views, kLightKinds, sp, clamp, visible)
                                           : lightcut(views, kLightKinds, sp, cs, ws, rng, visible);

@@ -14,8 +14,7 @@ PassResult PathRenderer::renderPass(int index) {
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
     for (int s = 0; s < m_spp; ++s) {
       Pcg32 rng = makeRng(m_seed, uint64_t(index), pixel, uint64_t(s));
-      float px = float(x) + rng.next(), py = float(y) + rng.next();
-      Ray ray{cam.eye, cam.direction(px, py), kInfinity};
+      Ray ray = cam.jitteredRay(x, y, rng);
       RGB L = pathRadiance(m_scene, m_tracer, m_settings, ray, rng, rays);
       // A NaN or infinite sample never enters the film; it is counted instead.
       if (isFinite(L))

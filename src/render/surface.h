@@ -1,6 +1,7 @@
 #pragma once
 // The shading point at a ray hit: position, normals, material and BSDF.
 #include "accel/ray.h"
+#include "lightcuts/vpl_shading.h"
 #include "scene/scene.h"
 
 namespace plc {
@@ -51,5 +52,11 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
 
 // The side of ng that wo lies on.
 inline Vec3f facingNormal(Vec3f ng, Vec3f wo) { return dot(wo, ng) >= 0.f ? ng : -ng; }
+
+// Where a lightcut is evaluated for the camera ray that made the hit.
+inline ShadingPoint shadingPoint(const Scene& scene, const SurfacePoint& sp, const Hit& hit, const Ray& ray) {
+  Vec3f wo = -ray.d;
+  return ShadingPoint{sp.p, facingNormal(sp.ng, wo), wo, surfaceBsdf(scene, sp, hit, wo)};
+}
 
 }  // namespace plc

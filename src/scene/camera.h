@@ -1,6 +1,8 @@
 #pragma once
 // Pinhole perspective camera. Raster (0,0) is the top-left corner; +x right, +y down.
+#include "accel/ray.h"
 #include "core/math.h"
+#include "core/rng.h"
 
 namespace plc {
 
@@ -27,6 +29,12 @@ struct Camera {
     float sx = (2.f * px / float(width) - 1.f) * aspect * tanHalfFov;
     float sy = (1.f - 2.f * py / float(height)) * tanHalfFov;
     return normalize(forward + right * sx + up * sy);
+  }
+
+  // The camera ray through a uniformly jittered point of pixel (x, y): the box pixel filter.
+  PLC_HOST_DEVICE Ray jitteredRay(int x, int y, Pcg32& rng) const {
+    float px = float(x) + rng.next(), py = float(y) + rng.next();
+    return Ray{eye, direction(px, py), kInfinity};
   }
 };
 

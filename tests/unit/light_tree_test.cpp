@@ -189,7 +189,7 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
     Hit hit;
     if (!tracer.intersect(ray, hit)) continue;
     SurfacePoint surf = surfacePoint(scene, ray, hit);
-    ShadingPoint sp{surf.p, facingNormal(surf.ng, -ray.d), -ray.d, surfaceBsdf(scene, surf, hit, -ray.d)};
+    ShadingPoint sp = shadingPoint(scene, surf, hit, ray);
     if (sp.bsdf.isZero()) continue;
     for (bool fresh : {true, false}) {
       cs.freshRepresentatives = fresh;
