@@ -87,7 +87,7 @@ void BM_CutSelection(benchmark::State& state) {
   uint64_t cut = 0, rays = 0, shaded = 0;
   for (auto _ : state) {
     for (const ShadingPoint& sp : points) {
-      CutResult r = lightcut(views, kLightKinds, sp, cs, CutWorkspace{heap.data(), int(heap.size())}, rng, visible);
+      CutResult r = lightcut(views, kLightKinds, sp, cs, CutWorkspace{heap.data(), int(heap.size())}, visible);
       cut += uint64_t(r.cutSize);
       rays += uint64_t(r.shadowRays);
       ++shaded;

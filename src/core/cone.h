@@ -1,5 +1,7 @@
 #pragma once
 // Bounding cones of directions: an axis and the cosine of the half-angle (-1: all directions).
+#include <cstdint>
+
 #include "core/math.h"
 
 namespace plc {
@@ -37,5 +39,53 @@ PLC_HOST_DEVICE PLC_INLINE DirectionCone coneUnion(const DirectionCone& a, const
   out.cosTheta = fmaxf(-1.f, cosf(fminf(thetaO * (1.f + 1e-5f) + 1e-6f, kPi)) - 2e-6f);
   return out;
 }
+
+// Octahedral encoding of a unit vector in two 16-bit signed-normalized values (Cigolle et
+// al. 2014): the low half holds u, the high half v. Angular error below 1e-4 rad.
+PLC_HOST_DEVICE PLC_INLINE uint32_t encodeOctahedral(Vec3f v) {
+  float l1 = fabsf(v.x) + fabsf(v.y) + fabsf(v.z);
+  float u = l1 > 0.f ? v.x / l1 : 1.f, w = l1 > 0.f ? v.y / l1 : 0.f;
+  if (v.z < 0.f) {  // fold the lower hemisphere over the diagonals
+    float fu = (1.f - fabsf(w)) * (u >= 0.f ? 1.f : -1.f);
+    float fw = (1.f - fabsf(u)) * (w >= 0.f ? 1.f : -1.f);
+    u = fu;
+    w = fw;
+  }
+  auto q = [](float x) { return uint32_t(uint16_t(int16_t(lrintf(clampf(x, -1.f, 1.f) * 32767.f)))); };
+  return q(u) | (q(w) << 16);
+}
+
+PLC_HOST_DEVICE PLC_INLINE Vec3f decodeOctahedral(uint32_t code) {
+  float u = float(int16_t(uint16_t(code & 0xffffu))) * (1.f / 32767.f);
+  float w = float(int16_t(uint16_t(code >> 16))) * (1.f / 32767.f);
+  Vec3f v{u, w, 1.f - fabsf(u) - fabsf(w)};
+  if (v.z < 0.f) {
+    float x = (1.f - fabsf(w)) * (u >= 0.f ? 1.f : -1.f);
+    float y = (1.f - fabsf(u)) * (w >= 0.f ? 1.f : -1.f);
+    v.x = x;
+    v.y = y;
+  }
+  return normalize(v);
+}
+
+// A cone stored in 8 bytes: its axis octahedral-encoded, its half-angle widened by the
+// encoding's angular error, so the packed cone contains the original one.
+struct PackedCone {
+  uint32_t axis = 0;
+  float cosTheta = -1.f;
+
+  PLC_HOST_DEVICE static PackedCone pack(const DirectionCone& c) {
+    PackedCone p;
+    p.axis = encodeOctahedral(c.axis);
+    if (c.isSphere()) return p;
+    float error = angleBetween(c.axis, decodeOctahedral(p.axis));
+    float theta = acosf(clampf(c.cosTheta, -1.f, 1.f));
+    p.cosTheta = fmaxf(-1.f, cosf(fminf(theta * (1.f + 1e-5f) + error * 1.01f + 1e-6f, kPi)) - 2e-6f);
+    return p;
+  }
+  PLC_HOST_DEVICE DirectionCone unpack() const {
+    return cosTheta <= -1.f ? DirectionCone::sphere() : DirectionCone{decodeOctahedral(axis), cosTheta};
+  }
+};
 
 }  // namespace plc

@@ -26,7 +26,7 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   plc::Pcg32 rng = plc::makeRng(1, uint64_t(i));
   plc::CutSettings settings;
   plc::CutWorkspace ws{heaps + size_t(i) * size_t(capacity), capacity};
-  plc::CutResult cut = plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, rng, SeesEverything{});
+  plc::CutResult cut = plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, SeesEverything{});
   plc::CutResult brute = plc::bruteForceVpls(trees, plc::kLightKinds, points[i], settings.clamp, SeesEverything{});
   plc::Cluster c = plc::clusterOf(trees[0], trees[0].root);
   float bound = plc::clusterErrorBound(c, trees[0].kind, points[i], settings.clamp);

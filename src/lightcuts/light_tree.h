@@ -2,7 +2,7 @@
 // The light tree (Walter 2005 sec. 4): a binary tree over one kind of VPL. Internal nodes
 // hold a bounding box, a cone of normals (oriented) or directions (directional), the
 // summed intensity, and a representative light picked at random in proportion to
-// intensity. Flat arrays of PODs, read as they are by CPU and GPU kernels.
+// intensity, and a second one drawn independently. Flat arrays of PODs, read as they are by CPU and GPU kernels.
 #include <cstdint>
 
 #include "core/bbox.h"
@@ -17,11 +17,12 @@ PLC_HOST_DEVICE PLC_INLINE bool isLeaf(NodeRef r) { return r < 0; }
 PLC_HOST_DEVICE PLC_INLINE int32_t leafLight(NodeRef r) { return ~r; }
 PLC_HOST_DEVICE PLC_INLINE NodeRef leafRef(int32_t light) { return ~light; }
 
-struct LightTreeNode {  // 56 bytes
+struct LightTreeNode {  // 52 bytes
   Bounds3f box;         // positions; for directional lights the direction vectors
-  DirectionCone cone;   // normals (oriented), directions (directional), unused (omni)
+  PackedCone cone;      // normals (oriented), directions (directional), the sphere (omni)
   float intensity;      // sum over the lights of maxComponent(power)
-  int32_t rep;          // representative light
+  int32_t rep;          // representative light: chooses the cut
+  int32_t shadingRep;   // a second, independent one: shades the cut (lightcut.h)
   NodeRef child[2];
 };
 
@@ -43,7 +44,7 @@ struct Cluster {
   Bounds3f box;
   DirectionCone cone;
   float intensity;
-  int32_t rep;
+  int32_t rep, shadingRep;
 };
 
 PLC_HOST_DEVICE PLC_INLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) {
@@ -55,13 +56,14 @@ PLC_HOST_DEVICE PLC_INLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) 
     c.box.hi = key;
     c.cone = DirectionCone{v.n, 1.f};
     c.intensity = lightIntensity(v);
-    c.rep = leafLight(r);
+    c.rep = c.shadingRep = leafLight(r);
   } else {
     const LightTreeNode& n = t.nodes[r];
     c.box = n.box;
-    c.cone = n.cone;
+    c.cone = n.cone.unpack();
     c.intensity = n.intensity;
     c.rep = n.rep;
+    c.shadingRep = n.shadingRep;
   }
   return c;
 }

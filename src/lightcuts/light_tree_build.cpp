@@ -221,12 +221,15 @@ struct Builder {
     LightTreeNode& n = nodes[size_t(k)];
     n.box = cl.box;
     n.box.expand(cr.box);
-    n.cone = kind == LightKind::Omni ? DirectionCone::sphere() : coneUnion(cl.cone, cr.cone);
+    n.cone = PackedCone::pack(kind == LightKind::Omni ? DirectionCone::sphere() : coneUnion(cl.cone, cr.cone));
     n.intensity = cl.intensity + cr.intensity;
     // Walter 2005 sec. 4: keep a child's representative with probability proportional to
     // its intensity, so each light represents the node with probability I_j / I_node.
     Pcg32 rng = makeRng(seed, uint64_t(kind), uint64_t(k));
     n.rep = rng.next() * n.intensity < cl.intensity ? cl.rep : cr.rep;
+    // The shading representative, by the same rule from the children's shading
+    // representatives with draws of its own: independent of rep, hence of the cut.
+    n.shadingRep = rng.next() * n.intensity < cl.intensity ? cl.shadingRep : cr.shadingRep;
     n.child[0] = l;
     n.child[1] = r;
     return k;

@@ -9,13 +9,13 @@
 // The cut itself depends on the representatives' values (a low estimate refines further,
 // a high one stops early), so shading the final cut with the same representatives that chose
 // it is biased upward (tests/stat/lightcuts_test.cpp measures it). With freshRepresentatives
-// (the default) each cluster of the final cut is shaded by a new representative, drawn per
-// shading point by descending its subtree in proportion to intensity: independent of the cut,
-// hence unbiased, at up to one more shadow ray per cluster.
+// (the default) each cluster of the final cut is shaded by the node's second representative,
+// drawn at build time by the same rule but independently of the first: independent of the
+// cut, hence unbiased, at up to one more shadow ray per cluster. Being fixed per tree, its
+// error is coherent across neighbouring pixels, as in Walter 2005, rather than noise.
 //
 // Kernel code: no allocation, the heap lives in caller-provided memory; visibility is a
 // callable so that each backend brings its own ray tracer.
-#include "core/rng.h"
 #include "lightcuts/bounds.h"
 
 namespace plc {
@@ -24,7 +24,7 @@ struct CutSettings {
   float errorRatio = 0.02f;
   int maxCut = 1000;
   float clamp = kInfinity;  // bound b on the geometry term
-  bool freshRepresentatives = true;
+  bool freshRepresentatives = true;  // shade by the independent shadingRep (see above)
 };
 
 struct CutEntry {
@@ -98,21 +98,11 @@ PLC_HOST_DEVICE PLC_INLINE void recordCluster(const CutWorkspace& ws, int32_t tr
   ++*ws.cutCount;
 }
 
-// A light of the subtree at r, drawn with probability I_j / I_r.
-PLC_HOST_DEVICE PLC_INLINE int32_t sampleRepresentative(const LightTreeView& t, NodeRef r, Pcg32& rng) {
-  while (!isLeaf(r)) {
-    const LightTreeNode& n = t.nodes[r];
-    float il = clusterOf(t, n.child[0]).intensity, ir = clusterOf(t, n.child[1]).intensity;
-    r = rng.next() * (il + ir) < il ? n.child[0] : n.child[1];
-  }
-  return leafLight(r);
-}
-
 }  // namespace detail
 
 template <typename Visibility>
 PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, const ShadingPoint& sp,
-                                   const CutSettings& s, CutWorkspace ws, Pcg32& rng, const Visibility& visible) {
+                                   const CutSettings& s, CutWorkspace ws, const Visibility& visible) {
   CutResult res;
   RGB total{};
   int n = 0;
@@ -164,9 +154,10 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       const CutEntry& e = ws.heap[i];
       detail::recordCluster(ws, e.tree, e.ref);
       const LightTreeView& tree = trees[e.tree];
-      int32_t j = detail::sampleRepresentative(tree, e.ref, rng);
-      if (j == e.rep) continue;
-      float intensity = tree.nodes[e.ref].intensity;
+      const LightTreeNode& node = tree.nodes[e.ref];
+      int32_t j = node.shadingRep;
+      if (j == e.rep) continue;  // the same light: its value is known
+      float intensity = node.intensity;
       total = total - e.perIntensity * intensity +
               detail::perIntensity(tree, j, sp, s.clamp, visible, res.shadowRays) * intensity;
     }

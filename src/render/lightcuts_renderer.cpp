@@ -125,7 +125,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       ShadingPoint sp = shadingPoint(m_scene, surf, hit, ray);
       if (sp.bsdf.isZero()) continue;
       CutResult r = m_settings.bruteForce ? bruteForceVpls(views, kLightKinds, sp, clamp, visible)
-                                          : lightcut(views, kLightKinds, sp, cs, ws, rng, visible);
+                                          : lightcut(views, kLightKinds, sp, cs, ws, visible);
       if (isFinite(r.radiance))
         sum += r.radiance;
       else

@@ -48,8 +48,8 @@ struct IterationStats {
 float defaultClamp(const Scene& scene, const Tracer& tracer);
 
 // Peak bytes one VPL takes during an iteration (generation, then the tree: 36-byte VPL plus
-// 56-byte node), with a margin for the generator's overshoot of its target count.
-constexpr double kPeakBytesPerVpl = 1.1 * (36.0 + 56.0);
+// 52-byte node), with a margin for the generator's overshoot of its target count.
+constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(Vpl) + sizeof(LightTreeNode));
 
 // Bytes of the per-iteration and film buffers of a width x height render.
 size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads);

@@ -1,104 +1,156 @@
-// Lightcuts is an unbiased estimate of the VPL sum: with one VPL set and fresh random
-// representatives per tree build, the mean of many lightcut images is the brute-force image.
-// Each pass of the two integrators uses the same camera rays (same seed and pass index), so
-// the per-pass difference is the lightcut error alone.
+// Lightcuts is an unbiased estimate of the VPL sum: for one VPL set and fixed shading points,
+// the mean of lightcuts over many tree builds (fresh random representatives) is the
+// brute-force sum. The shading points, the VPLs and the brute-force values are computed once;
+// only the trees change from sample to sample. A tree's representatives serve every pixel,
+// so the pixels' errors are correlated within one tree: standard errors come from the
+// spread of the per-tree image means, which are independent.
 #include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <vector>
 
 #include "accel/tracer.h"
-#include "image/metrics.h"
-#include "render/lightcuts_renderer.h"
+#include "lightcuts/light_tree_builder.h"
+#include "lightcuts/lightcut.h"
+#include "render/surface.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
+#include "vpl/vpl_generator.h"
 
 namespace plc {
 namespace {
 
-struct DiffStats {
-  double meanDiff = 0, meanSe = 0;  // over all pixels and channels
-  double chi2PerDof = 0;            // per-pixel z^2, averaged
-  double meanRelError = 0;          // mean |lightcut - brute| / brute of single passes
+struct CutFixture {
+  Scene scene;
+  std::unique_ptr<Tracer> tracer;
+  VplSet vpls;
+  std::vector<ShadingPoint> points;
+  std::vector<double> brute;  // luminance of the brute-force sum per point
 };
 
-DiffStats lightcutMinusBrute(const std::string& scenePath, int size, size_t vpls, float errorRatio, int passes,
-                             bool fresh = true) {
-  Scene scene = loadScene(test::sourcePath(scenePath)).scene;
-  scene.camera.width = scene.camera.height = size;
-  Tracer tracer(scene);
-  LightcutsSettings ls;
-  ls.vpls = vpls;
-  ls.errorRatio = errorRatio;
-  ls.sameVplSet = true;
-  ls.freshRepresentatives = fresh;
-  ls.seed = 77;
-  LightcutsRenderer lc(scene, tracer, ls);
-  ls.bruteForce = true;
-  LightcutsRenderer bf(scene, tracer, ls);
-  const size_t n = size_t(size) * size * 3;
-  std::vector<double> sum(n, 0.0), sum2(n, 0.0);
-  double relSum = 0;
-  size_t relCount = 0;
-  Image brute;
-  for (int k = 0; k < passes; ++k) {
-    Image a = lc.renderPass(k).image;
-    Image b = bf.renderPass(k).image;
-    for (size_t i = 0; i < a.pixels.size(); ++i)
-      for (int c = 0; c < 3; ++c) {
-        double d = double(a.pixels[i][c]) - double(b.pixels[i][c]);
-        sum[3 * i + c] += d;
-        sum2[3 * i + c] += d * d;
-        if (b.pixels[i][c] > 1e-3f) {
-          relSum += std::fabs(d) / b.pixels[i][c];
-          ++relCount;
-        }
-      }
-  }
-  DiffStats st;
-  double varSum = 0;
-  size_t dof = 0;
-  for (size_t i = 0; i < n; ++i) {
-    double m = sum[i] / passes;
-    double var = (sum2[i] - passes * m * m) / (passes - 1);
-    st.meanDiff += m;
-    varSum += var / passes;
-    if (var > 1e-12) {
-      st.chi2PerDof += m * m / (var / passes);
-      ++dof;
+CutFixture prepare(const std::string& scenePath, int size, size_t vplCount, float clamp) {
+  CutFixture s;
+  s.scene = loadScene(test::sourcePath(scenePath)).scene;
+  s.tracer = std::make_unique<Tracer>(s.scene);
+  VplSettings vs;
+  vs.count = vplCount;
+  vs.seed = 77;
+  s.vpls = generateVpls(s.scene, *s.tracer, vs);
+  const Camera& cam = s.scene.camera;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      float px = (float(x) + 0.5f) * float(cam.width) / float(size), py = (float(y) + 0.5f) * float(cam.height) / float(size);
+      Ray ray{cam.eye, cam.direction(px, py), kInfinity};
+      Hit hit;
+      if (!s.tracer->intersect(ray, hit)) continue;
+      SurfacePoint surf = surfacePoint(s.scene, ray, hit);
+      ShadingPoint sp = shadingPoint(s.scene, surf, hit, ray);
+      if (!sp.bsdf.isZero()) s.points.push_back(sp);
     }
+  // Brute force over one tree's light arrays (the same lights, in leaf order).
+  LightTree trees[kLightKinds];
+  LightTreeView views[kLightKinds];
+  for (int k = 0; k < kLightKinds; ++k) {
+    trees[k] = LightTree::build(s.vpls.lights[k], LightKind(k), 0);
+    views[k] = trees[k].view();
   }
-  st.meanDiff /= double(n);
-  st.meanSe = std::sqrt(varSum) / double(n);
-  st.chi2PerDof = dof > 0 ? st.chi2PerDof / double(dof) : 0.0;
-  st.meanRelError = relCount > 0 ? relSum / double(relCount) : 0.0;
-  return st;
+  auto visible = [&](const Ray& r) { return !s.tracer->occluded(r); };
+  for (const ShadingPoint& sp : s.points) s.brute.push_back(luminance(bruteForceVpls(views, kLightKinds, sp, clamp, visible).radiance));
+  return s;
 }
 
-TEST(Lightcuts, MeanOverFreshTreesIsTheBruteForceImage) {
-  // A loose error ratio makes cuts small and the estimate noisy: a sharper test of bias.
-  for (float err : {0.02f, 0.2f}) {
-    DiffStats st = lightcutMinusBrute("scenes/cornell-box/cornell-box.json", 24, 4000, err, 48);
-    RecordProperty("fresh_mean_diff_err" + std::to_string(err), std::to_string(st.meanDiff) + " se " + std::to_string(st.meanSe) +
-                                                                   " chi2/dof " + std::to_string(st.chi2PerDof));
-    EXPECT_LT(std::fabs(st.meanDiff), 4.0 * st.meanSe) << "error " << err << " mean " << st.meanDiff << " se " << st.meanSe;
-    // With t-distributed z (47 dof), E[z^2] = 47/45; a bias would inflate it.
-    EXPECT_LT(st.chi2PerDof, 1.3) << "error " << err;
-    EXPECT_GT(st.chi2PerDof, 0.7) << "error " << err;
+struct Estimate {
+  double meanDiff = 0, se = 0;  // image mean of lightcut - brute force, over trees
+  double meanRelError = 0;      // mean over points and trees of |lightcut - brute| / brute
+};
+
+Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, int treeCount, bool fresh) {
+  CutSettings cs;
+  cs.errorRatio = errorRatio;
+  cs.clamp = clamp;
+  cs.freshRepresentatives = fresh;
+  auto visible = [&](const Ray& r) { return !s.tracer->occluded(r); };
+  std::vector<double> perTree(size_t(treeCount), 0.0), relSums(size_t(treeCount), 0.0);
+  std::vector<size_t> relCounts(size_t(treeCount), 0);
+  // Trees in parallel, each result in its own slot: the same numbers for any thread count.
+  tbb::parallel_for(0, treeCount, [&](int t) {
+    std::vector<CutEntry> heap(size_t(cs.maxCut + 8));
+    CutWorkspace ws{heap.data(), int(heap.size())};
+    LightTree trees[kLightKinds];
+    LightTreeView views[kLightKinds];
+    for (int k = 0; k < kLightKinds; ++k) {
+      trees[k] = LightTree::build(s.vpls.lights[k], LightKind(k), uint64_t(1000 + t));
+      views[k] = trees[k].view();
+    }
+    double diff = 0;
+    for (size_t i = 0; i < s.points.size(); ++i) {
+      double lc = luminance(lightcut(views, kLightKinds, s.points[i], cs, ws, visible).radiance);
+      diff += lc - s.brute[i];
+      if (s.brute[i] > 1e-3) {
+        relSums[size_t(t)] += std::fabs(lc - s.brute[i]) / s.brute[i];
+        ++relCounts[size_t(t)];
+      }
+    }
+    perTree[size_t(t)] = diff / double(s.points.size());
+  });
+  double relSum = 0;
+  size_t relCount = 0;
+  for (int t = 0; t < treeCount; ++t) {
+    relSum += relSums[size_t(t)];
+    relCount += relCounts[size_t(t)];
+  }
+  Estimate e;
+  for (double d : perTree) e.meanDiff += d;
+  e.meanDiff /= treeCount;
+  double var = 0;
+  for (double d : perTree) var += (d - e.meanDiff) * (d - e.meanDiff);
+  e.se = std::sqrt(var / (treeCount - 1) / treeCount);
+  e.meanRelError = relCount ? relSum / double(relCount) : 0.0;
+  return e;
+}
+
+std::string describe(const Estimate& e) {
+  return std::to_string(e.meanDiff) + " se " + std::to_string(e.se) + " (" + std::to_string(e.meanDiff / e.se) + " se)";
+}
+
+double imageMean(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m += x;
+  return m / double(v.size());
+}
+
+TEST(Lightcuts, MeanOverFreshTreesIsTheBruteForceSum) {
+  // Error ratio 1 makes cuts small and the estimate noisy: a sharper test of bias.
+  const float clamp = 50.f;
+  CutFixture s = prepare("scenes/cornell-box/cornell-box.json", 24, 4000, clamp);
+  ASSERT_GT(s.points.size(), 400u);
+  for (float err : {0.02f, 1.f}) {
+    Estimate e = lightcutMinusBrute(s, err, clamp, err < 0.1f ? 200 : 1600, true);
+    RecordProperty("fresh_mean_diff_err" + std::to_string(err), describe(e));
+    EXPECT_LT(std::fabs(e.meanDiff), 4.0 * e.se) << "error " << err << ": " << describe(e);
+    // The test has power: a bias of 1% of the image would show.
+    EXPECT_LT(e.se, 0.01 / 4 * imageMean(s.brute)) << "error " << err;
   }
 }
 
 TEST(Lightcuts, ShadingTheCutWithItsOwnRepresentativesIsBiasedUpward) {
   // Walter 2005's shading reuses the representatives that chose the cut: measurably
-  // biased (which is why plc draws fresh ones by default).
-  DiffStats st = lightcutMinusBrute("scenes/cornell-box/cornell-box.json", 24, 4000, 0.2f, 48, false);
-  RecordProperty("walter_mean_diff", std::to_string(st.meanDiff) + " se " + std::to_string(st.meanSe));
-  EXPECT_GT(st.meanDiff, 4.0 * st.meanSe) << "mean " << st.meanDiff << " se " << st.meanSe;
+  // biased (which is why plc shades with independent ones by default).
+  const float clamp = 50.f;
+  CutFixture s = prepare("scenes/cornell-box/cornell-box.json", 24, 4000, clamp);
+  Estimate e = lightcutMinusBrute(s, 1.f, clamp, 400, false);
+  RecordProperty("walter_mean_diff", describe(e));
+  EXPECT_GT(e.meanDiff, 4.0 * e.se) << describe(e);
 }
 
 TEST(Lightcuts, SingleCutsStayNearTheErrorRatio) {
   // Per pixel, a lightcut is within about the error ratio of the brute-force VPL sum.
-  DiffStats st = lightcutMinusBrute("scenes/cornell-glossy/cornell-glossy.json", 24, 4000, 0.02f, 2);
-  EXPECT_LT(st.meanRelError, 0.02);
+  const float clamp = 50.f;
+  CutFixture s = prepare("scenes/cornell-glossy/cornell-glossy.json", 24, 4000, clamp);
+  Estimate e = lightcutMinusBrute(s, 0.02f, clamp, 4, true);
+  RecordProperty("mean_rel_error", std::to_string(e.meanRelError));
+  EXPECT_LT(e.meanRelError, 0.02);
 }
 
 }  // namespace

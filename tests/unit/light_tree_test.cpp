@@ -57,10 +57,11 @@ TEST(LightTree, NodesContainTheirChildren) {
         Cluster cl = clusterOf(v, c);
         EXPECT_TRUE(n.box.contains(cl.box)) << "node " << i;
         sum += cl.intensity;
-        if (kind != LightKind::Omni && !n.cone.isSphere()) {
+        DirectionCone cone = n.cone.unpack();
+        if (kind != LightKind::Omni && !cone.isSphere()) {
           // The child's cone lies inside: angle(axes) + child half-angle <= half-angle.
-          float a = angleBetween(n.cone.axis, cl.cone.axis) + acosf(clampf(cl.cone.cosTheta, -1, 1));
-          EXPECT_LE(a, acosf(clampf(n.cone.cosTheta, -1, 1)) + 1e-4f) << "node " << i;
+          float a = angleBetween(cone.axis, cl.cone.axis) + acosf(clampf(cl.cone.cosTheta, -1, 1));
+          EXPECT_LE(a, acosf(clampf(cone.cosTheta, -1, 1)) + 1e-4f) << "node " << i;
         }
       }
       EXPECT_NEAR(n.intensity, sum, 1e-5f * sum) << "node " << i;
@@ -69,6 +70,9 @@ TEST(LightTree, NodesContainTheirChildren) {
       leavesUnder(v, NodeRef(i), lights);
       EXPECT_NE(std::find(lights.begin(), lights.end(), n.rep), lights.end());
       EXPECT_TRUE(clusterOf(v, n.child[0]).rep == n.rep || clusterOf(v, n.child[1]).rep == n.rep);
+      EXPECT_NE(std::find(lights.begin(), lights.end(), n.shadingRep), lights.end());
+      EXPECT_TRUE(clusterOf(v, n.child[0]).shadingRep == n.shadingRep ||
+                  clusterOf(v, n.child[1]).shadingRep == n.shadingRep);
       ++visited;
     }
     // Every light is a leaf exactly once.
@@ -95,25 +99,38 @@ TEST(LightTree, SameSeedSameTreeFreshSeedFreshRepresentatives) {
 }
 
 TEST(LightTree, RepresentativeFrequencyMatchesIntensity) {
-  // Chi-square of the root's representative over many builds against I_j / sum I.
+  // Chi-square over many builds of the root's two representatives, each against
+  // I_j / sum I, and of their joint frequency against the product (independence).
   std::vector<Vpl> lights;
   const float powers[] = {1, 2, 3, 4, 5, 6, 7, 12};
   for (int i = 0; i < 8; ++i) lights.push_back(Vpl{Vec3f{float(i), float(i % 3), 0}, Vec3f{0, 0, 1}, rgb(powers[i])});
   const int builds = 20000;
-  std::map<int, int> count;
+  std::map<int, int> count, shading, joint;
   LightTree first = LightTree::build(lights, LightKind::Omni, 0);
   for (int s = 0; s < builds; ++s) {
     LightTree t = LightTree::build(lights, LightKind::Omni, uint64_t(s));
-    count[t.nodes()[size_t(t.root())].rep]++;
+    const LightTreeNode& root = t.nodes()[size_t(t.root())];
+    count[root.rep]++;
+    shading[root.shadingRep]++;
+    joint[root.rep * 8 + root.shadingRep]++;
   }
   double total = 0;
   for (const Vpl& v : first.lights()) total += v.power.r;
-  double chi2 = 0;
+  auto p = [&](int j) { return first.lights()[size_t(j)].power.r / total; };
+  double chi2 = 0, chi2Shading = 0, chi2Joint = 0;
   for (int j = 0; j < 8; ++j) {
-    double e = builds * first.lights()[size_t(j)].power.r / total;
+    double e = builds * p(j);
     chi2 += (count[j] - e) * (count[j] - e) / e;
+    chi2Shading += (shading[j] - e) * (shading[j] - e) / e;
+    for (int k = 0; k < 8; ++k) {
+      double ej = builds * p(j) * p(k);
+      chi2Joint += (joint[j * 8 + k] - ej) * (joint[j * 8 + k] - ej) / ej;
+    }
   }
+  // Mean + 6 standard deviations of the chi-square distribution.
   EXPECT_LT(chi2, 7 + 6 * std::sqrt(14.0)) << "7 dof";
+  EXPECT_LT(chi2Shading, 7 + 6 * std::sqrt(14.0)) << "7 dof";
+  EXPECT_LT(chi2Joint, 63 + 6 * std::sqrt(126.0)) << "63 dof";
 }
 
 ShadingPoint randomReceiver(Pcg32& rng) {
@@ -193,7 +210,7 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
     if (sp.bsdf.isZero()) continue;
     for (bool fresh : {true, false}) {
       cs.freshRepresentatives = fresh;
-      CutResult r = lightcut(views, kLightKinds, sp, cs, ws, rng, visible);
+      CutResult r = lightcut(views, kLightKinds, sp, cs, ws, visible);
       EXPECT_EQ(cutCount, r.cutSize);
       std::vector<int> seen[kLightKinds];
       for (int k = 0; k < kLightKinds; ++k) seen[k].assign(trees[k].lights().size(), 0);
