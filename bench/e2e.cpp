@@ -5,8 +5,13 @@
 //       lightcuts against brute force on the same VPL set at the scene's resolution, on the
 //       pixels whose x and y are multiples of stride (brute force over every pixel at 100k
 //       VPLs would take most of an hour): time ratio, mean relative error, cut sizes.
+//       A tree's representatives serve every pixel, so one tree's mean error over the
+//       pixels is one draw of a correlated sum: errors are averaged over 8 independent trees
+//       (same VPLs, same camera rays); times and cut sizes are the first tree's (its time
+//       the median of 5 runs).
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -54,35 +59,74 @@ int benchLightcuts(const std::string& path, int stride, const std::vector<size_t
     LightcutsSettings ls;
     ls.vpls = n;
     ls.pixelStride = stride;
+    ls.cutSizeAov = true;
     LightcutsRenderer lc(scene, tracer, ls);
     ls.bruteForce = true;
     LightcutsRenderer bf(scene, tracer, ls);
+    ls.bruteForce = false;
+    // Lightcuts takes a tenth of a second here: its time is the median of 5 runs of the
+    // same pass (the machines are noisy); brute force runs once.
     PassResult a = lc.renderPass(0);
     IterationStats sa = lc.lastStats();
+    std::vector<double> lcSeconds{sa.renderSeconds};
+    for (int r = 1; r < 5; ++r) {
+      lc.renderPass(0);
+      lcSeconds.push_back(lc.lastStats().renderSeconds);
+    }
+    std::sort(lcSeconds.begin(), lcSeconds.end());
+    sa.renderSeconds = lcSeconds[2];
     PassResult b = bf.renderPass(0);
     IterationStats sb = bf.lastStats();
-    double relSum = 0, relMax = 0;
-    size_t count = 0, over = 0;
+    size_t atMax = 0, counted = 0;
+    double relAtMax = 0;
     for (size_t i = 0; i < a.image.pixels.size(); ++i) {
       double ref = luminance(b.image.pixels[i]);
       if (ref <= 1e-4) continue;
-      double rel = std::fabs(luminance(a.image.pixels[i]) - ref) / ref;
-      relSum += rel;
-      relMax = std::max(relMax, rel);
-      over += rel > ls.errorRatio;
-      ++count;
+      ++counted;
+      if (lc.cutSizeImage().pixels[i].r >= float(ls.maxCut)) {
+        ++atMax;
+        relAtMax += std::fabs(luminance(a.image.pixels[i]) - ref) / ref;
+      }
     }
+    const int trees = 8;
+    std::vector<double> treeErrors;
+    double relMax = 0;
+    size_t count = 0, over = 0;
+    for (int t = 0; t < trees; ++t) {
+      if (t > 0) {
+        ls.treeSalt = uint64_t(t);
+        a = LightcutsRenderer(scene, tracer, ls).renderPass(0);
+      }
+      double relSum = 0;
+      count = 0;
+      for (size_t i = 0; i < a.image.pixels.size(); ++i) {
+        double ref = luminance(b.image.pixels[i]);
+        if (ref <= 1e-4) continue;
+        double rel = std::fabs(luminance(a.image.pixels[i]) - ref) / ref;
+        relSum += rel;
+        relMax = std::max(relMax, rel);
+        over += rel > ls.errorRatio;
+        ++count;
+      }
+      treeErrors.push_back(count ? relSum / double(count) : 0.0);
+    }
+    double relMean = 0, relSpread = 0;
+    for (double e : treeErrors) relMean += e / trees;
+    for (double e : treeErrors) relSpread += (e - relMean) * (e - relMean) / (trees - 1);
+    relSpread = std::sqrt(relSpread);
     size_t vpls = sa.vplsByKind[0] + sa.vplsByKind[1] + sa.vplsByKind[2];
     fmt::print(
         "{{\"bench\": \"lightcuts_vs_brute_force\", \"scene\": \"{}\", \"width\": {}, \"height\": {}, "
         "\"pixel_stride\": {}, \"pixels\": {}, \"vpls\": {}, \"error_ratio\": {}, \"mean_cut\": {:.1f}, \"max_cut\": {}, "
         "\"lightcuts_seconds\": {:.4f}, \"brute_force_seconds\": {:.4f}, \"speedup\": {:.1f}, "
         "\"lightcuts_shadow_rays\": {}, \"brute_force_shadow_rays\": {}, \"mean_rel_error\": {:.5f}, "
-        "\"max_rel_error\": {:.4f}, \"pixels_over_error_ratio\": {:.4f}, \"tree_build_seconds\": {:.4f}, "
+        "\"mean_rel_error_tree_sd\": {:.5f}, \"trees\": {}, \"pixels_at_max_cut\": {:.4f}, "
+        "\"mean_rel_error_at_max_cut\": {:.4f}, \"max_rel_error\": {:.4f}, \"pixels_over_error_ratio\": {:.4f}, \"tree_build_seconds\": {:.4f}, "
         "\"bytes_per_vpl\": {:.1f}}}\n",
         path, scene.camera.width, scene.camera.height, stride, count, vpls, ls.errorRatio, sa.meanCut, sa.maxCut,
         sa.renderSeconds, sb.renderSeconds, sb.renderSeconds / sa.renderSeconds, sa.shadowRays, sb.shadowRays,
-        count ? relSum / count : 0.0, relMax, count ? double(over) / count : 0.0, sa.buildSeconds,
+        relMean, relSpread, trees, counted ? double(atMax) / double(counted) : 0.0, atMax ? relAtMax / double(atMax) : 0.0,
+        relMax, count ? double(over) / double(count * trees) : 0.0, sa.buildSeconds,
         vpls ? double(sa.treeBytes) / double(vpls) : 0.0);
     std::fflush(stdout);
   }

@@ -354,10 +354,15 @@ def write(out, m, sun, total, counts, study, bare, seen):
             f.writelines(x + "\n" for x in extra)
     d = lambda o: json.dumps(o)
     with open(os.path.join(out, "blinds.json"), "w", newline="\n") as f:
-        f.write('{\n  "camera": %s,\n  "meshes": [%s],\n  "lights": [\n    %s,\n    %s\n  ],\n  "render": %s\n}\n' % (
+        f.write('{\n  "camera": %s,\n  "meshes": [%s],\n  "lights": [\n    %s,\n    %s\n  ],\n'
+                '  "portals": [%s],\n  "render": %s\n}\n' % (
             d(CAM), d({"obj": "blinds.obj"}),
             d({"type": "directional", "direction": sun, "irradiance": SUN_E}),
             d({"type": "environment", "radiance": SKY_L}),
+            # The window's outer opening, counter-clockwise seen from the room: sun and sky
+            # light paths start there, and the sky's direct light is VPLs across it.
+            d({"corners": [[WX0, RY + WALL_T, WZ0], [WX1, RY + WALL_T, WZ0], [WX1, RY + WALL_T, WZ1],
+                           [WX0, RY + WALL_T, WZ1]]}),
             # Progressive lightcuts by default, in cheap iterations (20k VPLs, cuts of at most 100
             # clusters: about 4 s each at 512x512 on 2 cores), so a minute averages a dozen.
             d({"integrator": "lightcuts", "vpls": 20000, "max-cut": 100, "spp": 1})))
@@ -398,8 +403,11 @@ Regenerate (deterministic, same bytes every run): `python3 tools/make_blinds.py`
   3 ladders (2 strings of 3 mm each) and a head rail.
 - Furniture: table (x 2.0..3.2, y 1.6..2.4, top at 0.76 m), sofa on the right wall, two stacked
   boxes left of the window, a bookshelf right of the window. No ground outside (the sky is seen
-  below the horizon too): light paths from sun and sky start on a disk around the scene's
-  bounding sphere, which a large ground would make mostly wasted.
+  below the horizon too).
+- Portal: the window's outer opening (y = 4.2, x 1.3..3.7, z 0.8..2.4, facing into the room).
+  Light paths from sun and sky start on it, and the sky's direct light is VPLs across it, so
+  every VPL lands inside; nothing stands outside in front of it, so this is exact
+  (docs/scene-format.md).
 - Camera: eye %(eye)s, target %(target)s, up +z, fov_y %(fov_y).0f deg, %(width)dx%(height)d.
 
 ## Triangles: %(total)d

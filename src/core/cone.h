@@ -78,9 +78,13 @@ struct PackedCone {
     PackedCone p;
     p.axis = encodeOctahedral(c.axis);
     if (c.isSphere()) return p;
-    float error = angleBetween(c.axis, decodeOctahedral(p.axis));
-    float theta = acosf(clampf(c.cosTheta, -1.f, 1.f));
-    p.cosTheta = fmaxf(-1.f, cosf(fminf(theta * (1.f + 1e-5f) + error * 1.01f + 1e-6f, kPi)) - 2e-6f);
+    // Widen the half-angle theta by the encoding's error delta, rounded up:
+    // cos(theta + delta) = cos theta cos delta - sin theta sin delta, without trigonometry.
+    Vec3f d = decodeOctahedral(p.axis);
+    float sd = minf(1.f, length(cross(c.axis, d)) * 1.01f + 1e-6f), cd = safeSqrt(1.f - sd * sd);
+    float ct = clampf(c.cosTheta, -1.f, 1.f), st = safeSqrt(1.f - ct * ct);
+    if (ct < 0.f && st <= sd) return p;  // theta + delta reaches pi: the whole sphere
+    p.cosTheta = fmaxf(-1.f, ct * cd - st * sd - 2e-6f);
     return p;
   }
   PLC_HOST_DEVICE DirectionCone unpack() const {

@@ -7,3 +7,10 @@
 #define PLC_HOST_DEVICE
 #define PLC_INLINE inline
 #endif
+
+// A hint to fetch memory the kernel will read soon (no effect where unsupported).
+#if defined(__CUDA_ARCH__) || !(defined(__GNUC__) || defined(__clang__))
+#define PLC_PREFETCH(address) ((void)(address))
+#else
+#define PLC_PREFETCH(address) __builtin_prefetch(address)
+#endif

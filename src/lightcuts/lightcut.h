@@ -140,8 +140,17 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       else if (bound > 0.f)
         u = detail::perIntensity(tree, c.rep, sp, s.clamp, visible, res.shadowRays);
       total += u * c.intensity;
-      if (!isLeaf(r) && bound > 0.f)
+      if (!isLeaf(r) && bound > 0.f) {
         detail::heapPush(ws.heap, n, CutEntry{bound, r, e.tree, c.rep, u});
+        // Refining it will read its children: start fetching them (the tree is far larger
+        // than the caches, and the heap order leaves time).
+        const LightTreeNode& rn = tree.nodes[r];
+        for (int g = 0; g < 2; ++g)
+          if (isLeaf(rn.child[g]))
+            PLC_PREFETCH(&tree.lights[leafLight(rn.child[g])]);
+          else
+            PLC_PREFETCH(&tree.nodes[rn.child[g]]);
+      }
       else
         detail::recordCluster(ws, e.tree, r);  // settled: exact, or contributing nothing
     }

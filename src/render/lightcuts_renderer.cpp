@@ -79,7 +79,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
   auto t1 = std::chrono::steady_clock::now();
   LightTree trees[kLightKinds];
   LightTreeView views[kLightKinds];
-  const uint64_t treeSeed = hashCombine(hashCombine(m_settings.seed, uint64_t(index)), 0x7472656573ull);
+  uint64_t treeSeed = hashCombine(hashCombine(m_settings.seed, uint64_t(index)), 0x7472656573ull);
+  if (m_settings.treeSalt != 0) treeSeed = hashCombine(treeSeed, m_settings.treeSalt);
   for (int k = 0; k < kLightKinds; ++k) {
     st.vplsByKind[k] = set.lights[k].size();
     trees[k] = LightTree::build(std::move(set.lights[k]), LightKind(k), treeSeed);

@@ -27,6 +27,9 @@ struct LightcutsSettings {
   // one set (how the tests check that lightcuts is unbiased).
   bool sameVplSet = false;
   bool freshRepresentatives = true;  // false: Walter 2005's shading by the cut's own representatives
+  // Mixed into the trees' seed only: independent trees over the same VPLs and camera rays
+  // (how the benchmark averages lightcut error over trees).
+  uint64_t treeSalt = 0;
   int pixelStride = 1;  // > 1: only pixels with x and y multiples of it (benchmarks); others black
 };
 

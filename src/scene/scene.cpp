@@ -36,6 +36,18 @@ float Scene::environmentPmf() const {
   return 0.f;
 }
 
+float Scene::portalArea() const {
+  float a = 0.f;
+  for (const Portal& p : portals) a += p.area;
+  return a;
+}
+
+float Scene::portalCrossSection(Vec3f d) const {
+  float a = 0.f;
+  for (const Portal& p : portals) a += p.area * std::max(0.f, dot(d, p.n));
+  return a;
+}
+
 void Scene::finalize() {
   bounds = Bounds3f{};
   for (const Vec3f& p : positions) bounds.expand(p);
@@ -63,13 +75,17 @@ void Scene::finalize() {
     power.push_back(4.0 * kPi * luminance(pointLights[i].intensity));
   }
   float r = std::max(sceneRadius(), 1e-3f);
+  // With portals, what enters through them: E times the portals' cross-section for a
+  // directional light, pi L times their area for the sky.
   for (size_t i = 0; i < directionalLights.size(); ++i) {
     lights.push_back({LightRef::Directional, int(i)});
-    power.push_back(double(kPi) * r * r * luminance(directionalLights[i].irradiance));
+    double section = portals.empty() ? double(kPi) * r * r : double(portalCrossSection(directionalLights[i].direction));
+    power.push_back(section * luminance(directionalLights[i].irradiance));
   }
   if (hasEnvironment && !isBlack(environment.radiance)) {
     lights.push_back({LightRef::Environment, 0});
-    power.push_back(4.0 * kPi * kPi * r * r * luminance(environment.radiance));
+    double flux = portals.empty() ? 4.0 * kPi * kPi * r * r : double(kPi) * portalArea();
+    power.push_back(flux * luminance(environment.radiance));
   }
   double total = 0;
   for (double& p : power) {

@@ -26,6 +26,19 @@ struct EnvironmentLight {
   RGB radiance;  // uniform sky radiance seen by rays that leave the scene
 };
 
+// An opening through which the infinitely distant lights (directional and environment)
+// reach the scene's interior, a window in the sense of Cycles' and pbrt-v4's portals.
+// A parallelogram: corner + u e1 + v e2 for u, v in [0, 1]; n = normalize(cross(e1, e2))
+// points into the interior. With portals, light paths from infinite lights start on them and
+// the environment's direct light becomes a cosine emitter of the sky's radiance across them
+// (exact when nothing outside stands in front of a portal).
+struct Portal {
+  Vec3f corner, e1, e2;
+  Vec3f n;
+  float area = 0.f;
+  Vec3f pointAt(float u, float v) const { return corner + e1 * u + e2 * v; }
+};
+
 struct Texture {
   int width = 0, height = 0;
   std::vector<RGB> texels;  // linear RGB, row 0 at the top of the image
@@ -55,6 +68,7 @@ struct Scene {
   std::vector<DirectionalLight> directionalLights;
   bool hasEnvironment = false;
   EnvironmentLight environment;
+  std::vector<Portal> portals;  // empty: infinite lights reach the whole scene
 
   Camera camera;
   std::string sourcePath;  // scene file, for messages
@@ -89,6 +103,10 @@ struct Scene {
   // Pmf of sampling the light for triangle tri (0 if not an emitter).
   float areaLightPmf(size_t tri) const { return triLightIndex[tri] >= 0 ? lightPmf[triLightIndex[tri]] : 0.f; }
   float environmentPmf() const;
+  float portalArea() const;
+  // Sum over portals of area * cos(light direction, portal normal), lit side only: the
+  // cross-section the portals offer to a directional light travelling along d.
+  float portalCrossSection(Vec3f d) const;
 };
 
 }  // namespace plc

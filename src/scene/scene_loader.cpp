@@ -98,6 +98,27 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) 
   }
 }
 
+void parsePortal(const JsonReader& r, const json& j, size_t index, Scene& scene) {
+  std::string where = "portals[" + std::to_string(index) + "]";
+  r.onlyKeys(j, where, {"corners"});
+  const json& c = r.need(j, where, "corners");
+  if (!c.is_array() || c.size() != 4) throw r.err(where + ".corners", "expected 4 corners [[x,y,z], ...]");
+  Vec3f p[4];
+  for (int k = 0; k < 4; ++k) p[k] = r.vec3(c[size_t(k)], where + ".corners[" + std::to_string(k) + "]");
+  Portal portal;
+  portal.corner = p[0];
+  portal.e1 = p[1] - p[0];
+  portal.e2 = p[3] - p[0];
+  Vec3f n = cross(portal.e1, portal.e2);
+  portal.area = length(n);
+  float size = std::max(length(portal.e1), length(portal.e2));
+  if (!(portal.area > 1e-8f * size * size) || !(size > 0.f)) throw r.err(where + ".corners", "the portal has no area");
+  if (length(p[0] + p[2] - p[1] - p[3]) > 1e-4f * size)
+    throw r.err(where + ".corners", "must form a parallelogram (corner 0 + corner 2 = corner 1 + corner 3)");
+  portal.n = n * (1.f / portal.area);
+  scene.portals.push_back(portal);
+}
+
 }  // namespace
 
 void checkResolution(const std::string& path, int width, int height) {
@@ -126,7 +147,7 @@ LoadedScene loadScene(const std::string& path) {
   out.files.push_back(path);
   Scene& scene = out.scene;
   scene.sourcePath = path;
-  r.onlyKeys(root, "scene", {"camera", "meshes", "lights", "render"});
+  r.onlyKeys(root, "scene", {"camera", "meshes", "lights", "portals", "render"});
   parseCamera(r, r.need(root, "scene", "camera"), scene);
 
   const json& meshes = r.need(root, "scene", "meshes");
@@ -146,6 +167,13 @@ LoadedScene loadScene(const std::string& path) {
     const json& lights = root["lights"];
     if (!lights.is_array()) throw r.err("lights", "expected an array");
     for (size_t i = 0; i < lights.size(); ++i) parseLight(r, lights[i], i, scene);
+  }
+  if (root.contains("portals")) {
+    const json& portals = root["portals"];
+    if (!portals.is_array()) throw r.err("portals", "expected an array");
+    for (size_t i = 0; i < portals.size(); ++i) parsePortal(r, portals[i], i, scene);
+    if (!scene.portals.empty() && scene.directionalLights.empty() && !scene.hasEnvironment)
+      throw r.err("portals", "portals let in directional and environment light, and the scene has neither");
   }
   if (root.contains("render")) {
     if (!root["render"].is_object()) throw r.err("render", "expected an object");

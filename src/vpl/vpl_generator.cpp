@@ -27,6 +27,20 @@ void emit(std::vector<Vpl>* out, const Vpl& v) {
   if (out) out->push_back(v);
 }
 
+// The portal where the running sum of weight(portal) first exceeds x (x in [0, total)).
+template <typename Weight>
+const Portal* pickPortal(const Scene& scene, float x, const Weight& weight) {
+  for (const Portal& p : scene.portals) {
+    float wgt = weight(p);
+    if (x < wgt) return &p;
+    x -= wgt;
+  }
+  // Rounding: the last portal with any weight.
+  for (size_t i = scene.portals.size(); i-- > 0;)
+    if (weight(scene.portals[i]) > 0.f) return &scene.portals[i];
+  return &scene.portals.back();
+}
+
 // One light path. `weight` is 1/(number of paths): each path's VPLs carry that share.
 void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float weight, PathOutput& out) {
   if (scene.lights.empty()) return;
@@ -62,8 +76,20 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       break;
     }
     case LightRef::Directional: {
-      // Paths start on a disk perpendicular to the light, covering the scene's bounding sphere.
       const DirectionalLight& dl = scene.directionalLights[light.index];
+      if (!scene.portals.empty()) {
+        // A point on a portal, by cross-section; the path counts only if the light reaches
+        // that point from outside.
+        float section = scene.portalCrossSection(dl.direction);
+        if (!(section > 0.f)) return;
+        const Portal* p = pickPortal(scene, u1 * section, [&](const Portal& q) { return q.area * std::max(0.f, dot(dl.direction, q.n)); });
+        Vec3f y = p->pointAt(u3, u4);
+        if (tracer.occluded(spawnRay(y, -p->n, -dl.direction))) return;
+        ray = spawnRay(y, p->n, dl.direction);
+        flux = dl.irradiance * (section * w);
+        break;
+      }
+      // Paths start on a disk perpendicular to the light, covering the scene's bounding sphere.
       Frame f = Frame::fromNormal(dl.direction);
       Vec2f disk = sampleConcentricDisk(u3, u4);
       Vec3f o = c - dl.direction * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
@@ -72,11 +98,24 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       break;
     }
     case LightRef::Environment: {
+      RGB le = scene.environment.radiance;
+      if (!scene.portals.empty()) {
+        // A point on a portal by area and a cosine-distributed direction into the interior;
+        // the sky's direct light is the fixed set of portal VPLs (generateVpls).
+        float area = scene.portalArea();
+        const Portal* p = pickPortal(scene, u1 * area, [](const Portal& q) { return q.area; });
+        Vec3f y = p->pointAt(u2, u3);
+        float u5 = rng.next();
+        Vec3f d = Frame::fromNormal(p->n).toWorld(sampleCosineHemisphere(u4, u5));
+        if (tracer.occluded(spawnRay(y, -p->n, -d))) return;
+        ray = spawnRay(y, p->n, d);
+        flux = le * (kPi * area * w);  // L cos / (1/A * cos/pi)
+        break;
+      }
       // A direction toward the sky; the path starts on a disk facing it.
       // The direct sky light is a fixed set of stratified directions (generateVpls); the
       // path carries the sky's light to its first diffuse hit and beyond.
       Vec3f toSky = sampleUniformSphere(u1, u2);
-      RGB le = scene.environment.radiance;
       Frame f = Frame::fromNormal(toSky);
       Vec2f disk = sampleConcentricDisk(u3, u4);
       Vec3f o = c + toSky * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
@@ -120,18 +159,36 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   for (const PointLight& pl : scene.pointLights) set.of(LightKind::Omni).push_back(Vpl{pl.position, Vec3f{}, pl.intensity});
   for (const DirectionalLight& dl : scene.directionalLights)
     set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, dl.direction, dl.irradiance});
-  // The environment's direct light: directional VPLs in stratified directions (equal-area
-  // cells of the sphere, jittered), a fixed count as Walter 2005 converts environment maps.
+  // The environment's direct light, a fixed count of stratified VPLs as Walter 2005 converts
+  // environment maps: directional VPLs in equal-area cells of the sphere, jittered; or, with
+  // portals, cosine VPLs of the sky's radiance on jittered grids across the portals.
   if (scene.hasEnvironment && !isBlack(scene.environment.radiance)) {
     size_t m = s.environmentDirections > 0 ? s.environmentDirections : std::clamp<size_t>(s.count / 16, 64, 4096);
-    int g = std::max(1, int(std::lround(std::sqrt(double(m)))));
     Pcg32 rng = makeRng(s.seed, s.iteration, 0, kEnvironmentStream);
-    RGB e = scene.environment.radiance * (4.f * kPi / float(g * g));
-    for (int i = 0; i < g; ++i)
-      for (int j = 0; j < g; ++j) {
-        Vec3f toSky = sampleUniformSphere((float(i) + rng.next()) / float(g), (float(j) + rng.next()) / float(g));
-        set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, -toSky, e});
+    if (scene.portals.empty()) {
+      int g = std::max(1, int(std::lround(std::sqrt(double(m)))));
+      RGB e = scene.environment.radiance * (4.f * kPi / float(g * g));
+      for (int i = 0; i < g; ++i)
+        for (int j = 0; j < g; ++j) {
+          Vec3f toSky = sampleUniformSphere((float(i) + rng.next()) / float(g), (float(j) + rng.next()) / float(g));
+          set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, -toSky, e});
+        }
+    } else {
+      float total = scene.portalArea();
+      for (const Portal& p : scene.portals) {
+        // About m * area share points, in a grid shaped like the portal.
+        double share = double(m) * p.area / total;
+        double aspect = double(length(p.e1)) / std::max(double(length(p.e2)), 1e-30);
+        int gu = std::max(1, int(std::lround(std::sqrt(share * aspect))));
+        int gv = std::max(1, int(std::lround(share / gu)));
+        RGB i0 = scene.environment.radiance * (p.area / float(gu * gv));  // L A / n: W/sr along n
+        for (int i = 0; i < gu; ++i)
+          for (int j = 0; j < gv; ++j) {
+            Vec3f y = p.pointAt((float(i) + rng.next()) / float(gu), (float(j) + rng.next()) / float(gv));
+            set.of(LightKind::Oriented).push_back(Vpl{y, p.n, i0});
+          }
       }
+    }
   }
   size_t exact = set.size();
   if (s.count <= exact) return set;

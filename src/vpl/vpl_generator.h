@@ -5,6 +5,10 @@
 // Direct lights: each point and directional light is one exact VPL; each path from an area
 // light leaves a cosine VPL at its start; the environment is a fixed set of stratified
 // directional VPLs.
+// Portals (Scene::portals): paths from directional and environment lights start on them
+// (the outside checked with one occlusion ray), and the environment's direct light is a
+// fixed set of stratified cosine VPLs across them with the sky's radiance, so that every
+// VPL lands inside.
 #include <cstdint>
 
 #include "accel/tracer.h"
@@ -17,7 +21,8 @@ struct VplSettings {
   size_t count = 100000;  // target total, direct lights included
   uint64_t seed = 0;
   uint64_t iteration = 0;  // each iteration draws an independent set
-  // Directional VPLs for the environment's direct light; 0: count/16, between 64 and 4096.
+  // VPLs for the environment's direct light (directions, or points on the portals);
+  // 0: count/16, between 64 and 4096.
   size_t environmentDirections = 0;
 };
 

@@ -118,6 +118,14 @@ TEST(SceneLoader, BadInputsGiveOneLineNamingFileAndProblem) {
       {"energy-creating material", sceneJson(), kTriangleObj, "newmtl white\nKd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\n", "m.mtl",
        "exceeds 1"},
       {"no lights", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}]})", kTriangleObj, kMtl, "t.json", "no lights"},
+      {"portal not a parallelogram", sceneJson(R"(, "portals": [{"corners": [[0, 0, 1], [1, 0, 1], [1, 2, 1], [0, 1, 1]]}])"),
+       kTriangleObj, kMtl, "t.json", "parallelogram"},
+      {"portal without area", sceneJson(R"(, "portals": [{"corners": [[0, 0, 1], [1, 0, 1], [2, 0, 1], [1, 0, 1]]}])"),
+       kTriangleObj, kMtl, "t.json", "no area"},
+      {"portal with 3 corners", sceneJson(R"(, "portals": [{"corners": [[0, 0, 1], [1, 0, 1], [1, 1, 1]]}])"), kTriangleObj,
+       kMtl, "t.json", "portals[0].corners"},
+      {"portal without infinite lights", sceneJson(R"(, "portals": [{"corners": [[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]}])"),
+       kTriangleObj, kMtl, "t.json", "neither"},
   };
   for (const BadCase& c : cases) {
     TempDir dir;
@@ -125,6 +133,24 @@ TEST(SceneLoader, BadInputsGiveOneLineNamingFileAndProblem) {
     EXPECT_NE(msg.find(c.fileInMessage), std::string::npos) << c.name << ": " << msg;
     EXPECT_NE(msg.find(c.problem), std::string::npos) << c.name << ": " << msg;
   }
+}
+
+TEST(SceneLoader, PortalsLoadWithTheirNormalIntoTheInterior) {
+  TempDir dir;
+  writeFile(dir.file("t.obj"), kTriangleObj);
+  writeFile(dir.file("m.mtl"), kMtl);
+  writeFile(dir.file("t.json"), "{" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}],
+    "lights": [{"type": "environment", "radiance": [1, 1, 1]}, {"type": "directional", "direction": [0, 0, -1], "irradiance": [2, 2, 2]}],
+    "portals": [{"corners": [[0, 0, 3], [0, 2, 3], [1, 2, 3], [1, 0, 3]]}]})");
+  Scene s = loadScene(dir.file("t.json")).scene;
+  ASSERT_EQ(s.portals.size(), 1u);
+  const Portal& p = s.portals[0];
+  EXPECT_FLOAT_EQ(p.area, 2.f);
+  EXPECT_FLOAT_EQ(p.n.z, -1.f);  // corners counter-clockwise seen from below: facing down
+  EXPECT_FLOAT_EQ(p.pointAt(1, 1).x, 1.f);
+  EXPECT_FLOAT_EQ(p.pointAt(1, 1).y, 2.f);
+  EXPECT_FLOAT_EQ(s.portalCrossSection(Vec3f{0, 0, -1}), 2.f);
+  EXPECT_FLOAT_EQ(s.portalCrossSection(Vec3f{0, 0, 1}), 0.f);  // light travelling up does not enter
 }
 
 TEST(SceneLoader, MissingFileAndDirectory) {

@@ -1,0 +1,163 @@
+// Portals: with the sky and sun let in through a portal, VPL rendering matches closed forms
+// and the path tracer (which knows nothing of portals), and agrees with rendering without
+// the portal, whose light paths start on a disk around the whole scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "accel/tracer.h"
+#include "image/metrics.h"
+#include "render/lightcuts_renderer.h"
+#include "test_util.h"
+#include "vpl/vpl_generator.h"
+
+namespace plc {
+namespace {
+
+int addMaterial(Scene& s, const char* name, float kd) {
+  Material m;
+  m.kd = rgb(kd);
+  s.materials.push_back(m);
+  s.materialNames.push_back(name);
+  return int(s.materials.size()) - 1;
+}
+
+void addQuad(Scene& s, Vec3f a, Vec3f b, Vec3f c, Vec3f d, int material) {
+  uint32_t base = uint32_t(s.positions.size());
+  s.positions.insert(s.positions.end(), {a, b, c, d});
+  s.indices.insert(s.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  s.triMaterial.insert(s.triMaterial.end(), {material, material});
+  s.cornerNormals.resize(s.triMaterial.size() * 3, Vec3f{});
+  s.cornerUVs.resize(s.triMaterial.size() * 3, Vec2f{});
+}
+
+// A closed 2 x 2 x h box around the origin with a square hole of side a in its ceiling,
+// centered over the origin; the portal covers the hole and faces down into the box.
+constexpr float kHalf = 1.f, kHeight = 1.5f, kHole = 0.8f;
+
+Scene boxWithSkylight(float floorKd, float wallKd, bool portal) {
+  Scene s;
+  int floorM = addMaterial(s, "floor", floorKd), wallM = addMaterial(s, "wall", wallKd);
+  const float r = kHalf, h = kHeight, x = kHole / 2;
+  addQuad(s, {-r, -r, 0}, {r, -r, 0}, {r, r, 0}, {-r, r, 0}, floorM);
+  addQuad(s, {-r, -r, 0}, {r, -r, 0}, {r, -r, h}, {-r, -r, h}, wallM);
+  addQuad(s, {-r, r, 0}, {r, r, 0}, {r, r, h}, {-r, r, h}, wallM);
+  addQuad(s, {-r, -r, 0}, {-r, r, 0}, {-r, r, h}, {-r, -r, h}, wallM);
+  addQuad(s, {r, -r, 0}, {r, r, 0}, {r, r, h}, {r, -r, h}, wallM);
+  // The ceiling around the hole.
+  addQuad(s, {-r, x, h}, {r, x, h}, {r, r, h}, {-r, r, h}, wallM);
+  addQuad(s, {-r, -r, h}, {r, -r, h}, {r, -x, h}, {-r, -x, h}, wallM);
+  addQuad(s, {-r, -x, h}, {-x, -x, h}, {-x, x, h}, {-r, x, h}, wallM);
+  addQuad(s, {x, -x, h}, {r, -x, h}, {r, x, h}, {x, x, h}, wallM);
+  if (portal) {
+    Portal p;
+    p.corner = Vec3f{-x, -x, h};
+    p.e1 = Vec3f{0, kHole, 0};  // cross(e1, e2) = -z: into the box
+    p.e2 = Vec3f{kHole, 0, 0};
+    p.n = Vec3f{0, 0, -1};
+    p.area = kHole * kHole;
+    s.portals.push_back(p);
+  }
+  s.camera = Camera::lookAt(Vec3f{0, 0, 1}, Vec3f{0, 0, 0}, Vec3f{0, 1, 0}, 2.f, 16, 16);
+  return s;
+}
+
+struct MeanSe {
+  double mean = 0, se = 0;
+};
+
+MeanSe meanOf(const std::vector<double>& v) {
+  MeanSe r;
+  for (double x : v) r.mean += x;
+  r.mean /= double(v.size());
+  double var = 0;
+  for (double x : v) var += (x - r.mean) * (x - r.mean);
+  r.se = std::sqrt(var / double(v.size() - 1) / double(v.size()));
+  return r;
+}
+
+// Image means of independent lightcut iterations (fresh VPLs and trees each).
+MeanSe lightcutsMean(const Scene& s, int iterations, size_t vpls, float clamp, bool brute = false) {
+  Tracer tracer(s);
+  LightcutsSettings ls;
+  ls.vpls = vpls;
+  ls.clamp = clamp;
+  ls.alpha = 0.f;
+  ls.bruteForce = brute;
+  ls.seed = 21;
+  LightcutsRenderer r(s, tracer, ls);
+  std::vector<double> m;
+  for (int i = 0; i < iterations; ++i) m.push_back(imageMean(r.renderPass(i).image));
+  return meanOf(m);
+}
+
+// Differential area at the origin to the hole: the corner form of the parallel-rectangle
+// form factor, four quadrants of a/2 x a/2 at height h.
+double holeFormFactor() {
+  double A = (kHole / 2) / kHeight, B = A;
+  double fq = 1.0 / (2 * M_PI) *
+              (A / std::sqrt(1 + A * A) * std::atan(B / std::sqrt(1 + A * A)) +
+               B / std::sqrt(1 + B * B) * std::atan(A / std::sqrt(1 + B * B)));
+  return 4 * fq;
+}
+
+TEST(Portal, SkyThroughAPortalMatchesTheFormFactor) {
+  // Black walls: the floor below the hole sees the sky through it and nothing else, so its
+  // radiance is rho L F(hole). The portal's VPLs carry exactly that light.
+  Scene s = boxWithSkylight(0.5f, 0.f, true);
+  s.hasEnvironment = true;
+  s.environment.radiance = rgb(2.f);
+  s.finalize();
+  double expected = 0.5 * 2.0 * holeFormFactor();
+  for (bool brute : {false, true}) {
+    MeanSe m = lightcutsMean(s, 8, 5000, 1e30f, brute);
+    RecordProperty(brute ? "brute" : "lightcuts", std::to_string(m.mean) + " se " + std::to_string(m.se) +
+                                                      " expected " + std::to_string(expected));
+    EXPECT_NEAR(m.mean, expected, 0.01 * expected) << (brute ? "brute force" : "lightcuts") << " se " << m.se;
+  }
+  // Every VPL is inside the box (or on the portal), none outside.
+  Tracer tracer(s);
+  VplSettings vs;
+  vs.count = 5000;
+  VplSet set = generateVpls(s, tracer, vs);
+  EXPECT_TRUE(set.of(LightKind::Directional).empty());
+  for (const Vpl& v : set.of(LightKind::Oriented)) {
+    ASSERT_LE(std::fabs(v.p.x), kHalf + 1e-4f);
+    ASSERT_LE(std::fabs(v.p.y), kHalf + 1e-4f);
+    ASSERT_LE(v.p.z, kHeight + 1e-4f);
+  }
+}
+
+TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
+  // Grey walls: indirect light from portal paths. The path tracer is the reference; the
+  // same scene without the portal is a second VPL estimate of the same image.
+  auto scene = [](bool portal) {
+    Scene s = boxWithSkylight(0.5f, 0.6f, portal);
+    s.hasEnvironment = true;
+    s.environment.radiance = rgb(0.5f);
+    s.directionalLights.push_back({normalize(Vec3f{0.15f, 0.1f, -1.f}), rgb(3.f)});
+    s.camera = Camera::lookAt(Vec3f{0.5f, 0.5f, 1.2f}, Vec3f{-0.3f, -0.2f, 0.f}, Vec3f{0, 0, 1}, 70.f, 32, 32);
+    s.finalize();
+    return s;
+  };
+  Scene withPortal = scene(true), without = scene(false);
+  std::vector<double> pt;
+  for (int i = 0; i < 16; ++i) pt.push_back(imageMean(test::renderPath(withPortal, 32, 1, 100 + uint64_t(i))));
+  MeanSe ref = meanOf(pt);
+  // Unclamped, so that every estimate is unbiased (and spiky: many iterations).
+  MeanSe a = lightcutsMean(withPortal, 48, 4000, 1e30f), b = lightcutsMean(without, 48, 4000, 1e30f);
+  RecordProperty("path", std::to_string(ref.mean) + " se " + std::to_string(ref.se));
+  RecordProperty("portal", std::to_string(a.mean) + " se " + std::to_string(a.se));
+  RecordProperty("no_portal", std::to_string(b.mean) + " se " + std::to_string(b.se));
+  for (const MeanSe& m : {a, b}) {
+    double z = (m.mean - ref.mean) / std::sqrt(m.se * m.se + ref.se * ref.se);
+    EXPECT_LT(std::fabs(z), 4.0) << "mean " << m.mean << " se " << m.se << " path " << ref.mean << " se " << ref.se;
+    EXPECT_LT(m.se, 0.02 * ref.mean);  // tight enough to mean something
+  }
+  // The portal puts the budget where it counts: a lower spread per iteration.
+  EXPECT_LT(a.se, b.se);
+}
+
+}  // namespace
+}  // namespace plc
