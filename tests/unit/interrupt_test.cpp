@@ -82,6 +82,12 @@ TEST(Interrupt, SecondSigintExitsAtOnceLeavingGoodFiles) {
                            " --write-every 1",
                        dir);
   ASSERT_TRUE(waitForRows(dir.file("log.csv"), 1));
+  // After the log row plc still writes the image and the checkpoint (with fsync): a signal
+  // landing then would end the render before the second could arrive. The checkpoint is the
+  // pass's last write; once it exists the next iteration (seconds long) is under way.
+  for (int i = 0; i < 1000 && !std::filesystem::exists(dir.file("x.ckpt")); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   kill(pid, SIGINT);
   // Two signals sent at once may merge into one: send the second once plc says it has the first.
   for (int i = 0; i < 500 && test::readFile(dir.file("err.txt")).find("interrupted:") == std::string::npos; ++i)
