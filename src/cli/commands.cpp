@@ -264,6 +264,7 @@ int runInfo(const std::string& path) {
   fmt::print("emitters: {} triangles, power {:.6g} {:.6g} {:.6g} W\n", s.emitters.size(), emitted.r, emitted.g, emitted.b);
   fmt::print("lights: {} point, {} directional, {} environment\n", s.pointLights.size(), s.directionalLights.size(),
              s.hasEnvironment ? 1 : 0);
+  fmt::print("portals: {}, {:.6g} m^2\n", s.portals.size(), s.portalArea());
   fmt::print("bounds: [{:.6g} {:.6g} {:.6g}] - [{:.6g} {:.6g} {:.6g}]\n", s.bounds.lo.x, s.bounds.lo.y, s.bounds.lo.z,
              s.bounds.hi.x, s.bounds.hi.y, s.bounds.hi.z);
   fmt::print("camera: {}x{}\n", s.camera.width, s.camera.height);
