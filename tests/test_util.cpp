@@ -1,5 +1,7 @@
 #include "test_util.h"
 
+#include <cmath>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +11,7 @@
 #include <sstream>
 
 #include "accel/tracer.h"
+#include "image/metrics.h"
 #include "render/film.h"
 #include "render/path_renderer.h"
 
@@ -47,6 +50,26 @@ Image renderPath(const Scene& scene, int spp, int passes, uint64_t seed, PathSet
   Film film(scene.camera.width, scene.camera.height);
   for (int i = 0; i < passes; ++i) film.addPass(renderer.renderPass(i).image);
   return film.average();
+}
+
+std::vector<double> lightcutsPassMeans(const Scene& scene, const LightcutsSettings& s, int passes) {
+  Tracer tracer(scene);
+  LightcutsRenderer renderer(scene, tracer, s);
+  std::vector<double> means;
+  for (int i = 0; i < passes; ++i) means.push_back(imageMean(renderer.renderPass(i).image));
+  return means;
+}
+
+MeanSe meanAndStandardError(const std::vector<double>& samples) {
+  MeanSe r;
+  if (samples.empty()) return r;
+  for (double v : samples) r.mean += v;
+  r.mean /= double(samples.size());
+  if (samples.size() < 2) return r;
+  double var = 0;
+  for (double v : samples) var += (v - r.mean) * (v - r.mean);
+  r.se = std::sqrt(var / double(samples.size() - 1) / double(samples.size()));
+  return r;
 }
 
 CommandResult runPlc(const std::string& args) {

@@ -3,8 +3,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "image/image.h"
+#include "render/lightcuts_renderer.h"
 #include "render/path_integrator.h"
 #include "scene/scene.h"
 
@@ -30,6 +32,15 @@ std::string sourcePath(const std::string& relative);
 
 // Path-traced image of `scene`: passes x spp samples, averaged.
 Image renderPath(const Scene& scene, int spp, int passes, uint64_t seed, PathSettings settings = {});
+
+// The mean of independent samples (per-pass image means, say) and its standard error.
+struct MeanSe {
+  double mean = 0, se = 0;
+};
+MeanSe meanAndStandardError(const std::vector<double>& samples);
+
+// Image means of `passes` lightcuts iterations (fresh VPLs and trees each) with settings s.
+std::vector<double> lightcutsPassMeans(const Scene& scene, const LightcutsSettings& s, int passes);
 
 // Runs the plc binary with the given arguments; returns its exit code, and stdout and stderr.
 struct CommandResult {

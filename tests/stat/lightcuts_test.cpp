@@ -101,11 +101,9 @@ Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, 
     relCount += relCounts[size_t(t)];
   }
   Estimate e;
-  for (double d : perTree) e.meanDiff += d;
-  e.meanDiff /= treeCount;
-  double var = 0;
-  for (double d : perTree) var += (d - e.meanDiff) * (d - e.meanDiff);
-  e.se = std::sqrt(var / (treeCount - 1) / treeCount);
+  test::MeanSe m = test::meanAndStandardError(perTree);
+  e.meanDiff = m.mean;
+  e.se = m.se;
   e.meanRelError = relCount ? relSum / double(relCount) : 0.0;
   return e;
 }

@@ -24,20 +24,13 @@ Scene furnace(float albedo) {
   return s;
 }
 
+using test::MeanSe;
+
 // Mean over a set of images of the per-image mean, and its standard error.
-struct MeanSe {
-  double mean = 0, se = 0;
-};
 MeanSe meanOfPasses(const Scene& scene, int spp, int passes, uint64_t seed, PathSettings settings = {}) {
   std::vector<double> m;
   for (int i = 0; i < passes; ++i) m.push_back(imageMean(renderPath(scene, spp, 1, seed * 1000 + uint64_t(i), settings)));
-  MeanSe r;
-  for (double v : m) r.mean += v;
-  r.mean /= passes;
-  double var = 0;
-  for (double v : m) var += (v - r.mean) * (v - r.mean);
-  r.se = std::sqrt(var / (passes - 1) / passes);
-  return r;
+  return test::meanAndStandardError(m);
 }
 
 // The furnace's image mean is Le/(1-rho) within 1%, with a standard error small enough that

@@ -63,33 +63,18 @@ Scene boxWithSkylight(float floorKd, float wallKd, bool portal) {
   return s;
 }
 
-struct MeanSe {
-  double mean = 0, se = 0;
-};
+using test::MeanSe;
+using test::meanAndStandardError;
 
-MeanSe meanOf(const std::vector<double>& v) {
-  MeanSe r;
-  for (double x : v) r.mean += x;
-  r.mean /= double(v.size());
-  double var = 0;
-  for (double x : v) var += (x - r.mean) * (x - r.mean);
-  r.se = std::sqrt(var / double(v.size() - 1) / double(v.size()));
-  return r;
-}
-
-// Image means of independent lightcut iterations (fresh VPLs and trees each).
+// Mean and standard error over independent lightcut iterations (fresh VPLs and trees each).
 MeanSe lightcutsMean(const Scene& s, int iterations, size_t vpls, float clamp, bool brute = false) {
-  Tracer tracer(s);
   LightcutsSettings ls;
   ls.vpls = vpls;
   ls.clamp = clamp;
   ls.alpha = 0.f;
   ls.bruteForce = brute;
   ls.seed = 21;
-  LightcutsRenderer r(s, tracer, ls);
-  std::vector<double> m;
-  for (int i = 0; i < iterations; ++i) m.push_back(imageMean(r.renderPass(i).image));
-  return meanOf(m);
+  return meanAndStandardError(test::lightcutsPassMeans(s, ls, iterations));
 }
 
 // Differential area at the origin to the hole: the corner form of the parallel-rectangle
@@ -144,7 +129,7 @@ TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   Scene withPortal = scene(true), without = scene(false);
   std::vector<double> pt;
   for (int i = 0; i < 16; ++i) pt.push_back(imageMean(test::renderPath(withPortal, 32, 1, 100 + uint64_t(i))));
-  MeanSe ref = meanOf(pt);
+  MeanSe ref = meanAndStandardError(pt);
   // Unclamped, so that every estimate is unbiased (and spiky: many iterations).
   MeanSe a = lightcutsMean(withPortal, 48, 4000, 1e30f), b = lightcutsMean(without, 48, 4000, 1e30f);
   RecordProperty("path", std::to_string(ref.mean) + " se " + std::to_string(ref.se));

@@ -27,17 +27,13 @@ Scene furnace(float albedo, int size) {
 }
 
 double furnaceMean(const Scene& s, float clamp, int passes, size_t vpls, bool brute = false) {
-  Tracer tracer(s);
   LightcutsSettings ls;
   ls.vpls = vpls;
   ls.clamp = clamp;
   ls.bruteForce = brute;
   ls.alpha = 0.f;  // a fixed clamp: these tests measure one bound
   ls.seed = 3;
-  LightcutsRenderer r(s, tracer, ls);
-  Film film(s.camera.width, s.camera.height);
-  for (int i = 0; i < passes; ++i) film.addPass(r.renderPass(i).image);
-  return imageMean(film.average());
+  return test::meanAndStandardError(test::lightcutsPassMeans(s, ls, passes)).mean;
 }
 
 TEST(Vpl, UnclampedFurnaceIsEnergyConserving) {
