@@ -8,7 +8,7 @@
 //
 // The cut itself depends on the representatives' values (a low estimate refines further,
 // a high one stops early), so shading the final cut with the same representatives that chose
-// it is biased upward (tests/stat/lightcuts_test.cpp measures it). With freshRepresentatives
+// it is biased upward (tests/stat/lightcuts_test.cpp measures it). With independentShadingReps
 // (the default) each cluster of the final cut is shaded by the node's second representative,
 // drawn at build time by the same rule but independently of the first: independent of the
 // cut, hence unbiased, at up to one more shadow ray per cluster. Being fixed per tree, its
@@ -24,7 +24,7 @@ struct CutSettings {
   float errorRatio = 0.02f;
   int maxCut = 1000;
   float clamp = kInfinity;  // bound b on the geometry term
-  bool freshRepresentatives = true;  // shade by the independent shadingRep (see above)
+  bool independentShadingReps = true;  // shade by the independent shadingRep (see above)
 };
 
 struct CutEntry {
@@ -156,7 +156,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     }
     ++res.cutSize;
   }
-  if (s.freshRepresentatives) {
+  if (s.independentShadingReps) {
     // The heap holds exactly the cut's clusters that are neither leaves (exact) nor bounded
     // by zero (contributing nothing): shade each with an independent representative.
     for (int i = 0; i < n; ++i) {

@@ -99,7 +99,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   cs.errorRatio = m_settings.errorRatio;
   cs.maxCut = m_settings.maxCut;
   cs.clamp = clamp;
-  cs.freshRepresentatives = m_settings.freshRepresentatives;
+  cs.independentShadingReps = m_settings.independentShadingReps;
   int capacity = m_settings.maxCut + kLightKinds + 2;
   tbb::enumerable_thread_specific<std::vector<CutEntry>> heaps([capacity] { return std::vector<CutEntry>(size_t(capacity)); });
   std::atomic<uint64_t> cutSum{0}, shadowRays{0}, shaded{0};

@@ -26,7 +26,7 @@ struct LightcutsSettings {
   // representatives: the mean over passes then converges to the brute-force image of that
   // one set (how the tests check that lightcuts is unbiased).
   bool sameVplSet = false;
-  bool freshRepresentatives = true;  // false: Walter 2005's shading by the cut's own representatives
+  bool independentShadingReps = true;  // false: Walter 2005's shading by the cut's own representatives
   // Mixed into the trees' seed only: independent trees over the same VPLs and camera rays
   // (how the benchmark averages lightcut error over trees).
   uint64_t treeSalt = 0;

@@ -65,11 +65,11 @@ struct Estimate {
   double meanRelError = 0;      // mean over points and trees of |lightcut - brute| / brute
 };
 
-Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, int treeCount, bool fresh) {
+Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, int treeCount, bool independent) {
   CutSettings cs;
   cs.errorRatio = errorRatio;
   cs.clamp = clamp;
-  cs.freshRepresentatives = fresh;
+  cs.independentShadingReps = independent;
   auto visible = [&](const Ray& r) { return !s.tracer->occluded(r); };
   std::vector<double> perTree(size_t(treeCount), 0.0), relSums(size_t(treeCount), 0.0);
   std::vector<size_t> relCounts(size_t(treeCount), 0);

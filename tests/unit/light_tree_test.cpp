@@ -208,8 +208,8 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
     SurfacePoint surf = surfacePoint(scene, ray, hit);
     ShadingPoint sp = shadingPoint(scene, surf, hit, ray);
     if (sp.bsdf.isZero()) continue;
-    for (bool fresh : {true, false}) {
-      cs.freshRepresentatives = fresh;
+    for (bool independent : {true, false}) {
+      cs.independentShadingReps = independent;
       CutResult r = lightcut(views, kLightKinds, sp, cs, ws, visible);
       EXPECT_EQ(cutCount, r.cutSize);
       std::vector<int> seen[kLightKinds];
