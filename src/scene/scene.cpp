@@ -44,7 +44,7 @@ float Scene::portalArea() const {
 
 float Scene::portalCrossSection(Vec3f d) const {
   float a = 0.f;
-  for (const Portal& p : portals) a += p.area * std::max(0.f, dot(d, p.n));
+  for (const Portal& p : portals) a += p.crossSection(d);
   return a;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The committed scene: flat triangle arrays, materials, lights and camera. Built by the
 // loader (scene_loader.h) or by code, then finalize() derives emitters and light sampling.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct Portal {
   Vec3f n;
   float area = 0.f;
   Vec3f pointAt(float u, float v) const { return corner + e1 * u + e2 * v; }
+  // The area it offers light travelling along d into the interior: area * cos, lit side only.
+  float crossSection(Vec3f d) const { return area * std::max(0.f, dot(d, n)); }
 };
 
 struct Texture {

@@ -82,7 +82,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
         // that point from outside.
         float section = scene.portalCrossSection(dl.direction);
         if (!(section > 0.f)) return;
-        const Portal* p = pickPortal(scene, u1 * section, [&](const Portal& q) { return q.area * std::max(0.f, dot(dl.direction, q.n)); });
+        const Portal* p = pickPortal(scene, u1 * section, [&](const Portal& q) { return q.crossSection(dl.direction); });
         Vec3f y = p->pointAt(u3, u4);
         if (tracer.occluded(spawnRay(y, -p->n, -dl.direction))) return;
         ray = spawnRay(y, p->n, dl.direction);
