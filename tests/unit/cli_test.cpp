@@ -75,6 +75,10 @@ TEST(Cli, InfoPrintsSceneStatistics) {
   EXPECT_NE(r.out.find("triangles: 20"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("emitters: 2 triangles"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("bounds:"), std::string::npos);
+  EXPECT_NE(r.out.find("portals: 0"), std::string::npos) << r.out;
+  auto blinds = runPlc("info " + test::sourcePath("scenes/blinds/blinds.json"));
+  ASSERT_EQ(blinds.exitCode, 0);
+  EXPECT_NE(blinds.out.find("portals: 1, 3.84 m^2"), std::string::npos) << blinds.out;  // the 2.4 x 1.6 m window
 }
 
 TEST(Cli, BadInputExitsTwoWithOneLineAndLeavesOutputsAlone) {
