@@ -61,6 +61,7 @@ bench: build
 	@$(BUILD)/bench/plc_bench
 	@$(BUILD)/bench/plc_e2e path
 	@$(BUILD)/bench/plc_e2e lightcuts scenes/cornell-box/cornell-box.json 16 10000 100000
+	@$(BUILD)/bench/plc_e2e lightcuts scenes/blinds/blinds.json 16 10000 100000
 
 # The convergence experiment (the paper's Figure 1, right) on the default scene: a long
 # path-traced reference (kept once made), then RMS over time per alpha and for path tracing.
