@@ -39,6 +39,12 @@ TEST(Cli, SameSeedSameImageForAnyThreadCount) {
   ASSERT_EQ(runPlc(common + "--threads 2 --seed 10 -o " + dir.file("s10.pfm")).exitCode, 0);
   EXPECT_EQ(test::readFile(dir.file("t1.pfm")), test::readFile(dir.file("t2.pfm")));
   EXPECT_NE(test::readFile(dir.file("t1.pfm")), test::readFile(dir.file("s10.pfm")));
+  // Lightcuts too, on the blinds (portal light paths, glossy slats, sun and sky).
+  std::string lc = " render " + test::sourcePath("scenes/blinds/blinds.json") +
+                   " --integrator lightcuts --vpls 3000 --width 48 --height 48 --iterations 2 -q --seed 4 ";
+  ASSERT_EQ(runPlc(lc + "--threads 1 -o " + dir.file("l1.pfm")).exitCode, 0);
+  ASSERT_EQ(runPlc(lc + "--threads 2 -o " + dir.file("l2.pfm")).exitCode, 0);
+  EXPECT_EQ(test::readFile(dir.file("l1.pfm")), test::readFile(dir.file("l2.pfm")));
 }
 
 TEST(Cli, ResolutionOverrideAndSceneRenderDefaults) {
