@@ -15,6 +15,12 @@
 namespace plc::cli {
 namespace fs = std::filesystem;
 
+LoadedScene loadSceneWithWarnings(const std::string& path) {
+  LoadedScene loaded = loadScene(path);
+  for (const std::string& w : loaded.warnings) fmt::print(stderr, "plc: warning: {}\n", w);
+  return loaded;
+}
+
 void prepareOutput(const std::string& path) {
   std::string ext = lowerExtension(path);
   if (ext != ".exr" && ext != ".pfm" && ext != ".png")

@@ -7,11 +7,15 @@
 #include "cli/commands.h"
 #include "render/lightcuts_renderer.h"
 #include "render/pass_renderer.h"
+#include "scene/scene_loader.h"
 
 namespace plc::cli {
 
 // Checks an output image path and creates its directory.
 void prepareOutput(const std::string& path);
+
+// loadScene, printing its warnings ("plc: warning: ...") on stderr.
+LoadedScene loadSceneWithWarnings(const std::string& path);
 
 // "1.5G", "512M", "64k", "1000000": bytes. Throws plc::Error on anything else.
 size_t parseByteSize(const std::string& text);

@@ -252,7 +252,7 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
 }
 
 int runInfo(const std::string& path) {
-  LoadedScene loaded = loadScene(path);
+  LoadedScene loaded = loadSceneWithWarnings(path);
   const Scene& s = loaded.scene;
   RGB emitted{};
   for (int t : s.emitters) emitted += s.material(size_t(t)).ke * (s.triangleArea(size_t(t)) * kPi);

@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "render/checkpoint.h"
+#include "cli/cli_util.h"
 #include "scene/scene_loader.h"
 
 namespace {
@@ -107,7 +108,7 @@ int resumeRender(CLI::App& render, RenderOptions& ro) {
   plc::cli::RenderOptions resumed = ro;
   plc::cli::setOptions(image, resumed);
   plc::cli::setOptions(run, resumed);
-  plc::LoadedScene loaded = plc::loadScene(resumed.scene);
+  plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(resumed.scene);
   return plc::cli::runRender(resumed, loaded, &ck);
 }
 
@@ -190,14 +191,14 @@ int main(int argc, char** argv) {
       CLI::App* sub = *render ? render : reference;
       RenderOptions& o = *render ? ro : refo;
       if (*reference) o.integrator = "path";
-      plc::LoadedScene loaded = plc::loadScene(o.scene);
+      plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(o.scene);
       applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
       if (*reference) o.integrator = "path";  // whatever the scene's render block says
       return plc::cli::runRender(o, loaded);
     }
     if (*converge) {
       co.alphas = parseAlphas(alphas);
-      plc::LoadedScene loaded = plc::loadScene(co.render.scene);
+      plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
       return plc::cli::runConverge(co, loaded);
     }

@@ -174,6 +174,12 @@ LoadedScene loadScene(const std::string& path) {
     for (size_t i = 0; i < portals.size(); ++i) parsePortal(r, portals[i], i, scene);
     if (!scene.portals.empty() && scene.directionalLights.empty() && !scene.hasEnvironment)
       throw r.err("portals", "portals let in directional and environment light, and the scene has neither");
+    // A reversed corner order turns a portal outward and leaves the interior dark.
+    bool facesCamera = false;
+    for (const Portal& p : scene.portals) facesCamera |= dot(scene.camera.eye - p.corner, p.n) > 0.f;
+    if (!scene.portals.empty() && !facesCamera)
+      out.warnings.push_back(path + ": portals: the camera is behind every portal (a portal's normal, cross(c1 - c0, c3 - c0), "
+                                    "points into the interior: are its corners in reverse order?)");
   }
   if (root.contains("render")) {
     if (!root["render"].is_object()) throw r.err("render", "expected an object");

@@ -11,6 +11,7 @@ struct LoadedScene {
   Scene scene;
   nlohmann::json renderDefaults = nlohmann::json::object();  // the scene's "render" block
   std::vector<std::string> files;  // every file read (scene, OBJ, MTL, textures), for hashing
+  std::vector<std::string> warnings;  // "<file>: <doubt>" about a valid scene
 };
 
 // Throws plc::Error with one line "<file>: <problem>" on any bad input.

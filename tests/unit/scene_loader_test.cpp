@@ -142,7 +142,9 @@ TEST(SceneLoader, PortalsLoadWithTheirNormalIntoTheInterior) {
   writeFile(dir.file("t.json"), "{" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}],
     "lights": [{"type": "environment", "radiance": [1, 1, 1]}, {"type": "directional", "direction": [0, 0, -1], "irradiance": [2, 2, 2]}],
     "portals": [{"corners": [[0, 0, 3], [0, 2, 3], [1, 2, 3], [1, 0, 3]]}]})");
-  Scene s = loadScene(dir.file("t.json")).scene;
+  LoadedScene loaded = loadScene(dir.file("t.json"));
+  EXPECT_TRUE(loaded.warnings.empty());
+  const Scene& s = loaded.scene;
   ASSERT_EQ(s.portals.size(), 1u);
   const Portal& p = s.portals[0];
   EXPECT_FLOAT_EQ(p.area, 2.f);
@@ -151,6 +153,14 @@ TEST(SceneLoader, PortalsLoadWithTheirNormalIntoTheInterior) {
   EXPECT_FLOAT_EQ(p.pointAt(1, 1).y, 2.f);
   EXPECT_FLOAT_EQ(s.portalCrossSection(Vec3f{0, 0, -1}), 2.f);
   EXPECT_FLOAT_EQ(s.portalCrossSection(Vec3f{0, 0, 1}), 0.f);  // light travelling up does not enter
+  // Corners in reverse order: the portal faces up, away from the camera below it.
+  writeFile(dir.file("r.json"), "{" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}],
+    "lights": [{"type": "environment", "radiance": [1, 1, 1]}],
+    "portals": [{"corners": [[0, 0, 3], [1, 0, 3], [1, 2, 3], [0, 2, 3]]}]})");
+  LoadedScene reversed = loadScene(dir.file("r.json"));
+  ASSERT_EQ(reversed.warnings.size(), 1u);
+  EXPECT_NE(reversed.warnings[0].find("reverse order"), std::string::npos) << reversed.warnings[0];
+  EXPECT_NE(reversed.warnings[0].find("r.json"), std::string::npos) << reversed.warnings[0];
 }
 
 TEST(SceneLoader, MissingFileAndDirectory) {
