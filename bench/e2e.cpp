@@ -77,21 +77,12 @@ int benchLightcuts(const std::string& path, int stride, const std::vector<size_t
     sa.renderSeconds = lcSeconds[2];
     PassResult b = bf.renderPass(0);
     IterationStats sb = bf.lastStats();
-    size_t atMax = 0, counted = 0;
-    double relAtMax = 0;
-    for (size_t i = 0; i < a.image.pixels.size(); ++i) {
-      double ref = luminance(b.image.pixels[i]);
-      if (ref <= 1e-4) continue;
-      ++counted;
-      if (lc.cutSizeImage().pixels[i].r >= float(ls.maxCut)) {
-        ++atMax;
-        relAtMax += std::fabs(luminance(a.image.pixels[i]) - ref) / ref;
-      }
-    }
+    // Per pixel, |lightcut - brute| / brute over the pixels brute force lights; the first
+    // tree's pixels also split by whether their cut reached the maximum.
     const int trees = 8;
     std::vector<double> treeErrors;
-    double relMax = 0;
-    size_t count = 0, over = 0;
+    double relMax = 0, relAtMax = 0;
+    size_t count = 0, over = 0, atMax = 0;
     for (int t = 0; t < trees; ++t) {
       if (t > 0) {
         ls.treeSalt = uint64_t(t);
@@ -107,6 +98,10 @@ int benchLightcuts(const std::string& path, int stride, const std::vector<size_t
         relMax = std::max(relMax, rel);
         over += rel > ls.errorRatio;
         ++count;
+        if (t == 0 && lc.cutSizeImage().pixels[i].r >= float(ls.maxCut)) {
+          ++atMax;
+          relAtMax += rel;
+        }
       }
       treeErrors.push_back(count ? relSum / double(count) : 0.0);
     }
@@ -125,7 +120,7 @@ int benchLightcuts(const std::string& path, int stride, const std::vector<size_t
         "\"bytes_per_vpl\": {:.1f}}}\n",
         path, scene.camera.width, scene.camera.height, stride, count, vpls, ls.errorRatio, sa.meanCut, sa.maxCut,
         sa.renderSeconds, sb.renderSeconds, sb.renderSeconds / sa.renderSeconds, sa.shadowRays, sb.shadowRays,
-        relMean, relSpread, trees, counted ? double(atMax) / double(counted) : 0.0, atMax ? relAtMax / double(atMax) : 0.0,
+        relMean, relSpread, trees, count ? double(atMax) / double(count) : 0.0, atMax ? relAtMax / double(atMax) : 0.0,
         relMax, count ? double(over) / double(count * trees) : 0.0, sa.buildSeconds,
         vpls ? double(sa.treeBytes) / double(vpls) : 0.0);
     std::fflush(stdout);

@@ -8,10 +8,10 @@
 #endif
 #include <sstream>
 
+#include "cli/cli_util.h"
 #include "cli/commands.h"
 #include "core/error.h"
 #include "render/checkpoint.h"
-#include "cli/cli_util.h"
 #include "scene/scene_loader.h"
 
 namespace {

@@ -2,7 +2,8 @@
 // The light tree (Walter 2005 sec. 4): a binary tree over one kind of VPL. Internal nodes
 // hold a bounding box, a cone of normals (oriented) or directions (directional), the
 // summed intensity, and a representative light picked at random in proportion to
-// intensity, and a second one drawn independently. Flat arrays of PODs, read as they are by CPU and GPU kernels.
+// intensity, and a second one drawn independently. Flat arrays of PODs, read as they are
+// by CPU and GPU kernels.
 #include <cstdint>
 
 #include "core/bbox.h"
