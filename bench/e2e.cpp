@@ -109,7 +109,7 @@ int benchLightcuts(const std::string& path, int stride, const std::vector<size_t
     for (double e : treeErrors) relMean += e / trees;
     for (double e : treeErrors) relSpread += (e - relMean) * (e - relMean) / (trees - 1);
     relSpread = std::sqrt(relSpread);
-    size_t vpls = sa.vplsByKind[0] + sa.vplsByKind[1] + sa.vplsByKind[2];
+    size_t vpls = sa.vpls();
     fmt::print(
         "{{\"bench\": \"lightcuts_vs_brute_force\", \"scene\": \"{}\", \"width\": {}, \"height\": {}, "
         "\"pixel_stride\": {}, \"pixels\": {}, \"vpls\": {}, \"error_ratio\": {}, \"mean_cut\": {:.1f}, \"max_cut\": {}, "

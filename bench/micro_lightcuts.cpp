@@ -42,12 +42,9 @@ void BM_TreeBuild(benchmark::State& state) {
   size_t bytes = 0;
   uint64_t seed = 0;
   for (auto _ : state) {
-    bytes = 0;
-    for (int k = 0; k < kLightKinds; ++k) {
-      LightTree t = LightTree::build(f.vpls.lights[k], LightKind(k), seed);
-      bytes += t.stats().bytes;
-      benchmark::DoNotOptimize(t.nodes().data());
-    }
+    LightTrees t = buildLightTrees(VplSet(f.vpls), seed);
+    bytes = t.bytes();
+    benchmark::DoNotOptimize(t.view[0].nodes);
     ++seed;
   }
   state.counters["vpls"] = double(f.vpls.size());
@@ -64,12 +61,8 @@ BENCHMARK(BM_TreeBuild)
 
 void BM_CutSelection(benchmark::State& state) {
   Fixture& f = blindsVpls(size_t(state.range(0)));
-  LightTree trees[kLightKinds];
-  LightTreeView views[kLightKinds];
-  for (int k = 0; k < kLightKinds; ++k) {
-    trees[k] = LightTree::build(f.vpls.lights[k], LightKind(k), 1);
-    views[k] = trees[k].view();
-  }
+  LightTrees trees = buildLightTrees(VplSet(f.vpls), 1);
+  const LightTreeView* views = trees.view;
   std::vector<ShadingPoint> points;
   Pcg32 rng = makeRng(2, 2);
   const Camera& cam = f.scene.camera;

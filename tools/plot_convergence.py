@@ -2,7 +2,8 @@
 """Log-log plot of RMS error against render time, one curve per configuration.
 
 Usage: plot_convergence.py CONVERGE.csv OUT.png
-The CSV is what `plc converge` writes (config,alpha,iteration,seconds,clamp,vpls,mean_cut,rms,relmse).
+The CSV is what `plc converge` writes (config,alpha,compensate,iteration,seconds,clamp,vpls,mean_cut,
+compensation_hits,rms,relmse).
 Needs Debian's python3-matplotlib (`make plot-deps`).
 """
 import csv
@@ -28,10 +29,13 @@ def main():
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
     for name, pts in series.items():
         style = dict(color="black", linestyle="--") if name == "path" else {}
+        if name.endswith("compensated"):
+            style = dict(linestyle=":")
         ax.loglog([p[0] for p in pts], [p[1] for p in pts], label=name, linewidth=1.6, **style)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("RMS error against the reference")
-    ax.set_title("Progressive lightcuts: convergence by clamping exponent alpha")
+    title = sys.argv[1].rsplit("/", 1)[-1].removesuffix(".csv")
+    ax.set_title("Progressive lightcuts: RMS over time (" + title + ")")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()

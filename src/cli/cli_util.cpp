@@ -76,6 +76,8 @@ void applyResolution(const RenderOptions& opt, Scene& scene) {
 
 RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const Tracer& tracer, int threads) {
   RendererSetup out;
+  if (opt.integrator == "path" && opt.compensate)
+    throw Error("--compensate applies to the lightcuts and vpl integrators, not to path (which does not clamp)");
   if (opt.integrator == "path") {
     PathSettings ps;
     ps.maxDepth = opt.maxDepth;
@@ -90,6 +92,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.maxCut = opt.maxCut;
   ls.clamp = opt.clamp;
   ls.alpha = opt.alpha;
+  ls.compensate = opt.compensate;
   ls.bruteForce = opt.integrator == "vpl";
   ls.spp = opt.spp;
   ls.seed = opt.seed;

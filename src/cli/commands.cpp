@@ -41,18 +41,25 @@ void accumulate(IterationStats& total, const IterationStats& it, int passesDone)
   total.meanCut += (it.meanCut - total.meanCut) / passesDone;
   total.maxCut = std::max(total.maxCut, it.maxCut);
   total.shadowRays += it.shadowRays;
+  total.compensationRays += it.compensationRays;
+  total.compensationHits += it.compensationHits;
+  total.compensationShadowRays += it.compensationShadowRays;
   total.clamp = it.clamp;
 }
 
-std::string statsJson(const std::string& name, const IterationStats& t, const ProgressiveResult& res, float b1) {
-  size_t vpls = t.vplsByKind[0] + t.vplsByKind[1] + t.vplsByKind[2];
+std::string statsJson(const std::string& name, const IterationStats& t, const ProgressiveResult& res, float b1,
+                      bool compensate) {
+  size_t vpls = t.vpls();
   return fmt::format(
       "{{\"integrator\": \"{}\", \"iterations\": {}, \"vpls\": {}, \"vpls_omni\": {}, \"vpls_oriented\": {}, "
-      "\"vpls_directional\": {}, \"vpls_indirect\": {}, \"clamp_first\": {:.6g}, \"clamp_last\": {:.6g}, "
+      "\"vpls_directional\": {}, \"vpls_glossy\": {}, \"vpls_indirect\": {}, \"clamp_first\": {:.6g}, "
+      "\"clamp_last\": {:.6g}, \"compensate\": {}, \"compensation_rays\": {}, \"compensation_hits\": {}, "
+      "\"compensation_shadow_rays\": {}, "
       "\"vpl_seconds\": {:.4f}, \"tree_build_seconds\": {:.4f}, \"tree_bytes\": {}, \"bytes_per_vpl\": {:.1f}, "
       "\"mean_cut\": {:.2f}, \"max_cut\": {}, \"shadow_rays\": {}, \"render_seconds\": {:.4f}, "
       "\"total_seconds\": {:.4f}, \"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}",
-      name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.indirectVpls, b1, t.clamp,
+      name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.vplsByKind[3], t.indirectVpls, b1,
+      t.clamp, compensate, t.compensationRays, t.compensationHits, t.compensationShadowRays,
       t.vplSeconds, t.buildSeconds, t.treeBytes, vpls > 0 ? double(t.treeBytes) / double(vpls) : 0.0, t.meanCut,
       t.maxCut, t.shadowRays, t.renderSeconds, res.seconds, res.nonFinite, peakRssBytes());
 }
@@ -75,14 +82,16 @@ class IterationLog {
     bool fresh = !append || !fs::exists(path);
     m_file = std::fopen(path.c_str(), fresh ? "w" : "a");
     if (!m_file) throw fileError(path, std::string("cannot write: ") + std::strerror(errno));
-    if (fresh) std::fprintf(m_file, "iteration,seconds,clamp,vpls,mean_cut%s\n", withReference ? ",rms,relmse" : "");
+    if (fresh) std::fprintf(m_file, "iteration,seconds,clamp,vpls,mean_cut,compensation_hits%s\n", withReference ? ",rms,relmse" : "");
   }
   ~IterationLog() {
     if (m_file) std::fclose(m_file);
   }
-  void row(int iteration, double seconds, float clamp, size_t vpls, double meanCut, const ImageComparison* cmp) {
+  void row(int iteration, double seconds, float clamp, size_t vpls, double meanCut, uint64_t compensationHits,
+           const ImageComparison* cmp) {
     if (!m_file) return;
-    std::fprintf(m_file, "%d,%.4f,%.6g,%zu,%.2f", iteration, seconds, clamp, vpls, meanCut);
+    std::fprintf(m_file, "%d,%.4f,%.6g,%zu,%.2f,%llu", iteration, seconds, clamp, vpls, meanCut,
+                 (unsigned long long)compensationHits);
     if (cmp) std::fprintf(m_file, ",%.8g,%.8g", cmp->rms, cmp->relmse);
     std::fprintf(m_file, "\n");
     std::fflush(m_file);
@@ -208,8 +217,8 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     if (!opt.log.empty()) {
       ImageComparison cmp;
       if (!reference.pixels.empty()) cmp = compareImages(f.average(), reference);
-      size_t vpls = it.vplsByKind[0] + it.vplsByKind[1] + it.vplsByKind[2];
-      log.row(ev.pass, ev.elapsed, it.clamp, vpls, it.meanCut, reference.pixels.empty() ? nullptr : &cmp);
+      size_t vpls = it.vpls();
+      log.row(ev.pass, ev.elapsed, it.clamp, vpls, it.meanCut, it.compensationHits, reference.pixels.empty() ? nullptr : &cmp);
     }
     // Rewrite the outputs as the image converges: every K passes, or about every 10 s.
     bool due = opt.writeEvery > 0 ? ev.pass % opt.writeEvery == 0
@@ -233,7 +242,7 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
 
   if (opt.stats) {
     if (lightcuts)
-      fmt::print("{}\n", statsJson(renderer.name(), total, res, lightcuts->clamp()));
+      fmt::print("{}\n", statsJson(renderer.name(), total, res, lightcuts->clamp(), opt.compensate));
     else
       fmt::print("{{\"integrator\": \"{}\", \"passes\": {}, \"render_seconds\": {:.4f}, \"rays\": {}, "
                  "\"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}\n",

@@ -35,6 +35,7 @@ struct RenderOptions {
   std::string aov;  // "cutsize"
   // Progressive lightcuts.
   float alpha = 2.f / 3.f;
+  bool compensate = false;   // clamping compensation (Kollig & Keller 2004)
   std::string memoryBudget;  // e.g. "1.5G"; empty: none
   int writeEvery = 0;        // rewrite outputs every K passes; 0: about every 10 s
   std::string log;           // CSV, one row per iteration
@@ -58,6 +59,7 @@ struct ConvergeOptions {
   std::vector<float> alphas = {0.f, 1.f / 3.f, 2.f / 3.f, 1.f, 1.5f};
   double time = 60.0;  // seconds per configuration
   bool withPath = false;
+  std::vector<bool> compensation = {false};  // each alpha runs once per entry: off, on
   std::string csv = "out/converge.csv";
   std::string plot;  // default: the CSV's name with .png
 };

@@ -38,7 +38,7 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
   std::string tmpCsv = opt.csv + ".tmp";
   std::FILE* csv = std::fopen(tmpCsv.c_str(), "w");
   if (!csv) throw fileError(opt.csv, std::string("cannot write: ") + std::strerror(errno));
-  std::fprintf(csv, "config,alpha,iteration,seconds,clamp,vpls,mean_cut,rms,relmse\n");
+  std::fprintf(csv, "config,alpha,compensate,iteration,seconds,clamp,vpls,mean_cut,compensation_hits,rms,relmse\n");
 
   std::unique_ptr<tbb::global_control> threads;
   if (opt.render.threads > 0)
@@ -52,12 +52,14 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
     RenderOptions ro;
   };
   std::vector<Config> configs;
-  for (float a : opt.alphas) {
-    Config c{fmt::format("alpha={:.3g}", a), opt.render};
-    c.ro.integrator = "lightcuts";
-    c.ro.alpha = a;
-    configs.push_back(c);
-  }
+  for (bool comp : opt.compensation)
+    for (float a : opt.alphas) {
+      Config c{fmt::format("alpha={:.3g}{}", a, comp ? " compensated" : ""), opt.render};
+      c.ro.integrator = "lightcuts";
+      c.ro.alpha = a;
+      c.ro.compensate = comp;
+      configs.push_back(c);
+    }
   if (opt.withPath) {
     Config c{"path", opt.render};
     c.ro.integrator = "path";
@@ -75,10 +77,11 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
     ProgressiveResult res = renderProgressive(*setup.renderer, film, stop, [&](const PassEvent& ev, const Film& f) {
       last = compareImages(f.average(), ref);
       IterationStats it = setup.lightcuts ? setup.lightcuts->lastStats() : IterationStats{};
-      size_t vpls = it.vplsByKind[0] + it.vplsByKind[1] + it.vplsByKind[2];
-      std::fprintf(csv, "%s,%s,%d,%.4f,%.6g,%zu,%.2f,%.8g,%.8g\n", c.name.c_str(),
-                   setup.lightcuts ? fmt::format("{:.6g}", c.ro.alpha).c_str() : "", ev.pass, ev.elapsed, it.clamp,
-                   vpls, it.meanCut, last.rms, last.relmse);
+      size_t vpls = it.vpls();
+      std::fprintf(csv, "%s,%s,%d,%d,%.4f,%.6g,%zu,%.2f,%llu,%.8g,%.8g\n", c.name.c_str(),
+                   setup.lightcuts ? fmt::format("{:.6g}", c.ro.alpha).c_str() : "", c.ro.compensate ? 1 : 0, ev.pass,
+                   ev.elapsed, it.clamp, vpls, it.meanCut, (unsigned long long)it.compensationHits, last.rms,
+                   last.relmse);
       std::fflush(csv);
       progress.update(ev);
     });

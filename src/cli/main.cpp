@@ -18,6 +18,21 @@ namespace {
 
 using plc::cli::RenderOptions;
 
+// converge --compensation: "off", "on" or "off,on" (either order); empty: as --compensate.
+std::vector<bool> parseCompensation(const std::string& text, bool compensate) {
+  if (text.empty()) return {compensate};
+  std::vector<bool> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item != "off" && item != "on") throw plc::Error("--compensation: '" + item + "' is neither off nor on");
+    bool v = item == "on";
+    if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
+  }
+  if (out.empty()) throw plc::Error("--compensation: give off, on or off,on");
+  return out;
+}
+
 // Options shared by render, reference and converge.
 void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sceneRequired = true) {
   CLI::Option* scene = app->add_option("scene", ro.scene, "Scene file (.json)");
@@ -40,6 +55,8 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
                   "First iteration's bound b1 on the VPL geometry term (0: 1/(0.01 D)^2, D the visible scene size)")
       ->check(CLI::Range(0.0, 1e30));
   app->add_option("--alpha", ro.alpha, "Clamp relaxation b_i = b1 * i^alpha (0: none)")->check(CLI::Range(0.0, 10.0));
+  app->add_flag("--compensate", ro.compensate,
+                "Clamping compensation (Kollig & Keller 2004): recover what the clamp removes, without bias");
   app->add_option("--memory-budget", ro.memoryBudget,
                   "Memory for one iteration's VPLs, trees and buffers, e.g. 1.5G: sets the VPL count");
 }
@@ -165,6 +182,10 @@ int main(int argc, char** argv) {
   converge->add_option("--alphas", alphas, "Clamp relaxation exponents, comma-separated");
   converge->add_option("--time", co.time, "Seconds per configuration")->check(CLI::Range(0.001, 1e9));
   converge->add_flag("--with-path", co.withPath, "Also run the path tracer for the same time");
+  std::string compensation;
+  converge->add_option("--compensation", compensation,
+                       "off, on or off,on: run each alpha without and/or with clamping compensation "
+                       "(default: as --compensate)");
   converge->add_option("-o,--output", co.csv, "CSV output (default out/converge.csv)");
   converge->add_option("--plot", co.plot, "PNG plot (default: the CSV's name with .png)");
 
@@ -198,6 +219,7 @@ int main(int argc, char** argv) {
     }
     if (*converge) {
       co.alphas = parseAlphas(alphas);
+      co.compensation = parseCompensation(compensation, co.render.compensate);
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
       return plc::cli::runConverge(co, loaded);

@@ -12,6 +12,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["max-cut"] = o.maxCut;
     j["clamp"] = o.clamp;
     j["alpha"] = o.alpha;
+    j["compensate"] = o.compensate;
     j["aov"] = o.aov;
   }
   return j;
@@ -39,6 +40,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("max-cut", o.maxCut);
   set("clamp", o.clamp);
   set("alpha", o.alpha);
+  set("compensate", o.compensate);
   set("aov", o.aov);
   set("output", o.outputs);
   set("iterations", o.iterations);

@@ -1,6 +1,7 @@
 #pragma once
 // Upper bounds on what a cluster of VPLs can give a shading point (Walter 2005 sec. 4.1):
-// error bound = I_cluster * M_ub * G_ub, with V_ub = 1.
+// error bound = I_cluster * M_ub * G_ub, with V_ub = 1; for glossy VPLs times the bound on
+// their lobes (the cosine to the cone of lobe axes raised to the smallest exponent).
 #include "core/bbox.h"
 #include "core/cone.h"
 #include "lightcuts/light_tree.h"
@@ -85,18 +86,28 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
   } else {
     float d2 = c.box.distanceSquared(sp.p);
     float cosY = 1.f;
-    if (kind == LightKind::Oriented && c.cone.cosTheta > -1.f) {
+    if ((kind == LightKind::Oriented || kind == LightKind::Glossy) && c.cone.cosTheta > -1.f) {
+      // Oriented: the cosine to the VPLs' normals; glossy: to their lobe axes, whose lobe
+      // cos^e, with the cluster's smallest exponent e, bounds every light's (cos_y <= 1).
       Bounds3f fromLights{sp.p - c.box.hi, sp.p - c.box.lo};
       cosY = widenCosine(boxCosineBound(fromLights, c.cone.axis), c.cone.cosTheta);
       if (cosY <= 0.f) return 0.f;
+      if (kind == LightKind::Glossy) {
+        // Slack for rounding, which a high exponent would magnify.
+        cosY = powf(minf(1.f, cosY + 2e-6f), c.exponent);
+      }
     }
-    g = d2 > 0.f ? minf(cosX * cosY / d2, clamp) : clamp;
+    if (kind == LightKind::Omni)
+      g = d2 > 0.f ? cosX / d2 : kInfinity;  // exact point lights are never clamped
+    else
+      g = d2 > 0.f ? minf(cosX * cosY / d2, clamp) : clamp;
   }
   // Material bound: Kd/pi plus the Phong lobe at the best cosine to the mirror direction.
   RGB m = b.kd * kInvPi;
   if (rc.glossy) {
     float cosR = incidentCosineBound(c, kind, sp.p, rc.mirror);
-    if (cosR > 0.f) m += b.ks * ((b.ns + 2.f) * kInv2Pi * powf(cosR, b.ns));
+    // Slack for rounding, which a high exponent would magnify.
+    if (cosR > 0.f) m += b.ks * ((b.ns + 2.f) * kInv2Pi * powf(minf(1.f, cosR + 2e-6f), b.ns));
   }
   return c.intensity * maxComponent(m) * g;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The light tree (Walter 2005 sec. 4): a binary tree over one kind of VPL. Internal nodes
-// hold a bounding box, a cone of normals (oriented) or directions (directional), the
+// hold a bounding box, a cone of normals (oriented), directions (directional) or lobe axes
+// (glossy, with the smallest lobe exponent in a parallel array), the
 // summed intensity, and a representative light picked at random in proportion to
 // intensity, and a second one drawn independently. Flat arrays of PODs, read as they are
 // by CPU and GPU kernels.
@@ -20,22 +21,20 @@ PLC_HOST_DEVICE PLC_INLINE NodeRef leafRef(int32_t light) { return ~light; }
 
 struct LightTreeNode {  // 52 bytes
   Bounds3f box;         // positions; for directional lights the direction vectors
-  PackedCone cone;      // normals (oriented), directions (directional), the sphere (omni)
+  PackedCone cone;      // normals (oriented), directions (directional), lobe axes (glossy), the sphere (omni)
   float intensity;      // sum over the lights of maxComponent(power)
   int32_t rep;          // representative light: chooses the cut
   int32_t shadingRep;   // a second, independent one: shades the cut (lightcut.h)
   NodeRef child[2];
 };
 
-// The scalar intensity that clusters sum and representatives are drawn by: the largest
-// channel, so that every channel of a cluster's summed power is at most the sum.
-PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const Vpl& v) { return maxComponent(v.power); }
-
 // What the kernels read.
 struct LightTreeView {
   LightKind kind = LightKind::Omni;
-  const Vpl* lights = nullptr;
+  const Vpl* lights = nullptr;          // omni, oriented, directional
+  const GlossyVpl* glossy = nullptr;    // glossy
   const LightTreeNode* nodes = nullptr;
+  const float* nodeExponent = nullptr;  // glossy: the smallest lobe exponent under each node
   int32_t lightCount = 0;
   NodeRef root = 0;
 };
@@ -46,11 +45,23 @@ struct Cluster {
   DirectionCone cone;
   float intensity;
   int32_t rep, shadingRep;
+  float exponent = 0.f;  // glossy: the smallest lobe exponent
 };
+
+PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const LightTreeView& t, int32_t j) {
+  return t.kind == LightKind::Glossy ? lightIntensity(t.glossy[j]) : lightIntensity(t.lights[j]);
+}
 
 PLC_HOST_DEVICE PLC_INLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) {
   Cluster c;
-  if (isLeaf(r)) {
+  if (isLeaf(r) && t.kind == LightKind::Glossy) {
+    const GlossyVpl& v = t.glossy[leafLight(r)];
+    c.box.lo = c.box.hi = v.p;
+    c.cone = DirectionCone{v.axis, 1.f};
+    c.intensity = lightIntensity(v);
+    c.rep = c.shadingRep = leafLight(r);
+    c.exponent = v.exponent;
+  } else if (isLeaf(r)) {
     const Vpl& v = t.lights[leafLight(r)];
     Vec3f key = t.kind == LightKind::Directional ? v.n : v.p;
     c.box.lo = key;
@@ -65,6 +76,7 @@ PLC_HOST_DEVICE PLC_INLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) 
     c.intensity = n.intensity;
     c.rep = n.rep;
     c.shadingRep = n.shadingRep;
+    if (t.nodeExponent) c.exponent = t.nodeExponent[r];
   }
   return c;
 }

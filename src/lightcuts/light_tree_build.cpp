@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
 
 #include "core/rng.h"
 #include "lightcuts/light_tree_builder.h"
@@ -45,21 +46,25 @@ struct Bins {
   BinInfo bin[kMaxAxes][kBins];
 };
 
+// V is Vpl (omni, oriented, directional) or GlossyVpl.
+template <typename V>
 struct Builder {
   LightKind kind;
-  std::vector<Vpl>& lights;
+  std::vector<V>& lights;
   std::vector<LightTreeNode>& nodes;
+  std::vector<float>* nodeExponent;  // glossy only
   uint64_t seed;
   float orientWeight;  // c^2 of Walter's metric: the root box diagonal squared
 
-  int axes() const { return kind == LightKind::Oriented ? 6 : 3; }
-  Vec3f key(const Vpl& v) const { return kind == LightKind::Directional ? v.n : v.p; }
-  float coord(const Vpl& v, int axis) const { return axis < 3 ? key(v)[axis] : v.n[axis - 3]; }
+  bool oriented() const { return kind == LightKind::Oriented || kind == LightKind::Glossy; }
+  int axes() const { return oriented() ? 6 : 3; }
+  Vec3f key(const V& v) const { return kind == LightKind::Directional ? v.n : v.p; }
+  float coord(const V& v, int axis) const { return axis < 3 ? key(v)[axis] : lightOrientation(v)[axis - 3]; }
 
   double metric(const BinInfo& b) const {
     if (b.count == 0) return 0;
     double m = double(lengthSquared(b.box.extent()));
-    if (kind == LightKind::Oriented) m += double(orientWeight) * 0.25 * double(lengthSquared(b.normals.extent()));
+    if (oriented()) m += double(orientWeight) * 0.25 * double(lengthSquared(b.normals.extent()));
     return double(b.intensity) * m;
   }
 
@@ -78,7 +83,7 @@ struct Builder {
     return c;
   }
 
-  int binOf(const Vpl& v, int axis, const float* lo, const float* scale) const {
+  int binOf(const V& v, int axis, const float* lo, const float* scale) const {
     return std::min(kBins - 1, std::max(0, int((coord(v, axis) - lo[axis]) * scale[axis])));
   }
 
@@ -96,14 +101,14 @@ struct Builder {
     uint32_t stride = std::max<uint32_t>(1, (e - b) / kBinSamples);
     auto fill = [&](uint32_t from, uint32_t to, Bins& bins) {
       for (uint32_t i = from; i < to; i += stride) {
-        const Vpl& v = lights[i];
-        Vec3f k = key(v);
+        const V& v = lights[i];
+        Vec3f k = key(v), o = lightOrientation(v);
         float in = lightIntensity(v);
         for (int a = 0; a < axes(); ++a) {
           if (scale[a] == 0.f) continue;
           BinInfo& bi = bins.bin[a][binOf(v, a, lo, scale)];
           bi.box.expand(k);
-          bi.normals.expand(v.n);
+          bi.normals.expand(o);
           bi.intensity += in;
           bi.count++;
         }
@@ -137,7 +142,7 @@ struct Builder {
     bool byBins = false;
     if (bestAxis >= 0) {
       auto* mid = std::partition(lights.data() + b, lights.data() + e,
-                                 [&](const Vpl& v) { return binOf(v, bestAxis, lo, scale) <= bestBin; });
+                                 [&](const V& v) { return binOf(v, bestAxis, lo, scale) <= bestBin; });
       uint32_t pm = uint32_t(mid - lights.data());
       byBins = pm > b && pm < e;
       if (byBins) m = pm;
@@ -158,7 +163,7 @@ struct Builder {
   uint32_t medianSplit(uint32_t b, uint32_t e, const CoordBounds& cb, CoordBounds& leftBounds,
                        CoordBounds& rightBounds) {
     // Widest coordinate, normals weighted as in the metric (c/2 per unit of normal spread).
-    float normalScale = kind == LightKind::Oriented ? 0.5f * sqrtf(orientWeight) : 0.f;
+    float normalScale = oriented() ? 0.5f * sqrtf(orientWeight) : 0.f;
     int axis = 0;
     float widest = -1.f;
     for (int a = 0; a < axes(); ++a) {
@@ -170,7 +175,7 @@ struct Builder {
     }
     uint32_t m = b + (e - b) / 2;
     std::nth_element(lights.data() + b, lights.data() + m, lights.data() + e,
-                     [&](const Vpl& x, const Vpl& y) { return coord(x, axis) < coord(y, axis); });
+                     [&](const V& x, const V& y) { return coord(x, axis) < coord(y, axis); });
     leftBounds = scan(b, m);
     rightBounds = scan(m, e);
     return m;
@@ -182,7 +187,7 @@ struct Builder {
       BinInfo bi;
       for (uint32_t i = from; i < to; ++i) {
         bi.box.expand(key(lights[i]));
-        bi.normals.expand(lights[i].n);
+        bi.normals.expand(lightOrientation(lights[i]));
       }
       return bi;
     };
@@ -215,7 +220,12 @@ struct Builder {
     int32_t k = int32_t(m - 1);
     LightTreeView view;
     view.kind = kind;
-    view.lights = lights.data();
+    if constexpr (std::is_same_v<V, GlossyVpl>) {
+      view.glossy = lights.data();
+      view.nodeExponent = nodeExponent->data();
+    } else {
+      view.lights = lights.data();
+    }
     view.nodes = nodes.data();
     Cluster cl = clusterOf(view, l), cr = clusterOf(view, r);
     LightTreeNode& n = nodes[size_t(k)];
@@ -232,6 +242,7 @@ struct Builder {
     n.shadingRep = rng.next() * n.intensity < cl.intensity ? cl.shadingRep : cr.shadingRep;
     n.child[0] = l;
     n.child[1] = r;
+    if (nodeExponent) (*nodeExponent)[size_t(k)] = std::min(cl.exponent, cr.exponent);
     return k;
   }
 };
@@ -241,37 +252,80 @@ int depthOf(const std::vector<LightTreeNode>& nodes, NodeRef r) {
   return 1 + std::max(depthOf(nodes, nodes[size_t(r)].child[0]), depthOf(nodes, nodes[size_t(r)].child[1]));
 }
 
+
+template <typename V>
+void buildInto(std::vector<V>& lights, LightKind kind, uint64_t seed, std::vector<LightTreeNode>& nodes,
+               std::vector<float>* nodeExponent, NodeRef& root) {
+  lights.erase(std::remove_if(lights.begin(), lights.end(), [](const V& v) { return !(lightIntensity(v) > 0.f); }),
+               lights.end());
+  uint32_t n = uint32_t(lights.size());
+  if (n == 0) return;
+  nodes.resize(n - 1);
+  if (nodeExponent) nodeExponent->resize(n - 1);
+  Bounds3f all;
+  for (const V& v : lights) all.expand(kind == LightKind::Directional ? v.n : v.p);
+  Builder<V> b{kind, lights, nodes, nodeExponent, seed, lengthSquared(all.extent())};
+  root = b.build(0, n, b.scan(0, n));
+}
+
 }  // namespace
 
 LightTree LightTree::build(std::vector<Vpl> lights, LightKind kind, uint64_t seed) {
   auto t0 = std::chrono::steady_clock::now();
   LightTree tree;
   tree.m_kind = kind;
-  lights.erase(std::remove_if(lights.begin(), lights.end(), [](const Vpl& v) { return !(lightIntensity(v) > 0.f); }),
-               lights.end());
-  uint32_t n = uint32_t(lights.size());
-  if (n > 0) {
-    tree.m_nodes.resize(n - 1);
-    Bounds3f all;
-    for (const Vpl& v : lights) all.expand(kind == LightKind::Directional ? v.n : v.p);
-    Builder b{kind, lights, tree.m_nodes, seed, lengthSquared(all.extent())};
-    tree.m_root = b.build(0, n, b.scan(0, n));
-    tree.m_lights = std::move(lights);
-  }
-  tree.m_stats.lights = n;
-  tree.m_stats.nodes = tree.m_nodes.size();
-  tree.m_stats.depth = n > 1 ? depthOf(tree.m_nodes, tree.m_root) : 0;
-  tree.m_stats.bytes = tree.m_lights.size() * sizeof(Vpl) + tree.m_nodes.size() * sizeof(LightTreeNode);
-  tree.m_stats.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  buildInto(lights, kind, seed, tree.m_nodes, nullptr, tree.m_root);
+  tree.m_lights = std::move(lights);
+  tree.finishStats(t0);
   return tree;
+}
+
+LightTree LightTree::build(std::vector<GlossyVpl> lights, uint64_t seed) {
+  auto t0 = std::chrono::steady_clock::now();
+  LightTree tree;
+  tree.m_kind = LightKind::Glossy;
+  buildInto(lights, LightKind::Glossy, seed, tree.m_nodes, &tree.m_nodeExponent, tree.m_root);
+  tree.m_glossy = std::move(lights);
+  tree.finishStats(t0);
+  return tree;
+}
+
+void LightTree::finishStats(std::chrono::steady_clock::time_point t0) {
+  size_t n = lightCount();
+  m_stats.lights = n;
+  m_stats.nodes = m_nodes.size();
+  m_stats.depth = n > 1 ? depthOf(m_nodes, m_root) : 0;
+  m_stats.bytes = m_lights.size() * sizeof(Vpl) + m_glossy.size() * sizeof(GlossyVpl) +
+                  m_nodes.size() * sizeof(LightTreeNode) + m_nodeExponent.size() * sizeof(float);
+  m_stats.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+LightTrees buildLightTrees(VplSet&& set, uint64_t seed) {
+  LightTrees t;
+  for (int k = 0; k < 3; ++k) {
+    t.tree[k] = LightTree::build(std::move(set.lights[k]), LightKind(k), seed);
+    set.lights[k] = {};
+  }
+  t.tree[int(LightKind::Glossy)] = LightTree::build(std::move(set.glossy), seed);
+  set.glossy = {};
+  for (int k = 0; k < kLightKinds; ++k) t.view[k] = t.tree[k].view();
+  return t;
+}
+
+size_t LightTrees::bytes() const {
+  size_t b = 0;
+  for (const LightTree& x : tree) b += x.stats().bytes;
+  return b;
 }
 
 LightTreeView LightTree::view() const {
   LightTreeView v;
   v.kind = m_kind;
-  v.lights = m_lights.data();
+  v.lights = m_lights.empty() ? nullptr : m_lights.data();
+  v.glossy = m_glossy.empty() ? nullptr : m_glossy.data();
   v.nodes = m_nodes.data();
-  v.lightCount = int32_t(m_lights.size());
+  v.nodeExponent = m_nodeExponent.empty() ? nullptr : m_nodeExponent.data();
+  v.lightCount = int32_t(lightCount());
   v.root = m_root;
   return v;
 }

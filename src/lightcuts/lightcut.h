@@ -83,12 +83,11 @@ PLC_HOST_DEVICE PLC_INLINE CutEntry heapPop(CutEntry* h, int& n) {
 template <typename Visibility>
 PLC_HOST_DEVICE PLC_INLINE RGB perIntensity(const LightTreeView& t, int32_t j, const ShadingPoint& sp, float clamp,
                                             const Visibility& visible, int& shadowRays) {
-  const Vpl& v = t.lights[j];
-  RGB c = vplContribution(sp, v, t.kind, clamp);
+  RGB c = vplContribution(sp, t, j, clamp);
   if (isBlack(c)) return RGB{};
   ++shadowRays;
-  if (!visible(vplShadowRay(sp, v, t.kind))) return RGB{};
-  return c * (1.f / lightIntensity(v));
+  if (!visible(vplShadowRay(sp, t, j))) return RGB{};
+  return c * (1.f / lightIntensity(t, j));
 }
 
 PLC_HOST_DEVICE PLC_INLINE void recordCluster(const CutWorkspace& ws, int32_t tree, NodeRef ref) {
@@ -146,7 +145,9 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
         // than the caches, and the heap order leaves time).
         const LightTreeNode& rn = tree.nodes[r];
         for (int g = 0; g < 2; ++g)
-          if (isLeaf(rn.child[g]))
+          if (isLeaf(rn.child[g]) && tree.glossy)
+            PLC_PREFETCH(&tree.glossy[leafLight(rn.child[g])]);
+          else if (isLeaf(rn.child[g]))
             PLC_PREFETCH(&tree.lights[leafLight(rn.child[g])]);
           else
             PLC_PREFETCH(&tree.nodes[rn.child[g]]);
@@ -186,11 +187,10 @@ PLC_HOST_DEVICE CutResult bruteForceVpls(const LightTreeView* trees, int treeCou
   RGB total{};
   for (int t = 0; t < treeCount; ++t)
     for (int32_t j = 0; j < trees[t].lightCount; ++j) {
-      const Vpl& v = trees[t].lights[j];
-      RGB c = vplContribution(sp, v, trees[t].kind, clamp);
+      RGB c = vplContribution(sp, trees[t], j, clamp);
       if (isBlack(c)) continue;
       ++res.shadowRays;
-      if (visible(vplShadowRay(sp, v, trees[t].kind))) total += c;
+      if (visible(vplShadowRay(sp, trees[t], j))) total += c;
     }
   res.cutSize = 0;
   for (int t = 0; t < treeCount; ++t) res.cutSize += trees[t].lightCount;

@@ -19,6 +19,111 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// What shading one point needs: the iteration's trees, the cut settings, and the clamp.
+struct ShadeContext {
+  const Scene& scene;
+  const Tracer& tracer;
+  const LightTreeView* views;
+  CutSettings cut;
+  bool bruteForce;
+  bool compensate;
+  int maxDepth;
+};
+
+struct ShadeCounts {
+  uint64_t cutSum = 0, shadowRays = 0, shaded = 0, rays = 0, compRays = 0, compHits = 0, compShadowRays = 0;
+  int maxCut = 0;
+};
+
+RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+               ShadeCounts& n);
+
+// Clamping compensation (Kollig & Keller 2004). The clamped VPL estimate at x misses
+//   integral over directions of f(wo, wi) cos_x L(y -> x) max(0, 1 - b / G(x, y)) dwi,
+// y the surface point seen along wi, G = cos_x cos_y / d^2 with cos_y about y's geometric
+// normal (as the VPLs at y have it). One BSDF sample of wi estimates it; G > b needs
+// d^2 < cos_x cos_y / b <= cos_x / b, so the ray stops there. L(y -> x) is what the VPLs at y
+// stand for: y's emission (area lights' direct VPLs) and its reflected light, the lightcut
+// at y with its own compensation. With portals, the sky's direct light is VPLs on the
+// portals, so a ray that leaves through a portal sees the sky's radiance there.
+RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+                 ShadeCounts& n) {
+  float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
+  Vec3f wi;
+  float pdf;
+  const float b = c.cut.clamp;
+  if (!(b < kInfinity) || !sp.bsdf.sample(sp.wo, uLobe, u1, u2, wi, pdf) || dot(wi, sp.ng) <= 0.f) return RGB{};
+  float cosX = dot(wi, sp.bsdf.frame.n);
+  if (!(cosX > 0.f)) return RGB{};
+  RGB beta = sp.bsdf.eval(sp.wo, wi) * (cosX / pdf);
+  // Russian roulette below the first compensation vertex, on its throughput.
+  if (depth > 0) {
+    float q = minf(1.f, maxComponent(beta));
+    if (!(q > 0.f) || uRR >= q) return RGB{};
+    beta = beta / q;
+  }
+  float reach = sqrtf(cosX / b);
+  Ray ray = spawnRay(sp.p, sp.ng, wi);
+  // The nearest portal the ray leaves through within reach.
+  const Portal* portal = nullptr;
+  float tPortal = reach;
+  for (const Portal& p : c.scene.portals) {
+    float dn = dot(wi, p.n);
+    if (dn >= 0.f) continue;  // only leaving the interior
+    float t = dot(p.corner - ray.o, p.n) / dn;
+    if (!(t > 0.f) || t >= tPortal) continue;
+    Vec3f q = ray.o + wi * t - p.corner;
+    float e11 = dot(p.e1, p.e1), e22 = dot(p.e2, p.e2), e12 = dot(p.e1, p.e2);
+    float q1 = dot(q, p.e1), q2 = dot(q, p.e2), det = e11 * e22 - e12 * e12;
+    float u = (q1 * e22 - q2 * e12) / det, v = (q2 * e11 - q1 * e12) / det;
+    if (u < 0.f || u > 1.f || v < 0.f || v > 1.f) continue;
+    portal = &p;
+    tPortal = t;
+  }
+  ray.tmax = tPortal;
+  ++n.compRays;
+  ++n.rays;
+  Hit hit;
+  if (!c.tracer.intersect(ray, hit)) {
+    if (!portal) return RGB{};
+    float g = cosX * -dot(wi, portal->n) / (tPortal * tPortal);
+    if (!(g > b)) return RGB{};
+    ++n.compHits;
+    return beta * c.scene.environment.radiance * (1.f - b / g);
+  }
+  SurfacePoint y = surfacePoint(c.scene, ray, hit);
+  float g = cosX * fabsf(dot(wi, y.ng)) / (hit.t * hit.t);
+  if (!(g > b)) return RGB{};
+  ++n.compHits;
+  RGB L{};
+  if (y.frontFace) L += y.material->ke;
+  if (depth + 1 < c.maxDepth) {
+    ShadingPoint spy = shadingPoint(c.scene, y, hit, ray);
+    if (!spy.bsdf.isZero()) L += shadePoint(c, spy, ws, rng, depth + 1, n);
+  }
+  return beta * L * (1.f - b / g);
+}
+
+// Radiance reflected at sp toward sp.wo by the iteration's VPLs: the lightcut (or every
+// VPL), plus the compensation of its clamp. depth 0 is the camera's hit.
+RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+               ShadeCounts& n) {
+  auto visible = [&c](const Ray& r) { return !c.tracer.occluded(r); };
+  CutResult r = c.bruteForce ? bruteForceVpls(c.views, kLightKinds, sp, c.cut.clamp, visible)
+                             : lightcut(c.views, kLightKinds, sp, c.cut, ws, visible);
+  n.shadowRays += uint64_t(r.shadowRays);
+  n.rays += uint64_t(r.shadowRays);
+  if (depth > 0) n.compShadowRays += uint64_t(r.shadowRays);
+  if (depth == 0) {
+    n.cutSum += uint64_t(r.cutSize);
+    ++n.shaded;
+    n.maxCut = std::max(n.maxCut, r.cutSize);
+  }
+  RGB L = r.radiance;
+  if (c.compensate) L += compensation(c, sp, ws, rng, depth, n);
+  return L;
+}
+
 }  // namespace
 
 float defaultClamp(const Scene& scene, const Tracer& tracer) {
@@ -77,17 +182,11 @@ PassResult LightcutsRenderer::renderPass(int index) {
   st.indirectVpls = set.indirect;
 
   auto t1 = std::chrono::steady_clock::now();
-  LightTree trees[kLightKinds];
-  LightTreeView views[kLightKinds];
   uint64_t treeSeed = hashCombine(hashCombine(m_settings.seed, uint64_t(index)), 0x7472656573ull);
   if (m_settings.treeSalt != 0) treeSeed = hashCombine(treeSeed, m_settings.treeSalt);
-  for (int k = 0; k < kLightKinds; ++k) {
-    st.vplsByKind[k] = set.lights[k].size();
-    trees[k] = LightTree::build(std::move(set.lights[k]), LightKind(k), treeSeed);
-    views[k] = trees[k].view();
-    st.treeBytes += trees[k].stats().bytes;
-  }
-  set = VplSet{};
+  for (int k = 0; k < kLightKinds; ++k) st.vplsByKind[k] = set.count(LightKind(k));
+  LightTrees trees = buildLightTrees(std::move(set), treeSeed);
+  st.treeBytes = trees.bytes();
   st.buildSeconds = since(t1);
 
   auto t2 = std::chrono::steady_clock::now();
@@ -95,28 +194,27 @@ PassResult LightcutsRenderer::renderPass(int index) {
   PassResult out;
   out.image = Image(cam.width, cam.height);
   if (m_settings.cutSizeAov) m_cutSize = Image(cam.width, cam.height);
-  CutSettings cs;
-  cs.errorRatio = m_settings.errorRatio;
-  cs.maxCut = m_settings.maxCut;
-  cs.clamp = clamp;
-  cs.independentShadingReps = m_settings.independentShadingReps;
+  ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
+                   m_settings.compensationDepth};
+  ctx.cut.errorRatio = m_settings.errorRatio;
+  ctx.cut.maxCut = m_settings.maxCut;
+  ctx.cut.clamp = clamp;
+  ctx.cut.independentShadingReps = m_settings.independentShadingReps;
   int capacity = m_settings.maxCut + kLightKinds + 2;
   tbb::enumerable_thread_specific<std::vector<CutEntry>> heaps([capacity] { return std::vector<CutEntry>(size_t(capacity)); });
-  std::atomic<uint64_t> cutSum{0}, shadowRays{0}, shaded{0};
-  std::atomic<int> cutMax{0};
-  auto visible = [this](const Ray& r) { return !m_tracer.occluded(r); };
+  tbb::enumerable_thread_specific<ShadeCounts> counts;
   PixelCount count = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
     if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return PixelCount{};
     CutWorkspace ws{heaps.local().data(), capacity};
-    uint64_t rays = 0, localCut = 0, localShadow = 0, localShaded = 0, nonFinite = 0;
-    int localMax = 0;
+    ShadeCounts& n = counts.local();
+    uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
     for (int s = 0; s < m_settings.spp; ++s) {
       Pcg32 rng = makeRng(m_settings.seed, uint64_t(index), pixel, uint64_t(s));
       Ray ray = cam.jitteredRay(x, y, rng);
       Hit hit;
-      ++rays;
+      ++n.rays;
       if (!m_tracer.intersect(ray, hit)) {
         if (m_scene.hasEnvironment) sum += m_scene.environment.radiance;
         continue;
@@ -125,34 +223,36 @@ PassResult LightcutsRenderer::renderPass(int index) {
       if (surf.frontFace) sum += surf.material->ke;
       ShadingPoint sp = shadingPoint(m_scene, surf, hit, ray);
       if (sp.bsdf.isZero()) continue;
-      CutResult r = m_settings.bruteForce ? bruteForceVpls(views, kLightKinds, sp, clamp, visible)
-                                          : lightcut(views, kLightKinds, sp, cs, ws, visible);
-      if (isFinite(r.radiance))
-        sum += r.radiance;
+      RGB L = shadePoint(ctx, sp, ws, rng, 0, n);
+      if (isFinite(L))
+        sum += L;
       else
         ++nonFinite;  // never enters the film
-      localCut += uint64_t(r.cutSize);
-      ++localShaded;
-      localMax = std::max(localMax, r.cutSize);
-      localShadow += uint64_t(r.shadowRays);
     }
     out.image.at(x, y) = sum / float(m_settings.spp);
-    if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(float(localCut) / float(m_settings.spp));
-    cutSum += localCut;
-    shaded += localShaded;
-    shadowRays += localShadow;
-    int prev = cutMax.load();
-    while (localMax > prev && !cutMax.compare_exchange_weak(prev, localMax)) {
-    }
-    return PixelCount{rays + localShadow, nonFinite};
+    if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(float(n.cutSum - cut0) / float(m_settings.spp));
+    return PixelCount{n.rays - rays0, nonFinite};
   });
   out.rays = count.rays;
   out.nonFinite = count.nonFinite;
+  ShadeCounts total;
+  for (const ShadeCounts& n : counts) {
+    total.cutSum += n.cutSum;
+    total.shadowRays += n.shadowRays;
+    total.shaded += n.shaded;
+    total.compRays += n.compRays;
+    total.compHits += n.compHits;
+    total.compShadowRays += n.compShadowRays;
+    total.maxCut = std::max(total.maxCut, n.maxCut);
+  }
   st.renderSeconds = since(t2);
-  st.shadowRays = shadowRays.load();
-  st.maxCut = cutMax.load();
+  st.shadowRays = total.shadowRays;
+  st.maxCut = total.maxCut;
+  st.compensationRays = total.compRays;
+  st.compensationHits = total.compHits;
+  st.compensationShadowRays = total.compShadowRays;
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
-  st.meanCut = shaded.load() > 0 ? double(cutSum.load()) / double(shaded.load()) : 0.0;
+  st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;
   m_last = st;
   return out;
 }

@@ -31,10 +31,15 @@ struct LightcutsSettings {
   // (how the benchmark averages lightcut error over trees).
   uint64_t treeSalt = 0;
   int pixelStride = 1;  // > 1: only pixels with x and y multiples of it (benchmarks); others black
+  // Clamping compensation (Kollig & Keller 2004; docs/lightcuts.md): at every shading point
+  // one BSDF-sampled ray recovers, without bias, what the clamp removed, recursively.
+  bool compensate = false;
+  int compensationDepth = 16;  // nested compensation vertices at most (Russian roulette ends most sooner)
 };
 
 struct IterationStats {
-  size_t vplsByKind[kLightKinds] = {0, 0, 0};
+  size_t vplsByKind[kLightKinds] = {0, 0, 0, 0};
+  size_t vpls() const { return vplsByKind[0] + vplsByKind[1] + vplsByKind[2] + vplsByKind[3]; }
   size_t indirectVpls = 0;
   double vplSeconds = 0, buildSeconds = 0, renderSeconds = 0;
   size_t treeBytes = 0;
@@ -42,6 +47,10 @@ struct IterationStats {
   int maxCut = 0;
   uint64_t shadowRays = 0;
   float clamp = 0;
+  // Clamping compensation: gather rays traced, and those that found the clamp active at
+  // their hit (each shaded there by a lightcut), and the shadow rays of those lightcuts
+  // (included in shadowRays).
+  uint64_t compensationRays = 0, compensationHits = 0, compensationShadowRays = 0;
 };
 
 // The scene-scale default clamp: b = 1 / (0.01 D)^2, D the diagonal of the (2%-98%
@@ -50,9 +59,10 @@ struct IterationStats {
 // scene's energy (its slats are 4 cm apart); 1% loses 9% at the first iteration.
 float defaultClamp(const Scene& scene, const Tracer& tracer);
 
-// Peak bytes one VPL takes during an iteration (generation, then the tree: 36-byte VPL plus
-// 52-byte node), with a margin for the generator's overshoot of its target count.
-constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(Vpl) + sizeof(LightTreeNode));
+// Peak bytes one VPL takes during an iteration (generation, then the tree: 40-byte VPL, or
+// 56-byte glossy VPL with its 4-byte node exponent, plus the 52-byte node), with a margin for
+// the generator's overshoot of its target count. Budgeted at the glossy size.
+constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(float) + sizeof(LightTreeNode));
 
 // Bytes of the per-iteration and film buffers of a width x height render.
 size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads);

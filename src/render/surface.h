@@ -10,6 +10,7 @@ struct SurfacePoint {
   Vec3f p;
   Vec3f ng;        // geometric normal, the triangle's front side
   Vec3f ns;        // shading normal on the same side as ng
+  bool smooth;     // ns is interpolated from vertex normals (else ns == ng)
   bool frontFace;  // the ray arrived at the front side
   const Material* material;
   uint32_t prim;
@@ -23,10 +24,14 @@ inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& 
   sp.p = scene.pointAt(t, hit.b1, hit.b2);
   sp.ng = normalize(cross(v1 - v0, v2 - v0));
   sp.ns = sp.ng;
+  sp.smooth = false;
   const Vec3f* cn = &scene.cornerNormals[3 * t];
   if (lengthSquared(cn[0]) > 0.f && lengthSquared(cn[1]) > 0.f && lengthSquared(cn[2]) > 0.f) {
     Vec3f n = normalize(cn[0] * b0 + cn[1] * hit.b1 + cn[2] * hit.b2);
-    if (isFinite(n) && lengthSquared(n) > 0.f) sp.ns = dot(n, sp.ng) < 0.f ? -n : n;
+    if (isFinite(n) && lengthSquared(n) > 0.f) {
+      sp.ns = dot(n, sp.ng) < 0.f ? -n : n;
+      sp.smooth = true;
+    }
   }
   sp.frontFace = dot(ray.d, sp.ng) < 0.f;
   sp.material = &scene.materials[scene.triMaterial[t]];

@@ -1,25 +1,59 @@
 #pragma once
-// Virtual point lights: the point lights Lightcuts clusters. Three kinds, each in its own
+// Virtual point lights: the point lights Lightcuts clusters. Four kinds, each in its own
 // tree because their bounds differ (Walter 2005 sec. 4):
 //   omni        point lights, intensity I (W/sr) in every direction
 //   oriented    cosine emitters: I(w) = I0 max(0, cos(n, w)); points sampled on area lights
-//               and the indirect VPLs left along light paths
+//               and the diffuse part of the indirect VPLs left along light paths
 //   directional a direction of travel d and irradiance E: the directional light, and
 //               directions sampled from the environment
+//   glossy      the glossy part of an indirect VPL: I(w) = power glossyLobe(axis, e, w) cos(n, w)
+//               (material/bsdf.h), the lobe of the surface's BSDF seen from the direction
+//               the light arrived from
 #include <cstdint>
 
 #include "core/rgb.h"
 
 namespace plc {
 
-enum class LightKind : int { Omni = 0, Oriented = 1, Directional = 2 };
-constexpr int kLightKinds = 3;
+enum class LightKind : int { Omni = 0, Oriented = 1, Directional = 2, Glossy = 3 };
+constexpr int kLightKinds = 4;
 
-// One VPL: a flat POD (36 bytes) that CPU and GPU kernels read as it is.
+// The octahedral code (core/cone.h) that marks "the shading normal is n" (flat surfaces):
+// encodeOctahedral never writes -32768 in either half.
+constexpr uint32_t kFlatShadingNormal = 0x80008000u;
+
+// One VPL: a flat POD (40 bytes) that CPU and GPU kernels read as it is.
 struct Vpl {
   Vec3f p;    // position (unused for directional)
-  Vec3f n;    // oriented: the emitting normal; directional: the direction light travels
+  Vec3f n;    // oriented: the geometric emitting normal; directional: the direction light travels
   RGB power;  // omni: intensity; oriented: I0 along n; directional: irradiance
+  // Oriented VPLs on surfaces with interpolated normals: the shading normal, octahedral;
+  // light leaves only where it is above both (the BSDF's hemisphere). kFlatShadingNormal
+  // otherwise.
+  uint32_t shadingNormal = kFlatShadingNormal;
 };
+
+// The glossy part of a VPL (56 bytes): p, n, shadingNormal as for oriented VPLs; power
+// includes the lobe's weight (flux times Ks) and the adjoint factor for shading normals.
+struct GlossyVpl {
+  Vec3f p;
+  Vec3f n;  // geometric normal on the side the light leaves
+  RGB power;
+  uint32_t shadingNormal = kFlatShadingNormal;
+  Vec3f axis;      // the lobe axis: the mirror direction of the arrival direction
+  float exponent;  // the lobe exponent (Phong Ns)
+};
+
+// The intensity that clusters sum and representatives are drawn by: the largest channel of
+// the power at the lobe's peak, so that every channel of a cluster's power is at most the sum.
+PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const Vpl& v) { return maxComponent(v.power); }
+PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const GlossyVpl& v) {
+  return maxComponent(v.power) * (v.exponent + 2.f) * kInv2Pi;
+}
+
+// The direction that orients a light in the tree: the normal (oriented), the direction of
+// travel (directional), the lobe axis (glossy).
+PLC_HOST_DEVICE PLC_INLINE Vec3f lightOrientation(const Vpl& v) { return v.n; }
+PLC_HOST_DEVICE PLC_INLINE Vec3f lightOrientation(const GlossyVpl& v) { return v.axis; }
 
 }  // namespace plc

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/cone.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "render/surface.h"
@@ -19,11 +20,12 @@ constexpr int kMaxBounces = 256;
 
 struct PathOutput {
   std::vector<Vpl>* oriented = nullptr;  // null: count only (pilot)
-  std::vector<Vpl>* directional = nullptr;
+  std::vector<GlossyVpl>* glossy = nullptr;
   size_t direct = 0, indirect = 0;
 };
 
-void emit(std::vector<Vpl>* out, const Vpl& v) {
+template <typename V>
+void emit(std::vector<V>* out, const V& v) {
   if (out) out->push_back(v);
 }
 
@@ -129,20 +131,30 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     Hit hit;
     if (!tracer.intersect(ray, hit)) break;
     SurfacePoint sp = surfacePoint(scene, ray, hit);
-    Vec3f wo = -ray.d;
+    Vec3f wo = -ray.d;  // toward where the light came from
     Bsdf bsdf = surfaceBsdf(scene, sp, hit, wo);
     if (bsdf.isZero()) break;
-    if (!isBlack(bsdf.kd)) {
-      // The VPL re-emits the arriving flux with the diffuse lobe: I(w) = flux Kd/pi cos.
-      emit(out.oriented, Vpl{sp.p, bsdf.frame.n, flux * bsdf.kd * kInvPi});
+    Vec3f ng = facingNormal(sp.ng, wo);
+    // Light transport with shading normals is not symmetric (Veach 1997 sec. 5.3): light
+    // leaving toward w carries f(wo, w) |w.ng| times this factor, not f |w.ns|.
+    float adjoint = adjointShadingFactor(wo, bsdf.frame.n, ng);
+    uint32_t shadingNormal = !sp.smooth ? kFlatShadingNormal : encodeOctahedral(bsdf.frame.n);
+    // The VPL re-emits the arriving flux with the whole BSDF, one VPL per lobe:
+    // I(w) = flux f(wo, w) |w.ng| adjoint.
+    if (bsdf.hasDiffuse()) {
+      emit(out.oriented, Vpl{sp.p, ng, flux * bsdf.diffuseValue() * adjoint, shadingNormal});
+      ++out.indirect;
+    }
+    if (bsdf.hasGlossy()) {
+      GlossyEmission ge = bsdf.glossyEmission(wo);
+      emit(out.glossy, GlossyVpl{sp.p, ng, flux * ge.weight * adjoint, shadingNormal, ge.axis, ge.exponent});
       ++out.indirect;
     }
     float uLobe = rng.next(), v1 = rng.next(), v2 = rng.next(), uRR = rng.next();
     Vec3f wi;
     float pdf;
-    Vec3f ng = facingNormal(sp.ng, wo);
     if (!bsdf.sample(wo, uLobe, v1, v2, wi, pdf) || dot(wi, ng) <= 0.f) break;
-    RGB ratio = bsdf.eval(wo, wi) * (dot(wi, bsdf.frame.n) / pdf);
+    RGB ratio = bsdf.eval(wo, wi) * (dot(wi, ng) * adjoint / pdf);
     // Russian roulette on the path's albedo: survivors carry flux / q.
     float q = std::min(1.f, maxComponent(ratio));
     if (!(q > 0.f) || uRR >= q) break;
@@ -209,12 +221,13 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   // thread count.
   const size_t chunk = 512;
   size_t chunks = (paths + chunk - 1) / chunk;
-  std::vector<std::vector<Vpl>> oriented(chunks), directional(chunks);
+  std::vector<std::vector<Vpl>> oriented(chunks);
+  std::vector<std::vector<GlossyVpl>> glossy(chunks);
   std::vector<size_t> indirect(chunks, 0);
   tbb::parallel_for(size_t(0), chunks, [&](size_t ci) {
     PathOutput out;
     out.oriented = &oriented[ci];
-    out.directional = &directional[ci];
+    out.glossy = &glossy[ci];
     for (size_t k = ci * chunk; k < std::min(paths, (ci + 1) * chunk); ++k) {
       Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(k), kPathStream);
       traceLightPath(scene, tracer, rng, weight, out);
@@ -222,19 +235,19 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
     indirect[ci] = out.indirect;
   });
   // Reserve first: growing by doubling would briefly hold up to twice the set.
-  size_t no = set.of(LightKind::Oriented).size(), nd = set.of(LightKind::Directional).size();
+  size_t no = set.of(LightKind::Oriented).size(), ng = set.glossy.size();
   for (size_t ci = 0; ci < chunks; ++ci) {
     no += oriented[ci].size();
-    nd += directional[ci].size();
+    ng += glossy[ci].size();
   }
   set.of(LightKind::Oriented).reserve(no);
-  set.of(LightKind::Directional).reserve(nd);
+  set.glossy.reserve(ng);
   for (size_t ci = 0; ci < chunks; ++ci) {
     auto& o = set.of(LightKind::Oriented);
     o.insert(o.end(), oriented[ci].begin(), oriented[ci].end());
     std::vector<Vpl>().swap(oriented[ci]);
-    auto& d = set.of(LightKind::Directional);
-    d.insert(d.end(), directional[ci].begin(), directional[ci].end());
+    set.glossy.insert(set.glossy.end(), glossy[ci].begin(), glossy[ci].end());
+    std::vector<GlossyVpl>().swap(glossy[ci]);
     set.indirect += indirect[ci];
   }
   set.lightPaths = paths;

@@ -1,7 +1,9 @@
 #pragma once
 // VPL generation by light tracing (instant radiosity, Keller 1997): light paths start on
-// lights chosen by power and leave an indirect VPL at every diffuse hit, with Russian
-// roulette. Indirect VPLs emit with the diffuse (Kd) part of the surface only.
+// lights chosen by power and leave indirect VPLs at every hit, with Russian roulette.
+// Indirect VPLs re-emit with the surface's whole BSDF, one VPL per lobe: an oriented VPL for
+// the diffuse lobe, a glossy VPL for the glossy one. Light paths carry Veach's adjoint
+// correction for shading normals (material/bsdf.h).
 // Direct lights: each point and directional light is one exact VPL; each path from an area
 // light leaves a cosine VPL at its start; the environment is a fixed set of stratified
 // directional VPLs.

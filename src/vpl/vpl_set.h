@@ -9,14 +9,18 @@ namespace plc {
 
 // Everything one iteration's VPLs take: built, used and freed whole.
 struct VplSet {
-  std::vector<Vpl> lights[kLightKinds];
-  size_t indirect = 0;  // how many of the oriented VPLs are indirect
+  std::vector<Vpl> lights[3];   // omni, oriented, directional (indexed by LightKind)
+  std::vector<GlossyVpl> glossy;
+  size_t indirect = 0;  // how many of the oriented and glossy VPLs are indirect
   size_t lightPaths = 0;
 
   std::vector<Vpl>& of(LightKind k) { return lights[int(k)]; }
   const std::vector<Vpl>& of(LightKind k) const { return lights[int(k)]; }
-  size_t size() const { return lights[0].size() + lights[1].size() + lights[2].size(); }
-  size_t bytes() const { return size() * sizeof(Vpl); }
+  size_t count(LightKind k) const { return k == LightKind::Glossy ? glossy.size() : lights[int(k)].size(); }
+  size_t size() const { return lights[0].size() + lights[1].size() + lights[2].size() + glossy.size(); }
+  size_t bytes() const {
+    return (lights[0].size() + lights[1].size() + lights[2].size()) * sizeof(Vpl) + glossy.size() * sizeof(GlossyVpl);
+  }
 };
 
 }  // namespace plc

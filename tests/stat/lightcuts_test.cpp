@@ -49,12 +49,8 @@ CutFixture prepare(const std::string& scenePath, int size, size_t vplCount, floa
       if (!sp.bsdf.isZero()) s.points.push_back(sp);
     }
   // Brute force over one tree's light arrays (the same lights, in leaf order).
-  LightTree trees[kLightKinds];
-  LightTreeView views[kLightKinds];
-  for (int k = 0; k < kLightKinds; ++k) {
-    trees[k] = LightTree::build(s.vpls.lights[k], LightKind(k), 0);
-    views[k] = trees[k].view();
-  }
+  LightTrees trees = buildLightTrees(VplSet(s.vpls), 0);
+  const LightTreeView* views = trees.view;
   auto visible = [&](const Ray& r) { return !s.tracer->occluded(r); };
   for (const ShadingPoint& sp : s.points) s.brute.push_back(luminance(bruteForceVpls(views, kLightKinds, sp, clamp, visible).radiance));
   return s;
@@ -77,12 +73,8 @@ Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, 
   tbb::parallel_for(0, treeCount, [&](int t) {
     std::vector<CutEntry> heap(size_t(cs.maxCut + 8));
     CutWorkspace ws{heap.data(), int(heap.size())};
-    LightTree trees[kLightKinds];
-    LightTreeView views[kLightKinds];
-    for (int k = 0; k < kLightKinds; ++k) {
-      trees[k] = LightTree::build(s.vpls.lights[k], LightKind(k), uint64_t(1000 + t));
-      views[k] = trees[k].view();
-    }
+    LightTrees trees = buildLightTrees(VplSet(s.vpls), uint64_t(1000 + t));
+    const LightTreeView* views = trees.view;
     double diff = 0;
     for (size_t i = 0; i < s.points.size(); ++i) {
       double lc = luminance(lightcut(views, kLightKinds, s.points[i], cs, ws, visible).radiance);

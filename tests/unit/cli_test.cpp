@@ -69,10 +69,30 @@ TEST(Cli, StatsReportRaysAndTheLightcutsIteration) {
                   dir.file("l.exr") + " --aov cutsize");
   ASSERT_EQ(l.exitCode, 0) << l.err;
   for (const char* key : {"\"vpls_oriented\": [1-9]", "\"tree_build_seconds\": ", "\"mean_cut\": [1-9]",
-                          "\"shadow_rays\": [1-9]", "\"bytes_per_vpl\": 8[0-9]", "\"nonfinite_samples\": 0"})
+                          "\"shadow_rays\": [1-9]", "\"bytes_per_vpl\": 9[0-9]", "\"nonfinite_samples\": 0",
+                          "\"vpls_glossy\": 0", "\"compensate\": false", "\"compensation_rays\": 0"})
     EXPECT_TRUE(std::regex_search(l.out, std::regex(key))) << key << " in " << l.out;
   Image cut = readImage(dir.file("l_cutsize.exr"));
   EXPECT_GT(imageMean(cut), 1.0);
+  // Compensation: one gather ray per shading point, and the glossy box's glossy VPLs.
+  auto c = runPlc("render " + test::sourcePath("scenes/cornell-glossy/cornell-glossy.json") +
+                  " --integrator lightcuts --vpls 3000 --iterations 2 --width 32 --height 32 --spp 1 --clamp 20 "
+                  "--compensate --stats -q -o " + dir.file("c.exr"));
+  ASSERT_EQ(c.exitCode, 0) << c.err;
+  for (const char* key : {"\"vpls_glossy\": [1-9]", "\"compensate\": true", "\"compensation_rays\": [1-9]",
+                          "\"compensation_hits\": [1-9]", "\"compensation_shadow_rays\": [1-9]"})
+    EXPECT_TRUE(std::regex_search(c.out, std::regex(key))) << key << " in " << c.out;
+}
+
+TEST(Cli, CompensateWithThePathTracerIsAnError) {
+  TempDir dir;
+  auto r = runPlc("render " + kFurnace + " --integrator path --compensate -o " + dir.file("x.exr"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("--compensate applies to the lightcuts and vpl integrators"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.exr")));
+  auto bad = runPlc("converge " + kFurnace + " --reference " + dir.file("none.exr") + " --compensation maybe");
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("--compensation: 'maybe' is neither off nor on"), std::string::npos) << bad.err;
 }
 
 TEST(Cli, InfoPrintsSceneStatistics) {

@@ -133,46 +133,132 @@ TEST(LightTree, RepresentativeFrequencyMatchesIntensity) {
   EXPECT_LT(chi2Joint, 63 + 6 * std::sqrt(126.0)) << "63 dof";
 }
 
+// Glossy VPLs as light tracing leaves them: a surface normal, light arriving from a random
+// direction above it, the lobe about its mirror direction, with exponents from diffuse-like
+// to near-mirror, mixed within the tree.
+std::vector<GlossyVpl> randomGlossyLights(int n, uint64_t seed) {
+  Pcg32 rng = makeRng(seed, 2);
+  const float exponents[] = {1.f, 10.f, 90.f, 1000.f, 5000.f};
+  std::vector<GlossyVpl> out;
+  for (int i = 0; i < n; ++i) {
+    GlossyVpl v;
+    v.p = Vec3f{rng.next() * 4 - 2, rng.next() * 4 - 2, rng.next() * 4 - 2};
+    v.n = sampleUniformSphere(rng.next(), rng.next());
+    if (rng.next() < 0.5f) v.n = normalize(Vec3f{0.1f, 0.2f, 1.f});  // a shared wall
+    Vec3f wIn = Frame::fromNormal(v.n).toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
+    Vec3f ns = v.n;
+    if (rng.next() < 0.3f) {  // an interpolated shading normal, tilted
+      ns = normalize(v.n + sampleUniformSphere(rng.next(), rng.next()) * 0.3f);
+      v.shadingNormal = encodeOctahedral(ns);
+    }
+    Bsdf b = Bsdf::make(ns, RGB{}, rgb(1.f), exponents[rng.nextBounded(5)]);
+    GlossyEmission e = b.glossyEmission(wIn);
+    v.axis = e.axis;
+    v.exponent = e.exponent;
+    float s = rng.next() < 0.1f ? 20.f : 1.f;
+    v.power = RGB{rng.next() * s, rng.next() * s, rng.next() * s};
+    out.push_back(v);
+  }
+  return out;
+}
+
 ShadingPoint randomReceiver(Pcg32& rng) {
   ShadingPoint sp;
   sp.p = Vec3f{rng.next() * 6 - 3, rng.next() * 6 - 3, rng.next() * 6 - 3};
   Vec3f n = sampleUniformSphere(rng.next(), rng.next());
   sp.ng = n;
   sp.wo = Frame::fromNormal(n).toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
-  bool glossy = rng.next() < 0.5f;
+  float u = rng.next();
+  bool glossy = u < 0.6f;
+  // Glossy receivers from Ns 1 to 10000.
+  float ns = u < 0.3f ? 1.f + rng.next() * 100.f : u < 0.45f ? 1000.f : 10000.f;
   sp.bsdf = Bsdf::make(n, RGB{rng.next() * 0.5f, rng.next() * 0.5f, rng.next() * 0.5f},
-                       glossy ? rgb(0.4f) : RGB{}, glossy ? 1.f + rng.next() * 100.f : 1.f);
+                       glossy ? rgb(0.4f) : RGB{}, glossy ? ns : 1.f);
+  return sp;
+}
+
+// A receiver near a random light of the tree, aimed so that it sees it: random receivers
+// far from glossy lobes see almost nothing of a high-exponent lobe.
+ShadingPoint receiverInLobe(const LightTreeView& v, Pcg32& rng) {
+  const GlossyVpl& l = v.glossy[rng.nextBounded(uint32_t(v.lightCount))];
+  ShadingPoint sp = randomReceiver(rng);
+  Vec3f dir = normalize(l.axis + sampleUniformSphere(rng.next(), rng.next()) * (0.05f * rng.next()));
+  sp.p = l.p + dir * (0.05f + 2.f * rng.next());
+  Vec3f n = normalize(-dir + sampleUniformSphere(rng.next(), rng.next()) * 0.5f);
+  sp.ng = n;
+  sp.wo = Frame::fromNormal(n).toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
+  sp.bsdf = Bsdf::make(n, sp.bsdf.kd, sp.bsdf.ks, sp.bsdf.ns);
   return sp;
 }
 
 TEST(Bounds, NeverBelowTheTrueContributionOfAnyLightInTheCluster) {
   Pcg32 rng = makeRng(11, 11);
-  for (LightKind kind : {LightKind::Omni, LightKind::Oriented, LightKind::Directional}) {
-    LightTree tree = LightTree::build(randomLights(kind, 2000, 3), kind, 1);
+  for (LightKind kind : {LightKind::Omni, LightKind::Oriented, LightKind::Directional, LightKind::Glossy}) {
+    LightTree tree = kind == LightKind::Glossy ? LightTree::build(randomGlossyLights(3000, 3), 1)
+                                               : LightTree::build(randomLights(kind, 2000, 3), kind, 1);
     LightTreeView v = tree.view();
-    int nonzero = 0;
+    int nonzero = 0, trials = 0;
     for (float clamp : {kInfinity, 5.f}) {
-      for (int trial = 0; trial < 300; ++trial) {
-        ShadingPoint sp = randomReceiver(rng);
-        NodeRef r = NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
+      for (int trial = 0; trial < (kind == LightKind::Glossy ? 3000 : 300); ++trial) {
+        ShadingPoint sp = kind == LightKind::Glossy && trial % 2 ? receiverInLobe(v, rng) : randomReceiver(rng);
+        // Internal nodes, and for glossy lights leaves too (a single sharp lobe).
+        NodeRef r = kind == LightKind::Glossy && trial % 5 == 0 ? leafRef(int32_t(rng.nextBounded(uint32_t(v.lightCount))))
+                                                               : NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
         Cluster c = clusterOf(v, r);
         float bound = clusterErrorBound(c, kind, sp, clamp);
         std::vector<int32_t> lights;
         leavesUnder(v, r, lights);
         RGB sum{};
         for (int32_t j : lights) {
-          RGB cj = vplContribution(sp, v.lights[j], kind, clamp);
+          RGB cj = vplContribution(sp, v, j, clamp);
           sum += cj;
           // Any light may be the representative: its estimate must be within the bound too.
-          float asRep = maxComponent(cj) * c.intensity / lightIntensity(v.lights[j]);
-          ASSERT_LE(asRep, bound * (1 + 1e-4f) + 1e-12f) << "kind " << int(kind) << " trial " << trial;
+          float asRep = maxComponent(cj) * c.intensity / lightIntensity(v, j);
+          ASSERT_LE(asRep, bound * (1 + 1e-4f) + 1e-12f)
+              << "kind " << int(kind) << " trial " << trial << " receiver Ns " << sp.bsdf.ns << " light exponent "
+              << (kind == LightKind::Glossy ? v.glossy[j].exponent : 0.f);
         }
         ASSERT_LE(maxComponent(sum), bound * (1 + 1e-4f) + 1e-12f);
         nonzero += maxComponent(sum) > 0.f;
+        ++trials;
       }
     }
-    EXPECT_GT(nonzero, 100) << "the receivers must actually see light, kind " << int(kind);
+    EXPECT_GT(nonzero, trials / 6) << "the receivers must actually see light, kind " << int(kind);
   }
+}
+
+// The bound is not only safe but useful: on clusters of sharp lobes seen from outside the
+// lobes, it is far below the diffuse-style bound that ignores the lobe (exponent 0).
+TEST(Bounds, GlossyClusterBoundFollowsTheLobe) {
+  std::vector<GlossyVpl> lights;
+  Pcg32 rng = makeRng(5, 5);
+  for (int i = 0; i < 256; ++i) {
+    GlossyVpl v;
+    v.p = Vec3f{rng.next() * 0.2f, rng.next() * 0.2f, 0.f};
+    v.n = Vec3f{0, 0, 1};
+    v.axis = Vec3f{0, 0, 1};
+    v.exponent = 1000.f;
+    v.power = rgb(1.f);
+    lights.push_back(v);
+  }
+  LightTree tree = LightTree::build(lights, 9);
+  LightTreeView v = tree.view();
+  Cluster c = clusterOf(v, v.root);
+  ShadingPoint above, aside;
+  above.p = Vec3f{0.1f, 0.1f, 2.f};
+  aside.p = Vec3f{2.f, 0.1f, 1.f};  // 63 degrees off the lobe axis
+  for (ShadingPoint* sp : {&above, &aside}) {
+    Vec3f n = normalize(Vec3f{0.1f, 0.1f, 0.f} - sp->p);
+    sp->ng = n;
+    sp->wo = n;
+    sp->bsdf = Bsdf::make(n, rgb(0.5f), RGB{}, 1.f);
+  }
+  float bAbove = clusterErrorBound(c, LightKind::Glossy, above, kInfinity);
+  float bAside = clusterErrorBound(c, LightKind::Glossy, aside, kInfinity);
+  Cluster flat = c;
+  flat.exponent = 0.f;
+  EXPECT_GT(bAbove, 0.f);
+  EXPECT_LT(bAside, 1e-6f * clusterErrorBound(flat, LightKind::Glossy, aside, kInfinity));
 }
 
 TEST(Lightcut, CutIsAPartitionOfTheLights) {
@@ -185,13 +271,10 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
   VplSettings vs;
   vs.count = 5000;
   VplSet set = generateVpls(scene, tracer, vs);
-  LightTree trees[kLightKinds];
-  LightTreeView views[kLightKinds];
-  for (int k = 0; k < kLightKinds; ++k) {
-    trees[k] = LightTree::build(set.lights[k], LightKind(k), 3);
-    views[k] = trees[k].view();
-    ASSERT_GT(trees[k].lights().size(), 0u) << k;
-  }
+  LightTrees built = buildLightTrees(VplSet(set), 3);
+  const LightTree* trees = built.tree;
+  const LightTreeView* views = built.view;
+  for (int k = 0; k < kLightKinds; ++k) ASSERT_GT(trees[k].lightCount(), 0u) << k;
   CutSettings cs;
   cs.clamp = 20.f;
   std::vector<CutEntry> heap(cs.maxCut + 8);
@@ -213,7 +296,7 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
       CutResult r = lightcut(views, kLightKinds, sp, cs, ws, visible);
       EXPECT_EQ(cutCount, r.cutSize);
       std::vector<int> seen[kLightKinds];
-      for (int k = 0; k < kLightKinds; ++k) seen[k].assign(trees[k].lights().size(), 0);
+      for (int k = 0; k < kLightKinds; ++k) seen[k].assign(trees[k].lightCount(), 0);
       for (int c = 0; c < cutCount; ++c) {
         std::vector<int32_t> lights;
         leavesUnder(views[cutTrees[c]], cutRefs[c], lights);

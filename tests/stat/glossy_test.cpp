@@ -1,0 +1,265 @@
+// Progressive lightcuts converges to the path tracer's image on glossy materials: full-BSDF
+// VPLs (glossy light paths are no longer lost), clamping compensation (what the clamp
+// removes comes back without bias), and Veach's adjoint correction for shading normals
+// (light tracing and path tracing agree on meshes with vertex normals).
+//
+// Each iteration has a fresh VPL set and fresh trees, so iterations are independent, while
+// the pixels of one iteration are not (one VPL set lights them all). The statistics therefore
+// use per-iteration means, of the image and of each 8x8 block, as the samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fmt/core.h>
+
+#include "accel/tracer.h"
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "render/lightcuts_renderer.h"
+#include "render/path_renderer.h"
+#include "scene/scene_loader.h"
+#include "test_util.h"
+
+namespace plc {
+namespace {
+
+using test::MeanSe;
+
+constexpr int kBlock = 8;
+
+// Per-sample image mean and 8x8 block means (luminance-free: the channel average).
+struct BlockMeans {
+  std::vector<double> values;  // [0] image, then blocks row by row
+};
+
+BlockMeans blockMeans(const Image& img) {
+  int bw = img.width / kBlock, bh = img.height / kBlock;
+  BlockMeans b;
+  b.values.assign(size_t(1 + bw * bh), 0.0);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      double v = average(img.at(x, y));
+      b.values[0] += v / double(img.width * img.height);
+      if (x / kBlock < bw && y / kBlock < bh) b.values[size_t(1 + (y / kBlock) * bw + x / kBlock)] += v / (kBlock * kBlock);
+    }
+  return b;
+}
+
+// Mean and standard error of each entry over independent samples.
+std::vector<MeanSe> summarize(const std::vector<BlockMeans>& samples) {
+  std::vector<MeanSe> out;
+  for (size_t k = 0; k < samples[0].values.size(); ++k) {
+    std::vector<double> v;
+    for (const BlockMeans& s : samples) v.push_back(s.values[k]);
+    out.push_back(test::meanAndStandardError(v));
+  }
+  return out;
+}
+
+std::vector<MeanSe> lightcutsStats(const Scene& scene, const LightcutsSettings& ls, int iterations) {
+  Tracer tracer(scene);
+  LightcutsRenderer r(scene, tracer, ls);
+  std::vector<BlockMeans> samples;
+  for (int i = 0; i < iterations; ++i) samples.push_back(blockMeans(r.renderPass(i).image));
+  return summarize(samples);
+}
+
+std::vector<MeanSe> pathStats(const Scene& scene, int spp, int passes, uint64_t seed) {
+  Tracer tracer(scene);
+  PathRenderer r(scene, tracer, PathSettings{}, spp, seed);
+  std::vector<BlockMeans> samples;
+  for (int i = 0; i < passes; ++i) samples.push_back(blockMeans(r.renderPass(i).image));
+  return summarize(samples);
+}
+
+struct Agreement {
+  double imageZ = 0, worstBlockZ = 0, imageRel = 0, worstBlockRel = 0;
+};
+
+Agreement compare(const std::vector<MeanSe>& a, const std::vector<MeanSe>& ref) {
+  Agreement g;
+  for (size_t k = 0; k < a.size(); ++k) {
+    double z = (a[k].mean - ref[k].mean) / std::sqrt(a[k].se * a[k].se + ref[k].se * ref[k].se);
+    double rel = (a[k].mean - ref[k].mean) / ref[k].mean;
+    if (k == 0) {
+      g.imageZ = z;
+      g.imageRel = rel;
+    } else if (std::fabs(z) > std::fabs(g.worstBlockZ)) {
+      g.worstBlockZ = z;
+      g.worstBlockRel = rel;
+    }
+  }
+  return g;
+}
+
+Scene glossyBox(int size) {
+  Scene s = loadScene(test::sourcePath("scenes/cornell-glossy/cornell-glossy.json")).scene;
+  s.camera.width = s.camera.height = size;
+  s.finalize();
+  return s;
+}
+
+// The scene-scale default clamp of the glossy box is 534 (a VPL counts as no closer than
+// 4 cm); this one (no closer than 1.4 m, in a 2.5 m box) removes a large part of the light.
+constexpr float kTightClamp = 0.5f;
+
+// z-score bounds: 16 blocks, so 4.5 standard errors leave a false alarm rate near 1e-4.
+constexpr double kImageZ = 4.0, kBlockZ = 4.5;
+
+void expectAgreement(const char* what, const std::vector<MeanSe>& lc, const std::vector<MeanSe>& pt,
+                     double maxRelSe = 0.01) {
+  Agreement g = compare(lc, pt);
+  ::testing::Test::RecordProperty(what, fmt::format("image {:+.4f} (z {:+.2f}), worst block {:+.4f} (z {:+.2f})",
+                                                    g.imageRel, g.imageZ, g.worstBlockRel, g.worstBlockZ));
+  EXPECT_LT(std::fabs(g.imageZ), kImageZ) << what << ": image mean " << lc[0].mean << " +- " << lc[0].se
+                                          << " against the path tracer's " << pt[0].mean << " +- " << pt[0].se;
+  EXPECT_LT(std::fabs(g.worstBlockZ), kBlockZ) << what << ": worst 8x8 block off by " << g.worstBlockRel * 100 << "%";
+  // Power: the test must resolve errors far smaller than the 16% that diffuse-only VPLs lose.
+  EXPECT_LT(lc[0].se, maxRelSe * pt[0].mean) << what;
+}
+
+class GlossyBox : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene = new Scene(glossyBox(32));
+    path = new std::vector<MeanSe>(pathStats(*scene, 64, 24, 5));
+  }
+  static void TearDownTestSuite() {
+    delete path;
+    delete scene;
+  }
+  static LightcutsSettings settings() {
+    LightcutsSettings ls;
+    ls.vpls = 4000;
+    ls.seed = 17;
+    ls.maxCut = 200;  // cheap iterations; the cut stays unbiased at any size
+    return ls;
+  }
+  static Scene* scene;
+  static std::vector<MeanSe>* path;
+};
+Scene* GlossyBox::scene = nullptr;
+std::vector<MeanSe>* GlossyBox::path = nullptr;
+
+// Unclamped, lightcuts over full-BSDF VPLs is an unbiased estimate of the path tracer's
+// image (slowly: nothing guards the 1/d^2 singularity).
+TEST_F(GlossyBox, UnclampedLightcutsMatchesThePathTracer) {
+  LightcutsSettings ls = settings();
+  ls.clamp = 1e30f;
+  ls.alpha = 0.f;
+  expectAgreement("unclamped", lightcutsStats(*scene, ls, 300), *path);
+}
+
+// A tight fixed clamp (alpha = 0, so no relaxation helps) with compensation: unbiased too.
+TEST_F(GlossyBox, CompensatedFixedClampMatchesThePathTracer) {
+  LightcutsSettings ls = settings();
+  ls.clamp = kTightClamp;
+  ls.alpha = 0.f;
+  ls.compensate = true;
+  expectAgreement("compensated", lightcutsStats(*scene, ls, 200), *path, 0.015);
+}
+
+// Without compensation the same clamp is visibly biased: what the compensation test
+// recovers is real.
+TEST_F(GlossyBox, FixedClampWithoutCompensationIsBiased) {
+  LightcutsSettings ls = settings();
+  ls.clamp = kTightClamp;
+  ls.alpha = 0.f;
+  Agreement g = compare(lightcutsStats(*scene, ls, 100), *path);
+  RecordProperty("clamped", fmt::format("image {:+.4f} (z {:+.2f}), worst block {:+.4f} (z {:+.2f})", g.imageRel,
+                                        g.imageZ, g.worstBlockRel, g.worstBlockZ));
+  EXPECT_LT(g.worstBlockZ, -8.0);
+}
+
+// Relaxation makes compensation cheaper: as b_i = b_1 i^alpha grows, fewer gather rays find
+// the clamp active (the region d^2 < cos / b shrinks like 1/b).
+TEST_F(GlossyBox, CompensationGetsCheaperAsTheClampRelaxes) {
+  LightcutsSettings ls = settings();
+  ls.clamp = kTightClamp;
+  ls.alpha = 2.f / 3.f;
+  ls.compensate = true;
+  Scene s = glossyBox(64);
+  Tracer tracer(s);
+  LightcutsRenderer r(s, tracer, ls);
+  auto hits = [&](int first, int count) {
+    uint64_t h = 0;
+    for (int i = first; i < first + count; ++i) {
+      r.renderPass(i);
+      h += r.lastStats().compensationHits;
+    }
+    return double(h);
+  };
+  // Iterations render independently: the 997th needs none of the ones before. By then b has
+  // grown 100x, and the reach of the clamp sqrt(cos / b) 10x.
+  double early = hits(0, 4), late = hits(996, 4);
+  RecordProperty("compensation_hits", fmt::format("iterations 1-4: {}, 997-1000: {}", early, late));
+  EXPECT_GT(early, 200.0);
+  EXPECT_LT(late, 0.3 * early);
+}
+
+// --- Shading normals ------------------------------------------------------------------
+
+// A room whose floor has bumpy vertex normals (tilted up to about 35 degrees), lit by a
+// small downward-facing area light; the camera looks up at the ceiling, which only light
+// reflected by the floor reaches. Walls are black, so every VPL that lights the ceiling sits
+// on the floor, at least 2 m away: unclamped lightcuts has little variance here.
+std::string bumpyRoom(const test::TempDir& dir) {
+  std::string obj = "mtllib room.mtl\n";
+  const int n = 12;
+  Pcg32 rng = makeRng(3, 3);
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      obj += fmt::format("v {} {} 0\n", -2.0 + 4.0 * i / n, -2.0 + 4.0 * j / n);
+      Vec3f t = sampleUniformSphere(rng.next(), rng.next());
+      Vec3f vn = normalize(Vec3f{0, 0, 1} + Vec3f{t.x, t.y, 0.f} * 0.7f);
+      obj += fmt::format("vn {} {} {}\n", vn.x, vn.y, vn.z);
+    }
+  obj += "usemtl floor\n";
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
+      obj += fmt::format("f {0}//{0} {1}//{1} {2}//{2}\nf {0}//{0} {2}//{2} {3}//{3}\n", a, b, c, d);
+    }
+  int v0 = (n + 1) * (n + 1);
+  auto quad = [&](const char* mtl, Vec3f p0, Vec3f p1, Vec3f p2, Vec3f p3) {
+    for (Vec3f p : {p0, p1, p2, p3}) obj += fmt::format("v {} {} {}\n", p.x, p.y, p.z);
+    obj += fmt::format("usemtl {}\nf {} {} {}\nf {} {} {}\n", mtl, v0 + 1, v0 + 2, v0 + 3, v0 + 1, v0 + 3, v0 + 4);
+    v0 += 4;
+  };
+  quad("ceiling", {-2, -2, 2}, {-2, 2, 2}, {2, 2, 2}, {2, -2, 2});     // faces down
+  quad("light", {0.6f, -0.3f, 1.9f}, {0.6f, 0.3f, 1.9f}, {1.2f, 0.3f, 1.9f}, {1.2f, -0.3f, 1.9f});  // faces down
+  quad("black", {-2, -2, 0}, {2, -2, 0}, {2, -2, 2}, {-2, -2, 2});
+  quad("black", {-2, 2, 0}, {-2, 2, 2}, {2, 2, 2}, {2, 2, 0});
+  quad("black", {-2, -2, 0}, {-2, -2, 2}, {-2, 2, 2}, {-2, 2, 0});
+  quad("black", {2, -2, 0}, {2, 2, 0}, {2, 2, 2}, {2, -2, 2});
+  test::writeFile(dir.file("room.obj"), obj);
+  test::writeFile(dir.file("room.mtl"),
+                  "newmtl floor\nKd 0.8 0.8 0.8\nnewmtl ceiling\nKd 0.5 0.5 0.5\nnewmtl light\nKd 0 0 0\nKe 20 20 20\n"
+                  "newmtl black\nKd 0 0 0\n");
+  test::writeFile(dir.file("room.json"), R"({
+    "camera": {"eye": [-0.6, 0, 0.3], "target": [-0.6, 0, 2], "up": [0, 1, 0], "fov_y": 60, "width": 16, "height": 16},
+    "meshes": [{"obj": "room.obj"}]
+  })");
+  return dir.file("room.json");
+}
+
+TEST(ShadingNormals, LightTracingAgreesWithPathTracingOnVertexNormals) {
+  test::TempDir dir;
+  Scene scene = loadScene(bumpyRoom(dir)).scene;
+  std::vector<MeanSe> pt = pathStats(scene, 256, 16, 9);
+  LightcutsSettings ls;
+  ls.vpls = 4000;
+  ls.seed = 23;
+  ls.clamp = 1e30f;
+  ls.alpha = 0.f;
+  std::vector<MeanSe> lc = lightcutsStats(scene, ls, 200);
+  Agreement g = compare(lc, pt);
+  RecordProperty("agreement", fmt::format("image {:+.4f} (z {:+.2f}), worst block {:+.4f} (z {:+.2f})", g.imageRel,
+                                          g.imageZ, g.worstBlockRel, g.worstBlockZ));
+  EXPECT_LT(std::fabs(g.imageZ), kImageZ) << "lightcuts " << lc[0].mean << " +- " << lc[0].se << ", path "
+                                          << pt[0].mean << " +- " << pt[0].se;
+  EXPECT_LT(std::fabs(g.worstBlockZ), kBlockZ);
+  EXPECT_LT(lc[0].se, 0.005 * pt[0].mean);
+}
+
+}  // namespace
+}  // namespace plc
