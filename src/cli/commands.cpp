@@ -280,7 +280,7 @@ int runInfo(const std::string& path) {
   return 0;
 }
 
-int runCompare(const std::string& a, const std::string& b, const std::string& diff) {
+int runCompare(const std::string& a, const std::string& b, const std::string& diff, int block) {
   Image ia = readImage(a), ib = readImage(b);
   if (ia.width != ib.width || ia.height != ib.height)
     throw Error(fmt::format("{}: size {}x{} differs from {} ({}x{})", a, ia.width, ia.height, b, ib.width, ib.height));
@@ -288,7 +288,13 @@ int runCompare(const std::string& a, const std::string& b, const std::string& di
     prepareOutput(diff);
     writeImage(diff, absDifference(ia, ib));
   }
-  fmt::print("{}\n", formatComparison(compareImages(ia, ib)));
+  fmt::print("{}", formatComparison(compareImages(ia, ib)));
+  if (block > 0) {
+    BlockComparison bc = compareBlocks(ia, ib, block);
+    fmt::print(" block={} blocks={} worst_block_rel={:.6g} worst_block_at={},{} blocks_within_3pct={:.4f}", bc.size,
+               bc.blocks, bc.worstRel, bc.worstX, bc.worstY, bc.within3);
+  }
+  fmt::print("\n");
   return 0;
 }
 

@@ -60,6 +60,7 @@ struct ConvergeOptions {
   double time = 60.0;  // seconds per configuration
   bool withPath = false;
   std::vector<bool> compensation = {false};  // each alpha runs once per entry: off, on
+  bool images = false;  // write each configuration's final image beside the CSV
   std::string csv = "out/converge.csv";
   std::string plot;  // default: the CSV's name with .png
 };
@@ -69,6 +70,6 @@ struct ConvergeOptions {
 int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* resume = nullptr);
 int runConverge(const ConvergeOptions& opt, LoadedScene& loaded);
 int runInfo(const std::string& scene);
-int runCompare(const std::string& a, const std::string& b, const std::string& diff);
+int runCompare(const std::string& a, const std::string& b, const std::string& diff, int block = 0);
 
 }  // namespace plc::cli

@@ -86,6 +86,14 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
       progress.update(ev);
     });
     progress.finish();
+    if (opt.images) {
+      std::string slug;
+      for (char ch : c.name) slug += ch == ' ' ? '-' : ch == '=' ? '_' : ch;
+      fs::path p(opt.csv);
+      std::string file = (p.parent_path() / (p.stem().string() + "-" + slug + ".exr")).string();
+      prepareOutput(file);
+      writeImage(file, film.average());
+    }
     summary.push_back(fmt::format("{}: {} iterations in {:.1f}s, rms={:.6g} relmse={:.6g}", c.name, res.passes,
                                   res.seconds, last.rms, last.relmse));
   }

@@ -187,6 +187,8 @@ int main(int argc, char** argv) {
                        "off, on or off,on: run each alpha without and/or with clamping compensation "
                        "(default: as --compensate)");
   converge->add_option("-o,--output", co.csv, "CSV output (default out/converge.csv)");
+  converge->add_flag("--images", co.images,
+                     "Also write each configuration's final image beside the CSV: <csv>-<config>.exr");
   converge->add_option("--plot", co.plot, "PNG plot (default: the CSV's name with .png)");
 
   std::string infoScene;
@@ -198,6 +200,9 @@ int main(int argc, char** argv) {
   compare->add_option("a", cmpA, "Image (.exr or .pfm)")->required();
   compare->add_option("b", cmpB, "Reference image (.exr or .pfm)")->required();
   compare->add_option("--diff", cmpDiff, "Write |A-B| to this image");
+  int cmpBlock = 0;
+  compare->add_option("--block", cmpBlock, "Also compare means over N x N blocks: the worst block, relative to B")
+      ->check(CLI::Range(1, 1 << 16));
 
   try {
     app.parse(argc, argv);
@@ -225,7 +230,7 @@ int main(int argc, char** argv) {
       return plc::cli::runConverge(co, loaded);
     }
     if (*info) return plc::cli::runInfo(infoScene);
-    if (*compare) return plc::cli::runCompare(cmpA, cmpB, cmpDiff);
+    if (*compare) return plc::cli::runCompare(cmpA, cmpB, cmpDiff, cmpBlock);
   } catch (const std::exception& e) {
     fmt::print(stderr, "plc: error: {}\n", e.what());
     return 2;

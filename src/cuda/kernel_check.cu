@@ -9,7 +9,7 @@
 #include "lightcuts/light_tree.h"
 #include "lightcuts/lightcut.h"
 #include "lightcuts/vpl_shading.h"
-#include "scene/material.h"
+#include "material/bsdf.h"
 
 namespace {
 
@@ -35,6 +35,12 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   plc::RGB f;
   if (points[i].bsdf.sample(points[i].wo, rng.next(), rng.next(), rng.next(), wi, pdf))
     f = points[i].bsdf.eval(points[i].wo, wi) / pdf;
+  // Full-BSDF VPLs: the glossy lobe a light path leaves, and the adjoint factor.
+  plc::GlossyEmission ge = points[i].bsdf.glossyEmission(points[i].wo);
+  float adjoint = plc::adjointShadingFactor(points[i].wo, points[i].bsdf.frame.n, points[i].ng);
+  plc::GlossyVpl gv{points[i].p, points[i].ng, ge.weight * adjoint, plc::encodeOctahedral(points[i].bsdf.frame.n),
+                    ge.axis, ge.exponent};
+  f += plc::vplContribution(points[i], gv, settings.clamp);
   plc::Vec3f d = plc::sampleUniformSphere(rng.next(), rng.next());
   plc::Vec2f b = plc::sampleTriangleBarycentrics(rng.next(), rng.next());
   out[i] = cut.radiance + brute.radiance + f + plc::rgb(bound + d.x + b.x);

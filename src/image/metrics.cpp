@@ -73,6 +73,33 @@ double imageMean(const Image& img) {
   return sum / (3.0 * double(img.pixels.size()));
 }
 
+BlockComparison compareBlocks(const Image& a, const Image& b, int size) {
+  if (a.width != b.width || a.height != b.height) throw Error("images differ in size");
+  BlockComparison c;
+  c.size = size;
+  int within = 0;
+  for (int by = 0; by + size <= a.height; by += size)
+    for (int bx = 0; bx + size <= a.width; bx += size) {
+      double sa = 0, sb = 0;
+      for (int y = by; y < by + size; ++y)
+        for (int x = bx; x < bx + size; ++x) {
+          sa += double(a.at(x, y).r) + a.at(x, y).g + a.at(x, y).b;
+          sb += double(b.at(x, y).r) + b.at(x, y).g + b.at(x, y).b;
+        }
+      if (!(sb > 0)) continue;
+      double rel = (sa - sb) / sb;
+      ++c.blocks;
+      within += std::fabs(rel) <= 0.03;
+      if (std::fabs(rel) > std::fabs(c.worstRel) || c.blocks == 1) {
+        c.worstRel = rel;
+        c.worstX = bx;
+        c.worstY = by;
+      }
+    }
+  c.within3 = c.blocks > 0 ? double(within) / c.blocks : 0.0;
+  return c;
+}
+
 std::string formatComparison(const ImageComparison& c) {
   return fmt::format("rms={:.6g} relmse={:.6g} mean_a={:.6g} mean_b={:.6g}", c.rms, c.relmse, c.meanA, c.meanB);
 }

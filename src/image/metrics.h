@@ -24,6 +24,18 @@ Image absDifference(const Image& a, const Image& b);
 double imageMean(const Image& img);
 RGB imageMeanRGB(const Image& img);
 
+// Block means: a and b averaged over size x size blocks (over channels too; partial blocks
+// at the right and bottom edges are left out), and the block where a departs most from b,
+// relative to b.
+struct BlockComparison {
+  int size = 0, blocks = 0;
+  double worstRel = 0;   // (mean_a - mean_b) / mean_b in the worst block (signed)
+  int worstX = 0, worstY = 0;  // its top-left pixel
+  double within3 = 0;    // fraction of blocks within 3% of b
+};
+// Blocks whose reference mean is 0 are skipped. Throws plc::Error when the sizes differ.
+BlockComparison compareBlocks(const Image& a, const Image& b, int size);
+
 // One line, no newline: "rms=... relmse=... mean_a=... mean_b=...".
 std::string formatComparison(const ImageComparison& c);
 

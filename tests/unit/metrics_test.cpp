@@ -102,5 +102,22 @@ TEST(Metrics, FormatIsOneLine) {
   EXPECT_EQ(formatComparison(ImageComparison{0.5, 1e-7, 0.25, 2.0}), "rms=0.5 relmse=1e-07 mean_a=0.25 mean_b=2");
 }
 
+TEST(Metrics, BlockMeansFindTheWorstBlock) {
+  // 5x4 pixels in 2x2 blocks: 2x2 whole blocks, the last column left out.
+  Image ref(5, 4), a(5, 4);
+  for (RGB& p : ref.pixels) p = rgb(1.f);
+  for (RGB& p : a.pixels) p = rgb(1.f);
+  a.at(2, 2) = rgb(1.4f);   // block (2,2): mean 1.1, +10%
+  a.at(0, 0) = rgb(0.98f);  // block (0,0): -0.5%
+  a.at(4, 0) = rgb(9.f);    // outside every whole block
+  BlockComparison c = compareBlocks(a, ref, 2);
+  EXPECT_EQ(c.blocks, 4);
+  EXPECT_NEAR(c.worstRel, 0.1, 1e-6);
+  EXPECT_EQ(c.worstX, 2);
+  EXPECT_EQ(c.worstY, 2);
+  EXPECT_DOUBLE_EQ(c.within3, 0.75);
+  EXPECT_THROW(compareBlocks(a, Image(4, 4), 2), Error);
+}
+
 }  // namespace
 }  // namespace plc
