@@ -196,6 +196,36 @@ TEST_F(GlossyBox, CompensationGetsCheaperAsTheClampRelaxes) {
   EXPECT_LT(late, 0.3 * early);
 }
 
+// A near-mirror floor (Ns = 1000): its glossy VPLs throw small, bright splotches, at full
+// strength since the clamp bounds G and not the lobe. Progressive lightcuts with relaxation
+// and compensation still converges to the path tracer's image; the splotches show up as
+// variance (recorded: the per-iteration spread of the image mean against Ns = 90).
+TEST(GlossyBoxNs1000, RelaxedAndCompensatedLightcutsMatchesThePathTracer) {
+  Scene s = glossyBox(32);
+  for (Material& m : s.materials)
+    if (!isBlack(m.ks)) m.ns = 1000.f;
+  s.finalize();
+  std::vector<MeanSe> pt = pathStats(s, 64, 24, 6);
+  LightcutsSettings ls;
+  ls.vpls = 4000;
+  ls.seed = 29;
+  ls.maxCut = 200;
+  ls.compensate = true;  // the default clamp, relaxed with alpha 2/3
+  const int iterations = 160;
+  std::vector<MeanSe> lc = lightcutsStats(s, ls, iterations);
+  expectAgreement("Ns 1000", lc, pt, 0.015);
+  std::vector<MeanSe> lc90 = lightcutsStats(glossyBox(32), ls, iterations);
+  // Per-iteration standard deviation of the 8x8 block means, averaged over blocks, relative
+  // to the image mean.
+  auto blockSpread = [&](const std::vector<MeanSe>& v) {
+    double sum = 0;
+    for (size_t k = 1; k < v.size(); ++k) sum += v[k].se * std::sqrt(double(iterations));
+    return sum / double(v.size() - 1) / v[0].mean;
+  };
+  RecordProperty("per_iteration_block_sd", fmt::format("Ns 1000: {:.4f}, Ns 90: {:.4f} of the image mean",
+                                                       blockSpread(lc), blockSpread(lc90)));
+}
+
 // --- Shading normals ------------------------------------------------------------------
 
 // A room whose floor has bumpy vertex normals (tilted up to about 35 degrees), lit by a
