@@ -87,6 +87,31 @@ double holeFormFactor() {
   return 4 * fq;
 }
 
+// Clamping compensation through a portal: with a clamp tight enough to cut most of the sky's
+// light on the floor (G from the portal's VPLs reaches 0.44, the clamp is 0.15), the gather
+// rays that leave through the portal give the rest back.
+TEST(Portal, CompensationThroughAPortalRecoversTheClampedSky) {
+  Scene s = boxWithSkylight(0.5f, 0.f, true);
+  s.hasEnvironment = true;
+  s.environment.radiance = rgb(2.f);
+  s.finalize();
+  double expected = 0.5 * 2.0 * holeFormFactor();
+  LightcutsSettings ls;
+  ls.vpls = 2000;
+  ls.clamp = 0.15f;
+  ls.alpha = 0.f;
+  ls.seed = 22;
+  MeanSe clamped = meanAndStandardError(test::lightcutsPassMeans(s, ls, 8));
+  ls.compensate = true;
+  MeanSe compensated = meanAndStandardError(test::lightcutsPassMeans(s, ls, 256));
+  RecordProperty("clamped", std::to_string(clamped.mean) + " se " + std::to_string(clamped.se));
+  RecordProperty("compensated", std::to_string(compensated.mean) + " se " + std::to_string(compensated.se) +
+                                    " expected " + std::to_string(expected));
+  EXPECT_LT(clamped.mean, 0.8 * expected);
+  EXPECT_NEAR(compensated.mean, expected, 4 * compensated.se + 0.002 * expected);
+  EXPECT_LT(compensated.se, 0.01 * expected);
+}
+
 TEST(Portal, SkyThroughAPortalMatchesTheFormFactor) {
   // Black walls: the floor below the hole sees the sky through it and nothing else, so its
   // radiance is rho L F(hole). The portal's VPLs carry exactly that light.

@@ -45,6 +45,12 @@ TEST(Cli, SameSeedSameImageForAnyThreadCount) {
   ASSERT_EQ(runPlc(lc + "--threads 1 -o " + dir.file("l1.pfm")).exitCode, 0);
   ASSERT_EQ(runPlc(lc + "--threads 2 -o " + dir.file("l2.pfm")).exitCode, 0);
   EXPECT_EQ(test::readFile(dir.file("l1.pfm")), test::readFile(dir.file("l2.pfm")));
+  // And with clamping compensation (its gather rays and nested cuts draw from the pixel's
+  // random stream), through the blinds' portal.
+  ASSERT_EQ(runPlc(lc + "--compensate --clamp 20 --threads 1 -o " + dir.file("c1.pfm")).exitCode, 0);
+  ASSERT_EQ(runPlc(lc + "--compensate --clamp 20 --threads 2 -o " + dir.file("c2.pfm")).exitCode, 0);
+  EXPECT_EQ(test::readFile(dir.file("c1.pfm")), test::readFile(dir.file("c2.pfm")));
+  EXPECT_NE(test::readFile(dir.file("c1.pfm")), test::readFile(dir.file("l1.pfm")));
 }
 
 TEST(Cli, ResolutionOverrideAndSceneRenderDefaults) {
