@@ -7,7 +7,8 @@ RENDER_ARGS ?= --time $(RENDER_TIME) --log out/$(basename $(notdir $(SCENE))).cs
 REF_TIME ?= 3600
 CONVERGE_TIME ?= 120
 
-.PHONY: all deps plot-deps configure build render test test-slow test-asan fuzz fuzz-run bench experiment clean
+.PHONY: all deps plot-deps configure build render test test-slow test-asan fuzz fuzz-run bench experiment \
+	experiment-compensation clean
 FUZZ_TIME ?= 60
 
 all: build
@@ -70,6 +71,23 @@ experiment: build plot-deps
 	@test -f out/blinds-ref.exr || $(BUILD)/plc reference scenes/blinds/blinds.json --time $(REF_TIME) -o out/blinds-ref.exr
 	$(BUILD)/plc converge scenes/blinds/blinds.json --reference out/blinds-ref.exr --time $(CONVERGE_TIME) \
 	    --with-path -o out/converge.csv
+
+# Clamping relaxation with and without compensation (docs/results.md): alpha 0 and 2/3, each
+# without and with --compensate, COMP_TIME seconds each, on the glossy Cornell box (128x128)
+# and the blinds (256x256), against path-traced references (kept once made).
+COMP_TIME ?= 600
+experiment-compensation: build plot-deps
+	@mkdir -p out
+	@test -f out/cornell-glossy-128-ref.exr || $(BUILD)/plc reference scenes/cornell-glossy/cornell-glossy.json \
+	    --width 128 --height 128 --time $(REF_TIME) -o out/cornell-glossy-128-ref.exr
+	$(BUILD)/plc converge scenes/cornell-glossy/cornell-glossy.json --width 128 --height 128 --threads 2 \
+	    --reference out/cornell-glossy-128-ref.exr --alphas 0,0.667 --compensation off,on --time $(COMP_TIME) \
+	    --images -o out/converge-cornell-glossy.csv
+	@test -f out/blinds-256-ref.exr || $(BUILD)/plc reference scenes/blinds/blinds.json \
+	    --width 256 --height 256 --time $(REF_TIME) -o out/blinds-256-ref.exr
+	$(BUILD)/plc converge scenes/blinds/blinds.json --width 256 --height 256 --threads 2 \
+	    --reference out/blinds-256-ref.exr --alphas 0,0.667 --compensation off,on --time $(COMP_TIME) \
+	    --images -o out/converge-blinds-256.csv
 
 clean:
 	rm -rf $(BUILD)
