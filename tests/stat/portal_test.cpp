@@ -87,15 +87,23 @@ double holeFormFactor() {
   return 4 * fq;
 }
 
-// Clamping compensation through a portal: with a clamp tight enough to cut most of the sky's
-// light on the floor (G from the portal's VPLs reaches 0.44, the clamp is 0.15), the gather
-// rays that leave through the portal give the rest back.
-TEST(Portal, CompensationThroughAPortalRecoversTheClampedSky) {
+// Black walls, a floor of albedo 0.5 and a sky of radiance 2 through the portal: the floor
+// below the hole sees only the sky, so its radiance is rho L F(hole) = kSkylitFloor F(hole).
+constexpr double kSkylitFloor = 0.5 * 2.0;
+Scene skylitBlackBox() {
   Scene s = boxWithSkylight(0.5f, 0.f, true);
   s.hasEnvironment = true;
   s.environment.radiance = rgb(2.f);
   s.finalize();
-  double expected = 0.5 * 2.0 * holeFormFactor();
+  return s;
+}
+
+// Clamping compensation through a portal: with a clamp tight enough to cut most of the sky's
+// light on the floor (G from the portal's VPLs reaches 0.44, the clamp is 0.15), the gather
+// rays that leave through the portal give the rest back.
+TEST(Portal, CompensationThroughAPortalRecoversTheClampedSky) {
+  Scene s = skylitBlackBox();
+  double expected = kSkylitFloor * holeFormFactor();
   LightcutsSettings ls;
   ls.vpls = 2000;
   ls.clamp = 0.15f;
@@ -115,11 +123,8 @@ TEST(Portal, CompensationThroughAPortalRecoversTheClampedSky) {
 TEST(Portal, SkyThroughAPortalMatchesTheFormFactor) {
   // Black walls: the floor below the hole sees the sky through it and nothing else, so its
   // radiance is rho L F(hole). The portal's VPLs carry exactly that light.
-  Scene s = boxWithSkylight(0.5f, 0.f, true);
-  s.hasEnvironment = true;
-  s.environment.radiance = rgb(2.f);
-  s.finalize();
-  double expected = 0.5 * 2.0 * holeFormFactor();
+  Scene s = skylitBlackBox();
+  double expected = kSkylitFloor * holeFormFactor();
   for (bool brute : {false, true}) {
     MeanSe m = lightcutsMean(s, 8, 5000, 1e30f, brute);
     RecordProperty(brute ? "brute" : "lightcuts", std::to_string(m.mean) + " se " + std::to_string(m.se) +
