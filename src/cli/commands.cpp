@@ -82,7 +82,9 @@ class IterationLog {
     bool fresh = !append || !fs::exists(path);
     m_file = std::fopen(path.c_str(), fresh ? "w" : "a");
     if (!m_file) throw fileError(path, std::string("cannot write: ") + std::strerror(errno));
-    if (fresh) std::fprintf(m_file, "iteration,seconds,clamp,vpls,mean_cut,compensation_hits%s\n", withReference ? ",rms,relmse" : "");
+    if (fresh)
+      std::fprintf(m_file, "iteration,seconds,clamp,vpls,mean_cut,compensation_hits%s\n",
+                   withReference ? ",rms,relmse" : "");
   }
   ~IterationLog() {
     if (m_file) std::fclose(m_file);
@@ -217,8 +219,8 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     if (!opt.log.empty()) {
       ImageComparison cmp;
       if (!reference.pixels.empty()) cmp = compareImages(f.average(), reference);
-      size_t vpls = it.vpls();
-      log.row(ev.pass, ev.elapsed, it.clamp, vpls, it.meanCut, it.compensationHits, reference.pixels.empty() ? nullptr : &cmp);
+      log.row(ev.pass, ev.elapsed, it.clamp, it.vpls(), it.meanCut, it.compensationHits,
+              reference.pixels.empty() ? nullptr : &cmp);
     }
     // Rewrite the outputs as the image converges: every K passes, or about every 10 s.
     bool due = opt.writeEvery > 0 ? ev.pass % opt.writeEvery == 0

@@ -43,6 +43,12 @@ PLC_HOST_DEVICE PLC_INLINE float widenCosine(float cosTheta, float cosCone) {
   return maxf(0.f, cosTheta * cosCone + sinTheta * sinCone);
 }
 
+// cos^e from a bound on cos: a high exponent magnifies the bound's rounding error, so the
+// cosine gets a little slack first.
+PLC_HOST_DEVICE PLC_INLINE float lobePowerBound(float cosBound, float exponent) {
+  return powf(minf(1.f, cosBound + 2e-6f), exponent);
+}
+
 // What bounding needs of a receiver, computed once per shading point.
 struct Receiver {
   const ShadingPoint* sp;
@@ -92,10 +98,7 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
       Bounds3f fromLights{sp.p - c.box.hi, sp.p - c.box.lo};
       cosY = widenCosine(boxCosineBound(fromLights, c.cone.axis), c.cone.cosTheta);
       if (cosY <= 0.f) return 0.f;
-      if (kind == LightKind::Glossy) {
-        // Slack for rounding, which a high exponent would magnify.
-        cosY = powf(minf(1.f, cosY + 2e-6f), c.exponent);
-      }
+      if (kind == LightKind::Glossy) cosY = lobePowerBound(cosY, c.exponent);
     }
     if (kind == LightKind::Omni)
       g = d2 > 0.f ? cosX / d2 : kInfinity;  // exact point lights are never clamped
@@ -106,8 +109,7 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
   RGB m = b.kd * kInvPi;
   if (rc.glossy) {
     float cosR = incidentCosineBound(c, kind, sp.p, rc.mirror);
-    // Slack for rounding, which a high exponent would magnify.
-    if (cosR > 0.f) m += b.ks * ((b.ns + 2.f) * kInv2Pi * powf(minf(1.f, cosR + 2e-6f), b.ns));
+    if (cosR > 0.f) m += b.ks * ((b.ns + 2.f) * kInv2Pi * lobePowerBound(cosR, b.ns));
   }
   return c.intensity * maxComponent(m) * g;
 }

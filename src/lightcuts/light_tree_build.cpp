@@ -252,7 +252,6 @@ int depthOf(const std::vector<LightTreeNode>& nodes, NodeRef r) {
   return 1 + std::max(depthOf(nodes, nodes[size_t(r)].child[0]), depthOf(nodes, nodes[size_t(r)].child[1]));
 }
 
-
 template <typename V>
 void buildInto(std::vector<V>& lights, LightKind kind, uint64_t seed, std::vector<LightTreeNode>& nodes,
                std::vector<float>* nodeExponent, NodeRef& root) {

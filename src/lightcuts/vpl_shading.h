@@ -65,7 +65,8 @@ PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const Glo
 
 // Light j of a tree.
 PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const LightTreeView& t, int32_t j, float clamp) {
-  return t.kind == LightKind::Glossy ? vplContribution(sp, t.glossy[j], clamp) : vplContribution(sp, t.lights[j], t.kind, clamp);
+  return t.kind == LightKind::Glossy ? vplContribution(sp, t.glossy[j], clamp)
+                                      : vplContribution(sp, t.lights[j], t.kind, clamp);
 }
 
 // The shadow ray a VPL needs.

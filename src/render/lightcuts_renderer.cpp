@@ -33,6 +33,17 @@ struct ShadeContext {
 struct ShadeCounts {
   uint64_t cutSum = 0, shadowRays = 0, shaded = 0, rays = 0, compRays = 0, compHits = 0, compShadowRays = 0;
   int maxCut = 0;
+  ShadeCounts& operator+=(const ShadeCounts& o) {
+    cutSum += o.cutSum;
+    shadowRays += o.shadowRays;
+    shaded += o.shaded;
+    rays += o.rays;
+    compRays += o.compRays;
+    compHits += o.compHits;
+    compShadowRays += o.compShadowRays;
+    maxCut = std::max(maxCut, o.maxCut);
+    return *this;
+  }
 };
 
 RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
@@ -67,19 +78,8 @@ RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspa
   // The nearest portal the ray leaves through within reach.
   const Portal* portal = nullptr;
   float tPortal = reach;
-  for (const Portal& p : c.scene.portals) {
-    float dn = dot(wi, p.n);
-    if (dn >= 0.f) continue;  // only leaving the interior
-    float t = dot(p.corner - ray.o, p.n) / dn;
-    if (!(t > 0.f) || t >= tPortal) continue;
-    Vec3f q = ray.o + wi * t - p.corner;
-    float e11 = dot(p.e1, p.e1), e22 = dot(p.e2, p.e2), e12 = dot(p.e1, p.e2);
-    float q1 = dot(q, p.e1), q2 = dot(q, p.e2), det = e11 * e22 - e12 * e12;
-    float u = (q1 * e22 - q2 * e12) / det, v = (q2 * e11 - q1 * e12) / det;
-    if (u < 0.f || u > 1.f || v < 0.f || v > 1.f) continue;
-    portal = &p;
-    tPortal = t;
-  }
+  for (const Portal& p : c.scene.portals)
+    if (p.exitAt(ray.o, wi, tPortal, tPortal)) portal = &p;
   ray.tmax = tPortal;
   ++n.compRays;
   ++n.rays;
@@ -201,7 +201,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
   ctx.cut.clamp = clamp;
   ctx.cut.independentShadingReps = m_settings.independentShadingReps;
   int capacity = m_settings.maxCut + kLightKinds + 2;
-  tbb::enumerable_thread_specific<std::vector<CutEntry>> heaps([capacity] { return std::vector<CutEntry>(size_t(capacity)); });
+  tbb::enumerable_thread_specific<std::vector<CutEntry>> heaps(
+      [capacity] { return std::vector<CutEntry>(size_t(capacity)); });
   tbb::enumerable_thread_specific<ShadeCounts> counts;
   PixelCount count = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
     if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return PixelCount{};
@@ -236,15 +237,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   out.rays = count.rays;
   out.nonFinite = count.nonFinite;
   ShadeCounts total;
-  for (const ShadeCounts& n : counts) {
-    total.cutSum += n.cutSum;
-    total.shadowRays += n.shadowRays;
-    total.shaded += n.shaded;
-    total.compRays += n.compRays;
-    total.compHits += n.compHits;
-    total.compShadowRays += n.compShadowRays;
-    total.maxCut = std::max(total.maxCut, n.maxCut);
-  }
+  for (const ShadeCounts& n : counts) total += n;
   st.renderSeconds = since(t2);
   st.shadowRays = total.shadowRays;
   st.maxCut = total.maxCut;

@@ -40,6 +40,21 @@ struct Portal {
   Vec3f pointAt(float u, float v) const { return corner + e1 * u + e2 * v; }
   // The area it offers light travelling along d into the interior: area * cos, lit side only.
   float crossSection(Vec3f d) const { return area * std::max(0.f, dot(d, n)); }
+  // Where the ray o + t d leaves the interior through the portal, 0 < t < tmax; false if it
+  // does not (it runs along or into the interior, or misses the parallelogram).
+  bool exitAt(Vec3f o, Vec3f d, float tmax, float& t) const {
+    float dn = dot(d, n);
+    if (dn >= 0.f) return false;
+    float th = dot(corner - o, n) / dn;
+    if (!(th > 0.f) || th >= tmax) return false;
+    Vec3f q = o + d * th - corner;
+    float e11 = dot(e1, e1), e22 = dot(e2, e2), e12 = dot(e1, e2);
+    float q1 = dot(q, e1), q2 = dot(q, e2), det = e11 * e22 - e12 * e12;
+    float u = (q1 * e22 - q2 * e12) / det, v = (q2 * e11 - q1 * e12) / det;
+    if (u < 0.f || u > 1.f || v < 0.f || v > 1.f) return false;
+    t = th;
+    return true;
+  }
 };
 
 struct Texture {

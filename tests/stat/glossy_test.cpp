@@ -39,7 +39,8 @@ BlockMeans blockMeans(const Image& img) {
     for (int x = 0; x < img.width; ++x) {
       double v = average(img.at(x, y));
       b.values[0] += v / double(img.width * img.height);
-      if (x / kBlock < bw && y / kBlock < bh) b.values[size_t(1 + (y / kBlock) * bw + x / kBlock)] += v / (kBlock * kBlock);
+      if (x / kBlock < bw && y / kBlock < bh)
+        b.values[size_t(1 + (y / kBlock) * bw + x / kBlock)] += v / (kBlock * kBlock);
     }
   return b;
 }

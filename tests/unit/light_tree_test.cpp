@@ -202,8 +202,9 @@ TEST(Bounds, NeverBelowTheTrueContributionOfAnyLightInTheCluster) {
       for (int trial = 0; trial < (kind == LightKind::Glossy ? 3000 : 300); ++trial) {
         ShadingPoint sp = kind == LightKind::Glossy && trial % 2 ? receiverInLobe(v, rng) : randomReceiver(rng);
         // Internal nodes, and for glossy lights leaves too (a single sharp lobe).
-        NodeRef r = kind == LightKind::Glossy && trial % 5 == 0 ? leafRef(int32_t(rng.nextBounded(uint32_t(v.lightCount))))
-                                                               : NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
+        bool leaf = kind == LightKind::Glossy && trial % 5 == 0;
+        NodeRef r = leaf ? leafRef(int32_t(rng.nextBounded(uint32_t(v.lightCount))))
+                         : NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
         Cluster c = clusterOf(v, r);
         float bound = clusterErrorBound(c, kind, sp, clamp);
         std::vector<int32_t> lights;
