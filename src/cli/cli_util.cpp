@@ -93,6 +93,12 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.clamp = opt.clamp;
   ls.alpha = opt.alpha;
   ls.compensate = opt.compensate;
+  if (opt.direct != "vpl" && opt.direct != "sample")
+    throw Error("unknown direct light mode '" + opt.direct + "' (available: vpl, sample)");
+  ls.direct = opt.direct == "sample" ? LightcutsSettings::Direct::Sample : LightcutsSettings::Direct::Vpl;
+  ls.directSamples = opt.directSamples;
+  ls.cutSamples = opt.cutSamples;
+  ls.nestedMaxCut = opt.compensationCut;
   ls.bruteForce = opt.integrator == "vpl";
   ls.spp = opt.spp;
   ls.seed = opt.seed;

@@ -36,6 +36,10 @@ struct RenderOptions {
   // Progressive lightcuts.
   float alpha = 2.f / 3.f;
   bool compensate = false;   // clamping compensation (Kollig & Keller 2004)
+  std::string direct = "vpl";  // direct light of area lights and the environment: "vpl" or "sample"
+  int directSamples = 1;
+  int compensationCut = 1000;  // largest cut at a compensation vertex
+  int cutSamples = 0;  // lightcuts per pixel per iteration, of the spp camera samples; 0: all
   std::string memoryBudget;  // e.g. "1.5G"; empty: none
   int writeEvery = 0;        // rewrite outputs every K passes; 0: about every 10 s
   std::string log;           // CSV, one row per iteration

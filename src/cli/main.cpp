@@ -57,6 +57,19 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_option("--alpha", ro.alpha, "Clamp relaxation b_i = b1 * i^alpha (0: none)")->check(CLI::Range(0.0, 10.0));
   app->add_flag("--compensate", ro.compensate,
                 "Clamping compensation (Kollig & Keller 2004): recover what the clamp removes, without bias");
+  app->add_option("--direct", ro.direct,
+                  "Direct light of area lights and the sky: vpl (VPLs in the cut) or sample (next-event "
+                  "estimation with MIS at every shading point; VPLs carry indirect light only)")
+      ->check(CLI::IsMember({"vpl", "sample"}));
+  app->add_option("--direct-samples", ro.directSamples, "With --direct sample: light and BSDF samples per shading point")
+      ->check(CLI::Range(1, 1 << 16));
+  app->add_option("--compensation-cut", ro.compensationCut,
+                  "With --compensate: largest cut at a compensation vertex (its light is one bounce further away)")
+      ->check(CLI::Range(1, 1 << 20));
+  app->add_option("--cut-samples", ro.cutSamples,
+                  "Lightcuts per pixel per iteration: of the --spp camera samples, this many (at random among the "
+                  "surface hits) get a lightcut; every sample gets its emission and sampled direct light (0: all)")
+      ->check(CLI::Range(0, 1 << 20));
   app->add_option("--memory-budget", ro.memoryBudget,
                   "Memory for one iteration's VPLs, trees and buffers, e.g. 1.5G: sets the VPL count");
 }

@@ -13,6 +13,10 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["clamp"] = o.clamp;
     j["alpha"] = o.alpha;
     j["compensate"] = o.compensate;
+    j["direct"] = o.direct;
+    j["direct-samples"] = o.directSamples;
+    j["cut-samples"] = o.cutSamples;
+    j["compensation-cut"] = o.compensationCut;
     j["aov"] = o.aov;
   }
   return j;
@@ -41,6 +45,10 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("clamp", o.clamp);
   set("alpha", o.alpha);
   set("compensate", o.compensate);
+  set("direct", o.direct);
+  set("direct-samples", o.directSamples);
+  set("cut-samples", o.cutSamples);
+  set("compensation-cut", o.compensationCut);
   set("aov", o.aov);
   set("output", o.outputs);
   set("iterations", o.iterations);

@@ -74,4 +74,76 @@ PLC_HOST_DEVICE PLC_INLINE int sampleCdf(const float* cdf, int n, float u) {
   return lo;
 }
 
+// A rectangle as seen from a point, sampled uniformly by solid angle (Urena, Fajardo and
+// King 2013, "An Area-Preserving Parametrization for Spherical Rectangles"). The setup and
+// the mapping run in double: the solid angle is a small difference of angles near pi/2.
+struct SphericalRect {
+  Vec3f o, x, y, z;  // the viewpoint; the frame of the rectangle's edges, z away from it
+  double x0, x1, y0, y1, z0;  // the rectangle in that frame: [x0, x1] x [y0, y1] at z = z0 < 0
+  double b0, b1, k;
+  float solidAngle;
+};
+
+// false if the rectangle (corner s, orthogonal edges ex, ey) has no solid angle from o.
+PLC_HOST_DEVICE PLC_INLINE bool makeSphericalRect(Vec3f s, Vec3f ex, Vec3f ey, Vec3f o, SphericalRect& r) {
+  float exl = length(ex), eyl = length(ey);
+  if (!(exl > 0.f) || !(eyl > 0.f)) return false;
+  r.o = o;
+  r.x = ex * (1.f / exl);
+  r.y = ey * (1.f / eyl);
+  r.z = cross(r.x, r.y);
+  Vec3f d = s - o;
+  r.z0 = double(dot(d, r.z));
+  if (r.z0 > 0.0) {
+    r.z = -r.z;
+    r.z0 = -r.z0;
+  }
+  if (!(r.z0 < 0.0)) return false;  // o in the rectangle's plane
+  r.x0 = double(dot(d, r.x));
+  r.y0 = double(dot(d, r.y));
+  r.x1 = r.x0 + double(exl);
+  r.y1 = r.y0 + double(eyl);
+  // Unit normals of the planes through o and each edge.
+  auto planeNormal = [](double ax, double ay, double bx, double by, double z0, double n[3]) {
+    double cx = ay * z0 - z0 * by, cy = z0 * bx - ax * z0, cz = ax * by - ay * bx;
+    double l = sqrt(cx * cx + cy * cy + cz * cz);
+    n[0] = cx / l;
+    n[1] = cy / l;
+    n[2] = cz / l;
+  };
+  double n0[3], n1[3], n2[3], n3[3];
+  planeNormal(r.x0, r.y0, r.x1, r.y0, r.z0, n0);
+  planeNormal(r.x1, r.y0, r.x1, r.y1, r.z0, n1);
+  planeNormal(r.x1, r.y1, r.x0, r.y1, r.z0, n2);
+  planeNormal(r.x0, r.y1, r.x0, r.y0, r.z0, n3);
+  auto angle = [](const double a[3], const double b[3]) {
+    double c = -(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+    return acos(c < -1.0 ? -1.0 : (c > 1.0 ? 1.0 : c));
+  };
+  double g0 = angle(n0, n1), g1 = angle(n1, n2), g2 = angle(n2, n3), g3 = angle(n3, n0);
+  r.b0 = n0[2];
+  r.b1 = n2[2];
+  r.k = 2.0 * 3.14159265358979323846 - g2 - g3;
+  double sa = g0 + g1 - r.k;
+  r.solidAngle = float(sa);
+  return sa > 0.0 && r.solidAngle > 0.f && r.solidAngle < 4.f * kPi;
+}
+
+// The point of the rectangle in the direction (u, v) maps to; pdf 1 / solidAngle.
+PLC_HOST_DEVICE PLC_INLINE Vec3f sampleSphericalRect(const SphericalRect& r, float u, float v) {
+  double au = double(u) * double(r.solidAngle) + r.k;
+  double fu = (cos(au) * r.b0 - r.b1) / sin(au);
+  double cu = (fu > 0.0 ? 1.0 : -1.0) / sqrt(fu * fu + r.b0 * r.b0);
+  cu = cu < -1.0 ? -1.0 : (cu > 1.0 ? 1.0 : cu);
+  double su = sqrt(1.0 - cu * cu);
+  double xu = su > 1e-12 ? -(cu * r.z0) / su : (cu > 0.0 ? r.x1 : r.x0);
+  xu = xu < r.x0 ? r.x0 : (xu > r.x1 ? r.x1 : xu);
+  double dd = sqrt(xu * xu + r.z0 * r.z0);
+  double h0 = r.y0 / sqrt(dd * dd + r.y0 * r.y0), h1 = r.y1 / sqrt(dd * dd + r.y1 * r.y1);
+  double hv = h0 + double(v) * (h1 - h0), hv2 = hv * hv;
+  double yv = hv2 < 1.0 - 1e-12 ? (hv * dd) / sqrt(1.0 - hv2) : r.y1;
+  yv = yv < r.y0 ? r.y0 : (yv > r.y1 ? r.y1 : yv);
+  return r.o + r.x * float(xu) + r.y * float(yv) + r.z * float(r.z0);
+}
+
 }  // namespace plc

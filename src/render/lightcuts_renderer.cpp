@@ -28,10 +28,14 @@ struct ShadeContext {
   bool bruteForce;
   bool compensate;
   int maxDepth;
+  const DirectLighting* direct;  // null: direct light is VPLs
+  int directSamples;
+  int nestedMaxCut;  // the largest cut at a compensation vertex
 };
 
 struct ShadeCounts {
   uint64_t cutSum = 0, shadowRays = 0, shaded = 0, rays = 0, compRays = 0, compHits = 0, compShadowRays = 0;
+  uint64_t directRays = 0;
   int maxCut = 0;
   ShadeCounts& operator+=(const ShadeCounts& o) {
     cutSum += o.cutSum;
@@ -41,6 +45,7 @@ struct ShadeCounts {
     compRays += o.compRays;
     compHits += o.compHits;
     compShadowRays += o.compShadowRays;
+    directRays += o.directRays;
     maxCut = std::max(maxCut, o.maxCut);
     return *this;
   }
@@ -49,6 +54,8 @@ struct ShadeCounts {
 RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                ShadeCounts& n);
 
+constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
+
 // Clamping compensation (Kollig & Keller 2004). The clamped VPL estimate at x misses
 //   integral over directions of f(wo, wi) cos_x L(y -> x) max(0, 1 - b / G(x, y)) dwi,
 // y the surface point seen along wi, G = cos_x cos_y / d^2 with cos_y about y's geometric
@@ -56,7 +63,9 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
 // d^2 < cos_x cos_y / b <= cos_x / b, so the ray stops there. L(y -> x) is what the VPLs at y
 // stand for: y's emission (area lights' direct VPLs) and its reflected light, the lightcut
 // at y with its own compensation. With portals, the sky's direct light is VPLs on the
-// portals, so a ray that leaves through a portal sees the sky's radiance there.
+// portals, so a ray that leaves through a portal sees the sky's radiance there. With sampled
+// direct light, no VPL stands for emission (area lights or the sky): only the light
+// reflected at y, its sampled direct light included.
 RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                  ShadeCounts& n) {
   float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
@@ -85,7 +94,7 @@ RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspa
   ++n.rays;
   Hit hit;
   if (!c.tracer.intersect(ray, hit)) {
-    if (!portal) return RGB{};
+    if (!portal || c.direct) return RGB{};
     float g = cosX * -dot(wi, portal->n) / (tPortal * tPortal);
     if (!(g > b)) return RGB{};
     ++n.compHits;
@@ -96,7 +105,7 @@ RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspa
   if (!(g > b)) return RGB{};
   ++n.compHits;
   RGB L{};
-  if (y.frontFace) L += y.material->ke;
+  if (y.frontFace && !c.direct) L += y.material->ke;
   if (depth + 1 < c.maxDepth) {
     ShadingPoint spy = shadingPoint(c.scene, y, hit, ray);
     if (!spy.bsdf.isZero()) L += shadePoint(c, spy, ws, rng, depth + 1, n);
@@ -104,13 +113,15 @@ RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspa
   return beta * L * (1.f - b / g);
 }
 
-// Radiance reflected at sp toward sp.wo by the iteration's VPLs: the lightcut (or every
-// VPL), plus the compensation of its clamp. depth 0 is the camera's hit.
-RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-               ShadeCounts& n) {
+// Radiance reflected at sp toward sp.wo by the iteration's VPLs as its lightcut (or every
+// VPL) estimates it, clamped. depth 0 is the camera's hit; deeper cuts (at compensation
+// vertices) stop at c.nestedMaxCut clusters.
+RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n) {
   auto visible = [&c](const Ray& r) { return !c.tracer.occluded(r); };
-  CutResult r = c.bruteForce ? bruteForceVpls(c.views, kLightKinds, sp, c.cut.clamp, visible)
-                             : lightcut(c.views, kLightKinds, sp, c.cut, ws, visible);
+  CutSettings cs = c.cut;
+  if (depth > 0) cs.maxCut = std::min(cs.maxCut, c.nestedMaxCut);
+  CutResult r = c.bruteForce ? bruteForceVpls(c.views, kLightKinds, sp, cs.clamp, visible)
+                             : lightcut(c.views, kLightKinds, sp, cs, ws, visible);
   n.shadowRays += uint64_t(r.shadowRays);
   n.rays += uint64_t(r.shadowRays);
   if (depth > 0) n.compShadowRays += uint64_t(r.shadowRays);
@@ -119,9 +130,28 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
     ++n.shaded;
     n.maxCut = std::max(n.maxCut, r.cutSize);
   }
-  RGB L = r.radiance;
+  return r.radiance;
+}
+
+// What every camera sample gets besides its emission and (at some samples) its lightcut:
+// the sampled direct light, and the compensation of the clamp.
+RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+                ShadeCounts& n) {
+  RGB L{};
+  if (c.direct) {
+    uint64_t rays = 0;
+    L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays);
+    n.directRays += rays;
+    n.rays += rays;
+  }
   if (c.compensate) L += compensation(c, sp, ws, rng, depth, n);
   return L;
+}
+
+// All the light reflected at sp: its lightcut, sampled direct light and compensation.
+RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+               ShadeCounts& n) {
+  return cutRadiance(c, sp, ws, depth, n) + shadeSample(c, sp, ws, rng, depth, n);
 }
 
 }  // namespace
@@ -163,7 +193,7 @@ size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int
 }
 
 LightcutsRenderer::LightcutsRenderer(const Scene& scene, const Tracer& tracer, LightcutsSettings settings)
-    : m_scene(scene), m_tracer(tracer), m_settings(settings) {
+    : m_scene(scene), m_tracer(tracer), m_settings(settings), m_direct(scene) {
   m_schedule.b1 = settings.clamp > 0.f ? settings.clamp : defaultClamp(scene, tracer);
   m_schedule.alpha = settings.alpha;
 }
@@ -177,6 +207,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
   vs.count = m_settings.vpls;
   vs.seed = m_settings.seed;
   vs.iteration = m_settings.sameVplSet ? 0 : uint64_t(index);
+  const bool sampleDirect = m_settings.direct == LightcutsSettings::Direct::Sample;
+  vs.directVpls = !sampleDirect;
   VplSet set = generateVpls(m_scene, m_tracer, vs);
   st.vplSeconds = since(t0);
   st.indirectVpls = set.indirect;
@@ -195,7 +227,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
   out.image = Image(cam.width, cam.height);
   if (m_settings.cutSizeAov) m_cutSize = Image(cam.width, cam.height);
   ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
-                   m_settings.compensationDepth};
+                   m_settings.compensationDepth, sampleDirect ? &m_direct : nullptr, m_settings.directSamples,
+                   m_settings.nestedMaxCut};
   ctx.cut.errorRatio = m_settings.errorRatio;
   ctx.cut.maxCut = m_settings.maxCut;
   ctx.cut.clamp = clamp;
@@ -204,13 +237,26 @@ PassResult LightcutsRenderer::renderPass(int index) {
   tbb::enumerable_thread_specific<std::vector<CutEntry>> heaps(
       [capacity] { return std::vector<CutEntry>(size_t(capacity)); });
   tbb::enumerable_thread_specific<ShadeCounts> counts;
+  // Camera samples chosen for a lightcut, by reservoir sampling (uniform among the hits).
+  const int cutsPerPixel = m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, m_settings.spp) : m_settings.spp;
+  tbb::enumerable_thread_specific<std::vector<ShadingPoint>> chosenSets(
+      [cutsPerPixel] { return std::vector<ShadingPoint>(size_t(cutsPerPixel)); });
   PixelCount count = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
     if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return PixelCount{};
     CutWorkspace ws{heaps.local().data(), capacity};
     ShadeCounts& n = counts.local();
+    ShadingPoint* chosen = chosenSets.local().data();
     uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
+    Pcg32 pick = makeRng(m_settings.seed, uint64_t(index), pixel, kCutPickStream);
+    int hits = 0;
+    auto add = [&](RGB L) {
+      if (isFinite(L))
+        sum += L;
+      else
+        ++nonFinite;  // never enters the film
+    };
     for (int s = 0; s < m_settings.spp; ++s) {
       Pcg32 rng = makeRng(m_settings.seed, uint64_t(index), pixel, uint64_t(s));
       Ray ray = cam.jitteredRay(x, y, rng);
@@ -224,14 +270,18 @@ PassResult LightcutsRenderer::renderPass(int index) {
       if (surf.frontFace) sum += surf.material->ke;
       ShadingPoint sp = shadingPoint(m_scene, surf, hit, ray);
       if (sp.bsdf.isZero()) continue;
-      RGB L = shadePoint(ctx, sp, ws, rng, 0, n);
-      if (isFinite(L))
-        sum += L;
-      else
-        ++nonFinite;  // never enters the film
+      add(shadeSample(ctx, sp, ws, rng, 0, n));
+      // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
+      // cutsPerPixel / k.
+      int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));
+      ++hits;
+      if (slot < cutsPerPixel) chosen[slot] = sp;
     }
+    int cuts = std::min(hits, cutsPerPixel);
+    float weight = cuts > 0 ? float(hits) / float(cuts) : 0.f;
+    for (int j = 0; j < cuts; ++j) add(cutRadiance(ctx, chosen[j], ws, 0, n) * weight);
     out.image.at(x, y) = sum / float(m_settings.spp);
-    if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(float(n.cutSum - cut0) / float(m_settings.spp));
+    if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     return PixelCount{n.rays - rays0, nonFinite};
   });
   out.rays = count.rays;
@@ -244,6 +294,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   st.compensationRays = total.compRays;
   st.compensationHits = total.compHits;
   st.compensationShadowRays = total.compShadowRays;
+  st.directRays = total.directRays;
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
   st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;
   m_last = st;

@@ -7,6 +7,7 @@
 #include "accel/tracer.h"
 #include "lightcuts/clamp_schedule.h"
 #include "lightcuts/lightcut.h"
+#include "render/direct_light.h"
 #include "render/pass_renderer.h"
 #include "scene/scene.h"
 
@@ -35,6 +36,18 @@ struct LightcutsSettings {
   // one BSDF-sampled ray recovers, without bias, what the clamp removed, recursively.
   bool compensate = false;
   int compensationDepth = 16;  // nested compensation vertices at most (Russian roulette ends most sooner)
+  int nestedMaxCut = 1000;     // the largest cut at a compensation vertex
+  // The direct light of area lights and the environment: VPLs in the lightcut (Walter 2005),
+  // or sampled at every shading point (next-event estimation with MIS, render/direct_light.h),
+  // the VPLs then carrying indirect light only. Point and directional lights are exact VPLs
+  // either way.
+  enum class Direct { Vpl, Sample } direct = Direct::Vpl;
+  int directSamples = 1;  // light and BSDF sample pairs per shading point (Direct::Sample)
+  // Lightcuts per pixel per iteration: of the spp camera samples, this many (at random among
+  // the surface hits, each weighted by hits / cuts) get a lightcut; every sample gets its
+  // emission, its compensation and, with Direct::Sample, its direct light. Unbiased: many
+  // samples for the edges, the direct light and the near field, few cuts. 0: every sample.
+  int cutSamples = 0;
 };
 
 struct IterationStats {
@@ -51,6 +64,7 @@ struct IterationStats {
   // their hit (each shaded there by a lightcut), and the shadow rays of those lightcuts
   // (included in shadowRays).
   uint64_t compensationRays = 0, compensationHits = 0, compensationShadowRays = 0;
+  uint64_t directRays = 0;  // sampled direct light: light and BSDF rays
 };
 
 // The scene-scale default clamp: b = 1 / (0.01 D)^2, D the diagonal of the (2%-98%
@@ -86,6 +100,7 @@ class LightcutsRenderer : public PassRenderer {
   const Tracer& m_tracer;
   LightcutsSettings m_settings;
   ClampSchedule m_schedule;
+  DirectLighting m_direct;
   IterationStats m_last;
   Image m_cutSize;
 };

@@ -22,6 +22,7 @@ struct PathOutput {
   std::vector<Vpl>* oriented = nullptr;  // null: count only (pilot)
   std::vector<GlossyVpl>* glossy = nullptr;
   size_t direct = 0, indirect = 0;
+  bool directVpls = true;  // area lights leave a VPL where each path starts
 };
 
 template <typename V>
@@ -64,8 +65,10 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       RGB le = scene.material(tri).ke;
       float area = scene.triangleArea(tri);
       // Direct light: a cosine emitter with I0 = Le * A / pdf.
-      emit(out.oriented, Vpl{y, ny, le * (area * w)});
-      ++out.direct;
+      if (out.directVpls) {
+        emit(out.oriented, Vpl{y, ny, le * (area * w)});
+        ++out.direct;
+      }
       Vec3f d = Frame::fromNormal(ny).toWorld(sampleCosineHemisphere(u3, u4));
       ray = spawnRay(y, ny, d);
       flux = le * (kPi * area * w);  // Le cos / (pdf_A * cos/pi)
@@ -170,11 +173,11 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   // Point and directional lights are exact as single VPLs.
   for (const PointLight& pl : scene.pointLights) set.of(LightKind::Omni).push_back(Vpl{pl.position, Vec3f{}, pl.intensity});
   for (const DirectionalLight& dl : scene.directionalLights)
-    set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, dl.direction, dl.irradiance});
+    if (s.directVpls) set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, dl.direction, dl.irradiance});
   // The environment's direct light, a fixed count of stratified VPLs as Walter 2005 converts
   // environment maps: directional VPLs in equal-area cells of the sphere, jittered; or, with
   // portals, cosine VPLs of the sky's radiance on jittered grids across the portals.
-  if (scene.hasEnvironment && !isBlack(scene.environment.radiance)) {
+  if (s.directVpls && scene.hasEnvironment && !isBlack(scene.environment.radiance)) {
     size_t m = s.environmentDirections > 0 ? s.environmentDirections : std::clamp<size_t>(s.count / 16, 64, 4096);
     Pcg32 rng = makeRng(s.seed, s.iteration, 0, kEnvironmentStream);
     if (scene.portals.empty()) {
@@ -208,6 +211,7 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   // A pilot run estimates VPLs per path, so the path count gives about s.count VPLs in all.
   const int pilot = 1024;
   PathOutput counts;
+  counts.directVpls = s.directVpls;
   for (int k = 0; k < pilot; ++k) {
     Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(k), kPilotStream);
     traceLightPath(scene, tracer, rng, 1.f, counts);
@@ -226,6 +230,7 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   std::vector<size_t> indirect(chunks, 0);
   tbb::parallel_for(size_t(0), chunks, [&](size_t ci) {
     PathOutput out;
+    out.directVpls = s.directVpls;
     out.oriented = &oriented[ci];
     out.glossy = &glossy[ci];
     for (size_t k = ci * chunk; k < std::min(paths, (ci + 1) * chunk); ++k) {

@@ -26,6 +26,10 @@ struct VplSettings {
   // VPLs for the environment's direct light (directions, or points on the portals);
   // 0: count/16, between 64 and 4096.
   size_t environmentDirections = 0;
+  // false: no VPLs for the direct light of area, directional and environment lights (the
+  // renderer samples it, render/direct_light.h); the paths still start there. Point lights
+  // stay exact VPLs.
+  bool directVpls = true;
 };
 
 VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings& settings);

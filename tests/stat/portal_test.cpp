@@ -144,6 +144,29 @@ TEST(Portal, SkyThroughAPortalMatchesTheFormFactor) {
   }
 }
 
+// Sampled direct light: the sky through the portal by solid angle (a spherical rectangle),
+// with and without the portal (then by cosine over the hemisphere): rho L F(hole) again.
+TEST(Portal, SampledSkyMatchesTheFormFactor) {
+  double expected = kSkylitFloor * holeFormFactor();
+  for (bool portal : {true, false}) {
+    Scene s = boxWithSkylight(0.5f, 0.f, portal);
+    s.hasEnvironment = true;
+    s.environment.radiance = rgb(2.f);
+    s.finalize();
+    LightcutsSettings ls;
+    ls.vpls = 500;
+    ls.alpha = 0.f;
+    ls.direct = LightcutsSettings::Direct::Sample;
+    ls.seed = 23;
+    MeanSe m = meanAndStandardError(test::lightcutsPassMeans(s, ls, 16));
+    RecordProperty(portal ? "portal" : "no_portal", std::to_string(m.mean) + " se " + std::to_string(m.se) +
+                                                        " expected " + std::to_string(expected));
+    EXPECT_NEAR(m.mean, expected, 4 * m.se + 0.002 * expected) << (portal ? "portal" : "no portal");
+    // Through the portal the floor sees a uniformly sampled, unoccluded hole: almost no noise.
+    if (portal) EXPECT_LT(m.se, 0.002 * expected);
+  }
+}
+
 TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   // Grey walls: indirect light from portal paths. The path tracer is the reference; the
   // same scene without the portal is a second VPL estimate of the same image.
@@ -172,6 +195,24 @@ TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   }
   // The portal puts the budget where it counts: a lower spread per iteration.
   EXPECT_LT(a.se, b.se);
+
+  // Sampled direct light (sun exactly, sky through the portal with MIS), 4 camera samples
+  // per pixel of which one gets a cut, and a clamp tight enough that its compensation
+  // carries much of the indirect light: the same image mean.
+  LightcutsSettings ls;
+  ls.vpls = 4000;
+  ls.clamp = 1.f;
+  ls.alpha = 0.f;
+  ls.compensate = true;
+  ls.direct = LightcutsSettings::Direct::Sample;
+  ls.spp = 4;
+  ls.cutSamples = 1;
+  ls.seed = 24;
+  MeanSe c = meanAndStandardError(test::lightcutsPassMeans(withPortal, ls, 24));
+  RecordProperty("sampled_direct", std::to_string(c.mean) + " se " + std::to_string(c.se));
+  double z = (c.mean - ref.mean) / std::sqrt(c.se * c.se + ref.se * ref.se);
+  EXPECT_LT(std::fabs(z), 4.0) << "mean " << c.mean << " se " << c.se << " path " << ref.mean << " se " << ref.se;
+  EXPECT_LT(c.se, a.se);  // and with less noise than all-VPL
 }
 
 }  // namespace

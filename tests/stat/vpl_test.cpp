@@ -47,6 +47,30 @@ TEST(Vpl, UnclampedFurnaceIsEnergyConserving) {
   }
 }
 
+// Sampled direct light (next-event estimation with MIS over every emitting triangle) with
+// VPLs for the indirect light only, and with a clamp whose loss the compensation gives back:
+// the furnace's Le / (1 - rho) again, also when only one of 4 camera samples gets a cut.
+TEST(Vpl, SampledDirectLightFurnaceIsEnergyConserving) {
+  for (float rho : {0.3f, 0.8f}) {
+    Scene s = furnace(rho, 16);
+    LightcutsSettings ls;
+    ls.vpls = 5000;
+    ls.clamp = 2.f;
+    ls.alpha = 0.f;
+    ls.compensate = true;
+    ls.direct = LightcutsSettings::Direct::Sample;
+    ls.spp = 4;
+    ls.cutSamples = 1;
+    ls.seed = 5;
+    test::MeanSe m = test::meanAndStandardError(test::lightcutsPassMeans(s, ls, 16));
+    double expected = 1.0 / (1.0 - rho);
+    RecordProperty("sampled_direct_rho" + std::to_string(rho),
+                   std::to_string(m.mean) + " se " + std::to_string(m.se) + " expected " + std::to_string(expected));
+    EXPECT_NEAR(m.mean, expected, 4 * m.se + 0.005 * expected) << "rho " << rho;
+    EXPECT_LT(m.se, 0.01 * expected);
+  }
+}
+
 TEST(Vpl, BruteForceAndLightcutsAgreeInTheFurnace) {
   Scene s = furnace(0.5f, 16);
   double lc = furnaceMean(s, 50.f, 4, 3000), bf = furnaceMean(s, 50.f, 4, 3000, true);

@@ -180,5 +180,74 @@ TEST(Rng, UniformFloatsInUnitInterval) {
   EXPECT_LT(chi2, chiSquareLimit(31));
 }
 
+// A rectangle and viewpoints around it, near (inside the solid angle's steep part) and far.
+struct RectCase {
+  Vec3f corner, ex, ey, o;
+};
+std::vector<RectCase> rectCases() {
+  Vec3f c{-0.4f, 0.2f, 1.f}, ex{1.2f, 0.f, 0.3f}, ey = normalize(cross(Vec3f{1.2f, 0.f, 0.3f}, Vec3f{0, 0, 1})) * 0.7f;
+  return {{c, ex, ey, Vec3f{0, 0, 0}},           {c, ex, ey, Vec3f{0.1f, 0.5f, 0.95f}},
+          {c, ex, ey, Vec3f{3.f, -4.f, 9.f}},     {c, ex, ey, c + ex * 0.5f + ey * 0.5f + cross(ex, ey) * 0.01f},
+          {c, ex, ey, Vec3f{-20.f, 30.f, -5.f}}};
+}
+
+// Solid angle by the midpoint rule over the rectangle: sum of |cos| dA / d^2.
+double numericSolidAngle(const RectCase& r, int n) {
+  Vec3f nrm = normalize(cross(r.ex, r.ey));
+  double area = double(length(cross(r.ex, r.ey))) / (double(n) * n), sum = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      Vec3f q = r.corner + r.ex * ((i + 0.5f) / n) + r.ey * ((j + 0.5f) / n) - r.o;
+      double d2 = double(lengthSquared(q));
+      sum += std::fabs(double(dot(q, nrm))) / (d2 * std::sqrt(d2)) * area;
+    }
+  return sum;
+}
+
+TEST(Sampling, SphericalRectangleSolidAngleMatchesTheIntegral) {
+  for (const RectCase& r : rectCases()) {
+    SphericalRect sr;
+    ASSERT_TRUE(makeSphericalRect(r.corner, r.ex, r.ey, r.o, sr));
+    double expected = numericSolidAngle(r, 1200);
+    EXPECT_NEAR(sr.solidAngle, expected, 2e-3 * expected + 1e-7) << "viewpoint " << r.o.x << " " << r.o.y << " " << r.o.z;
+  }
+}
+
+// Samples land on the rectangle, uniformly in solid angle: each of 4 x 4 cells of the
+// rectangle receives its share of the solid angle (chi-square against the numerical share).
+TEST(Sampling, SphericalRectangleSamplesAreUniformInSolidAngle) {
+  for (const RectCase& r : rectCases()) {
+    SphericalRect sr;
+    ASSERT_TRUE(makeSphericalRect(r.corner, r.ex, r.ey, r.o, sr));
+    const int cells = 4, n = 200000;
+    std::vector<double> observed(cells * cells, 0.0), expected(cells * cells, 0.0);
+    double total = numericSolidAngle(r, 800);
+    for (int i = 0; i < cells; ++i)
+      for (int j = 0; j < cells; ++j) {
+        RectCase sub{r.corner + r.ex * (float(i) / cells) + r.ey * (float(j) / cells), r.ex * (1.f / cells),
+                     r.ey * (1.f / cells), r.o};
+        expected[size_t(i * cells + j)] = n * numericSolidAngle(sub, 200) / total;
+      }
+    Pcg32 rng = makeRng(11, 2);
+    float e11 = lengthSquared(r.ex), e22 = lengthSquared(r.ey);
+    Vec3f nrm = normalize(cross(r.ex, r.ey));
+    for (int k = 0; k < n; ++k) {
+      Vec3f q = sampleSphericalRect(sr, rng.next(), rng.next()) - r.corner;
+      ASSERT_LT(std::fabs(dot(q, nrm)), 1e-4f * (1.f + length(r.o - r.corner)));
+      float u = dot(q, r.ex) / e11, v = dot(q, r.ey) / e22;
+      ASSERT_GE(u, -1e-4f);
+      ASSERT_LE(u, 1.f + 1e-4f);
+      ASSERT_GE(v, -1e-4f);
+      ASSERT_LE(v, 1.f + 1e-4f);
+      int i = std::min(cells - 1, std::max(0, int(u * cells))), j = std::min(cells - 1, std::max(0, int(v * cells)));
+      observed[size_t(i * cells + j)] += 1;
+    }
+    double chi2 = 0;
+    for (size_t c = 0; c < observed.size(); ++c)
+      chi2 += (observed[c] - expected[c]) * (observed[c] - expected[c]) / expected[c];
+    EXPECT_LT(chi2, chiSquareLimit(cells * cells - 1)) << "viewpoint " << r.o.x << " " << r.o.y << " " << r.o.z;
+  }
+}
+
 }  // namespace
 }  // namespace plc

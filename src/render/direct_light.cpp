@@ -1,0 +1,178 @@
+#include "render/direct_light.h"
+
+#include <cmath>
+
+#include "core/sampling.h"
+
+namespace plc {
+namespace {
+
+// A portal counts as a rectangle, sampled by solid angle, when its edges are orthogonal.
+bool isRectangle(const Portal& q) { return fabsf(dot(q.e1, q.e2)) <= 1e-4f * length(q.e1) * length(q.e2); }
+
+// How a portal looks from a point: its weight for the portal choice (the solid angle, exact
+// for a rectangle, estimated from the centre otherwise) and, for a rectangle, its sampler.
+struct PortalView {
+  float weight = 0.f;
+  bool rect = false;
+  SphericalRect sr;
+};
+
+PortalView viewPortal(const Portal& q, Vec3f p) {
+  PortalView v;
+  if (!(dot(p - q.corner, q.n) > 0.f)) return v;  // outside: the portal lets nothing in toward p
+  if (isRectangle(q) && makeSphericalRect(q.corner, q.e1, q.e2, p, v.sr) && v.sr.solidAngle > 1e-7f) {
+    v.rect = true;
+    v.weight = v.sr.solidAngle;
+    return v;
+  }
+  Vec3f d = q.pointAt(0.5f, 0.5f) - p;
+  float d2 = lengthSquared(d);
+  float cosQ = fabsf(dot(d, q.n)) / sqrtf(d2);
+  v.weight = minf(2.f * kPi, q.area * cosQ / d2);
+  if (!(v.weight > 0.f)) v.weight = 0.f;
+  return v;
+}
+
+}  // namespace
+
+DirectLighting::DirectLighting(const Scene& scene) : m_scene(scene), m_pmf(scene.lights.size(), 0.f) {
+  double total = 0;
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    LightRef::Kind k = scene.lights[i].kind;
+    if ((k == LightRef::Area || k == LightRef::Environment) && scene.lightPmf[i] > 0.f) {
+      m_lights.push_back(int(i));
+      total += double(scene.lightPmf[i]);
+    }
+  }
+  m_cdf.push_back(0.f);
+  double run = 0;
+  for (int i : m_lights) {
+    m_pmf[size_t(i)] = float(double(scene.lightPmf[size_t(i)]) / total);
+    run += double(m_pmf[size_t(i)]);
+    m_cdf.push_back(float(run));
+    if (scene.lights[size_t(i)].kind == LightRef::Environment) m_environmentPmf = m_pmf[size_t(i)];
+  }
+  if (!m_lights.empty()) m_cdf.back() = 1.f;
+}
+
+
+float DirectLighting::environmentPdf(Vec3f p, Vec3f n, Vec3f wi) const {
+  if (m_scene.portals.empty()) return cosineHemispherePdf(dot(n, wi));
+  float total = 0.f, pdf = 0.f;
+  for (const Portal& q : m_scene.portals) {
+    PortalView v = viewPortal(q, p);
+    total += v.weight;
+    float t;
+    if (!(v.weight > 0.f) || !q.exitAt(p, wi, kInfinity, t)) continue;
+    pdf += v.rect ? 1.f : v.weight * t * t / (q.area * fabsf(dot(wi, q.n)));
+  }
+  return total > 0.f ? pdf / total : 0.f;
+}
+
+RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples,
+                             uint64_t& rays) const {
+  const Bsdf& bsdf = sp.bsdf;
+  const Scene& scene = m_scene;
+  RGB exact{};
+  for (const DirectionalLight& dl : scene.directionalLights) {
+    Vec3f wi = -dl.direction;
+    if (!(dot(wi, sp.ng) > 0.f)) continue;
+    RGB f = bsdf.eval(sp.wo, wi);
+    if (isBlack(f)) continue;
+    ++rays;
+    if (!tracer.occluded(spawnRay(sp.p, sp.ng, wi))) exact += f * dl.irradiance * dot(wi, bsdf.frame.n);
+  }
+  if (m_lights.empty() || samples <= 0) return exact;
+  RGB sum{};
+  for (int s = 0; s < samples; ++s) {
+    float uLight = rng.next(), uPortal = rng.next(), u1 = rng.next(), u2 = rng.next();
+    float uLobe = rng.next(), v1 = rng.next(), v2 = rng.next();
+
+    // Light sample.
+    int li = m_lights[size_t(sampleCdf(m_cdf.data(), int(m_lights.size()), uLight))];
+    const LightRef& light = scene.lights[size_t(li)];
+    float pmf = m_pmf[size_t(li)];
+    Vec3f wi{};
+    float pdf = 0.f;
+    RGB radiance{};
+    Ray shadow;
+    if (light.kind == LightRef::Area) {
+      size_t tri = size_t(light.index);
+      Vec3f y = scene.samplePoint(tri, u1, u2);
+      Vec3f ny = scene.geometricNormal(tri);
+      Vec3f d = y - sp.p;
+      float dist2 = lengthSquared(d);
+      if (dist2 > 0.f) {
+        wi = d * (1.f / sqrtf(dist2));
+        float cosL = -dot(wi, ny);
+        if (cosL > 0.f) {  // emitters emit from the front face only
+          pdf = pmf / scene.triangleArea(tri) * dist2 / cosL;
+          radiance = scene.material(tri).ke;
+          shadow = spawnShadowRay(sp.p, sp.ng, y, ny);
+        }
+      }
+    } else if (scene.portals.empty()) {
+      Vec3f local = sampleCosineHemisphere(u1, u2);
+      wi = bsdf.frame.toWorld(local);
+      pdf = pmf * cosineHemispherePdf(local.z);
+      radiance = scene.environment.radiance;
+      shadow = spawnRay(sp.p, sp.ng, wi);
+    } else {
+      // A portal by its weight from sp.p (two passes: nothing is stored per portal).
+      float total = 0.f;
+      for (const Portal& q : scene.portals) total += viewPortal(q, sp.p).weight;
+      float x = uPortal * total;
+      for (const Portal& q : scene.portals) {
+        PortalView v = viewPortal(q, sp.p);
+        if (!(v.weight > 0.f)) continue;
+        if (x >= v.weight && &q != &scene.portals.back()) {
+          x -= v.weight;
+          continue;
+        }
+        Vec3f y = v.rect ? sampleSphericalRect(v.sr, u1, u2) : q.pointAt(u1, u2);
+        Vec3f d = y - sp.p;
+        float dist2 = lengthSquared(d);
+        if (!(dist2 > 0.f)) break;
+        wi = d * (1.f / sqrtf(dist2));
+        // The pdf of every portal the direction passes through (overlapping portals).
+        pdf = pmf * environmentPdf(sp.p, bsdf.frame.n, wi);
+        radiance = scene.environment.radiance;
+        shadow = spawnRay(sp.p, sp.ng, wi);
+        break;
+      }
+    }
+    if (pdf > 0.f && dot(wi, sp.ng) > 0.f) {
+      RGB f = bsdf.eval(sp.wo, wi);
+      if (!isBlack(f)) {
+        ++rays;
+        if (!tracer.occluded(shadow))
+          sum += f * radiance * (dot(wi, bsdf.frame.n) * powerHeuristic(pdf, bsdf.pdf(sp.wo, wi)) / pdf);
+      }
+    }
+
+    // BSDF sample: what it finds of the same lights, weighted against the light sample.
+    float pdfB;
+    if (!bsdf.sample(sp.wo, uLobe, v1, v2, wi, pdfB) || dot(wi, sp.ng) <= 0.f || !(pdfB > 0.f)) continue;
+    RGB beta = bsdf.eval(sp.wo, wi) * (dot(wi, bsdf.frame.n) / pdfB);
+    if (isBlack(beta)) continue;
+    Ray ray = spawnRay(sp.p, sp.ng, wi);
+    Hit hit;
+    ++rays;
+    if (tracer.intersect(ray, hit)) {
+      int l = scene.triLightIndex[hit.prim];
+      if (l < 0 || !(m_pmf[size_t(l)] > 0.f)) continue;
+      Vec3f ny = scene.geometricNormal(hit.prim);
+      float cosL = -dot(wi, ny);
+      if (!(cosL > 0.f)) continue;
+      float lightPdf = m_pmf[size_t(l)] / scene.triangleArea(hit.prim) * hit.t * hit.t / cosL;
+      sum += beta * scene.material(hit.prim).ke * powerHeuristic(pdfB, lightPdf);
+    } else if (m_environmentPmf > 0.f) {
+      float lightPdf = m_environmentPmf * environmentPdf(sp.p, bsdf.frame.n, wi);
+      sum += beta * scene.environment.radiance * powerHeuristic(pdfB, lightPdf);
+    }
+  }
+  return exact + sum / float(samples);
+}
+
+}  // namespace plc
