@@ -8,7 +8,7 @@ REF_TIME ?= 3600
 CONVERGE_TIME ?= 120
 
 .PHONY: all deps plot-deps configure build render test test-slow test-asan fuzz fuzz-run bench experiment \
-	experiment-compensation clean
+	experiment-compensation experiment-equal-time clean
 FUZZ_TIME ?= 60
 
 all: build
@@ -88,6 +88,13 @@ experiment-compensation: build plot-deps
 	$(BUILD)/plc converge scenes/blinds/blinds.json --width 256 --height 256 --threads 2 \
 	    --reference out/blinds-256-ref.exr --alphas 0,0.667 --compensation off,on --time $(COMP_TIME) \
 	    --images -o out/converge-blinds-256.csv
+
+# The equal-time suite (issue 10): path tracer against progressive lightcuts for 120 s each on
+# blinds (512x512), sunpatch, cornell-box and cornell-glossy (256x256), against cached
+# path-traced references (out/refs, made once, REF_TIME s each): docs/results/equal-time.md
+# and one plot per scene.
+experiment-equal-time: build plot-deps
+	PLC=$(BUILD)/plc bash tools/equal_time.sh --ref-time $(REF_TIME)
 
 clean:
 	rm -rf $(BUILD)

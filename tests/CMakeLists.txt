@@ -21,3 +21,11 @@ plc_test_binary(plc_unit_tests unit)
 plc_test_binary(plc_stat_tests stat)
 plc_test_binary(plc_golden_tests golden)
 plc_test_binary(plc_slow_tests slow)
+
+# The equal-time suite (tools/equal_time.sh, `make experiment-equal-time`) in its smoke
+# version: a tiny reference, both methods for seconds, the table and the ratio rows.
+add_test(NAME suite.EqualTimeSmoke
+         COMMAND ${CMAKE_COMMAND} -E env PLC=$<TARGET_FILE:plc>
+                 bash ${CMAKE_SOURCE_DIR}/tools/equal_time.sh --smoke --out ${CMAKE_BINARY_DIR}/suite-smoke)
+set_tests_properties(suite.EqualTimeSmoke PROPERTIES LABELS suite TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "\\| sunpatch \\| [0-9]+\\.[0-9][0-9] \\|")

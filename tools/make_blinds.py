@@ -31,6 +31,8 @@ SUN_E, SKY_L = [9.0, 8.5, 7.5], [0.6, 0.75, 1.0]
 CAM = dict(eye=[1.0, 0.4, 1.5], target=[2.5, 4.0, 0.6], up=[0.0, 0.0, 1.0], fov_y=60.0,
            width=512, height=512)
 
+RENDER = {"integrator": "lightcuts", "vpls": 20000, "max-cut": 50, "spp": 64, "cut-samples": 1,
+          "direct": "sample", "compensate": True, "compensation-cut": 0, "clamp": 0.3}
 MATERIALS = [  # name, Kd, extra lines.  Only keys the loader accepts; no Ke anywhere.
     ("wall", (0.70, 0.68, 0.62), []), ("floor", (0.45, 0.30, 0.20), []),
     ("ceiling", (0.80, 0.80, 0.80), []),
@@ -363,9 +365,12 @@ def write(out, m, sun, total, counts, study, bare, seen):
             # light paths start there, and the sky's direct light is VPLs across it.
             d({"corners": [[WX0, RY + WALL_T, WZ0], [WX1, RY + WALL_T, WZ0], [WX1, RY + WALL_T, WZ1],
                            [WX0, RY + WALL_T, WZ1]]}),
-            # Progressive lightcuts by default, in cheap iterations (20k VPLs, cuts of at most 100
-            # clusters: about 4 s each at 512x512 on 2 cores), so a minute averages a dozen.
-            d({"integrator": "lightcuts", "vpls": 20000, "max-cut": 100, "spp": 1})))
+            # Progressive lightcuts by default (docs/results.md, "Equal time against the path
+            # tracer"): the sun exactly and the sky through the portal sampled at each of 64
+            # stratified camera samples per pixel, with the clamp's near field (b1 = 0.3: within
+            # about 2 m) path-traced by compensation; one cut of at most 50 clusters over 20k
+            # VPLs per pixel carries the far field. About 10 s per iteration at 512x512, 2 cores.
+            d(RENDER)))
     fr, pts = study
     box = lambda ps: "x %.2f..%.2f m, y %.2f..%.2f m" % (min(p[0] for p in ps), max(p[0] for p in ps),
                                                          min(p[1] for p in ps), max(p[1] for p in ps))

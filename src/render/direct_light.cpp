@@ -1,6 +1,7 @@
 #include "render/direct_light.h"
 
 #include <cmath>
+#include <optional>
 
 #include "core/sampling.h"
 
@@ -34,6 +35,38 @@ PortalView viewPortal(const Portal& q, Vec3f p) {
   return v;
 }
 
+// The views of every portal from one point, computed once per shading point (for up to
+// kCachedPortals portals; beyond that, on demand).
+constexpr int kCachedPortals = 8;
+struct PortalViews {
+  const std::vector<Portal>& portals;
+  Vec3f p;
+  PortalView cached[kCachedPortals];
+  float total = 0.f;
+  PortalViews(const std::vector<Portal>& q, Vec3f at) : portals(q), p(at) {
+    for (size_t i = 0; i < portals.size(); ++i) {
+      PortalView v = viewPortal(portals[i], p);
+      if (i < size_t(kCachedPortals)) cached[i] = v;
+      total += v.weight;
+    }
+  }
+  PortalView operator[](size_t i) const { return i < size_t(kCachedPortals) ? cached[i] : viewPortal(portals[i], p); }
+  // The solid-angle pdf of direction wi as the portal choice and the portal's sampler give it.
+  float pdf(Vec3f wi) const {
+    if (!(total > 0.f)) return 0.f;
+    float sum = 0.f;
+    for (size_t i = 0; i < portals.size(); ++i) {
+      const Portal& q = portals[i];
+      float t;
+      if (!q.exitAt(p, wi, kInfinity, t)) continue;
+      PortalView v = (*this)[i];
+      if (!(v.weight > 0.f)) continue;
+      sum += v.rect ? 1.f : v.weight * t * t / (q.area * fabsf(dot(wi, q.n)));
+    }
+    return sum / total;
+  }
+};
+
 }  // namespace
 
 DirectLighting::DirectLighting(const Scene& scene) : m_scene(scene), m_pmf(scene.lights.size(), 0.f) {
@@ -59,19 +92,11 @@ DirectLighting::DirectLighting(const Scene& scene) : m_scene(scene), m_pmf(scene
 
 float DirectLighting::environmentPdf(Vec3f p, Vec3f n, Vec3f wi) const {
   if (m_scene.portals.empty()) return cosineHemispherePdf(dot(n, wi));
-  float total = 0.f, pdf = 0.f;
-  for (const Portal& q : m_scene.portals) {
-    PortalView v = viewPortal(q, p);
-    total += v.weight;
-    float t;
-    if (!(v.weight > 0.f) || !q.exitAt(p, wi, kInfinity, t)) continue;
-    pdf += v.rect ? 1.f : v.weight * t * t / (q.area * fabsf(dot(wi, q.n)));
-  }
-  return total > 0.f ? pdf / total : 0.f;
+  return PortalViews(m_scene.portals, p).pdf(wi);
 }
 
-RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples,
-                             uint64_t& rays) const {
+RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays,
+                             const Vec2f* strata) const {
   const Bsdf& bsdf = sp.bsdf;
   const Scene& scene = m_scene;
   RGB exact{};
@@ -84,10 +109,20 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
     if (!tracer.occluded(spawnRay(sp.p, sp.ng, wi))) exact += f * dl.irradiance * dot(wi, bsdf.frame.n);
   }
   if (m_lights.empty() || samples <= 0) return exact;
+  const bool portals = m_environmentPmf > 0.f && !scene.portals.empty();
+  std::optional<PortalViews> views;
+  if (portals) views.emplace(scene.portals, sp.p);
+  auto envPdf = [&](Vec3f wi) { return portals ? views->pdf(wi) : cosineHemispherePdf(dot(bsdf.frame.n, wi)); };
   RGB sum{};
   for (int s = 0; s < samples; ++s) {
     float uLight = rng.next(), uPortal = rng.next(), u1 = rng.next(), u2 = rng.next();
     float uLobe = rng.next(), v1 = rng.next(), v2 = rng.next();
+    if (strata && s == 0) {
+      u1 = strata[0].x;
+      u2 = strata[0].y;
+      v1 = strata[1].x;
+      v2 = strata[1].y;
+    }
 
     // Light sample.
     int li = m_lights[size_t(sampleCdf(m_cdf.data(), int(m_lights.size()), uLight))];
@@ -119,14 +154,13 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
       radiance = scene.environment.radiance;
       shadow = spawnRay(sp.p, sp.ng, wi);
     } else {
-      // A portal by its weight from sp.p (two passes: nothing is stored per portal).
-      float total = 0.f;
-      for (const Portal& q : scene.portals) total += viewPortal(q, sp.p).weight;
-      float x = uPortal * total;
-      for (const Portal& q : scene.portals) {
-        PortalView v = viewPortal(q, sp.p);
+      // A portal by its weight from sp.p.
+      float x = uPortal * views->total;
+      for (size_t i = 0; i < scene.portals.size(); ++i) {
+        const Portal& q = scene.portals[i];
+        PortalView v = (*views)[i];
         if (!(v.weight > 0.f)) continue;
-        if (x >= v.weight && &q != &scene.portals.back()) {
+        if (x >= v.weight && i + 1 < scene.portals.size()) {
           x -= v.weight;
           continue;
         }
@@ -136,7 +170,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
         if (!(dist2 > 0.f)) break;
         wi = d * (1.f / sqrtf(dist2));
         // The pdf of every portal the direction passes through (overlapping portals).
-        pdf = pmf * environmentPdf(sp.p, bsdf.frame.n, wi);
+        pdf = pmf * envPdf(wi);
         radiance = scene.environment.radiance;
         shadow = spawnRay(sp.p, sp.ng, wi);
         break;
@@ -168,7 +202,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
       float lightPdf = m_pmf[size_t(l)] / scene.triangleArea(hit.prim) * hit.t * hit.t / cosL;
       sum += beta * scene.material(hit.prim).ke * powerHeuristic(pdfB, lightPdf);
     } else if (m_environmentPmf > 0.f) {
-      float lightPdf = m_environmentPmf * environmentPdf(sp.p, bsdf.frame.n, wi);
+      float lightPdf = m_environmentPmf * envPdf(wi);
       sum += beta * scene.environment.radiance * powerHeuristic(pdfB, lightPdf);
     }
   }

@@ -24,7 +24,10 @@ class DirectLighting {
   bool empty() const { return m_lights.empty() && m_scene.directionalLights.empty(); }
   // Reflected radiance toward sp.wo from those lights: the directional lights exactly, the
   // others with `samples` light and BSDF samples; `rays` counts the rays traced.
-  RGB estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays) const;
+  // `strata`, if given, holds the first sample's two 2D numbers (light point, BSDF direction),
+  // stratified across a pixel's camera samples; the rest come from rng.
+  RGB estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays,
+               const Vec2f* strata = nullptr) const;
 
   // The environment's solid-angle pdf of direction wi from p as estimate() samples it
   // (portal choice included, environment pmf excluded); 0 where no portal lets wi through.

@@ -9,6 +9,7 @@
 #include "core/rng.h"
 #include "lightcuts/light_tree_builder.h"
 #include "render/parallel.h"
+#include "render/path_integrator.h"
 #include "render/surface.h"
 #include "vpl/vpl_generator.h"
 
@@ -30,7 +31,7 @@ struct ShadeContext {
   int maxDepth;
   const DirectLighting* direct;  // null: direct light is VPLs
   int directSamples;
-  int nestedMaxCut;  // the largest cut at a compensation vertex
+  int nestedMaxCut;  // the largest cut at a compensation vertex; 0: path-traced instead
 };
 
 struct ShadeCounts {
@@ -67,8 +68,12 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 // direct light, no VPL stands for emission (area lights or the sky): only the light
 // reflected at y, its sampled direct light included.
 RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                 ShadeCounts& n) {
+                 ShadeCounts& n, const Vec2f* strata = nullptr) {
   float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
+  if (strata) {
+    u1 = strata->x;
+    u2 = strata->y;
+  }
   Vec3f wi;
   float pdf;
   const float b = c.cut.clamp;
@@ -105,6 +110,15 @@ RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspa
   if (!(g > b)) return RGB{};
   ++n.compHits;
   RGB L{};
+  if (c.nestedMaxCut == 0) {
+    // Path-traced: the light leaving y by the path tracer, never clamped (its emission too
+    // when the VPLs carry the direct light).
+    uint64_t rays = 0;
+    L = pathRadianceAtHit(c.scene, c.tracer, PathSettings{}, ray, hit, !c.direct, rng, rays);
+    n.rays += rays;
+    n.compShadowRays += rays;
+    return beta * L * (1.f - b / g);
+  }
   if (y.frontFace && !c.direct) L += y.material->ke;
   if (depth + 1 < c.maxDepth) {
     ShadingPoint spy = shadingPoint(c.scene, y, hit, ray);
@@ -134,19 +148,51 @@ RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
 }
 
 // What every camera sample gets besides its emission and (at some samples) its lightcut:
-// the sampled direct light, and the compensation of the clamp.
+// the sampled direct light, and the compensation of the clamp. `strata`: three 2D numbers
+// stratified over the pixel's camera samples (light point, BSDF direction, gather direction).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n) {
+                ShadeCounts& n, const Vec2f* strata = nullptr) {
   RGB L{};
   if (c.direct) {
     uint64_t rays = 0;
-    L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays);
+    L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays, strata);
     n.directRays += rays;
     n.rays += rays;
   }
-  if (c.compensate) L += compensation(c, sp, ws, rng, depth, n);
+  if (c.compensate) L += compensation(c, sp, ws, rng, depth, n, strata ? strata + 2 : nullptr);
   return L;
 }
+
+// Stratified 2D numbers for a pixel's K camera samples: a gx x gy grid of strata (gx the
+// largest divisor of K up to sqrt(K)), one jittered point per stratum, each dimension pair
+// with its own random order of strata so that pairs do not correlate (pbrt's stratified
+// sampler with padding).
+constexpr float kBelowOne = 0x1.fffffep-1f;  // the largest float below 1
+
+struct PixelStrata {
+  static constexpr int kPairs = 4;  // camera, light point, BSDF direction, gather direction
+  int gx = 1, gy = 1;
+  void setup(int k) {
+    gx = 1;
+    for (int d = 1; d * d <= k; ++d)
+      if (k % d == 0) gx = d;
+    gy = k / gx;
+  }
+  // values[s * kPairs + pair] for s < K.
+  void fill(Pcg32& rng, int k, Vec2f* values, int* order) const {
+    for (int pair = 0; pair < kPairs; ++pair) {
+      for (int s = 0; s < k; ++s) order[s] = s;
+      if (pair > 0)
+        for (int s = k - 1; s > 0; --s) std::swap(order[s], order[int(rng.next() * float(s + 1)) % (s + 1)]);
+      for (int s = 0; s < k; ++s) {
+        int cell = order[s];
+        float jx = rng.next(), jy = rng.next();
+        values[s * kPairs + pair] = Vec2f{minf((float(cell % gx) + jx) / float(gx), kBelowOne),
+                                          minf((float(cell / gx) + jy) / float(gy), kBelowOne)};
+      }
+    }
+  }
+};
 
 // All the light reflected at sp: its lightcut, sampled direct light and compensation.
 RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
@@ -241,6 +287,20 @@ PassResult LightcutsRenderer::renderPass(int index) {
   const int cutsPerPixel = m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, m_settings.spp) : m_settings.spp;
   tbb::enumerable_thread_specific<std::vector<ShadingPoint>> chosenSets(
       [cutsPerPixel] { return std::vector<ShadingPoint>(size_t(cutsPerPixel)); });
+  // Several camera samples per pixel: their jitter, light points and gather directions are
+  // stratified over the pixel.
+  const int spp = m_settings.spp;
+  const bool stratify = spp > 1;
+  PixelStrata strata;
+  strata.setup(spp);
+  struct StrataBuffers {
+    std::vector<Vec2f> values;
+    std::vector<int> order;
+  };
+  tbb::enumerable_thread_specific<StrataBuffers> strataBuffers([spp, stratify] {
+    return StrataBuffers{std::vector<Vec2f>(stratify ? size_t(spp) * PixelStrata::kPairs : 0),
+                         std::vector<int>(stratify ? size_t(spp) : 0)};
+  });
   PixelCount count = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
     if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return PixelCount{};
     CutWorkspace ws{heaps.local().data(), capacity};
@@ -250,6 +310,12 @@ PassResult LightcutsRenderer::renderPass(int index) {
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
     Pcg32 pick = makeRng(m_settings.seed, uint64_t(index), pixel, kCutPickStream);
+    Vec2f* strataValues = nullptr;
+    if (stratify) {
+      StrataBuffers& b = strataBuffers.local();
+      strata.fill(pick, spp, b.values.data(), b.order.data());
+      strataValues = b.values.data();
+    }
     int hits = 0;
     auto add = [&](RGB L) {
       if (isFinite(L))
@@ -259,7 +325,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
     };
     for (int s = 0; s < m_settings.spp; ++s) {
       Pcg32 rng = makeRng(m_settings.seed, uint64_t(index), pixel, uint64_t(s));
-      Ray ray = cam.jitteredRay(x, y, rng);
+      const Vec2f* st = stratify ? strataValues + s * PixelStrata::kPairs : nullptr;
+      Ray ray = st ? Ray{cam.eye, cam.direction(float(x) + st[0].x, float(y) + st[0].y), kInfinity}
+                   : cam.jitteredRay(x, y, rng);
       Hit hit;
       ++n.rays;
       if (!m_tracer.intersect(ray, hit)) {
@@ -270,7 +338,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       if (surf.frontFace) sum += surf.material->ke;
       ShadingPoint sp = shadingPoint(m_scene, surf, hit, ray);
       if (sp.bsdf.isZero()) continue;
-      add(shadeSample(ctx, sp, ws, rng, 0, n));
+      add(shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));

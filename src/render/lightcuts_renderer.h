@@ -36,7 +36,7 @@ struct LightcutsSettings {
   // one BSDF-sampled ray recovers, without bias, what the clamp removed, recursively.
   bool compensate = false;
   int compensationDepth = 16;  // nested compensation vertices at most (Russian roulette ends most sooner)
-  int nestedMaxCut = 1000;     // the largest cut at a compensation vertex
+  int nestedMaxCut = 1000;     // the largest cut at a compensation vertex; 0: path-trace the light there
   // The direct light of area lights and the environment: VPLs in the lightcut (Walter 2005),
   // or sampled at every shading point (next-event estimation with MIS, render/direct_light.h),
   // the VPLs then carrying indirect light only. Point and directional lights are exact VPLs

@@ -73,17 +73,23 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
   return f * radiance * (dot(wi, bsdf.frame.n) * w / pdf);
 }
 
-}  // namespace
-
-RGB pathRadiance(const Scene& scene, const Tracer& tracer, const PathSettings& s, Ray ray, Pcg32& rng,
-                 uint64_t& rays) {
+// The path from `ray`; with `first`, its first hit is already known (not traced again), and
+// `emission` false leaves out that hit's emission.
+RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSettings& s, Ray ray, const Hit* first,
+                     bool emission, Pcg32& rng, uint64_t& rays) {
   RGB L{}, beta = rgb(1.f);
   float prevPdf = 0.f;  // solid-angle pdf of the BSDF sample that made the current ray
   Vec3f prevN{};        // shading normal where that sample was taken
   for (int depth = 0;; ++depth) {
     Hit hit;
-    ++rays;
-    if (!tracer.intersect(ray, hit)) {
+    bool found = true;
+    if (depth == 0 && first) {
+      hit = *first;
+    } else {
+      ++rays;
+      found = tracer.intersect(ray, hit);
+    }
+    if (!found) {
       if (scene.hasEnvironment && (depth == 0 || s.bsdfSampling)) {
         float w = 1.f;
         if (depth > 0 && s.lightSampling)
@@ -94,7 +100,7 @@ RGB pathRadiance(const Scene& scene, const Tracer& tracer, const PathSettings& s
     }
     SurfacePoint sp = surfacePoint(scene, ray, hit);
     const Material& m = *sp.material;
-    if (sp.frontFace && !isBlack(m.ke) && (depth == 0 || s.bsdfSampling)) {
+    if (sp.frontFace && !isBlack(m.ke) && (depth > 0 || emission) && (depth == 0 || s.bsdfSampling)) {
       float w = 1.f;
       if (depth > 0 && s.lightSampling) {
         float cosL = -dot(ray.d, sp.ng);
@@ -130,6 +136,18 @@ RGB pathRadiance(const Scene& scene, const Tracer& tracer, const PathSettings& s
     ray = spawnRay(sp.p, ng, wi);
   }
   return L;
+}
+
+}  // namespace
+
+RGB pathRadiance(const Scene& scene, const Tracer& tracer, const PathSettings& s, Ray ray, Pcg32& rng,
+                 uint64_t& rays) {
+  return pathRadianceImpl(scene, tracer, s, ray, nullptr, true, rng, rays);
+}
+
+RGB pathRadianceAtHit(const Scene& scene, const Tracer& tracer, const PathSettings& s, const Ray& ray, const Hit& hit,
+                      bool emission, Pcg32& rng, uint64_t& rays) {
+  return pathRadianceImpl(scene, tracer, s, ray, &hit, emission, rng, rays);
 }
 
 }  // namespace plc

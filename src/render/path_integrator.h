@@ -20,4 +20,9 @@ struct PathSettings {
 RGB pathRadiance(const Scene& scene, const Tracer& tracer, const PathSettings& settings, Ray ray, Pcg32& rng,
                  uint64_t& rays);
 
+// Radiance leaving the first hit of `ray` (already found: `hit`) back along it, by the same
+// path tracer; without its emission when `emission` is false.
+RGB pathRadianceAtHit(const Scene& scene, const Tracer& tracer, const PathSettings& settings, const Ray& ray,
+                      const Hit& hit, bool emission, Pcg32& rng, uint64_t& rays);
+
 }  // namespace plc
