@@ -380,7 +380,7 @@ def write(out, m, sun, total, counts, study, bare, seen):
         f.write(README % dict(total=total, rows=rows, sun=sun, elev=SUN_ELEV, azim=SUN_AZIM,
                               frac=100 * fr.get("room_floor", 0), others=others, patch=box(pts),
                               cx=sum(p[0] for p in pts) / len(pts), cy=sum(p[1] for p in pts) / len(pts),
-                              bare=box(bare), seen=100 * seen, period=100 * SLAT_PITCH * abs(sun[1] / sun[2]), E=SUN_E, **CAM, L=SKY_L))
+                              bare=box(bare), seen=100 * seen, render=json.dumps(RENDER), period=100 * SLAT_PITCH * abs(sun[1] / sun[2]), E=SUN_E, **CAM, L=SKY_L))
 
 
 README = """# blinds: room lit through venetian blinds
@@ -410,9 +410,10 @@ Regenerate (deterministic, same bytes every run): `python3 tools/make_blinds.py`
   boxes left of the window, a bookshelf right of the window. No ground outside (the sky is seen
   below the horizon too).
 - Portal: the window's outer opening (y = 4.2, x 1.3..3.7, z 0.8..2.4, facing into the room).
-  Light paths from sun and sky start on it, and the sky's direct light is VPLs across it, so
-  every VPL lands inside; nothing stands outside in front of it, so this is exact
-  (docs/scene-format.md).
+  Light paths from sun and sky start on it, and the sky's direct light is sampled through it
+  (or, with `--direct vpl`, VPLs across it), so every VPL lands inside; nothing stands outside
+  in front of it, so this is exact (docs/scene-format.md).
+- Render defaults (the `render` block, docs/results.md): %(render)s.
 - Camera: eye %(eye)s, target %(target)s, up +z, fov_y %(fov_y).0f deg, %(width)dx%(height)d.
 
 ## Triangles: %(total)d

@@ -157,7 +157,7 @@ def write(out, m, sun, total, counts, fr, seen, lit):
 
 
 # The scene's default settings for progressive lightcuts (docs/results.md, issue 10).
-RENDER = {"integrator": "lightcuts", "vpls": 20000, "max-cut": 100, "spp": 1}
+RENDER = {"integrator": "lightcuts", "vpls": 20000, "max-cut": 50, "spp": 1, "compensate": True, "compensation-cut": 10}
 
 README = """# sunpatch: a room lit by bounced sunlight
 

@@ -63,6 +63,7 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
   if (opt.withPath) {
     Config c{"path", opt.render};
     c.ro.integrator = "path";
+    c.ro.compensate = false;  // the scene's render block may ask it of the VPL integrators
     configs.push_back(c);
   }
   std::vector<std::string> summary;

@@ -231,15 +231,21 @@ int main(int argc, char** argv) {
       RenderOptions& o = *render ? ro : refo;
       if (*reference) o.integrator = "path";
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(o.scene);
+      CLI::Option* compensateOption = sub->get_option_no_throw("--compensate");
+      bool compensateOnCommandLine = compensateOption && compensateOption->count() > 0;
       applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
       if (*reference) o.integrator = "path";  // whatever the scene's render block says
+      // A render block's compensation is for the VPL integrators; the path tracer ignores it
+      // (on the command line, --compensate with the path tracer is an error).
+      if (o.integrator == "path" && !compensateOnCommandLine) o.compensate = false;
       return plc::cli::runRender(o, loaded);
     }
     if (*converge) {
       co.alphas = parseAlphas(alphas);
-      co.compensation = parseCompensation(compensation, co.render.compensate);
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
+      // After the scene's defaults: its render block may turn compensation on.
+      co.compensation = parseCompensation(compensation, co.render.compensate);
       return plc::cli::runConverge(co, loaded);
     }
     if (*info) return plc::cli::runInfo(infoScene);

@@ -43,5 +43,10 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   f += plc::vplContribution(points[i], gv, settings.clamp);
   plc::Vec3f d = plc::sampleUniformSphere(rng.next(), rng.next());
   plc::Vec2f b = plc::sampleTriangleBarycentrics(rng.next(), rng.next());
-  out[i] = cut.radiance + brute.radiance + f + plc::rgb(bound + d.x + b.x);
+  // Sampled direct light through a rectangular portal: the spherical rectangle.
+  plc::SphericalRect sr;
+  plc::Vec3f q{};
+  if (plc::makeSphericalRect(plc::Vec3f{-1, -1, 2}, plc::Vec3f{2, 0, 0}, plc::Vec3f{0, 2, 0}, points[i].p, sr))
+    q = plc::sampleSphericalRect(sr, rng.next(), rng.next());
+  out[i] = cut.radiance + brute.radiance + f + plc::rgb(bound + d.x + b.x + q.z);
 }

@@ -35,7 +35,9 @@ TEST(Memory, PeakRssDoesNotGrowWithIterations) {
 
 TEST(Memory, BudgetChoosesTheVplCountAndRejectsWhatCannotFit) {
   test::TempDir dir;
-  std::string base = "render " + test::sourcePath("scenes/cornell-box/cornell-box.json") +
+  // cornell-point: its render block sets no VPL count (the others' does, which a budget
+  // then only checks).
+  std::string base = "render " + test::sourcePath("scenes/cornell-point/cornell-point.json") +
                      " --integrator lightcuts --width 32 --height 32 --spp 1 --max-cut 16 --iterations 1 -q --stats -o " +
                      dir.file("x.exr");
   auto fit = test::runPlc(base + " --memory-budget 4M");

@@ -96,6 +96,11 @@ TEST(Cli, CompensateWithThePathTracerIsAnError) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("--compensate applies to the lightcuts and vpl integrators"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.exr")));
+  // A scene's render block that turns compensation on (blinds) is for the VPL integrators:
+  // the path tracer renders that scene without complaint.
+  auto blinds = runPlc("render " + test::sourcePath("scenes/blinds/blinds.json") +
+                       " --integrator path --width 8 --height 8 --iterations 1 -q -o " + dir.file("b.pfm"));
+  EXPECT_EQ(blinds.exitCode, 0) << blinds.err;
   auto bad = runPlc("converge " + kFurnace + " --reference " + dir.file("none.exr") + " --compensation maybe");
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find("--compensation: 'maybe' is neither off nor on"), std::string::npos) << bad.err;
