@@ -28,4 +28,4 @@ add_test(NAME suite.EqualTimeSmoke
          COMMAND ${CMAKE_COMMAND} -E env PLC=$<TARGET_FILE:plc>
                  bash ${CMAKE_SOURCE_DIR}/tools/equal_time.sh --smoke --out ${CMAKE_BINARY_DIR}/suite-smoke)
 set_tests_properties(suite.EqualTimeSmoke PROPERTIES LABELS suite TIMEOUT 120
-                     PASS_REGULAR_EXPRESSION "\\| sunpatch \\| [0-9]+\\.[0-9][0-9] \\|")
+                     PASS_REGULAR_EXPRESSION "\\| sunpatch \\| [0-9]+ \\| [0-9.]+ \\| [0-9]+\\.[0-9][0-9] \\|")

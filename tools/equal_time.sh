@@ -9,7 +9,12 @@
 #   --out DIR    where the CSVs, plots and equal-time.md go (default docs/results)
 #   SCENE_NAME   blinds, sunpatch, cornell-box, cornell-glossy (default: all four)
 # References are kept in out/refs/<name>-<w>x<h>-ref.exr and made only when missing, by
-#   plc reference SCENE --width W --height H --seed 777 --time REF_TIME -o REF
+#   plc render SCENE --integrator path --width W --height H --seed 777 --time REF_TIME -o REF --stats
+# with the --stats line (its pass count) beside it in <ref>.json. The reference is the same
+# path tracer with another seed, so its own noise is known: with N passes in the reference and
+# n in a path-traced run, that run's MSE is A/n + A/N, which gives A, and A/N is what the
+# reference's noise adds to every method's MSE. The ratio table gives RMS as measured and
+# with that floor taken out.
 # Environment: PLC (default build/plc).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,6 +44,7 @@ cornell-box:scenes/cornell-box/cornell-box.json:256 cornell-glossy:scenes/cornel
 if [ $smoke = 1 ]; then
   ALL="sunpatch:scenes/sunpatch/sunpatch.json:32"; TIME=3; REF_TIME=4; TIMES="1 2 3"; REFS=$OUT/refs
   names=()
+  rm -rf "$REFS"  # a fresh reference each time: the smoke test checks that part too
 fi
 mkdir -p "$OUT" "$REFS"
 table=$OUT/equal-time.md
@@ -46,15 +52,18 @@ table=$OUT/equal-time.md
   echo "| scene | resolution | method | $(for t in $TIMES; do printf 'RMS %s s | ' "$t"; done)$(for t in $TIMES; do printf 'relMSE %s s | ' "$t"; done)passes |"
   echo "|$(for _ in 1 2 3 $TIMES $TIMES 1; do printf ' --- |'; done)"
 } > "$table.tmp"
-ratios=""
+: > "$table.ratios"
 for entry in $ALL; do
   IFS=: read -r name scene res <<< "$entry"
   if [ ${#names[@]} -gt 0 ] && [[ ! " ${names[*]} " =~ " $name " ]]; then continue; fi
   ref=$REFS/$name-${res}x$res-ref.exr
   if [ ! -f "$ref" ]; then
     echo "equal_time: making the reference $ref ($REF_TIME s)" >&2
-    "$PLC" reference "$scene" --width "$res" --height "$res" --seed 777 --time "$REF_TIME" -q -o "$ref"
+    "$PLC" render "$scene" --integrator path --width "$res" --height "$res" --seed 777 --time "$REF_TIME" -q \
+      -o "$ref" --stats \
+      > "$ref.json"
   fi
+  refPasses=$(grep -o '"passes": [0-9]*' "$ref.json" 2>/dev/null | grep -o '[0-9]*' || echo 0)
   csv=$OUT/equal-time-$name.csv
   "$PLC" converge "$scene" --width "$res" --height "$res" --threads 2 --reference "$ref" --alphas 0.667 --with-path \
     --time "$TIME" -q -o "$csv"
@@ -73,6 +82,23 @@ for entry in $ALL; do
         print line " " passes[c] " |"
       }
     }' "$csv" >> "$table.tmp"
+  # The reference's noise floor (see above) and the ratios, raw and without the floor.
+  awk -F, -v name="$name" -v times="$TIMES" -v N="$refPasses" '
+    NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
+    { c = $col["config"] == "path" ? "p" : "l"; t = $col["seconds"] + 0; nt = split(times, T, " ")
+      for (k = 1; k <= nt; ++k) if (t <= T[k] + 0) { rms[c, k] = $col["rms"] + 0; it[c, k] = $col["iteration"] + 0 } }
+    END {
+      floor = 0; m = 0
+      if (N > 0) for (k = 1; k <= nt; ++k) if (it["p", k] > 0) { A = rms["p", k] ^ 2 / (1 / it["p", k] + 1 / N); floor += A / N; ++m }
+      if (m > 0) floor /= m
+      line = "| " name " | " (N > 0 ? N : "?") " | " sprintf("%.5f", sqrt(floor)) " |"
+      for (k = 1; k <= nt; ++k) line = line sprintf(" %.2f |", rms["l", k] > 0 ? rms["p", k] / rms["l", k] : 0)
+      for (k = 1; k <= nt; ++k) {
+        p2 = rms["p", k] ^ 2 - floor; l2 = rms["l", k] ^ 2 - floor
+        line = line (p2 > 0 && l2 > 0 ? sprintf(" %.2f |", sqrt(p2 / l2)) : " n/a |")
+      }
+      print line
+    }' "$csv" >> "$table.ratios"
 done
 rows=$(grep -c "path tracer" "$table.tmp" || true)
 lc=$(grep -c "progressive lightcuts" "$table.tmp" || true)
@@ -80,20 +106,13 @@ if [ "$rows" -lt 1 ] || [ "$rows" != "$lc" ] || grep -q "|  |" "$table.tmp"; the
   echo "equal_time: incomplete table $table.tmp" >&2
   exit 1
 fi
-# Then RMS(path) / RMS(lightcuts) per scene and time.
 {
   cat "$table.tmp"
   echo
-  echo "| scene |$(for t in $TIMES; do printf ' RMS(path) / RMS(lightcuts) at %s s |' "$t"; done)"
-  echo "|$(for _ in 1 $TIMES; do printf ' --- |'; done)"
-  awk -F'|' -v times="$TIMES" 'BEGIN { nt = split(times, T, " ") }
-    NR > 2 && NF > 4 { s = $2; gsub(/^ +| +$/, "", s); p = ($4 ~ /path tracer/)
-      if (!(s in idx)) { idx[s] = ++n; nm[n] = s }
-      for (k = 1; k <= nt; ++k) v[s, p, k] = $(4 + k) + 0 }
-    END { for (j = 1; j <= n; ++j) { s = nm[j]; line = "| " s " |"
-            for (k = 1; k <= nt; ++k) line = line sprintf(" %.2f |", v[s, 0, k] > 0 ? v[s, 1, k] / v[s, 0, k] : 0)
-            print line } }' "$table.tmp"
+  echo "| scene | reference passes | reference noise (RMS) |$(for t in $TIMES; do printf ' RMS(path) / RMS(lightcuts) at %s s |' "$t"; done)$(for t in $TIMES; do printf ' without the reference noise, %s s |' "$t"; done)"
+  echo "|$(for _ in 1 2 3 $TIMES $TIMES; do printf ' --- |'; done)"
+  cat "$table.ratios"
 } > "$table"
-rm -f "$table.tmp"
+rm -f "$table.tmp" "$table.ratios"
 echo "equal_time: wrote $table" >&2
 cat "$table"

@@ -55,8 +55,9 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
                   "First iteration's bound b1 on the VPL geometry term (0: 1/(0.01 D)^2, D the visible scene size)")
       ->check(CLI::Range(0.0, 1e30));
   app->add_option("--alpha", ro.alpha, "Clamp relaxation b_i = b1 * i^alpha (0: none)")->check(CLI::Range(0.0, 10.0));
-  app->add_flag("--compensate", ro.compensate,
-                "Clamping compensation (Kollig & Keller 2004): recover what the clamp removes, without bias");
+  app->add_flag("--compensate,!--no-compensate", ro.compensate,
+                "Clamping compensation (Kollig & Keller 2004): recover what the clamp removes, without bias "
+                "(--no-compensate: off, whatever the scene says)");
   app->add_option("--direct", ro.direct,
                   "Direct light of area lights and the sky: vpl (VPLs in the cut) or sample (next-event "
                   "estimation with MIS at every shading point; VPLs carry indirect light only)")

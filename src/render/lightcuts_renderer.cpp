@@ -57,6 +57,37 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
 
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 
+// The light reflected at the hit of `ray` back along it, path-traced with the renderer's
+// sampled direct light at every vertex (every directional light exactly, the sky through the
+// portals by solid angle: what the path tracer's one-light-by-power sampling lacks). A
+// continuation ray that finds an emitter or the sky adds nothing: estimate() counted it,
+// with its own BSDF sample. Not for scenes with point lights (estimate() leaves them out).
+RGB reflectedByPath(const ShadeContext& c, Ray ray, Hit hit, Pcg32& rng, ShadeCounts& n) {
+  RGB L{}, beta = rgb(1.f);
+  for (int depth = 0; depth < 256; ++depth) {
+    SurfacePoint y = surfacePoint(c.scene, ray, hit);
+    ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
+    if (sp.bsdf.isZero()) break;
+    uint64_t rays = 0;
+    L += beta * c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays);
+    n.rays += rays;
+    n.compShadowRays += rays;
+    float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
+    Vec3f wi;
+    float pdf;
+    if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, wi, pdf) || dot(wi, sp.ng) <= 0.f) break;
+    beta *= sp.bsdf.eval(sp.wo, wi) * (dot(wi, sp.bsdf.frame.n) / pdf);
+    float q = minf(1.f, maxComponent(beta));
+    if (!(q > 0.f) || !isFinite(beta) || uRR >= q) break;
+    beta = beta / q;
+    ray = spawnRay(sp.p, sp.ng, wi);
+    ++n.rays;
+    ++n.compShadowRays;
+    if (!c.tracer.intersect(ray, hit)) break;
+  }
+  return L;
+}
+
 // Clamping compensation (Kollig & Keller 2004). The clamped VPL estimate at x misses
 //   integral over directions of f(wo, wi) cos_x L(y -> x) max(0, 1 - b / G(x, y)) dwi,
 // y the surface point seen along wi, G = cos_x cos_y / d^2 with cos_y about y's geometric
@@ -111,12 +142,16 @@ RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspa
   ++n.compHits;
   RGB L{};
   if (c.nestedMaxCut == 0) {
-    // Path-traced: the light leaving y by the path tracer, never clamped (its emission too
-    // when the VPLs carry the direct light).
-    uint64_t rays = 0;
-    L = pathRadianceAtHit(c.scene, c.tracer, PathSettings{}, ray, hit, !c.direct, rng, rays);
-    n.rays += rays;
-    n.compShadowRays += rays;
+    // Path-traced: the light leaving y, never clamped (its emission too when the VPLs carry
+    // the direct light).
+    if (c.direct && c.scene.pointLights.empty()) {
+      L = reflectedByPath(c, ray, hit, rng, n);
+    } else {
+      uint64_t rays = 0;
+      L = pathRadianceAtHit(c.scene, c.tracer, PathSettings{}, ray, hit, !c.direct, rng, rays);
+      n.rays += rays;
+      n.compShadowRays += rays;
+    }
     return beta * L * (1.f - b / g);
   }
   if (y.frontFace && !c.direct) L += y.material->ke;
