@@ -62,7 +62,8 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 // portals by solid angle: what the path tracer's one-light-by-power sampling lacks). A
 // continuation ray that finds an emitter or the sky adds nothing: estimate() counted it,
 // with its own BSDF sample. Not for scenes with point lights (estimate() leaves them out).
-RGB reflectedByPath(const ShadeContext& c, Ray ray, Hit hit, Pcg32& rng, ShadeCounts& n) {
+// Not inlined, so that profiles (tools/profile_iteration.py) see it as a stage.
+[[gnu::noinline]] RGB reflectedByPath(const ShadeContext& c, Ray ray, Hit hit, Pcg32& rng, ShadeCounts& n) {
   RGB L{}, beta = rgb(1.f);
   for (int depth = 0; depth < 256; ++depth) {
     SurfacePoint y = surfacePoint(c.scene, ray, hit);
@@ -98,8 +99,8 @@ RGB reflectedByPath(const ShadeContext& c, Ray ray, Hit hit, Pcg32& rng, ShadeCo
 // portals, so a ray that leaves through a portal sees the sky's radiance there. With sampled
 // direct light, no VPL stands for emission (area lights or the sky): only the light
 // reflected at y, its sampled direct light included.
-RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                 ShadeCounts& n, const Vec2f* strata = nullptr) {
+[[gnu::noinline]] RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
+                                   int depth, ShadeCounts& n, const Vec2f* strata = nullptr) {
   float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
   if (strata) {
     u1 = strata->x;
