@@ -6,7 +6,8 @@
 #
 # Usage: tools/equal_time.sh [--smoke] [--out DIR] [--time SECONDS] [--ref-time SECONDS] [SCENE_NAME ...]
 #   --smoke      a quick check of the suite itself (sunpatch at 32x32, seconds, not minutes)
-#   --out DIR    where the CSVs, plots and equal-time.md go (default docs/results)
+#   --out DIR    where the CSVs, plots and equal-time.md go (default docs/results); the final
+#                images stay in out/equal-time
 #   SCENE_NAME   blinds, sunpatch, cornell-box, cornell-glossy (default: all four)
 # References are kept in out/refs/<name>-<w>x<h>-ref.exr and made only when missing, by
 #   plc render SCENE --integrator path --width W --height H --seed 777 --time REF_TIME -o REF --stats
@@ -23,6 +24,7 @@ OUT=docs/results
 TIME=120
 REF_TIME=2400
 REFS=out/refs
+WORK=out/equal-time  # the final images (EXR), too big for docs/
 TIMES="30 60 120"
 smoke=0
 names=()
@@ -44,15 +46,17 @@ cornell-box:scenes/cornell-box/cornell-box.json:256 cornell-glossy:scenes/cornel
 if [ $smoke = 1 ]; then
   ALL="sunpatch:scenes/sunpatch/sunpatch.json:32"; TIME=3; REF_TIME=4; TIMES="1 2 3"; REFS=$OUT/refs
   names=()
+  WORK=$OUT/work
   rm -rf "$REFS"  # a fresh reference each time: the smoke test checks that part too
 fi
-mkdir -p "$OUT" "$REFS"
+mkdir -p "$OUT" "$REFS" "$WORK"
 table=$OUT/equal-time.md
 {
   echo "| scene | resolution | method | $(for t in $TIMES; do printf 'RMS %s s | ' "$t"; done)$(for t in $TIMES; do printf 'relMSE %s s | ' "$t"; done)passes |"
   echo "|$(for _ in 1 2 3 $TIMES $TIMES 1; do printf ' --- |'; done)"
 } > "$table.tmp"
 : > "$table.ratios"
+: > "$table.bias"
 for entry in $ALL; do
   IFS=: read -r name scene res <<< "$entry"
   if [ ${#names[@]} -gt 0 ] && [[ ! " ${names[*]} " =~ " $name " ]]; then continue; fi
@@ -64,9 +68,9 @@ for entry in $ALL; do
       > "$ref.json"
   fi
   refPasses=$(grep -o '"passes": [0-9]*' "$ref.json" 2>/dev/null | grep -o '[0-9]*' || echo 0)
-  csv=$OUT/equal-time-$name.csv
+  csv=$WORK/equal-time-$name.csv
   "$PLC" converge "$scene" --width "$res" --height "$res" --threads 2 --reference "$ref" --alphas 0.667 --with-path \
-    --time "$TIME" -q -o "$csv"
+    --time "$TIME" --images -q -o "$csv"
   # Each cell: the running average's error after the last pass that ended by that time.
   awk -F, -v name="$name" -v res="${res}x$res" -v times="$TIMES" '
     NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
@@ -99,6 +103,17 @@ for entry in $ALL; do
       }
       print line
     }' "$csv" >> "$table.ratios"
+  # Bias against noise of the lightcuts image (tools/bias_check.py), if python3 is there.
+  cp "$csv" "$OUT/"
+  [ -f "${csv%.csv}.png" ] && cp "${csv%.csv}.png" "$OUT/"
+  final=$(ls "$WORK/equal-time-$name"-alpha_*.exr 2>/dev/null | grep -v early | head -1 || true)
+  early=$(ls "$WORK/equal-time-$name"-alpha_*-early-*.exr 2>/dev/null | head -1 || true)
+  if [ -n "$final" ] && [ -n "$early" ] && command -v python3 > /dev/null; then
+    n=$(awk -F, 'NR > 1 && $1 != "path" { n = $4 } END { print n }' "$csv")
+    m=${early##*-early-}; m=${m%.exr}
+    echo "- $name: $(python3 tools/bias_check.py --plc "$PLC" "$final" "$n" "$early" "$m" "$ref" | tr '\n' ' ')" \
+      >> "$table.bias"
+  fi
 done
 rows=$(grep -c "path tracer" "$table.tmp" || true)
 lc=$(grep -c "progressive lightcuts" "$table.tmp" || true)
@@ -112,7 +127,13 @@ fi
   echo "| scene | reference passes | reference noise (RMS) |$(for t in $TIMES; do printf ' RMS(path) / RMS(lightcuts) at %s s |' "$t"; done)$(for t in $TIMES; do printf ' without the reference noise, %s s |' "$t"; done)"
   echo "|$(for _ in 1 2 3 $TIMES $TIMES; do printf ' --- |'; done)"
   cat "$table.ratios"
+  if [ -s "$table.bias" ]; then
+    echo
+    echo "Bias of the lightcuts image against its noise (8x8 blocks, relative; tools/bias_check.py):"
+    echo
+    cat "$table.bias"
+  fi
 } > "$table"
-rm -f "$table.tmp" "$table.ratios"
+rm -f "$table.tmp" "$table.ratios" "$table.bias"
 echo "equal_time: wrote $table" >&2
 cat "$table"

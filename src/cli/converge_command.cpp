@@ -74,6 +74,11 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
     stop.seconds = opt.time;
     ProgressReporter progress(opt.render.quiet);
     ImageComparison last;
+    // With --images, also the average after the largest power-of-two pass count up to half
+    // the passes: against the final image it measures the final image's own noise
+    // (tools/bias_check.py). The last two powers of two are kept until the end.
+    Image early, previous;
+    int earlyPasses = 0, previousPasses = 0;
     if (!opt.render.quiet) fmt::print(stderr, "converge: {} for {:.0f}s\n", c.name, opt.time);
     ProgressiveResult res = renderProgressive(*setup.renderer, film, stop, [&](const PassEvent& ev, const Film& f) {
       last = compareImages(f.average(), ref);
@@ -84,6 +89,12 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
                    ev.elapsed, it.clamp, vpls, it.meanCut, (unsigned long long)it.compensationHits, last.rms,
                    last.relmse);
       std::fflush(csv);
+      if (opt.images && (ev.pass & (ev.pass - 1)) == 0) {
+        previous = std::move(early);
+        previousPasses = earlyPasses;
+        early = f.average();
+        earlyPasses = ev.pass;
+      }
       progress.update(ev);
     });
     progress.finish();
@@ -94,6 +105,15 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
       std::string file = (p.parent_path() / (p.stem().string() + "-" + slug + ".exr")).string();
       prepareOutput(file);
       writeImage(file, film.average());
+      if (2 * earlyPasses > res.passes) {
+        early = std::move(previous);
+        earlyPasses = previousPasses;
+      }
+      if (earlyPasses > 0 && earlyPasses < res.passes) {
+        std::string earlyFile =
+            (p.parent_path() / fmt::format("{}-{}-early-{}.exr", p.stem().string(), slug, earlyPasses)).string();
+        writeImage(earlyFile, early);
+      }
     }
     summary.push_back(fmt::format("{}: {} iterations in {:.1f}s, rms={:.6g} relmse={:.6g}", c.name, res.passes,
                                   res.seconds, last.rms, last.relmse));

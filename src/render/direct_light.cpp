@@ -13,14 +13,16 @@ bool isRectangle(const Portal& q) { return fabsf(dot(q.e1, q.e2)) <= 1e-4f * len
 
 // How a portal looks from a point: its weight for the portal choice (the solid angle, exact
 // for a rectangle, estimated from the centre otherwise) and, for a rectangle, its sampler.
-struct PortalView {
-  float weight = 0.f;
-  bool rect = false;
+struct PortalView {  // trivial: arrays of it are not zeroed (viewPortal sets every field it reads)
+  float weight;
+  bool rect;
   SphericalRect sr;
 };
 
 PortalView viewPortal(const Portal& q, Vec3f p) {
   PortalView v;
+  v.weight = 0.f;
+  v.rect = false;
   if (!(dot(p - q.corner, q.n) > 0.f)) return v;  // outside: the portal lets nothing in toward p
   if (isRectangle(q) && makeSphericalRect(q.corner, q.e1, q.e2, p, v.sr) && v.sr.solidAngle > 1e-7f) {
     v.rect = true;

@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""Bias against noise of a progressive render, from `plc converge --images` output.
+
+Usage: bias_check.py [--plc PATH] [--block N] FINAL.exr N EARLY.exr M REFERENCE.exr
+FINAL is the average of N iterations, EARLY that of its first M (the `-early-M.exr` image
+converge writes beside it). The iterations are independent, so FINAL - EARLY measures FINAL's
+own noise: var(FINAL) = var(FINAL - EARLY) * M / (N - M). Over the N x N pixel blocks
+(default 8), with relative block deviations d_b = (FINAL_b - REF_b) / REF_b:
+  mean d_b^2 = bias^2 + noise^2 + (reference noise)^2,
+so bias^2 + (reference noise)^2 = mean d_b^2 - noise^2, printed as `excess`: at or below
+noise^2 the bias is below the render's noise. The same for the image mean, and for EARLY
+(whose noise is FINAL's times sqrt(N/M)), so that the trend with iterations shows.
+Images are read through `plc compare` (|X - 0| written as PFM), so only plc is needed.
+"""
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+
+def read_pfm(path):
+    with open(path, "rb") as f:
+        kind = f.readline().strip()
+        w, h = map(int, f.readline().split())
+        scale = float(f.readline())
+        data = f.read()
+    c = 3 if kind == b"PF" else 1
+    vals = struct.unpack(("<" if scale < 0 else ">") + "f" * (w * h * c), data)
+    # rows bottom to top in PFM; the block statistics do not care about the order
+    return w, h, [sum(vals[i * c:(i + 1) * c]) / c for i in range(w * h)]
+
+
+def load(plc, path, tmp):
+    zero = os.path.join(tmp, "zero.pfm")
+    out = os.path.join(tmp, os.path.basename(path) + ".pfm")
+    # The size: write a 1x1 zero first, learn the size from plc's error, or read the header.
+    r = subprocess.run([plc, "compare", path, path, "--diff", out], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("bias_check: " + r.stderr.strip())
+    w, h, _ = read_pfm(out)
+    with open(zero, "wb") as f:
+        f.write(b"PF\n%d %d\n-1\n" % (w, h))
+        f.write(b"\0" * (w * h * 12))
+    r = subprocess.run([plc, "compare", path, zero, "--diff", out], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("bias_check: " + r.stderr.strip())
+    return read_pfm(out)
+
+
+def blocks(w, h, px, n):
+    out = []
+    for by in range(h // n):
+        for bx in range(w // n):
+            s = 0.0
+            for y in range(by * n, by * n + n):
+                row = y * w
+                s += sum(px[row + bx * n:row + bx * n + n])
+            out.append(s / (n * n))
+    return out
+
+
+def main():
+    args = sys.argv[1:]
+    plc, n = "build/plc", 8
+    while args and args[0].startswith("--"):
+        if args[0] == "--plc":
+            plc, args = args[1], args[2:]
+        elif args[0] == "--block":
+            n, args = int(args[1]), args[2:]
+        else:
+            sys.exit(__doc__)
+    if len(args) != 5:
+        sys.exit(__doc__)
+    final, N, early, M, ref = args[0], int(args[1]), args[2], int(args[3]), args[4]
+    if not 0 < M < N:
+        sys.exit("bias_check: need 0 < M < N")
+    with tempfile.TemporaryDirectory() as tmp:
+        w, h, F = load(plc, final, tmp)
+        _, _, A = load(plc, early, tmp)
+        _, _, R = load(plc, ref, tmp)
+    fb, ab, rb = blocks(w, h, F, n), blocks(w, h, A, n), blocks(w, h, R, n)
+    keep = [i for i in range(len(rb)) if rb[i] > 1e-4 * max(rb)]
+    k = M / (N - M)
+    noise2 = sum(((fb[i] - ab[i]) / rb[i]) ** 2 for i in keep) / len(keep) * k
+    dev2 = sum(((fb[i] - rb[i]) / rb[i]) ** 2 for i in keep) / len(keep)
+    edev2 = sum(((ab[i] - rb[i]) / rb[i]) ** 2 for i in keep) / len(keep)
+    enoise2 = noise2 * N / M
+    mf, ma, mr = sum(F) / len(F), sum(A) / len(A), sum(R) / len(R)
+    mnoise = abs(mf - ma) / mr * k ** 0.5
+    print(f"blocks {n}x{n}: {len(keep)}; final ({N} iterations): rms deviation {dev2 ** 0.5:.4f}, noise {noise2 ** 0.5:.4f}, "
+          f"excess {max(0.0, dev2 - noise2) ** 0.5:.4f}; early ({M}): rms deviation {edev2 ** 0.5:.4f}, noise "
+          f"{enoise2 ** 0.5:.4f}, excess {max(0.0, edev2 - enoise2) ** 0.5:.4f}")
+    print(f"image mean: final {(mf - mr) / mr:+.5f} (noise about {mnoise:.5f}), early {(ma - mr) / mr:+.5f}")
+
+
+if __name__ == "__main__":
+    main()
