@@ -12,8 +12,8 @@
 # References are kept in out/refs/<name>-<w>x<h>-ref.exr and made only when missing, by
 #   plc render SCENE --integrator path --width W --height H --seed 777 --time REF_TIME -o REF --stats
 # with the --stats line (its pass count) beside it in <ref>.json. The reference is the same
-# path tracer with another seed, so its own noise is known: with N passes in the reference and
-# n in a path-traced run, that run's MSE is A/n + A/N, which gives A, and A/N is what the
+# path tracer with another seed, so its own noise is known: with N samples per pixel in the
+# reference and n in a path-traced run, that run's MSE is A/n + A/N, which gives A, and A/N is what the
 # reference's noise adds to every method's MSE. The ratio table gives RMS as measured and
 # with that floor taken out.
 # Environment: PLC (default build/plc).
@@ -67,7 +67,14 @@ for entry in $ALL; do
       -o "$ref" --stats \
       > "$ref.json"
   fi
-  refPasses=$(grep -o '"passes": [0-9]*' "$ref.json" 2>/dev/null | grep -o '[0-9]*' || echo 0)
+  # Samples per pixel: the reference's (its passes times the scene's spp, unless the sidecar
+  # says "samples") and a path-traced pass's (the scene's spp).
+  spp=$(grep -o '"spp": *[0-9]*' "$scene" | grep -o '[0-9]*$' || echo 1)
+  refSamples=$(grep -o '"samples": [0-9]*' "$ref.json" 2>/dev/null | grep -o '[0-9]*$' || true)
+  if [ -z "$refSamples" ]; then
+    refPasses=$(grep -o '"passes": [0-9]*' "$ref.json" 2>/dev/null | grep -o '[0-9]*$' || echo 0)
+    refSamples=$((refPasses * spp))
+  fi
   csv=$WORK/equal-time-$name.csv
   "$PLC" converge "$scene" --width "$res" --height "$res" --threads 2 --reference "$ref" --alphas 0.667 --with-path \
     --time "$TIME" --images -q -o "$csv"
@@ -87,10 +94,10 @@ for entry in $ALL; do
       }
     }' "$csv" >> "$table.tmp"
   # The reference's noise floor (see above) and the ratios, raw and without the floor.
-  awk -F, -v name="$name" -v times="$TIMES" -v N="$refPasses" '
+  awk -F, -v name="$name" -v times="$TIMES" -v N="$refSamples" -v spp="$spp" '
     NR == 1 { for (i = 1; i <= NF; ++i) col[$i] = i; next }
     { c = $col["config"] == "path" ? "p" : "l"; t = $col["seconds"] + 0; nt = split(times, T, " ")
-      for (k = 1; k <= nt; ++k) if (t <= T[k] + 0) { rms[c, k] = $col["rms"] + 0; it[c, k] = $col["iteration"] + 0 } }
+      for (k = 1; k <= nt; ++k) if (t <= T[k] + 0) { rms[c, k] = $col["rms"] + 0; it[c, k] = $col["iteration"] * spp } }
     END {
       floor = 0; m = 0
       if (N > 0) for (k = 1; k <= nt; ++k) if (it["p", k] > 0) { A = rms["p", k] ^ 2 / (1 / it["p", k] + 1 / N); floor += A / N; ++m }
@@ -124,7 +131,7 @@ fi
 {
   cat "$table.tmp"
   echo
-  echo "| scene | reference passes | reference noise (RMS) |$(for t in $TIMES; do printf ' RMS(path) / RMS(lightcuts) at %s s |' "$t"; done)$(for t in $TIMES; do printf ' without the reference noise, %s s |' "$t"; done)"
+  echo "| scene | reference samples per pixel | reference noise (RMS) |$(for t in $TIMES; do printf ' RMS(path) / RMS(lightcuts) at %s s |' "$t"; done)$(for t in $TIMES; do printf ' without the reference noise, %s s |' "$t"; done)"
   echo "|$(for _ in 1 2 3 $TIMES $TIMES; do printf ' --- |'; done)"
   cat "$table.ratios"
   if [ -s "$table.bias" ]; then
