@@ -1,5 +1,5 @@
 // Progressive lightcuts keeps memory bounded: each iteration's VPLs and trees are freed
-// whole, so peak RSS after 64 iterations is within 5% of that after 4.
+// whole, so peak RSS after 64 iterations is within 8% of that after 4.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -14,7 +14,8 @@ size_t peakRss(int iterations) {
   // 200k VPLs per iteration (about 18 MB of VPLs and trees) on a tiny image: VPL memory
   // dominates what the process holds.
   auto r = test::runPlc("render " + test::sourcePath("scenes/cornell-box/cornell-box.json") +
-                        " --integrator lightcuts --vpls 200000 --max-cut 16 --spp 1 --width 32 --height 32 --iterations " +
+                        " --integrator lightcuts --vpls 200000 --max-cut 16 --spp 1 --direct vpl --no-compensate --width 32 "
+                        "--height 32 --iterations " +
                         std::to_string(iterations) + " --stats -q -o " + dir.file("x.exr"));
   EXPECT_EQ(r.exitCode, 0) << r.err;
   std::smatch m;
@@ -30,7 +31,9 @@ TEST(Memory, PeakRssDoesNotGrowWithIterations) {
   RecordProperty("peak_rss_4", std::to_string(four));
   RecordProperty("peak_rss_64", std::to_string(many));
   ASSERT_GT(four, 0u);
-  EXPECT_LT(double(many), 1.05 * double(four)) << "4 iterations: " << four << " bytes, 64: " << many;
+  // 8%: the peak over 64 iterations is that of the largest of 64 VPL sets, whose size varies
+  // by a few percent around the target (a leak of one iteration's VPLs would add about 60%).
+  EXPECT_LT(double(many), 1.08 * double(four)) << "4 iterations: " << four << " bytes, 64: " << many;
 }
 
 TEST(Memory, BudgetChoosesTheVplCountAndRejectsWhatCannotFit) {
