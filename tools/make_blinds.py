@@ -260,11 +260,16 @@ def trace(bvh, tris, o, d, skip=()):
     return best_t, best
 
 
+def accel(m):
+    """(bvh, triangles) of the mesh for trace(): triangles as (p0, p1, p2, group index)."""
+    tris = [(m.verts[a], m.verts[b], m.verts[c], g) for g, (_, _, ts) in enumerate(m.groups) for a, b, c, _ in ts]
+    return build_bvh(tris, list(range(len(tris)))), tris
+
+
 def sun_study(m, sun, skip=(), nx=20, nz=240):
     """Shoot a uniform grid of sun rays through the outer window opening (equal flux each) and
     tally what they hit first. Rays start outside, so a miss would be a light leak."""
-    tris = [(m.verts[a], m.verts[b], m.verts[c], g) for g, (_, _, ts) in enumerate(m.groups) for a, b, c, _ in ts]
-    bvh = build_bvh(tris, list(range(len(tris))))
+    bvh, tris = accel(m)
     names = [g[0] for g in m.groups]
     skip = {names.index(s) for s in skip}
     hits, floor_pts = {}, []
@@ -281,18 +286,32 @@ def sun_study(m, sun, skip=(), nx=20, nz=240):
     return {n: c / (nx * nz) for n, c in sorted(hits.items())}, floor_pts, (bvh, tris)
 
 
-def check(m):
-    total, counts = 0, []
-    for name, _, ts in m.groups:
-        counts.append((name, len(ts))); total += len(ts)
-    for p in m.verts:
-        need(all(math.isfinite(c) for c in p), "non-finite vertex")
+def parts(m):
+    """Triangles (vertex indices) by part tag; every triangle must have an area."""
     by_part = {}
     for _, _, ts in m.groups:
         for a, b, c, part in ts:
             n = cross(sub(m.verts[b], m.verts[a]), sub(m.verts[c], m.verts[a]))
             need(dot(n, n) > 1e-20, "zero-area triangle in %s" % part)
             by_part.setdefault(part, []).append((a, b, c))
+    return by_part
+
+
+def check_solids(m, solids):
+    """Each triangle list must be a closed, outward-facing solid."""
+    for ts in solids:
+        need(not open_edges(m, ts), "open solid")
+        vol = sum(dot(m.verts[a], cross(m.verts[b], m.verts[c])) for a, b, c in ts) / 6
+        need(vol > 0, "solid faces inward")
+
+
+def check(m):
+    total, counts = 0, []
+    for name, _, ts in m.groups:
+        counts.append((name, len(ts))); total += len(ts)
+    for p in m.verts:
+        need(all(math.isfinite(c) for c in p), "non-finite vertex")
+    by_part = parts(m)
     # The room cavity (floor, ceiling, walls, window-wall room side, reveal) must be consistently
     # wound and closed except for exactly the window's outer rim: the only way in for light.
     cav = [t for p in ("floor", "ceiling", "walls", "inner", "reveal") for t in by_part[p]]
@@ -302,10 +321,7 @@ def check(m):
     # The wall slab and every furniture/blind piece must be a closed, outward-facing solid.
     solids = [by_part["inner"] + by_part["reveal"] + by_part["slab"]]
     solids += [ts for p, ts in by_part.items() if p.startswith(("slat", "box"))]
-    for ts in solids:
-        need(not open_edges(m, ts), "open solid")
-        vol = sum(dot(m.verts[a], cross(m.verts[b], m.verts[c])) for a, b, c in ts) / 6
-        need(vol > 0, "solid faces inward")
+    check_solids(m, solids)
     f = [m.verts[v] for v in m.groups[0][2][0][:3]]
     need(cross(sub(f[1], f[0]), sub(f[2], f[0]))[2] > 0, "floor must face up")
     # Camera strictly inside the room and outside all furniture boxes.
@@ -319,36 +335,43 @@ def check(m):
     return total, counts
 
 
-def in_frame(p):
-    """Does world point p project inside the (square) image?"""
-    eye, fwd = CAM["eye"], norm(sub(CAM["target"], CAM["eye"]))
-    right = norm(cross(fwd, CAM["up"])); up = cross(right, fwd)
-    q = sub(p, eye); z = dot(q, fwd); th = math.tan(math.radians(CAM["fov_y"]) / 2)
+def in_frame(p, cam=None):
+    """Does world point p project inside the (square) image of cam (default: this scene's)?"""
+    cam = cam or CAM
+    eye, fwd = cam["eye"], norm(sub(cam["target"], cam["eye"]))
+    right = norm(cross(fwd, cam["up"])); up = cross(right, fwd)
+    q = sub(p, eye); z = dot(q, fwd); th = math.tan(math.radians(cam["fov_y"]) / 2)
     return z > 0 and abs(dot(q, right) / z) <= th and abs(dot(q, up) / z) <= th
 
 
-def camera_sees(p, accel):
-    """Is world point p in frame and unoccluded from the eye?"""
-    if not in_frame(p):
+def camera_sees(p, accel, cam=None, eps=1e-4):
+    """Is world point p in frame and unoccluded from the eye of cam (default: this scene's)?"""
+    cam = cam or CAM
+    if not in_frame(p, cam):
         return False
-    eye = CAM["eye"]; q = sub(p, eye); dist = math.sqrt(dot(q, q))
+    eye = cam["eye"]; q = sub(p, eye); dist = math.sqrt(dot(q, q))
     t, _ = trace(accel[0], accel[1], eye, norm(q))
-    return t > dist - 1e-4
+    return t > dist - eps
 
 
 # ---------------------------------------------------------------- output
 def fmt(v): return "%.6f" % v
 
 
+def write_obj(out, name, tool, m, total):
+    """<out>/<name>.obj, using <name>.mtl: vertices, then each group's faces."""
+    with open(os.path.join(out, name + ".obj"), "w", newline="\n") as f:
+        f.write("# %s scene, generated by %s; do not edit by hand\n" % (name, tool))
+        f.write("# %d vertices, %d triangles; +Z up, metres, CCW front faces\nmtllib %s.mtl\n" % (len(m.verts), total, name))
+        f.writelines("v %s %s %s\n" % tuple(fmt(c) for c in p) for p in m.verts)
+        for group, mtl, ts in m.groups:
+            f.write("o %s\nusemtl %s\n" % (group, mtl))
+            f.writelines("f %d %d %d\n" % (a + 1, b + 1, c + 1) for a, b, c, _ in ts)
+
+
 def write(out, m, sun, total, counts, study, bare, seen):
     os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "blinds.obj"), "w", newline="\n") as f:
-        f.write("# blinds scene, generated by tools/make_blinds.py; do not edit by hand\n")
-        f.write("# %d vertices, %d triangles; +Z up, metres, CCW front faces\nmtllib blinds.mtl\n" % (len(m.verts), total))
-        f.writelines("v %s %s %s\n" % tuple(fmt(c) for c in p) for p in m.verts)
-        for name, mtl, ts in m.groups:
-            f.write("o %s\nusemtl %s\n" % (name, mtl))
-            f.writelines("f %d %d %d\n" % (a + 1, b + 1, c + 1) for a, b, c, _ in ts)
+    write_obj(out, "blinds", "tools/make_blinds.py", m, total)
     with open(os.path.join(out, "blinds.mtl"), "w", newline="\n") as f:
         f.write("# blinds scene materials (Lambertian; slats slightly glossy). No emitters.\n")
         for name, kd, extra in MATERIALS:
