@@ -34,7 +34,7 @@ def read_pfm(path):
 def load(plc, path, tmp):
     zero = os.path.join(tmp, "zero.pfm")
     out = os.path.join(tmp, os.path.basename(path) + ".pfm")
-    # The size: write a 1x1 zero first, learn the size from plc's error, or read the header.
+    # First |X - X| (all zero), for the size; then |X - 0| = X, radiance being nonnegative.
     r = subprocess.run([plc, "compare", path, path, "--diff", out], capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("bias_check: " + r.stderr.strip())

@@ -92,11 +92,6 @@ DirectLighting::DirectLighting(const Scene& scene) : m_scene(scene), m_pmf(scene
 }
 
 
-float DirectLighting::environmentPdf(Vec3f p, Vec3f n, Vec3f wi) const {
-  if (m_scene.portals.empty()) return cosineHemispherePdf(dot(n, wi));
-  return PortalViews(m_scene.portals, p).pdf(wi);
-}
-
 RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays,
                              const Vec2f* strata) const {
   const Bsdf& bsdf = sp.bsdf;

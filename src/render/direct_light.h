@@ -29,10 +29,6 @@ class DirectLighting {
   RGB estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays,
                const Vec2f* strata = nullptr) const;
 
-  // The environment's solid-angle pdf of direction wi from p as estimate() samples it
-  // (portal choice included, environment pmf excluded); 0 where no portal lets wi through.
-  float environmentPdf(Vec3f p, Vec3f n, Vec3f wi) const;
-
  private:
   const Scene& m_scene;
   std::vector<int> m_lights;  // indices into scene.lights: area and environment lights

@@ -362,8 +362,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
     for (int s = 0; s < m_settings.spp; ++s) {
       Pcg32 rng = makeRng(m_settings.seed, uint64_t(index), pixel, uint64_t(s));
       const Vec2f* st = stratify ? strataValues + s * PixelStrata::kPairs : nullptr;
-      Ray ray = st ? Ray{cam.eye, cam.direction(float(x) + st[0].x, float(y) + st[0].y), kInfinity}
-                   : cam.jitteredRay(x, y, rng);
+      Ray ray = st ? cam.pixelRay(x, y, st[0]) : cam.jitteredRay(x, y, rng);
       Hit hit;
       ++n.rays;
       if (!m_tracer.intersect(ray, hit)) {

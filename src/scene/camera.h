@@ -31,10 +31,14 @@ struct Camera {
     return normalize(forward + right * sx + up * sy);
   }
 
+  // The camera ray through the point (u, v) in [0,1)^2 of pixel (x, y).
+  PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u) const {
+    return Ray{eye, direction(float(x) + u.x, float(y) + u.y), kInfinity};
+  }
   // The camera ray through a uniformly jittered point of pixel (x, y): the box pixel filter.
   PLC_HOST_DEVICE Ray jitteredRay(int x, int y, Pcg32& rng) const {
-    float px = float(x) + rng.next(), py = float(y) + rng.next();
-    return Ray{eye, direction(px, py), kInfinity};
+    float u = rng.next(), v = rng.next();
+    return pixelRay(x, y, Vec2f{u, v});
   }
 };
 

@@ -163,7 +163,9 @@ TEST(Portal, SampledSkyMatchesTheFormFactor) {
                                                         " expected " + std::to_string(expected));
     EXPECT_NEAR(m.mean, expected, 4 * m.se + 0.002 * expected) << (portal ? "portal" : "no portal");
     // Through the portal the floor sees a uniformly sampled, unoccluded hole: almost no noise.
-    if (portal) EXPECT_LT(m.se, 0.002 * expected);
+    if (portal) {
+      EXPECT_LT(m.se, 0.002 * expected);
+    }
   }
 }
 
