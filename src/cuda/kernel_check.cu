@@ -30,11 +30,21 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   plc::CutResult brute = plc::bruteForceVpls(trees, plc::kLightKinds, points[i], settings.clamp, SeesEverything{});
   plc::Cluster c = plc::clusterOf(trees[0], trees[0].root);
   float bound = plc::clusterErrorBound(c, trees[0].kind, points[i], settings.clamp);
-  plc::Vec3f wi;
-  float pdf = 0.f;
   plc::RGB f;
-  if (points[i].bsdf.sample(points[i].wo, rng.next(), rng.next(), rng.next(), wi, pdf))
-    f = points[i].bsdf.eval(points[i].wo, wi) / pdf;
+  plc::BsdfSample bs;
+  if (points[i].bsdf.sample(points[i].wo, rng.next(), rng.next(), rng.next(), bs)) f = bs.weight;
+  // The microfacet types: a rough conductor and a rough plastic, sampled and evaluated, and
+  // the glossy VPL lobe a light path leaves on them.
+  plc::BsdfParams metal;
+  metal.type = plc::BsdfType::Conductor;
+  metal.alpha = 0.2f;
+  metal.ks = plc::rgb(1.f);
+  plc::Bsdf mb = plc::Bsdf::make(points[i].bsdf.frame.n, metal, plc::RGB{}, true);
+  if (mb.sample(points[i].wo, rng.next(), rng.next(), rng.next(), bs, plc::Transport::Importance))
+    f += mb.eval(points[i].wo, bs.wi) * mb.pdf(points[i].wo, bs.wi);
+  plc::GlossyVpl mv{points[i].p, points[i].ng, plc::microfacetEmissionScale(mb, points[i].wo), plc::kFlatShadingNormal,
+                    points[i].wo, 0.f, plc::packLobe(plc::EmissionLobe::Microfacet, 0)};
+  f += plc::vplContribution(points[i], mv, settings.clamp, &metal);
   // Full-BSDF VPLs: the glossy lobe a light path leaves, and the adjoint factor.
   plc::GlossyEmission ge = points[i].bsdf.glossyEmission(points[i].wo);
   float adjoint = plc::adjointShadingFactor(points[i].wo, points[i].bsdf.frame.n, points[i].ng);

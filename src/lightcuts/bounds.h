@@ -53,15 +53,36 @@ PLC_HOST_DEVICE PLC_INLINE float lobePowerBound(float cosBound, float exponent) 
 struct Receiver {
   const ShadingPoint* sp;
   Frame normal;  // the shading normal's frame
-  Frame mirror;  // the mirror direction's frame (glossy only)
+  Frame mirror;  // the mirror direction's frame (Phong glossy only)
   bool glossy;
+  // Non-Phong BSDFs: f <= constant + microfacet * D(cos_h bound) (clusterErrorBound).
+  bool phong;
+  bool microfacet;
+  Frame away;     // the frame of -wo (microfacet only)
+  float cosO = 0.f, constant = 0.f, microfacetScale = 0.f;
 
   PLC_HOST_DEVICE static Receiver make(const ShadingPoint& sp) {
     Receiver r;
     r.sp = &sp;
-    r.normal = sp.bsdf.frame;
-    r.glossy = sp.bsdf.hasGlossy();
-    if (r.glossy) r.mirror = Frame::fromNormal(reflect(sp.wo, sp.bsdf.frame.n));
+    const Bsdf& b = sp.bsdf;
+    r.normal = b.frame;
+    r.glossy = b.hasGlossy();
+    if (r.glossy) r.mirror = Frame::fromNormal(reflect(sp.wo, b.frame.n));
+    r.phong = b.isPhong();
+    r.microfacet = false;
+    if (!r.phong) {
+      r.cosO = dot(sp.wo, b.frame.n);
+      if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1
+        r.constant = maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(r.cosO, b.eta));
+      if (!b.smooth() && !b.isDelta() && r.cosO > 0.f) {
+        // Ks F D G1(wo) G1(wi) / (4 cos_o cos_i) with F <= 1 and G1(wi)/cos_i <= M.
+        r.microfacet = true;
+        r.away = Frame::fromNormal(-sp.wo);
+        Vec3f lo = b.frame.toLocal(sp.wo);
+        float g1 = 1.f / (1.f + microfacetLambda(b.dist, b.alpha, lo));
+        r.microfacetScale = maxComponent(b.ks) * g1 * maskingOverCosineBound(b.dist, b.alpha) / (4.f * r.cosO);
+      }
+    }
     return r;
   }
 };
@@ -104,6 +125,18 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
       g = d2 > 0.f ? cosX / d2 : kInfinity;  // exact point lights are never clamped
     else
       g = d2 > 0.f ? minf(cosX * cosY / d2, clamp) : clamp;
+  }
+  if (!rc.phong) {
+    // cos_h = (cos_o + cos_i) / |wo + wi| is at most (cos_o + cosX) / sqrt(2 + 2 min(wo.wi)),
+    // and D grows with cos_h up to the distribution's peak (microfacetDBound).
+    float m = rc.constant;
+    if (rc.microfacet) {
+      float woDotWiMin = -incidentCosineBound(c, kind, sp.p, rc.away);
+      float den = 2.f + 2.f * woDotWiMin;
+      float cosH = den > 1e-12f ? minf(1.f, (rc.cosO + cosX) / sqrtf(den) + 1e-6f) : 1.f;
+      m += rc.microfacetScale * microfacetDBound(b.dist, b.alpha, cosH);
+    }
+    return c.intensity * m * g;
   }
   // Material bound: Kd/pi plus the Phong lobe at the best cosine to the mirror direction.
   RGB m = b.kd * kInvPi;

@@ -9,6 +9,7 @@
 
 #include "core/bbox.h"
 #include "core/cone.h"
+#include "material/bsdf.h"
 #include "vpl/vpl.h"
 
 namespace plc {
@@ -35,6 +36,7 @@ struct LightTreeView {
   const GlossyVpl* glossy = nullptr;    // glossy
   const LightTreeNode* nodes = nullptr;
   const float* nodeExponent = nullptr;  // glossy: the smallest lobe exponent under each node
+  const BsdfParams* params = nullptr;   // glossy: the scene's materials (non-Phong lobes read them)
   int32_t lightCount = 0;
   NodeRef root = 0;
 };
@@ -57,7 +59,7 @@ PLC_HOST_DEVICE PLC_INLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) 
   if (isLeaf(r) && t.kind == LightKind::Glossy) {
     const GlossyVpl& v = t.glossy[leafLight(r)];
     c.box.lo = c.box.hi = v.p;
-    c.cone = DirectionCone{v.axis, 1.f};
+    c.cone = DirectionCone{lightOrientation(v), 1.f};
     c.intensity = lightIntensity(v);
     c.rep = c.shadingRep = leafLight(r);
     c.exponent = v.exponent;

@@ -307,7 +307,10 @@ LightTrees buildLightTrees(VplSet&& set, uint64_t seed) {
   }
   t.tree[int(LightKind::Glossy)] = LightTree::build(std::move(set.glossy), seed);
   set.glossy = {};
-  for (int k = 0; k < kLightKinds; ++k) t.view[k] = t.tree[k].view();
+  for (int k = 0; k < kLightKinds; ++k) {
+    t.view[k] = t.tree[k].view();
+    t.view[k].params = set.params;
+  }
   return t;
 }
 

@@ -10,6 +10,7 @@
 #include "core/cone.h"
 #include "material/bsdf.h"
 #include "lightcuts/light_tree.h"
+#include "vpl/emission.h"
 
 namespace plc {
 
@@ -50,22 +51,25 @@ PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const Vpl
   return sp.bsdf.eval(sp.wo, wi) * v.power * g;
 }
 
-PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const GlossyVpl& v, float clamp) {
+// params: the scene's materials (vpl/emission.h), read by non-Phong lobes only.
+PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const GlossyVpl& v, float clamp,
+                                               const BsdfParams* params = nullptr) {
   Vec3f d = v.p - sp.p;
   float d2 = lengthSquared(d);
   if (!(d2 > 0.f)) return RGB{};
   Vec3f wi = d * (1.f / sqrtf(d2));
   float cosY = -dot(wi, v.n);
   if (cosY <= 0.f || !aboveShadingNormal(v.shadingNormal, -wi)) return RGB{};
-  float lobe = glossyLobe(v.axis, v.exponent, -wi);
   float g = minf(dot(wi, sp.bsdf.frame.n) * cosY / d2, clamp);
-  if (!(lobe > 0.f) || g <= 0.f || dot(wi, sp.ng) <= 0.f) return RGB{};
-  return sp.bsdf.eval(sp.wo, wi) * v.power * (lobe * g);
+  if (g <= 0.f || dot(wi, sp.ng) <= 0.f) return RGB{};
+  RGB lobe = glossyVplLobe(v, params, -wi);
+  if (isBlack(lobe)) return RGB{};
+  return sp.bsdf.eval(sp.wo, wi) * v.power * lobe * g;
 }
 
 // Light j of a tree.
 PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const LightTreeView& t, int32_t j, float clamp) {
-  return t.kind == LightKind::Glossy ? vplContribution(sp, t.glossy[j], clamp)
+  return t.kind == LightKind::Glossy ? vplContribution(sp, t.glossy[j], clamp, t.params)
                                       : vplContribution(sp, t.lights[j], t.kind, clamp);
 }
 

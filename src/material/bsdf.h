@@ -1,28 +1,51 @@
 #pragma once
 // The BSDF at one shading point: what every integrator (path tracer, light tracing, VPL
-// shading, cut bounds) evaluates, samples and bounds. Kernel code: a plain struct and
-// PLC_HOST_DEVICE functions.
+// shading, cut bounds) evaluates, samples and bounds. Kernel code: plain structs and
+// PLC_HOST_DEVICE functions, one switch on the material type, no virtual calls.
 //
-// A BSDF is a sum of lobes: a diffuse lobe (Lambertian Kd) and a glossy lobe (the
-// normalized modified Phong lobe f = Ks (Ns+2)/(2 pi) cos^Ns(angle to the mirror direction),
-// Lafortune & Willems 1994, as SmallVCM defines it). Surfaces reflect on both sides; the
-// frame's normal is the shading normal flipped to the side the light leaves toward.
+// Types (BsdfParams::type), with Mitsuba's definitions (docs/materials.md):
+//   Phong          Lambertian Kd plus the normalized modified Phong lobe
+//                  f = Ks (Ns+2)/(2 pi) cos^Ns(angle to the mirror direction) (Lafortune &
+//                  Willems 1994, as SmallVCM defines it). Plain diffuse is Ks = 0.
+//   Conductor      a metal: Fresnel of the complex index eta + i k times Ks; smooth (a mirror,
+//                  alpha = 0) or rough with a GGX or Beckmann microfacet distribution
+//                  (f = Ks F(wo.h) D G / (4 cos_o cos_i), Smith G, visible-normal sampling).
+//   Plastic        a dielectric coat (index eta) over a diffuse base Kd: the coat reflects
+//                  F Ks (smooth: a mirror; rough: microfacet), the base gives
+//                  Kd' (1 - F(cos_i)) (1 - F(cos_o)) / (pi eta^2), Kd' = Kd / (1 - Fdr) or,
+//                  `nonlinear`, Kd / (1 - Kd Fdr), Fdr the coat's internal diffuse reflectance.
+//   Dielectric     smooth glass: Fresnel reflection (Ks) and refraction (Kt); radiance
+//                  crossing it scales by 1/eta^2 (importance, on light paths, does not).
+//   ThinDielectric a thin sheet: reflection 2F/(1+F) and straight transmission 1 - that.
+// Smooth lobes are deltas: eval and pdf leave them out and sample() returns them with
+// `delta` set, their weight in place of f cos / pdf.
+//
+// Frames: the frame's normal is the shading normal flipped to the side of wo, so that wo is
+// always above. Reflection is two-sided unless the material says otherwise (Mitsuba's
+// surfaces are one-sided unless wrapped in `twosided`; surfaceBsdf makes a one-sided
+// material black from behind). For glass, which side wo is on chooses eta or 1/eta.
 //
 // VPLs re-emit through the same interface (docs/lightcuts.md, "Full-BSDF VPLs"): a VPL left
-// where light arrived from wIn emits f(wIn, w) cos in direction w. Its diffuse part is
-// a cosine emitter with I0 = flux Kd/pi; its glossy part, glossyEmission(wIn), is a lobe
-// about an axis with an exponent, whose value toward w is glossyLobe(axis, exponent, w), the
-// very function eval uses. A later lobe (GGX) brings its own emission record and bound
-// envelope: for the light tree, every glossy lobe must give, per VPL, an axis, a peak weight
-// and an exponent e with value(w) <= peak * cos^e(axis, w).
+// where light arrived from wIn emits f(wIn, w) cos in direction w. For the Phong type its
+// diffuse part is a cosine emitter with I0 = flux Kd/pi and its glossy part, glossyEmission(),
+// a lobe about an axis with an exponent. Every other non-delta lobe is one glossy VPL whose
+// value toward w is its whole f(wIn, w) / peak, at most 1 (vpl/emission_lobe.h).
 #include "core/frame.h"
 #include "core/rgb.h"
 #include "core/sampling.h"
+#include "material/fresnel.h"
+#include "material/microfacet.h"
 
 namespace plc {
 
 // SmallVCM cuts the Phong lobe at a cosine of 1e-3 to avoid denormal powers.
 constexpr float kPhongCutoff = 1e-3f;
+
+// Below this roughness a microfacet lobe is "very glossy": the VPL integrators treat it as
+// they treat a delta (camera and light paths pass through it by sampling; no VPL is left and
+// no cut is evaluated there). Both ways are unbiased, so the image does not jump at it
+// (tests/stat/material_test.cpp checks both sides).
+constexpr float kVeryGlossyAlpha = 0.08f;
 
 // The glossy lobe's shape without its weight: (e+2)/(2 pi) cos^e(axis, w), 0 below the cutoff.
 PLC_HOST_DEVICE PLC_INLINE float glossyLobe(Vec3f axis, float exponent, Vec3f w) {
@@ -30,7 +53,7 @@ PLC_HOST_DEVICE PLC_INLINE float glossyLobe(Vec3f axis, float exponent, Vec3f w)
   return c > kPhongCutoff ? (exponent + 2.f) * kInv2Pi * powf(c, exponent) : 0.f;
 }
 
-// The glossy lobe of a BSDF as seen from one incident direction: value toward w is
+// The glossy lobe of a Phong BSDF as seen from one incident direction: value toward w is
 // weight * glossyLobe(axis, exponent, w) on the frame's hemisphere.
 struct GlossyEmission {
   Vec3f axis;
@@ -38,13 +61,57 @@ struct GlossyEmission {
   RGB weight;
 };
 
+enum class BsdfType : uint8_t { Phong = 0, Conductor = 1, Plastic = 2, Dielectric = 3, ThinDielectric = 4 };
+
+// Which quantity a path carries: camera paths radiance, light paths importance (flux). They
+// differ only where light refracts (the 1/eta^2 of radiance).
+enum class Transport : uint8_t { Radiance = 0, Importance = 1 };
+
+// A material's BSDF parameters (Material holds them; textures are applied by the caller).
+struct BsdfParams {
+  BsdfType type = BsdfType::Phong;
+  Microfacet distribution = Microfacet::GGX;
+  bool nonlinear = false;  // plastic: Mitsuba's `nonlinear`
+  bool twoSided = true;    // false: black from behind (not glass)
+  RGB kd;                  // Phong and plastic: diffuse albedo
+  RGB ks = RGB{};          // Phong lobe weight; the other types' specular reflectance scale
+  RGB kt = RGB{1, 1, 1};   // dielectrics: specular transmittance scale
+  float ns = 1.f;          // Phong exponent
+  float alpha = 0.f;       // microfacet roughness; 0 is smooth
+  float eta = 1.5f;        // dielectric and plastic: interior index over exterior index
+  RGB etaC = RGB{0, 0, 0}, kC = RGB{1, 1, 1};  // conductor: complex index (0 + 1i: a perfect mirror)
+  float fdrInternal = 0.f;  // plastic: the coat's internal diffuse Fresnel reflectance (finalize)
+
+  // Derived values, computed once on the host when the material is made.
+  void finalize() {
+    if (type == BsdfType::Plastic) fdrInternal = diffuseFresnelReflectance(1.f / eta);
+  }
+};
+
+struct BsdfSample {
+  Vec3f wi;
+  RGB weight;          // f |cos_i| / pdf, or a delta lobe's weight
+  float pdf = 0.f;     // solid-angle pdf (non-delta samples; includes the lobe choice)
+  bool delta = false;  // a smooth lobe: no pdf, no MIS, nothing for eval to find
+};
+
 struct Bsdf {
   Frame frame;
   RGB kd;
   RGB ks;
   float ns = 1.f;
-  float diffuseProb = 1.f;  // probability of sampling the diffuse lobe
+  float diffuseProb = 1.f;  // Phong: probability of sampling the diffuse lobe
+  BsdfType type = BsdfType::Phong;
+  Microfacet dist = Microfacet::GGX;
+  float alpha = 0.f;
+  float eta = 1.f;  // dielectric: the other side's index over wo's side's; plastic: the coat's
+  RGB kt;
+  RGB etaC, kC;
+  float specWeight = 0.f;  // plastic: Mitsuba's specular sampling weight
+  float fdr = 0.f;         // plastic: internal diffuse Fresnel reflectance
+  bool nonlinear = false;
 
+  // The Phong BSDF (the type of every material before the microfacet types).
   PLC_HOST_DEVICE static Bsdf make(Vec3f shadingNormal, RGB kd, RGB ks, float ns) {
     Bsdf b;
     b.frame = Frame::fromNormal(shadingNormal);
@@ -55,50 +122,274 @@ struct Bsdf {
     b.diffuseProb = wd + ws > 0.f ? wd / (wd + ws) : 1.f;
     return b;
   }
-  PLC_HOST_DEVICE bool isZero() const { return plc::isBlack(kd) && plc::isBlack(ks); }
-  PLC_HOST_DEVICE bool hasDiffuse() const { return !plc::isBlack(kd); }
-  PLC_HOST_DEVICE bool hasGlossy() const { return !plc::isBlack(ks); }
+
+  // Any type: normal flipped toward wo already; kd already textured; woOnFront says which
+  // side of the surface wo is on (glass only).
+  PLC_HOST_DEVICE static Bsdf make(Vec3f shadingNormal, const BsdfParams& p, RGB kd, bool woOnFront) {
+    if (p.type == BsdfType::Phong) return make(shadingNormal, kd, p.ks, p.ns);
+    Bsdf b;
+    b.frame = Frame::fromNormal(shadingNormal);
+    b.type = p.type;
+    b.dist = p.distribution;
+    b.alpha = p.alpha;
+    b.ks = p.ks;
+    b.kt = p.kt;
+    b.etaC = p.etaC;
+    b.kC = p.kC;
+    b.nonlinear = p.nonlinear;
+    b.diffuseProb = 0.f;
+    if (p.type == BsdfType::Plastic) {
+      b.kd = kd;
+      b.eta = p.eta;
+      b.fdr = p.fdrInternal;
+      float wd = average(kd), ws = average(p.ks);
+      b.specWeight = wd + ws > 0.f ? ws / (wd + ws) : 0.f;
+    } else if (p.type == BsdfType::Dielectric) {
+      b.eta = woOnFront ? p.eta : 1.f / p.eta;
+    } else if (p.type == BsdfType::ThinDielectric) {
+      b.eta = p.eta;  // a sheet: air on both sides
+    }
+    return b;
+  }
+
+  PLC_HOST_DEVICE bool smooth() const { return alpha == 0.f; }
+  // Every lobe is a delta: eval and pdf are 0 everywhere (mirror, glass).
+  PLC_HOST_DEVICE bool isDelta() const {
+    return type == BsdfType::Dielectric || type == BsdfType::ThinDielectric || (type == BsdfType::Conductor && smooth());
+  }
+  // What the VPL integrators pass through by sampling: deltas and very glossy microfacets.
+  PLC_HOST_DEVICE bool passThrough() const {
+    if (isDelta()) return true;
+    return type == BsdfType::Conductor && alpha < kVeryGlossyAlpha;
+  }
+  // Some lobe is a delta (smooth plastic's coat; every lobe of isDelta()).
+  PLC_HOST_DEVICE bool hasDeltaLobe() const { return isDelta() || (type == BsdfType::Plastic && smooth()); }
+  // The probability that sample() returns a delta lobe from wo.
+  PLC_HOST_DEVICE float deltaProb(Vec3f wo) const {
+    if (isDelta()) return 1.f;
+    if (type == BsdfType::Plastic && smooth()) return plasticCoatProb(fresnelDielectric(dot(wo, frame.n), eta));
+    return 0.f;
+  }
+  PLC_HOST_DEVICE bool isZero() const {
+    switch (type) {
+      case BsdfType::Phong:
+      case BsdfType::Plastic: return plc::isBlack(kd) && plc::isBlack(ks);
+      case BsdfType::Conductor: return plc::isBlack(ks);
+      default: return plc::isBlack(ks) && plc::isBlack(kt);
+    }
+  }
+  // The Phong type's lobes (the VPL generator and the bounds treat them in closed form).
+  PLC_HOST_DEVICE bool isPhong() const { return type == BsdfType::Phong; }
+  PLC_HOST_DEVICE bool hasDiffuse() const { return isPhong() && !plc::isBlack(kd); }
+  PLC_HOST_DEVICE bool hasGlossy() const { return isPhong() && !plc::isBlack(ks); }
+  // A non-Phong lobe that eval sees (rough microfacet, plastic's base).
+  PLC_HOST_DEVICE bool hasGeneralLobe() const { return !isPhong() && !isDelta() && !isZero(); }
 
   // The diffuse lobe's value (the same for every pair of directions on the hemisphere).
   PLC_HOST_DEVICE RGB diffuseValue() const { return kd * kInvPi; }
 
-  // The glossy lobe seen from wo (world, pointing away from the surface): its axis is the
-  // mirror direction of wo. By reciprocity the same record serves light arriving from wo.
+  // The Phong glossy lobe seen from wo (world, pointing away from the surface): its axis is
+  // the mirror direction of wo. By reciprocity the same record serves light arriving from wo.
   PLC_HOST_DEVICE GlossyEmission glossyEmission(Vec3f wo) const {
     return GlossyEmission{reflect(wo, frame.n), ns, ks};
   }
 
-  // f(wo, wi) for world directions pointing away from the surface.
+  // Plastic's diffuse base with the coat's transmission folded in: Kd' / (pi eta^2).
+  PLC_HOST_DEVICE RGB plasticBase() const {
+    RGB d = kd;
+    if (nonlinear)
+      d = RGB{kd.r / (1.f - kd.r * fdr), kd.g / (1.f - kd.g * fdr), kd.b / (1.f - kd.b * fdr)};
+    else
+      d = kd / (1.f - fdr);
+    return d * (kInvPi / (eta * eta));
+  }
+
+  // Rough microfacet reflection in the local frame (both z > 0): D G / (4 cos_o cos_i) and
+  // the microfacet normal's cosine with wo, for the caller's Fresnel term.
+  PLC_HOST_DEVICE float microfacetReflection(Vec3f lo, Vec3f li, float& cosOH) const {
+    Vec3f h = normalize(lo + li);
+    cosOH = dot(lo, h);
+    if (!(cosOH > 0.f)) return 0.f;
+    return microfacetD(dist, alpha, h) * microfacetG(dist, alpha, lo, li, h) / (4.f * lo.z * li.z);
+  }
+
+  // Probability that plastic samples its coat, given cos_o.
+  PLC_HOST_DEVICE float plasticCoatProb(float fo) const {
+    float a = fo * specWeight, b = (1.f - fo) * (1.f - specWeight);
+    return a + b > 0.f ? a / (a + b) : 0.f;
+  }
+
+  // f(wo, wi) for world directions pointing away from the surface (non-delta lobes).
   PLC_HOST_DEVICE RGB eval(Vec3f wo, Vec3f wi) const {
     float cosO = dot(wo, frame.n), cosI = dot(wi, frame.n);
     if (cosO <= 0.f || cosI <= 0.f) return RGB{};
-    RGB f = diffuseValue();
-    if (hasGlossy()) f += ks * glossyLobe(reflect(wo, frame.n), ns, wi);
-    return f;
+    switch (type) {
+      case BsdfType::Phong: {
+        RGB f = diffuseValue();
+        if (hasGlossy()) f += ks * glossyLobe(reflect(wo, frame.n), ns, wi);
+        return f;
+      }
+      case BsdfType::Conductor: {
+        if (smooth()) return RGB{};
+        float cosOH;
+        float m = microfacetReflection(frame.toLocal(wo), frame.toLocal(wi), cosOH);
+        return m > 0.f ? ks * fresnelConductor(cosOH, etaC, kC) * m : RGB{};
+      }
+      case BsdfType::Plastic: {
+        float fo = fresnelDielectric(cosO, eta), fi = fresnelDielectric(cosI, eta);
+        RGB f = plasticBase() * ((1.f - fo) * (1.f - fi));
+        if (!smooth()) {
+          float cosOH;
+          float m = microfacetReflection(frame.toLocal(wo), frame.toLocal(wi), cosOH);
+          if (m > 0.f) f += ks * (fresnelDielectric(cosOH, eta) * m);
+        }
+        return f;
+      }
+      default: return RGB{};
+    }
   }
 
   PLC_HOST_DEVICE float pdf(Vec3f wo, Vec3f wi) const {
     float cosO = dot(wo, frame.n), cosI = dot(wi, frame.n);
     if (cosO <= 0.f || cosI <= 0.f) return 0.f;
-    float p = diffuseProb * cosI * kInvPi;
-    if (diffuseProb < 1.f) p += (1.f - diffuseProb) * phongLobePdf(dot(reflect(wo, frame.n), wi), ns);
-    return p;
+    switch (type) {
+      case BsdfType::Phong: {
+        float p = diffuseProb * cosI * kInvPi;
+        if (diffuseProb < 1.f) p += (1.f - diffuseProb) * phongLobePdf(dot(reflect(wo, frame.n), wi), ns);
+        return p;
+      }
+      case BsdfType::Conductor: {
+        if (smooth()) return 0.f;
+        Vec3f lo = frame.toLocal(wo), h = normalize(lo + frame.toLocal(wi));
+        return visibleNormalReflectionPdf(dist, alpha, lo, h);
+      }
+      case BsdfType::Plastic: {
+        float pc = plasticCoatProb(fresnelDielectric(cosO, eta));
+        float p = (1.f - pc) * cosI * kInvPi;
+        if (!smooth()) {
+          Vec3f lo = frame.toLocal(wo), h = normalize(lo + frame.toLocal(wi));
+          p += pc * visibleNormalReflectionPdf(dist, alpha, lo, h);
+        }
+        return p;
+      }
+      default: return 0.f;
+    }
   }
 
-  // Samples wi; returns false when the sample falls below the surface.
-  PLC_HOST_DEVICE bool sample(Vec3f wo, float uLobe, float u1, float u2, Vec3f& wi, float& pdfOut) const {
-    if (dot(wo, frame.n) <= 0.f) return false;
-    if (uLobe < diffuseProb) {
-      wi = frame.toWorld(sampleCosineHemisphere(u1, u2));
-    } else {
-      Frame lobe = Frame::fromNormal(reflect(wo, frame.n));
-      wi = lobe.toWorld(samplePhongLobe(u1, u2, ns));
+  // Samples wi; false when there is none (below the surface, absorbed). `mode` matters only
+  // for refraction.
+  PLC_HOST_DEVICE bool sample(Vec3f wo, float uLobe, float u1, float u2, BsdfSample& s,
+                              Transport mode = Transport::Radiance) const {
+    float cosO = dot(wo, frame.n);
+    if (cosO <= 0.f) return false;
+    s.delta = false;
+    switch (type) {
+      case BsdfType::Phong: {
+        if (uLobe < diffuseProb) {
+          s.wi = frame.toWorld(sampleCosineHemisphere(u1, u2));
+        } else {
+          Frame lobe = Frame::fromNormal(reflect(wo, frame.n));
+          s.wi = lobe.toWorld(samplePhongLobe(u1, u2, ns));
+        }
+        return finishSample(wo, s);
+      }
+      case BsdfType::Conductor: {
+        if (smooth()) {
+          s.wi = reflect(wo, frame.n);
+          s.weight = ks * fresnelConductor(cosO, etaC, kC);
+          s.pdf = 0.f;
+          s.delta = true;
+          return true;
+        }
+        Vec3f lo = frame.toLocal(wo);
+        Vec3f h = sampleVisibleNormal(dist, alpha, lo, u1, u2);
+        s.wi = frame.toWorld(reflect(lo, h));
+        return finishSample(wo, s);
+      }
+      case BsdfType::Plastic: {
+        float fo = fresnelDielectric(cosO, eta);
+        float pc = plasticCoatProb(fo);
+        if (uLobe < pc) {
+          if (smooth()) {
+            s.wi = reflect(wo, frame.n);
+            s.weight = ks * (fo / pc);
+            s.pdf = 0.f;
+            s.delta = true;
+            return true;
+          }
+          Vec3f lo = frame.toLocal(wo);
+          s.wi = frame.toWorld(reflect(lo, sampleVisibleNormal(dist, alpha, lo, u1, u2)));
+        } else {
+          s.wi = frame.toWorld(sampleCosineHemisphere(u1, u2));
+        }
+        if (smooth()) {
+          // Only the base is non-delta: its own pdf, without the coat's.
+          float cosI = dot(s.wi, frame.n);
+          if (cosI <= 0.f) return false;
+          s.pdf = (1.f - pc) * cosI * kInvPi;
+          s.weight = eval(wo, s.wi) * (cosI / s.pdf);
+          return s.pdf > 0.f;
+        }
+        return finishSample(wo, s);
+      }
+      case BsdfType::Dielectric: {
+        float cosT;
+        float f = fresnelDielectric(cosO, eta, cosT);
+        s.delta = true;
+        s.pdf = 0.f;
+        if (uLobe < f) {
+          s.wi = reflect(wo, frame.n);
+          s.weight = ks;
+        } else {
+          s.wi = normalize(refract(wo, frame.n, eta, cosT));
+          s.weight = mode == Transport::Radiance ? kt * (1.f / (eta * eta)) : kt;
+        }
+        return true;
+      }
+      case BsdfType::ThinDielectric: {
+        float f = fresnelDielectric(cosO, eta);
+        float r = f < 1.f ? 2.f * f / (1.f + f) : 1.f;
+        s.delta = true;
+        s.pdf = 0.f;
+        if (uLobe < r) {
+          s.wi = reflect(wo, frame.n);
+          s.weight = ks;
+        } else {
+          s.wi = -wo;
+          s.weight = kt;
+        }
+        return true;
+      }
     }
-    if (dot(wi, frame.n) <= 0.f) return false;
-    pdfOut = pdf(wo, wi);
-    return pdfOut > 0.f;
+    return false;
+  }
+
+ private:
+  PLC_HOST_DEVICE bool finishSample(Vec3f wo, BsdfSample& s) const {
+    float cosI = dot(s.wi, frame.n);
+    if (cosI <= 0.f) return false;
+    s.pdf = pdf(wo, s.wi);
+    if (!(s.pdf > 0.f)) return false;
+    s.weight = eval(wo, s.wi) * (cosI / s.pdf);
+    return true;
   }
 };
+
+// Whether a material has a lobe that the VPL integrators follow rather than shade (a delta,
+// or a very glossy microfacet lobe).
+PLC_HOST_DEVICE PLC_INLINE bool hasSpecularLobe(const BsdfParams& p) {
+  switch (p.type) {
+    case BsdfType::Phong: return false;
+    case BsdfType::Conductor: return p.alpha < kVeryGlossyAlpha;
+    case BsdfType::Plastic: return p.alpha == 0.f;
+    default: return true;
+  }
+}
+
+// A sampled direction leaves on the side the BSDF meant (above for reflection, below for
+// refraction) by the geometric normal too: with shading normals the two can disagree, and
+// such a sample would leak through the surface.
+PLC_HOST_DEVICE PLC_INLINE bool sameSide(Vec3f wi, Vec3f ng, Vec3f ns) { return dot(wi, ng) * dot(wi, ns) > 0.f; }
 
 // Veach's adjoint correction for shading normals (thesis sec. 5.3) on a light path: light
 // arriving from wIn and leaving toward w at a surface with shading normal ns and geometric

@@ -183,9 +183,12 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
     }
 
     // BSDF sample: what it finds of the same lights, weighted against the light sample.
-    float pdfB;
-    if (!bsdf.sample(sp.wo, uLobe, v1, v2, wi, pdfB) || dot(wi, sp.ng) <= 0.f || !(pdfB > 0.f)) continue;
-    RGB beta = bsdf.eval(sp.wo, wi) * (dot(wi, bsdf.frame.n) / pdfB);
+    // A delta lobe's sample is left out: the camera path follows delta lobes (the renderer).
+    BsdfSample bs;
+    if (!bsdf.sample(sp.wo, uLobe, v1, v2, bs) || bs.delta || dot(bs.wi, sp.ng) <= 0.f) continue;
+    float pdfB = bs.pdf;
+    RGB beta = bs.weight;
+    wi = bs.wi;
     if (isBlack(beta)) continue;
     Ray ray = spawnRay(sp.p, sp.ng, wi);
     Hit hit;

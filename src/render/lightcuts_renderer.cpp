@@ -32,7 +32,11 @@ struct ShadeContext {
   const DirectLighting* direct;  // null: direct light is VPLs
   int directSamples;
   int nestedMaxCut;  // the largest cut at a compensation vertex; 0: path-traced instead
+  bool specular;     // the scene has delta or very glossy lobes: paths follow them
 };
+
+// The longest run of delta and very glossy bounces a camera or gather path follows.
+constexpr int kMaxSpecularChain = 16;
 
 struct ShadeCounts {
   uint64_t cutSum = 0, shadowRays = 0, shaded = 0, rays = 0, compRays = 0, compHits = 0, compShadowRays = 0;
@@ -54,6 +58,9 @@ struct ShadeCounts {
 
 RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                ShadeCounts& n);
+RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n);
+RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+                ShadeCounts& n, const Vec2f* strata);
 
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 
@@ -69,22 +76,29 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     SurfacePoint y = surfacePoint(c.scene, ray, hit);
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
-    uint64_t rays = 0;
-    L += beta * c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays);
-    n.rays += rays;
-    n.compShadowRays += rays;
+    if (!sp.bsdf.isDelta()) {
+      uint64_t rays = 0;
+      L += beta * c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays);
+      n.rays += rays;
+      n.compShadowRays += rays;
+    }
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
-    Vec3f wi;
-    float pdf;
-    if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, wi, pdf) || dot(wi, sp.ng) <= 0.f) break;
-    beta *= sp.bsdf.eval(sp.wo, wi) * (dot(wi, sp.bsdf.frame.n) / pdf);
+    BsdfSample bs;
+    if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
+    if (depth == 0 && bs.delta) break;  // the first vertex's delta lobes carry no VPL light: not clamped
+    beta *= bs.weight;
     float q = minf(1.f, maxComponent(beta));
     if (!(q > 0.f) || !isFinite(beta) || uRR >= q) break;
     beta = beta / q;
-    ray = spawnRay(sp.p, sp.ng, wi);
+    ray = spawnRay(sp.p, sp.ng, bs.wi);
     ++n.rays;
     ++n.compShadowRays;
-    if (!c.tracer.intersect(ray, hit)) break;
+    // estimate() leaves delta lobes out: what a delta sample finds counts here.
+    if (!c.tracer.intersect(ray, hit)) {
+      if (bs.delta && c.scene.hasEnvironment) L += beta * c.scene.environment.radiance;
+      break;
+    }
+    if (bs.delta && dot(ray.d, c.scene.geometricNormal(hit.prim)) < 0.f) L += beta * c.scene.material(hit.prim).ke;
   }
   return L;
 }
@@ -106,13 +120,15 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     u1 = strata->x;
     u2 = strata->y;
   }
-  Vec3f wi;
-  float pdf;
   const float b = c.cut.clamp;
-  if (!(b < kInfinity) || !sp.bsdf.sample(sp.wo, uLobe, u1, u2, wi, pdf) || dot(wi, sp.ng) <= 0.f) return RGB{};
+  // Delta lobes are the camera path's to follow: the clamp concerns the VPLs' lobes only.
+  BsdfSample bs;
+  if (!(b < kInfinity) || !sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) || bs.delta || dot(bs.wi, sp.ng) <= 0.f)
+    return RGB{};
+  Vec3f wi = bs.wi;
   float cosX = dot(wi, sp.bsdf.frame.n);
   if (!(cosX > 0.f)) return RGB{};
-  RGB beta = sp.bsdf.eval(sp.wo, wi) * (cosX / pdf);
+  RGB beta = bs.weight;
   // Russian roulette below the first compensation vertex, on its throughput.
   if (depth > 0) {
     float q = minf(1.f, maxComponent(beta));
@@ -140,6 +156,8 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
   SurfacePoint y = surfacePoint(c.scene, ray, hit);
   float g = cosX * fabsf(dot(wi, y.ng)) / (hit.t * hit.t);
   if (!(g > b)) return RGB{};
+  // No VPL is left on a pass-through surface, so none there was clamped.
+  if (c.specular && surfaceBsdf(c.scene, y, hit, -wi).passThrough()) return RGB{};
   ++n.compHits;
   RGB L{};
   if (c.nestedMaxCut == 0) {
@@ -149,7 +167,9 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
       L = reflectedByPath(c, ray, hit, rng, n);
     } else {
       uint64_t rays = 0;
-      L = pathRadianceAtHit(c.scene, c.tracer, PathSettings{}, ray, hit, !c.direct, rng, rays);
+      PathSettings ps;
+      ps.firstNonDelta = true;
+      L = pathRadianceAtHit(c.scene, c.tracer, ps, ray, hit, !c.direct, rng, rays);
       n.rays += rays;
       n.compShadowRays += rays;
     }
@@ -161,6 +181,67 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     if (!spy.bsdf.isZero()) L += shadePoint(c, spy, ws, rng, depth + 1, n);
   }
   return beta * L * (1.f - b / g);
+}
+
+RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+                   ShadeCounts& n);
+
+// Follows `ray` through delta lobes and pass-through surfaces (Bsdf::passThrough) and returns
+// the light that comes back along it through at least one such bounce: what a light or
+// emitter seen through them sends, and at the first shadeable vertex after them all the
+// light reflected there (its cut, sampled direct light, compensation and own gather). A
+// first hit that is shadeable ends the path with nothing: the VPLs and the direct light
+// stand for the light it reflects. `first` false: the ray itself left a delta bounce.
+RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32& rng, int depth, ShadeCounts& n,
+                   bool first) {
+  RGB L{}, beta = rgb(1.f);
+  for (int k = 0; k < kMaxSpecularChain; ++k) {
+    Hit hit;
+    ++n.rays;
+    if (!c.tracer.intersect(ray, hit)) {
+      if (!first && c.scene.hasEnvironment) L += beta * c.scene.environment.radiance;
+      break;
+    }
+    SurfacePoint y = surfacePoint(c.scene, ray, hit);
+    if (!first && y.frontFace) L += beta * y.material->ke;
+    ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
+    if (sp.bsdf.isZero()) break;
+    float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
+    BsdfSample bs;
+    bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
+    if (sp.bsdf.passThrough() || (ok && bs.delta)) {
+      if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
+      beta *= bs.weight;
+      if (k > 0 || depth > 0) {
+        float q = minf(1.f, maxComponent(beta));
+        if (!(q > 0.f) || !isFinite(beta) || uRR >= q) break;
+        beta = beta / q;
+      }
+      ray = spawnRay(sp.p, sp.ng, bs.wi);
+      first = false;
+      continue;
+    }
+    if (!first && depth + 1 < c.maxDepth) {
+      // The shadeable part of this vertex, chosen with probability 1 - deltaProb.
+      RGB w = beta / (1.f - sp.bsdf.deltaProb(sp.wo));
+      L += w * (cutRadiance(c, sp, ws, c.nestedMaxCut > 0 ? depth + 1 : 0, n) +
+                shadeSample(c, sp, ws, rng, depth + 1, n, nullptr) + specularGather(c, sp, ws, rng, depth + 1, n));
+    }
+    break;
+  }
+  return L;
+}
+
+// What reaches sp through delta and very glossy surfaces (a mirror, glass, plastic's smooth
+// coat): no VPL stands for it, because VPLs are left only where a cut can shade and shine
+// along straight shadow rays. One sample of sp's non-delta lobes, followed by followSpecular.
+RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
+                   ShadeCounts& n) {
+  if (!c.specular) return RGB{};
+  float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
+  BsdfSample bs;
+  if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) || bs.delta || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return RGB{};
+  return bs.weight * followSpecular(c, spawnRay(sp.p, sp.ng, bs.wi), ws, rng, depth, n, true);
 }
 
 // Radiance reflected at sp toward sp.wo by the iteration's VPLs as its lightcut (or every
@@ -187,7 +268,7 @@ RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
 // the sampled direct light, and the compensation of the clamp. `strata`: three 2D numbers
 // stratified over the pixel's camera samples (light point, BSDF direction, gather direction).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n, const Vec2f* strata = nullptr) {
+                ShadeCounts& n, const Vec2f* strata) {
   RGB L{};
   if (c.direct) {
     uint64_t rays = 0;
@@ -230,10 +311,12 @@ struct PixelStrata {
   }
 };
 
-// All the light reflected at sp: its lightcut, sampled direct light and compensation.
+// All the light reflected at sp: its lightcut, sampled direct light, compensation and what
+// comes through delta lobes.
 RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                ShadeCounts& n) {
-  return cutRadiance(c, sp, ws, depth, n) + shadeSample(c, sp, ws, rng, depth, n);
+  return cutRadiance(c, sp, ws, depth, n) + shadeSample(c, sp, ws, rng, depth, n, nullptr) +
+         specularGather(c, sp, ws, rng, depth, n);
 }
 
 }  // namespace
@@ -278,6 +361,7 @@ LightcutsRenderer::LightcutsRenderer(const Scene& scene, const Tracer& tracer, L
     : m_scene(scene), m_tracer(tracer), m_settings(settings), m_direct(scene) {
   m_schedule.b1 = settings.clamp > 0.f ? settings.clamp : defaultClamp(scene, tracer);
   m_schedule.alpha = settings.alpha;
+  for (const BsdfParams& p : scene.bsdfParams) m_specular |= hasSpecularLobe(p);
 }
 
 PassResult LightcutsRenderer::renderPass(int index) {
@@ -310,7 +394,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   if (m_settings.cutSizeAov) m_cutSize = Image(cam.width, cam.height);
   ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
                    m_settings.compensationDepth, sampleDirect ? &m_direct : nullptr, m_settings.directSamples,
-                   m_settings.nestedMaxCut};
+                   m_settings.nestedMaxCut, m_specular};
   ctx.cut.errorRatio = m_settings.errorRatio;
   ctx.cut.maxCut = m_settings.maxCut;
   ctx.cut.clamp = clamp;
@@ -323,6 +407,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
   const int cutsPerPixel = m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, m_settings.spp) : m_settings.spp;
   tbb::enumerable_thread_specific<std::vector<ShadingPoint>> chosenSets(
       [cutsPerPixel] { return std::vector<ShadingPoint>(size_t(cutsPerPixel)); });
+  tbb::enumerable_thread_specific<std::vector<RGB>> chosenBetas(
+      [cutsPerPixel] { return std::vector<RGB>(size_t(cutsPerPixel)); });
   // Several camera samples per pixel: their jitter, light points and gather directions are
   // stratified over the pixel.
   const int spp = m_settings.spp;
@@ -342,6 +428,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
     CutWorkspace ws{heaps.local().data(), capacity};
     ShadeCounts& n = counts.local();
     ShadingPoint* chosen = chosenSets.local().data();
+    RGB* chosenBeta = chosenBetas.local().data();
     uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
@@ -363,26 +450,54 @@ PassResult LightcutsRenderer::renderPass(int index) {
       Pcg32 rng = makeRng(m_settings.seed, uint64_t(index), pixel, uint64_t(s));
       const Vec2f* st = stratify ? strataValues + s * PixelStrata::kPairs : nullptr;
       Ray ray = st ? cam.pixelRay(x, y, st[0]) : cam.jitteredRay(x, y, rng);
-      Hit hit;
-      ++n.rays;
-      if (!m_tracer.intersect(ray, hit)) {
-        if (m_scene.hasEnvironment) sum += m_scene.environment.radiance;
-        continue;
+      // The camera path follows delta lobes and pass-through surfaces (mirrors, glass) to the
+      // first vertex a cut can shade, with the throughput beta.
+      RGB beta = rgb(1.f);
+      bool shade = false;
+      ShadingPoint sp;
+      for (int k = 0; k <= kMaxSpecularChain; ++k) {
+        Hit hit;
+        ++n.rays;
+        if (!m_tracer.intersect(ray, hit)) {
+          if (m_scene.hasEnvironment) sum += beta * m_scene.environment.radiance;
+          break;
+        }
+        SurfacePoint surf = surfacePoint(m_scene, ray, hit);
+        if (surf.frontFace) sum += beta * surf.material->ke;
+        sp = shadingPoint(m_scene, surf, hit, ray);
+        if (sp.bsdf.isZero()) break;
+        if (!ctx.specular) {
+          shade = true;
+          break;
+        }
+        float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
+        BsdfSample bs;
+        bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
+        if (sp.bsdf.passThrough() || (ok && bs.delta)) {
+          if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
+          beta *= bs.weight;
+          if (isBlack(beta) || !isFinite(beta)) break;
+          ray = spawnRay(sp.p, sp.ng, bs.wi);
+          continue;
+        }
+        beta = beta / (1.f - sp.bsdf.deltaProb(sp.wo));  // the shadeable part, chosen with that probability
+        shade = true;
+        break;
       }
-      SurfacePoint surf = surfacePoint(m_scene, ray, hit);
-      if (surf.frontFace) sum += surf.material->ke;
-      ShadingPoint sp = shadingPoint(m_scene, surf, hit, ray);
-      if (sp.bsdf.isZero()) continue;
-      add(shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr));
+      if (!shade) continue;
+      add(beta * (shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr) + specularGather(ctx, sp, ws, rng, 0, n)));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));
       ++hits;
-      if (slot < cutsPerPixel) chosen[slot] = sp;
+      if (slot < cutsPerPixel) {
+        chosen[slot] = sp;
+        chosenBeta[slot] = beta;
+      }
     }
     int cuts = std::min(hits, cutsPerPixel);
     float weight = cuts > 0 ? float(hits) / float(cuts) : 0.f;
-    for (int j = 0; j < cuts; ++j) add(cutRadiance(ctx, chosen[j], ws, 0, n) * weight);
+    for (int j = 0; j < cuts; ++j) add(cutRadiance(ctx, chosen[j], ws, 0, n) * chosenBeta[j] * weight);
     out.image.at(x, y) = sum / float(m_settings.spp);
     if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     return PixelCount{n.rays - rays0, nonFinite};

@@ -101,6 +101,7 @@ class LightcutsRenderer : public PassRenderer {
   LightcutsSettings m_settings;
   ClampSchedule m_schedule;
   DirectLighting m_direct;
+  bool m_specular = false;  // some material has a delta or very glossy lobe
   IterationStats m_last;
   Image m_cutSize;
 };

@@ -78,8 +78,9 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
 RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSettings& s, Ray ray, const Hit* first,
                      bool emission, Pcg32& rng, uint64_t& rays) {
   RGB L{}, beta = rgb(1.f);
-  float prevPdf = 0.f;  // solid-angle pdf of the BSDF sample that made the current ray
-  Vec3f prevN{};        // shading normal where that sample was taken
+  float prevPdf = 0.f;     // solid-angle pdf of the BSDF sample that made the current ray
+  Vec3f prevN{};           // shading normal where that sample was taken
+  bool prevDelta = false;  // that sample was a delta lobe: no light sample could find its hit
   for (int depth = 0;; ++depth) {
     Hit hit;
     bool found = true;
@@ -90,9 +91,9 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
       found = tracer.intersect(ray, hit);
     }
     if (!found) {
-      if (scene.hasEnvironment && (depth == 0 || s.bsdfSampling)) {
+      if (scene.hasEnvironment && (depth == 0 || s.bsdfSampling || prevDelta)) {
         float w = 1.f;
-        if (depth > 0 && s.lightSampling)
+        if (depth > 0 && s.lightSampling && !prevDelta)
           w = powerHeuristic(prevPdf, scene.environmentPmf() * cosineHemispherePdf(dot(prevN, ray.d)));
         L += beta * scene.environment.radiance * w;
       }
@@ -100,9 +101,9 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
     }
     SurfacePoint sp = surfacePoint(scene, ray, hit);
     const Material& m = *sp.material;
-    if (sp.frontFace && !isBlack(m.ke) && (depth > 0 || emission) && (depth == 0 || s.bsdfSampling)) {
+    if (sp.frontFace && !isBlack(m.ke) && (depth > 0 || emission) && (depth == 0 || s.bsdfSampling || prevDelta)) {
       float w = 1.f;
-      if (depth > 0 && s.lightSampling) {
+      if (depth > 0 && s.lightSampling && !prevDelta) {
         float cosL = -dot(ray.d, sp.ng);
         float lightPdf = scene.areaLightPmf(hit.prim) / scene.triangleArea(hit.prim) * hit.t * hit.t / cosL;
         w = powerHeuristic(prevPdf, lightPdf);
@@ -115,16 +116,18 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
     Bsdf bsdf = surfaceBsdf(scene, sp, hit, wo);
     if (bsdf.isZero()) break;
     Vec3f ng = facingNormal(sp.ng, wo);
-    if (s.lightSampling && !scene.lights.empty()) L += beta * sampleOneLight(scene, tracer, s, sp, ng, bsdf, wo, rng, rays);
+    if (s.lightSampling && !scene.lights.empty() && !bsdf.isDelta())
+      L += beta * sampleOneLight(scene, tracer, s, sp, ng, bsdf, wo, rng, rays);
 
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
-    Vec3f wi;
-    float pdf;
-    if (!bsdf.sample(wo, uLobe, u1, u2, wi, pdf) || dot(wi, ng) <= 0.f) break;
-    beta *= bsdf.eval(wo, wi) * (dot(wi, bsdf.frame.n) / pdf);
+    BsdfSample bs;
+    if (!bsdf.sample(wo, uLobe, u1, u2, bs) || !sameSide(bs.wi, ng, bsdf.frame.n)) break;
+    if (depth == 0 && bs.delta && s.firstNonDelta) break;
+    beta *= bs.weight;
     if (isBlack(beta) || !isFinite(beta)) break;
-    prevPdf = pdf;
+    prevPdf = bs.pdf;
     prevN = bsdf.frame.n;
+    prevDelta = bs.delta;
     // Russian roulette (pbrt-v3): survive with the throughput's largest component.
     if (depth >= 2) {
       float q = maxComponent(beta);
@@ -133,7 +136,7 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
         beta = beta / q;
       }
     }
-    ray = spawnRay(sp.p, ng, wi);
+    ray = spawnRay(sp.p, ng, bs.wi);
   }
   return L;
 }

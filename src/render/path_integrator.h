@@ -14,6 +14,7 @@ struct PathSettings {
   int maxDepth = -1;          // bounces; -1 = unlimited (Russian roulette ends paths)
   bool lightSampling = true;  // next-event estimation (false: BSDF sampling only, for tests)
   bool bsdfSampling = true;   // emission found by BSDF-sampled rays (false: NEE only, for tests)
+  bool firstNonDelta = false; // the first vertex's delta lobes are left out (another estimator has them)
 };
 
 // Radiance arriving along the camera ray. rays counts the rays traced.

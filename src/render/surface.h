@@ -49,10 +49,16 @@ inline RGB diffuseAlbedo(const Scene& scene, const SurfacePoint& sp, const Hit& 
   return m.kd * scene.textures[m.kdTexture].lookup(u, v);
 }
 
-// BSDF at the hit, with normals flipped toward wo (two-sided reflection).
+// BSDF at the hit, with normals flipped toward wo (two-sided reflection, unless the material
+// is one-sided: then black from behind, except glass, which has two sides by nature).
 inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& hit, Vec3f wo) {
-  Vec3f ns = dot(wo, sp.ng) >= 0.f ? sp.ns : -sp.ns;
-  return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), sp.material->ks, sp.material->ns);
+  bool front = dot(wo, sp.ng) >= 0.f;
+  Vec3f ns = front ? sp.ns : -sp.ns;
+  const Material& m = *sp.material;
+  if (!front && !m.twoSided && m.type != BsdfType::Dielectric && m.type != BsdfType::ThinDielectric)
+    return Bsdf::make(ns, RGB{}, RGB{}, 1.f);
+  if (m.type == BsdfType::Phong) return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), m.ks, m.ns);
+  return Bsdf::make(ns, m, m.type == BsdfType::Plastic ? diffuseAlbedo(scene, sp, hit) : RGB{}, front);
 }
 
 // The side of ng that wo lies on.

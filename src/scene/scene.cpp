@@ -49,6 +49,11 @@ float Scene::portalCrossSection(Vec3f d) const {
 }
 
 void Scene::finalize() {
+  bsdfParams.clear();
+  for (Material& m : materials) {
+    m.finalize();
+    bsdfParams.push_back(m);
+  }
   bounds = Bounds3f{};
   for (const Vec3f& p : positions) bounds.expand(p);
   for (const PointLight& l : pointLights) bounds.expand(l.position);

@@ -98,6 +98,7 @@ struct Scene {
   std::vector<float> lightCdf;        // lights.size()+1 entries, by estimated power
   std::vector<float> lightPmf;        // per light
   std::vector<int> triLightIndex;     // triangle -> index in lights, or -1
+  std::vector<BsdfParams> bsdfParams; // materials[i]'s BSDF parameters: the flat array kernels read
 
   size_t triangleCount() const { return triMaterial.size(); }
   Vec3f vertex(size_t tri, int k) const { return positions[indices[3 * tri + k]]; }

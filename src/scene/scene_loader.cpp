@@ -6,10 +6,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "core/error.h"
+#include "material/named.h"
 
 namespace plc {
 namespace {
@@ -98,6 +100,128 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) 
   }
 }
 
+// A material of the "materials" block (docs/scene-format.md, "Materials (JSON)"): Mitsuba's
+// BSDF names and parameters.
+Material parseMaterial(const JsonReader& r, const json& j, const std::string& name) {
+  std::string where = "materials." + name;
+  if (!j.is_object()) throw r.err(where, "expected an object");
+  const json& type = r.need(j, where, "type");
+  if (!type.is_string()) throw r.err(where + ".type", "expected a string");
+  std::string t = type.get<std::string>();
+  Material m;
+  auto albedo = [&](const char* key, RGB def) {
+    if (!j.contains(key)) return def;
+    RGB c = r.color(j[key], where + "." + key);
+    if (maxComponent(c) > 1.f) throw r.err(where + "." + key, "must not exceed 1 (the surface would create energy)");
+    return c;
+  };
+  auto positive = [&](const char* key, float def) {
+    if (!j.contains(key)) return def;
+    float v = r.number(j[key], where + "." + key);
+    if (!(v > 0.f)) throw r.err(where + "." + key, "must be positive");
+    return v;
+  };
+  // eta, or int_ior / ext_ior (numbers or Mitsuba's names): the interior's index over the exterior's.
+  auto ior = [&](float defInt) {
+    auto one = [&](const char* key, float def) {
+      if (!j.contains(key)) return def;
+      if (j[key].is_string()) {
+        auto v = namedIor(j[key].get<std::string>());
+        if (!v) throw r.err(where + "." + key, "unknown index of refraction '" + j[key].get<std::string>() + "'");
+        return *v;
+      }
+      return positive(key, def);
+    };
+    if (j.contains("eta")) {
+      if (j.contains("int_ior") || j.contains("ext_ior")) throw r.err(where, "give eta or int_ior/ext_ior, not both");
+      return positive("eta", 1.f);
+    }
+    return one("int_ior", defInt) / one("ext_ior", 1.000277f);
+  };
+  auto roughness = [&]() {
+    m.alpha = positive("alpha", 0.1f);
+    if (m.alpha > 4.f) throw r.err(where + ".alpha", "must be at most 4");
+    m.distribution = Microfacet::Beckmann;  // Mitsuba's default
+    if (j.contains("distribution")) {
+      const json& d = j["distribution"];
+      std::string s = d.is_string() ? d.get<std::string>() : std::string();
+      if (s == "ggx")
+        m.distribution = Microfacet::GGX;
+      else if (s != "beckmann")
+        throw r.err(where + ".distribution", "expected \"ggx\" or \"beckmann\"");
+    }
+  };
+  auto flag = [&](const char* key, bool def) {
+    if (!j.contains(key)) return def;
+    if (!j[key].is_boolean()) throw r.err(where + "." + key, "expected true or false");
+    return j[key].get<bool>();
+  };
+  std::initializer_list<const char*> common = {"type", "twosided", "emission"};
+  auto keys = [&](std::initializer_list<const char*> extra) {
+    std::vector<const char*> all(common);
+    all.insert(all.end(), extra.begin(), extra.end());
+    std::set<std::string> ok(all.begin(), all.end());
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (!ok.count(it.key())) throw r.err(where, "unknown key '" + it.key() + "' for type " + t);
+  };
+  if (t == "diffuse") {
+    keys({"reflectance"});
+    m.kd = albedo("reflectance", rgb(0.5f));
+  } else if (t == "phong") {
+    keys({"kd", "ks", "ns"});
+    m.kd = albedo("kd", rgb(0.5f));
+    m.ks = albedo("ks", RGB{});
+    m.ns = positive("ns", 1.f);
+    if (maxComponent(m.kd + m.ks) > 1.f) throw r.err(where, "kd + ks exceeds 1 (the surface would create energy)");
+  } else if (t == "conductor" || t == "roughconductor") {
+    if (t == "conductor")
+      keys({"material", "eta", "k", "specular_reflectance"});
+    else
+      keys({"material", "eta", "k", "specular_reflectance", "alpha", "distribution"});
+    m.type = BsdfType::Conductor;
+    ComplexIor c = *namedConductor("Cu");  // Mitsuba's default
+    if (j.contains("material")) {
+      if (j.contains("eta") || j.contains("k")) throw r.err(where, "give material or eta/k, not both");
+      std::string n = j["material"].is_string() ? j["material"].get<std::string>() : std::string();
+      auto named = namedConductor(n);
+      if (!named) throw r.err(where + ".material", "unknown conductor '" + n + "' (known: " + namedConductorList() + ")");
+      c = *named;
+    } else if (j.contains("eta") || j.contains("k")) {
+      c.eta = j.contains("eta") ? r.color(j["eta"], where + ".eta") : RGB{};
+      c.k = j.contains("k") ? r.color(j["k"], where + ".k") : RGB{};
+      if (!(maxComponent(c.eta) > 0.f || maxComponent(c.k) > 0.f)) throw r.err(where + ".eta", "eta and k are both 0");
+    }
+    m.etaC = c.eta;
+    m.kC = c.k;
+    m.ks = albedo("specular_reflectance", rgb(1.f));
+    if (t == "roughconductor") roughness();
+  } else if (t == "plastic" || t == "roughplastic") {
+    if (t == "plastic")
+      keys({"diffuse_reflectance", "specular_reflectance", "eta", "int_ior", "ext_ior", "nonlinear"});
+    else
+      keys({"diffuse_reflectance", "specular_reflectance", "eta", "int_ior", "ext_ior", "nonlinear", "alpha",
+            "distribution"});
+    m.type = BsdfType::Plastic;
+    m.kd = albedo("diffuse_reflectance", rgb(0.5f));
+    m.ks = albedo("specular_reflectance", rgb(1.f));
+    m.eta = ior(1.49f);  // polypropylene, Mitsuba's default
+    m.nonlinear = flag("nonlinear", false);
+    if (t == "roughplastic") roughness();
+  } else if (t == "dielectric" || t == "thindielectric") {
+    keys({"eta", "int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"});
+    m.type = t == "dielectric" ? BsdfType::Dielectric : BsdfType::ThinDielectric;
+    m.eta = ior(1.5046f);  // BK7, Mitsuba's default
+    m.ks = albedo("specular_reflectance", rgb(1.f));
+    m.kt = albedo("specular_transmittance", rgb(1.f));
+  } else {
+    throw r.err(where + ".type", "unknown material type '" + t +
+                                     "' (use diffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric or thindielectric)");
+  }
+  m.twoSided = flag("twosided", true);
+  if (j.contains("emission")) m.ke = r.color(j["emission"], where + ".emission");
+  return m;
+}
+
 void parsePortal(const JsonReader& r, const json& j, size_t index, Scene& scene) {
   std::string where = "portals[" + std::to_string(index) + "]";
   r.onlyKeys(j, where, {"corners"});
@@ -147,20 +271,52 @@ LoadedScene loadScene(const std::string& path) {
   out.files.push_back(path);
   Scene& scene = out.scene;
   scene.sourcePath = path;
-  r.onlyKeys(root, "scene", {"camera", "meshes", "lights", "portals", "render"});
+  r.onlyKeys(root, "scene", {"camera", "meshes", "materials", "lights", "portals", "render"});
   parseCamera(r, r.need(root, "scene", "camera"), scene);
 
+  std::map<std::string, Material> named;
+  if (root.contains("materials")) {
+    const json& mats = root["materials"];
+    if (!mats.is_object()) throw r.err("materials", "expected an object of named materials");
+    for (auto it = mats.begin(); it != mats.end(); ++it) named[it.key()] = parseMaterial(r, it.value(), it.key());
+  }
   const json& meshes = r.need(root, "scene", "meshes");
   if (!meshes.is_array()) throw r.err("meshes", "expected an array");
   fs::path dir = fs::path(path).parent_path();
+  std::map<std::string, int> namedIndex;  // named material -> scene material, for meshes' "material"
   for (size_t i = 0; i < meshes.size(); ++i) {
     std::string where = "meshes[" + std::to_string(i) + "]";
-    r.onlyKeys(meshes[i], where, {"obj"});
+    r.onlyKeys(meshes[i], where, {"obj", "material"});
     const json& obj = r.need(meshes[i], where, "obj");
     if (!obj.is_string()) throw r.err(where + ".obj", "expected a file name");
     std::string objPath = (dir / obj.get<std::string>()).string();
     if (!fs::exists(objPath)) throw r.err(where + ".obj", "file '" + objPath + "' not found");
+    size_t firstTri = scene.triangleCount();
     appendObj(scene, objPath, &out.files);
+    if (meshes[i].contains("material")) {
+      const json& mj = meshes[i]["material"];
+      if (!mj.is_string()) throw r.err(where + ".material", "expected a material name");
+      std::string mn = mj.get<std::string>();
+      auto it = named.find(mn);
+      if (it == named.end()) throw r.err(where + ".material", "names no material of the \"materials\" block ('" + mn + "')");
+      auto idx = namedIndex.find(mn);
+      if (idx == namedIndex.end()) {
+        idx = namedIndex.emplace(mn, int(scene.materials.size())).first;
+        scene.materials.push_back(it->second);
+        scene.materialNames.push_back(mn);
+      }
+      for (size_t t = firstTri; t < scene.triangleCount(); ++t) scene.triMaterial[t] = idx->second;
+    }
+  }
+  // A named material replaces the MTL material of the same name (its Ke and map_Kd kept
+  // unless it gives its own emission).
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    auto it = named.find(scene.materialNames[i]);
+    if (it == named.end()) continue;
+    Material m = it->second;
+    if (!root["materials"][scene.materialNames[i]].contains("emission")) m.ke = scene.materials[i].ke;
+    m.kdTexture = scene.materials[i].kdTexture;
+    scene.materials[i] = m;
   }
 
   if (root.contains("lights")) {

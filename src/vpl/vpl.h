@@ -6,9 +6,10 @@
 //               and the diffuse part of the indirect VPLs left along light paths
 //   directional a direction of travel d and irradiance E: the directional light, and
 //               directions sampled from the environment
-//   glossy      the glossy part of an indirect VPL: I(w) = power glossyLobe(axis, e, w) cos(n, w)
-//               (material/bsdf.h), the lobe of the surface's BSDF seen from the direction
-//               the light arrived from
+//   glossy      the glossy part of an indirect VPL: I(w) = power lobe(w) cos(n, w), the lobe
+//               of the surface's BSDF seen from the direction the light arrived from: the
+//               Phong lobe glossyLobe(axis, e, w) (material/bsdf.h), or any other non-delta
+//               lobe (microfacet, plastic's base) scaled to at most 1 (vpl/emission.h)
 #include <cstdint>
 
 #include "core/rgb.h"
@@ -33,27 +34,43 @@ struct Vpl {
   uint32_t shadingNormal = kFlatShadingNormal;
 };
 
-// The glossy part of a VPL (56 bytes): p, n, shadingNormal as for oriented VPLs; power
-// includes the lobe's weight (flux times Ks) and the adjoint factor for shading normals.
+// What a glossy VPL's lobe is (GlossyVpl::lobe: the kind in the low 2 bits, the material
+// index above them for the kinds that read the material's parameters).
+enum class EmissionLobe : uint32_t { Phong = 0, PlasticBase = 1, Microfacet = 2 };
+PLC_HOST_DEVICE PLC_INLINE uint32_t packLobe(EmissionLobe kind, uint32_t material) {
+  return (material << 2) | uint32_t(kind);
+}
+PLC_HOST_DEVICE PLC_INLINE EmissionLobe lobeKind(uint32_t lobe) { return EmissionLobe(lobe & 3u); }
+PLC_HOST_DEVICE PLC_INLINE uint32_t lobeMaterial(uint32_t lobe) { return lobe >> 2; }
+
+// The glossy part of a VPL (60 bytes): p, n, shadingNormal as for oriented VPLs; power
+// includes the lobe's weight (flux times Ks, or the lobe's peak) and the adjoint factor for
+// shading normals.
 struct GlossyVpl {
   Vec3f p;
   Vec3f n;  // geometric normal on the side the light leaves
   RGB power;
   uint32_t shadingNormal = kFlatShadingNormal;
-  Vec3f axis;      // the lobe axis: the mirror direction of the arrival direction
-  float exponent;  // the lobe exponent (Phong Ns)
+  Vec3f axis;      // Phong: the lobe axis, the mirror direction of the arrival direction;
+                   // other lobes: the arrival direction itself (toward where light came from)
+  float exponent;  // Phong: the lobe exponent (Ns); other lobes 0 (the tree's bound: lobe <= 1)
+  uint32_t lobe = 0;  // packLobe(kind, material)
 };
 
 // The intensity that clusters sum and representatives are drawn by: the largest channel of
 // the power at the lobe's peak, so that every channel of a cluster's power is at most the sum.
 PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const Vpl& v) { return maxComponent(v.power); }
 PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const GlossyVpl& v) {
-  return maxComponent(v.power) * (v.exponent + 2.f) * kInv2Pi;
+  return lobeKind(v.lobe) == EmissionLobe::Phong ? maxComponent(v.power) * (v.exponent + 2.f) * kInv2Pi
+                                                : maxComponent(v.power);
 }
 
 // The direction that orients a light in the tree: the normal (oriented), the direction of
-// travel (directional), the lobe axis (glossy).
+// travel (directional), the lobe axis (Phong glossy) or the normal (other glossy lobes, whose
+// bound is the cosine about it).
 PLC_HOST_DEVICE PLC_INLINE Vec3f lightOrientation(const Vpl& v) { return v.n; }
-PLC_HOST_DEVICE PLC_INLINE Vec3f lightOrientation(const GlossyVpl& v) { return v.axis; }
+PLC_HOST_DEVICE PLC_INLINE Vec3f lightOrientation(const GlossyVpl& v) {
+  return lobeKind(v.lobe) == EmissionLobe::Phong ? v.axis : v.n;
+}
 
 }  // namespace plc

@@ -9,6 +9,7 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "render/surface.h"
+#include "vpl/emission.h"
 
 namespace plc {
 namespace {
@@ -142,27 +143,48 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     // leaving toward w carries f(wo, w) |w.ng| times this factor, not f |w.ns|.
     float adjoint = adjointShadingFactor(wo, bsdf.frame.n, ng);
     uint32_t shadingNormal = !sp.smooth ? kFlatShadingNormal : encodeOctahedral(bsdf.frame.n);
-    // The VPL re-emits the arriving flux with the whole BSDF, one VPL per lobe:
-    // I(w) = flux f(wo, w) |w.ng| adjoint.
-    if (bsdf.hasDiffuse()) {
-      emit(out.oriented, Vpl{sp.p, ng, flux * bsdf.diffuseValue() * adjoint, shadingNormal});
-      ++out.indirect;
-    }
-    if (bsdf.hasGlossy()) {
-      GlossyEmission ge = bsdf.glossyEmission(wo);
-      emit(out.glossy, GlossyVpl{sp.p, ng, flux * ge.weight * adjoint, shadingNormal, ge.axis, ge.exponent});
-      ++out.indirect;
+    // The VPL re-emits the arriving flux with the whole BSDF but its delta lobes, one VPL per
+    // lobe: I(w) = flux f(wo, w) |w.ng| adjoint. Pass-through surfaces (mirrors, glass, very
+    // glossy metal) get none: the camera's paths follow them instead.
+    if (bsdf.isPhong()) {
+      if (bsdf.hasDiffuse()) {
+        emit(out.oriented, Vpl{sp.p, ng, flux * bsdf.diffuseValue() * adjoint, shadingNormal});
+        ++out.indirect;
+      }
+      if (bsdf.hasGlossy()) {
+        GlossyEmission ge = bsdf.glossyEmission(wo);
+        emit(out.glossy, GlossyVpl{sp.p, ng, flux * ge.weight * adjoint, shadingNormal, ge.axis, ge.exponent});
+        ++out.indirect;
+      }
+    } else if (!bsdf.passThrough()) {
+      uint32_t material = uint32_t(scene.triMaterial[hit.prim]);
+      if (bsdf.type == BsdfType::Plastic && !isBlack(bsdf.kd)) {
+        RGB power = flux * plasticBaseEmissionScale(bsdf, wo) * adjoint;
+        if (!isBlack(power)) {
+          emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(EmissionLobe::PlasticBase, material)});
+          ++out.indirect;
+        }
+      }
+      if (!bsdf.smooth() && !isBlack(bsdf.ks)) {
+        RGB power = flux * microfacetEmissionScale(bsdf, wo) * adjoint;
+        if (!isBlack(power)) {
+          emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(EmissionLobe::Microfacet, material)});
+          ++out.indirect;
+        }
+      }
     }
     float uLobe = rng.next(), v1 = rng.next(), v2 = rng.next(), uRR = rng.next();
-    Vec3f wi;
-    float pdf;
-    if (!bsdf.sample(wo, uLobe, v1, v2, wi, pdf) || dot(wi, ng) <= 0.f) break;
-    RGB ratio = bsdf.eval(wo, wi) * (dot(wi, ng) * adjoint / pdf);
+    BsdfSample bs;
+    if (!bsdf.sample(wo, uLobe, v1, v2, bs, Transport::Importance) || !sameSide(bs.wi, ng, bsdf.frame.n)) break;
+    // f |wi.ns| / pdf, turned into the light path's f |wi.ng| adjoint / pdf.
+    float cosS = fabsf(dot(bs.wi, bsdf.frame.n));
+    if (!(cosS > 0.f)) break;
+    RGB ratio = bs.weight * (fabsf(dot(bs.wi, ng)) * adjoint / cosS);
     // Russian roulette on the path's albedo: survivors carry flux / q.
     float q = std::min(1.f, maxComponent(ratio));
     if (!(q > 0.f) || uRR >= q) break;
     flux = flux * ratio / q;
-    ray = spawnRay(sp.p, ng, wi);
+    ray = spawnRay(sp.p, ng, bs.wi);
   }
 }
 
@@ -170,6 +192,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
 
 VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings& s) {
   VplSet set;
+  set.params = scene.bsdfParams.data();
   // Point and directional lights are exact as single VPLs.
   for (const PointLight& pl : scene.pointLights) set.of(LightKind::Omni).push_back(Vpl{pl.position, Vec3f{}, pl.intensity});
   for (const DirectionalLight& dl : scene.directionalLights)

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "material/bsdf.h"
 #include "vpl/vpl.h"
 
 namespace plc {
@@ -13,6 +14,7 @@ struct VplSet {
   std::vector<GlossyVpl> glossy;
   size_t indirect = 0;  // how many of the oriented and glossy VPLs are indirect
   size_t lightPaths = 0;
+  const BsdfParams* params = nullptr;  // the scene's materials, which non-Phong glossy VPLs name
 
   std::vector<Vpl>& of(LightKind k) { return lights[int(k)]; }
   const std::vector<Vpl>& of(LightKind k) const { return lights[int(k)]; }

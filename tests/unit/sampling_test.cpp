@@ -107,9 +107,11 @@ TEST(Sampling, BsdfSamplingMatchesItsPdf) {
   int dof;
   double chi2 = chiSquareSphere(
       [&](Pcg32& r, Vec3f& w) {
-        float pdf;
         float a = r.next(), b = r.next(), c = r.next();
-        return bsdf.sample(wo, a, b, c, w, pdf);
+        BsdfSample s;
+        bool ok = bsdf.sample(wo, a, b, c, s);
+        w = s.wi;
+        return ok;
       },
       [&](Vec3f w) { return double(bsdf.pdf(wo, w)); }, 600000, 30, 30, &dof);
   EXPECT_LT(chi2, chiSquareLimit(dof));
