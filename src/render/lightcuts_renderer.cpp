@@ -33,6 +33,7 @@ struct ShadeContext {
   int directSamples;
   int nestedMaxCut;  // the largest cut at a compensation vertex; 0: path-traced instead
   bool specular;     // the scene has delta or very glossy lobes: paths follow them
+  const DirectLighting* nee;  // direct light at very glossy vertices that paths pass through
 };
 
 // The longest run of delta and very glossy bounces a camera or gather path follows.
@@ -186,6 +187,30 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                    ShadeCounts& n);
 
+// The direct light a very glossy (non-delta) vertex reflects, where paths pass through it:
+// point lights exactly by their own tree's cut (no VPL, no clamp), the others by next-event
+// estimation with MIS (DirectLighting), whose own BSDF sample finds emitters and the sky, so
+// that the path continuing from here adds no emission. No VPL lights such a vertex.
+RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
+                      ShadeCounts& n) {
+  RGB L{};
+  if (!c.nee->empty()) {
+    uint64_t rays = 0;
+    L += c.nee->estimate(c.tracer, sp, rng, 1, rays);
+    n.rays += rays;
+    n.directRays += rays;
+  }
+  const LightTreeView& omni = c.views[int(LightKind::Omni)];
+  if (omni.lightCount > 0) {
+    auto visible = [&c](const Ray& r) { return !c.tracer.occluded(r); };
+    CutResult r = c.bruteForce ? bruteForceVpls(&omni, 1, sp, c.cut.clamp, visible) : lightcut(&omni, 1, sp, c.cut, ws, visible);
+    n.shadowRays += uint64_t(r.shadowRays);
+    n.rays += uint64_t(r.shadowRays);
+    L += r.radiance;
+  }
+  return L;
+}
+
 // Follows `ray` through delta lobes and pass-through surfaces (Bsdf::passThrough) and returns
 // the light that comes back along it through at least one such bounce: what a light or
 // emitter seen through them sends, and at the first shadeable vertex after them all the
@@ -195,22 +220,25 @@ RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorks
 RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32& rng, int depth, ShadeCounts& n,
                    bool first) {
   RGB L{}, beta = rgb(1.f);
+  bool emission = !first;  // the ray left a delta lobe: what it finds, no light sample found
   for (int k = 0; k < kMaxSpecularChain; ++k) {
     Hit hit;
     ++n.rays;
     if (!c.tracer.intersect(ray, hit)) {
-      if (!first && c.scene.hasEnvironment) L += beta * c.scene.environment.radiance;
+      if (emission && c.scene.hasEnvironment) L += beta * c.scene.environment.radiance;
       break;
     }
     SurfacePoint y = surfacePoint(c.scene, ray, hit);
-    if (!first && y.frontFace) L += beta * y.material->ke;
+    if (emission && y.frontFace) L += beta * y.material->ke;
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
     BsdfSample bs;
     bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
     if (sp.bsdf.passThrough() || (ok && bs.delta)) {
+      if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) L += beta * passThroughDirect(c, sp, ws, rng, n);
       if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
+      emission = bs.delta;
       beta *= bs.weight;
       if (k > 0 || depth > 0) {
         float q = minf(1.f, maxComponent(beta));
@@ -394,7 +422,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   if (m_settings.cutSizeAov) m_cutSize = Image(cam.width, cam.height);
   ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
                    m_settings.compensationDepth, sampleDirect ? &m_direct : nullptr, m_settings.directSamples,
-                   m_settings.nestedMaxCut, m_specular};
+                   m_settings.nestedMaxCut, m_specular, &m_direct};
   ctx.cut.errorRatio = m_settings.errorRatio;
   ctx.cut.maxCut = m_settings.maxCut;
   ctx.cut.clamp = clamp;
@@ -453,17 +481,17 @@ PassResult LightcutsRenderer::renderPass(int index) {
       // The camera path follows delta lobes and pass-through surfaces (mirrors, glass) to the
       // first vertex a cut can shade, with the throughput beta.
       RGB beta = rgb(1.f);
-      bool shade = false;
+      bool shade = false, emission = true;
       ShadingPoint sp;
       for (int k = 0; k <= kMaxSpecularChain; ++k) {
         Hit hit;
         ++n.rays;
         if (!m_tracer.intersect(ray, hit)) {
-          if (m_scene.hasEnvironment) sum += beta * m_scene.environment.radiance;
+          if (m_scene.hasEnvironment && emission) sum += beta * m_scene.environment.radiance;
           break;
         }
         SurfacePoint surf = surfacePoint(m_scene, ray, hit);
-        if (surf.frontFace) sum += beta * surf.material->ke;
+        if (surf.frontFace && emission) sum += beta * surf.material->ke;
         sp = shadingPoint(m_scene, surf, hit, ray);
         if (sp.bsdf.isZero()) break;
         if (!ctx.specular) {
@@ -474,7 +502,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
         BsdfSample bs;
         bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
         if (sp.bsdf.passThrough() || (ok && bs.delta)) {
+          if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) add(beta * passThroughDirect(ctx, sp, ws, rng, n));
           if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
+          emission = bs.delta;
           beta *= bs.weight;
           if (isBlack(beta) || !isFinite(beta)) break;
           ray = spawnRay(sp.p, sp.ng, bs.wi);

@@ -146,7 +146,9 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     // The VPL re-emits the arriving flux with the whole BSDF but its delta lobes, one VPL per
     // lobe: I(w) = flux f(wo, w) |w.ng| adjoint. Pass-through surfaces (mirrors, glass, very
     // glossy metal) get none: the camera's paths follow them instead.
-    if (bsdf.isPhong()) {
+    if (bsdf.passThrough()) {
+      // No VPL: the camera's paths follow this surface.
+    } else if (bsdf.isPhong()) {
       if (bsdf.hasDiffuse()) {
         emit(out.oriented, Vpl{sp.p, ng, flux * bsdf.diffuseValue() * adjoint, shadingNormal});
         ++out.indirect;
@@ -156,7 +158,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
         emit(out.glossy, GlossyVpl{sp.p, ng, flux * ge.weight * adjoint, shadingNormal, ge.axis, ge.exponent});
         ++out.indirect;
       }
-    } else if (!bsdf.passThrough()) {
+    } else {
       uint32_t material = uint32_t(scene.triMaterial[hit.prim]);
       if (bsdf.type == BsdfType::Plastic && !isBlack(bsdf.kd)) {
         RGB power = flux * plasticBaseEmissionScale(bsdf, wo) * adjoint;

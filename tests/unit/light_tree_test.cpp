@@ -14,6 +14,7 @@
 #include "render/surface.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
+#include "vpl/emission.h"
 #include "vpl/vpl_generator.h"
 
 namespace plc {
@@ -225,6 +226,126 @@ TEST(Bounds, NeverBelowTheTrueContributionOfAnyLightInTheCluster) {
       }
     }
     EXPECT_GT(nonzero, trials / 6) << "the receivers must actually see light, kind " << int(kind);
+  }
+}
+
+// Random parameters of every non-delta BSDF type that a cut shades (microfacet conductors
+// and plastics of both distributions, rough and smooth; the very glossy range included, which
+// the renderer passes through but which the bound must still cover).
+BsdfParams randomMaterial(Pcg32& rng) {
+  BsdfParams p;
+  float u = rng.next();
+  p.distribution = rng.next() < 0.5f ? Microfacet::GGX : Microfacet::Beckmann;
+  float alphas[] = {0.03f, 0.08f, 0.15f, 0.4f, 0.9f, 1.6f};
+  p.alpha = alphas[rng.nextBounded(6)];
+  p.ks = RGB{0.2f + 0.8f * rng.next(), 0.2f + 0.8f * rng.next(), 0.2f + 0.8f * rng.next()};
+  if (u < 0.5f) {
+    p.type = BsdfType::Conductor;
+    p.etaC = RGB{0.2f + 2 * rng.next(), 0.2f + 2 * rng.next(), 0.2f + 2 * rng.next()};
+    p.kC = RGB{4 * rng.next(), 4 * rng.next(), 4 * rng.next()};
+  } else {
+    p.type = BsdfType::Plastic;
+    p.kd = RGB{rng.next(), rng.next(), rng.next()};
+    p.eta = 1.1f + rng.next();
+    p.nonlinear = rng.next() < 0.5f;
+    if (rng.next() < 0.3f) p.alpha = 0.f;
+  }
+  p.finalize();
+  return p;
+}
+
+// Glossy VPLs of every lobe kind: Phong, plastic bases and microfacet lobes of `params`.
+std::vector<GlossyVpl> randomGeneralGlossyLights(int n, const std::vector<BsdfParams>& params, uint64_t seed) {
+  Pcg32 rng = makeRng(seed, 3);
+  std::vector<GlossyVpl> out;
+  while (int(out.size()) < n) {
+    GlossyVpl v;
+    v.p = Vec3f{rng.next() * 4 - 2, rng.next() * 4 - 2, rng.next() * 4 - 2};
+    v.n = sampleUniformSphere(rng.next(), rng.next());
+    Vec3f ns = v.n;
+    if (rng.next() < 0.3f) {
+      ns = normalize(v.n + sampleUniformSphere(rng.next(), rng.next()) * 0.3f);
+      v.shadingNormal = encodeOctahedral(ns);
+      ns = decodeOctahedral(v.shadingNormal);
+    }
+    Vec3f wIn = Frame::fromNormal(ns).toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
+    uint32_t m = rng.nextBounded(uint32_t(params.size()));
+    Bsdf b = Bsdf::make(ns, params[m], params[m].kd, true);
+    float s = rng.next() < 0.1f ? 20.f : 1.f;
+    RGB flux{rng.next() * s, rng.next() * s, rng.next() * s};
+    v.axis = wIn;
+    v.exponent = 0.f;
+    if (b.type == BsdfType::Plastic && rng.next() < 0.5f) {
+      v.power = flux * plasticBaseEmissionScale(b, wIn);
+      v.lobe = packLobe(EmissionLobe::PlasticBase, m);
+    } else if (!b.smooth()) {
+      v.power = flux * microfacetEmissionScale(b, wIn);
+      v.lobe = packLobe(EmissionLobe::Microfacet, m);
+    } else {
+      continue;
+    }
+    if (rng.next() < 0.2f) {  // a Phong lobe in the same tree
+      Bsdf ph = Bsdf::make(ns, RGB{}, rgb(1.f), 1.f + 200.f * rng.next());
+      GlossyEmission e = ph.glossyEmission(wIn);
+      v.axis = e.axis;
+      v.exponent = e.exponent;
+      v.power = flux;
+      v.lobe = 0;
+    }
+    if (isBlack(v.power)) continue;
+    out.push_back(v);
+  }
+  return out;
+}
+
+TEST(Bounds, NeverBelowTheTrueContributionForEveryBsdf) {
+  Pcg32 rng = makeRng(13, 13);
+  std::vector<BsdfParams> params;
+  for (int i = 0; i < 24; ++i) params.push_back(randomMaterial(rng));
+  for (LightKind kind : {LightKind::Oriented, LightKind::Directional, LightKind::Omni, LightKind::Glossy}) {
+    LightTree tree = kind == LightKind::Glossy ? LightTree::build(randomGeneralGlossyLights(3000, params, 4), 2)
+                                               : LightTree::build(randomLights(kind, 2000, 5), kind, 2);
+    LightTreeView v = tree.view();
+    v.params = params.data();
+    int nonzero = 0, trials = 0;
+    for (float clamp : {kInfinity, 5.f}) {
+      for (int trial = 0; trial < 1500; ++trial) {
+        ShadingPoint sp = randomReceiver(rng);
+        if (kind == LightKind::Glossy && trial % 2) {
+          // Near a light, facing it.
+          const GlossyVpl& l = v.glossy[rng.nextBounded(uint32_t(v.lightCount))];
+          Vec3f dir = normalize(l.n + sampleUniformSphere(rng.next(), rng.next()) * 0.5f);
+          sp.p = l.p + dir * (0.05f + 2.f * rng.next());
+          sp.ng = normalize(-dir + sampleUniformSphere(rng.next(), rng.next()) * 0.5f);
+        }
+        const BsdfParams& p = params[rng.nextBounded(uint32_t(params.size()))];
+        Vec3f ns = sp.ng;
+        if (rng.next() < 0.3f) ns = normalize(sp.ng + sampleUniformSphere(rng.next(), rng.next()) * 0.3f);
+        sp.bsdf = Bsdf::make(ns, p, p.kd, true);
+        sp.wo = sp.bsdf.frame.toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
+        if (dot(sp.wo, sp.ng) <= 0.f) continue;
+        bool leaf = trial % 5 == 0;
+        NodeRef r = leaf ? leafRef(int32_t(rng.nextBounded(uint32_t(v.lightCount))))
+                         : NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
+        Cluster c = clusterOf(v, r);
+        float bound = clusterErrorBound(c, kind, sp, clamp);
+        std::vector<int32_t> lights;
+        leavesUnder(v, r, lights);
+        RGB sum{};
+        for (int32_t j : lights) {
+          RGB cj = vplContribution(sp, v, j, clamp);
+          sum += cj;
+          float asRep = maxComponent(cj) * c.intensity / lightIntensity(v, j);
+          ASSERT_LE(asRep, bound * (1 + 1e-3f) + 1e-12f)
+              << "kind " << int(kind) << " trial " << trial << " receiver type " << int(p.type) << " alpha " << p.alpha
+              << " light lobe " << (kind == LightKind::Glossy ? int(lobeKind(v.glossy[j].lobe)) : -1);
+        }
+        ASSERT_LE(maxComponent(sum), bound * (1 + 1e-3f) + 1e-12f);
+        nonzero += maxComponent(sum) > 0.f;
+        ++trials;
+      }
+    }
+    EXPECT_GT(nonzero, trials / 8) << "the receivers must actually see light, kind " << int(kind);
   }
 }
 

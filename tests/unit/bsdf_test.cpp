@@ -1,0 +1,325 @@
+// The BSDF types of material/bsdf.h: Fresnel and microfacet identities, sampling against the
+// pdf (chi-square) for every non-delta lobe, and energy (white furnace) where an exact value
+// is known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "chi_square.h"
+#include "core/rng.h"
+#include "material/bsdf.h"
+#include "material/named.h"
+#include "vpl/emission.h"
+
+namespace plc {
+namespace {
+
+using test::chiSquareLimit;
+using test::chiSquareSphere;
+
+BsdfParams conductor(Microfacet d, float alpha, const char* metal = "Au") {
+  BsdfParams p;
+  p.type = BsdfType::Conductor;
+  p.distribution = d;
+  p.alpha = alpha;
+  p.ks = rgb(1.f);
+  ComplexIor c = *namedConductor(metal);
+  p.etaC = c.eta;
+  p.kC = c.k;
+  p.finalize();
+  return p;
+}
+
+BsdfParams plastic(Microfacet d, float alpha, RGB kd, bool nonlinear = false, float eta = 1.49f) {
+  BsdfParams p;
+  p.type = BsdfType::Plastic;
+  p.distribution = d;
+  p.alpha = alpha;
+  p.kd = kd;
+  p.ks = rgb(1.f);
+  p.eta = eta;
+  p.nonlinear = nonlinear;
+  p.finalize();
+  return p;
+}
+
+BsdfParams glass(BsdfType type, float eta) {
+  BsdfParams p;
+  p.type = type;
+  p.eta = eta;
+  p.ks = rgb(1.f);
+  p.kt = rgb(1.f);
+  return p;
+}
+
+Bsdf makeLocal(const BsdfParams& p, bool front = true) { return Bsdf::make(Vec3f{0, 0, 1}, p, p.kd, front); }
+
+// Directional albedo: integral of f cos over the hemisphere (non-delta lobes) plus the delta
+// lobes' expected weight, estimated by sampling: E[weight].
+double sampledAlbedo(const Bsdf& b, Vec3f wo, int n, Transport mode = Transport::Radiance) {
+  Pcg32 rng = makeRng(21, 4);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    BsdfSample s;
+    float a = rng.next(), u = rng.next(), v = rng.next();
+    if (b.sample(wo, a, u, v, s, mode)) sum += double(average(s.weight));
+  }
+  return sum / n;
+}
+
+// The same integral by uniform directions over the hemisphere, from eval alone.
+double evaluatedAlbedo(const Bsdf& b, Vec3f wo, int n) {
+  Pcg32 rng = makeRng(22, 5);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    Vec3f w = sampleUniformSphere(rng.next(), rng.next());
+    if (w.z <= 0.f) w.z = -w.z;
+    sum += double(average(b.eval(wo, w))) * w.z * (2.0 * M_PI);
+  }
+  return sum / n;
+}
+
+TEST(Fresnel, DielectricKnownValues) {
+  EXPECT_NEAR(fresnelDielectric(1.f, 1.5f), 0.04f, 1e-6f);  // ((eta-1)/(eta+1))^2
+  EXPECT_FLOAT_EQ(fresnelDielectric(0.f, 1.5f), 1.f);        // grazing
+  EXPECT_FLOAT_EQ(fresnelDielectric(0.3f, 1.f / 1.5f), 1.f); // total internal reflection (critical cos 0.745)
+  float cosT;
+  fresnelDielectric(0.6f, 1.33f, cosT);
+  // Snell: sin_t = sin_i / eta.
+  EXPECT_NEAR(std::sqrt(1 - cosT * cosT), 0.8f / 1.33f, 1e-6f);
+}
+
+TEST(Fresnel, ConductorWithoutAbsorptionIsTheDielectric) {
+  for (float c = 0.02f; c <= 1.f; c += 0.07f) EXPECT_NEAR(fresnelConductor(c, 1.5f, 0.f), fresnelDielectric(c, 1.5f), 2e-5f) << c;
+  // k = 1, eta = 0 (the "none" material): a perfect mirror.
+  for (float c = 0.05f; c <= 1.f; c += 0.1f) EXPECT_NEAR(fresnelConductor(c, 0.f, 1.f), 1.f, 1e-6f);
+  // Gold at normal incidence: ((eta-1)^2 + k^2) / ((eta+1)^2 + k^2), red above blue.
+  ComplexIor au = *namedConductor("Au");
+  RGB f = fresnelConductor(1.f, au.eta, au.k);
+  float er = au.eta.r, kr = au.k.r;
+  EXPECT_NEAR(f.r, ((er - 1) * (er - 1) + kr * kr) / ((er + 1) * (er + 1) + kr * kr), 1e-5f);
+  EXPECT_GT(f.r, f.b);
+}
+
+TEST(Fresnel, DiffuseReflectanceObeysTheReciprocityRelation) {
+  // 1 - Fdr(1/eta) = (1 - Fdr(eta)) / eta^2: the energy balance of a diffuse interface.
+  for (float eta : {1.2f, 1.33f, 1.5f, 2.4f})
+    EXPECT_NEAR(1 - diffuseFresnelReflectance(1 / eta), (1 - diffuseFresnelReflectance(eta)) / (eta * eta), 2e-4f)
+        << eta;
+  EXPECT_NEAR(diffuseFresnelReflectance(1.f), 0.f, 1e-6f);
+}
+
+TEST(Microfacet, DistributionsAreNormalizedAndVisibleNormalsToo) {
+  // integral D(h) cos dh = 1, and integral D_wo(h) dh = 1 for any wo (Heitz 2014).
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
+    for (float alpha : {0.05f, 0.2f, 0.6f, 1.f, 1.8f}) {
+      Vec3f wo = normalize(Vec3f{0.7f, 0.1f, 0.4f});
+      Pcg32 rng = makeRng(1, 2);
+      const int n = 400000;
+      double projected = 0, visible = 0;
+      for (int i = 0; i < n; ++i) {
+        // Cosine-distributed h (pdf cos/pi) keeps sharp lobes sampled near the normal.
+        Vec3f h = sampleCosineHemisphere(rng.next(), rng.next());
+        if (h.z <= 0.f) continue;
+        float dh = microfacetD(d, alpha, h);
+        projected += dh * h.z / (h.z / M_PI);
+        visible += microfacetG1(d, alpha, wo, h) * std::max(0.f, dot(wo, h)) * dh / wo.z / (h.z / M_PI);
+      }
+      EXPECT_NEAR(projected / n, 1.0, alpha < 0.1f ? 0.05 : 0.02) << int(d) << " alpha " << alpha;
+      EXPECT_NEAR(visible / n, 1.0, alpha < 0.1f ? 0.05 : 0.02) << int(d) << " alpha " << alpha;
+    }
+}
+
+TEST(Microfacet, BoundsHoldOverEveryDirection) {
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
+    for (float alpha : {0.02f, 0.1f, 0.4f, 0.7f, 1.f, 1.5f, 3.f}) {
+      float m = maskingOverCosineBound(d, alpha), dMax = microfacetDBound(d, alpha, 1.f);
+      for (float c = 1e-4f; c <= 1.f; c *= 1.05f) {
+        Vec3f w{std::sqrt(1 - c * c), 0.f, c};
+        EXPECT_LE(microfacetG1(d, alpha, w, Vec3f{0, 0, 1}) / c, m * (1 + 1e-5f)) << int(d) << " " << alpha << " " << c;
+        EXPECT_LE(microfacetD(d, alpha, w), dMax * (1 + 1e-5f)) << int(d) << " " << alpha << " " << c;
+        // Below a cosine bound, D is at most the bound's value.
+        for (float ub : {0.3f, 0.8f, 0.99f})
+          if (c <= ub) EXPECT_LE(microfacetD(d, alpha, w), microfacetDBound(d, alpha, ub) * (1 + 1e-5f));
+      }
+    }
+}
+
+// Chi-square of every non-delta lobe's sampling against its pdf (delta samples are not
+// counted: the pdf leaves them out too, so it integrates to the non-delta probability).
+void expectSamplingMatchesPdf(const BsdfParams& p, Vec3f wo, const char* what) {
+  Bsdf b = makeLocal(p);
+  int dof;
+  double chi2 = chiSquareSphere(
+      [&](Pcg32& r, Vec3f& w) {
+        float a = r.next(), u = r.next(), v = r.next();
+        BsdfSample s;
+        if (!b.sample(wo, a, u, v, s) || s.delta) return false;
+        // The weight is f cos / pdf, with the same pdf.
+        RGB expect = b.eval(wo, s.wi) * (s.wi.z / b.pdf(wo, s.wi));
+        EXPECT_NEAR(s.weight.g, expect.g, 1e-4f * std::max(1.f, expect.g)) << what;
+        w = s.wi;
+        return true;
+      },
+      [&](Vec3f w) { return double(b.pdf(wo, w)); }, 500000, 40, 24, &dof);
+  EXPECT_LT(chi2, chiSquareLimit(dof)) << what << " dof " << dof;
+}
+
+TEST(BsdfSampling, RoughConductorMatchesPdfChiSquare) {
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
+    for (float alpha : {0.12f, 0.35f, 0.9f})
+      for (Vec3f wo : {normalize(Vec3f{0.f, 0.f, 1.f}), normalize(Vec3f{0.6f, 0.2f, 0.5f}), normalize(Vec3f{0.9f, 0.f, 0.15f})})
+        expectSamplingMatchesPdf(conductor(d, alpha), wo,
+                                 (std::string(d == Microfacet::GGX ? "ggx" : "beckmann") + " alpha " + std::to_string(alpha) +
+                                  " wo.z " + std::to_string(wo.z)).c_str());
+}
+
+TEST(BsdfSampling, PlasticMatchesPdfChiSquare) {
+  for (float alpha : {0.f, 0.2f, 0.6f})
+    for (Vec3f wo : {normalize(Vec3f{0.1f, 0.f, 1.f}), normalize(Vec3f{0.8f, 0.3f, 0.3f})})
+      expectSamplingMatchesPdf(plastic(Microfacet::GGX, alpha, RGB{0.6f, 0.3f, 0.2f}), wo,
+                               ("plastic alpha " + std::to_string(alpha)).c_str());
+  expectSamplingMatchesPdf(plastic(Microfacet::Beckmann, 0.3f, rgb(0.5f), true), normalize(Vec3f{0.3f, 0.3f, 0.7f}),
+                           "beckmann nonlinear plastic");
+}
+
+TEST(BsdfFurnace, SmoothPlasticOfWhiteBaseReflectsEverything) {
+  // Linear or not, a white base under a clear coat loses nothing: F + (1 - F) * 1 = 1, the
+  // internal bounces summed by the 1 / (1 - Fdr) factor.
+  for (bool nonlinear : {false, true})
+    for (float eta : {1.33f, 1.49f, 1.8f})
+      for (float cz : {1.f, 0.5f, 0.15f}) {
+        Vec3f wo{std::sqrt(1 - cz * cz), 0.f, cz};
+        Bsdf b = makeLocal(plastic(Microfacet::GGX, 0.f, rgb(1.f), nonlinear, eta));
+        double a = sampledAlbedo(b, wo, 400000);
+        EXPECT_NEAR(a, 1.0, 0.01) << "nonlinear " << nonlinear << " eta " << eta << " cos " << cz;
+      }
+  // A grey base: F + (1 - F) kd for the linear model.
+  Vec3f wo = normalize(Vec3f{0.3f, 0.f, 1.f});
+  Bsdf b = makeLocal(plastic(Microfacet::GGX, 0.f, rgb(0.4f), false, 1.5f));
+  float f = fresnelDielectric(wo.z, 1.5f);
+  EXPECT_NEAR(sampledAlbedo(b, wo, 400000), f + (1 - f) * 0.4, 0.01);
+}
+
+TEST(BsdfFurnace, RoughLobesConserveEnergyAndSamplingAgreesWithEval) {
+  // A perfect-mirror rough metal (F = 1): the separable Smith model loses some energy at
+  // grazing angles and high roughness, never gains. Sampled and evaluated albedos agree.
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
+    for (float alpha : {0.1f, 0.3f, 0.7f})
+      for (float cz : {1.f, 0.6f, 0.2f}) {
+        Vec3f wo{std::sqrt(1 - cz * cz), 0.f, cz};
+        Bsdf b = makeLocal(conductor(d, alpha, "none"));
+        double s = sampledAlbedo(b, wo, 300000), e = evaluatedAlbedo(b, wo, 2000000);
+        EXPECT_LE(s, 1.0 + 0.005) << int(d) << " " << alpha << " " << cz;
+        EXPECT_GT(s, 0.4) << int(d) << " " << alpha << " " << cz;
+        if (alpha >= 0.3f) EXPECT_NEAR(s, e, 0.03) << int(d) << " " << alpha << " " << cz;
+        if (cz == 1.f) {
+          // At normal incidence the albedo is a 1D integral over the microfacet angle:
+          // integral of D(h) cos(h) G1(wi) dh with wi at twice h's angle, up to 45 degrees.
+          double ref = 0;
+          const int steps = 20000;
+          for (int k = 0; k < steps; ++k) {
+            double th = (k + 0.5) / steps * (M_PI / 4), dth = (M_PI / 4) / steps;
+            Vec3f h{float(std::sin(th)), 0.f, float(std::cos(th))};
+            Vec3f wi{float(std::sin(2 * th)), 0.f, float(std::cos(2 * th))};
+            ref += microfacetD(d, alpha, h) * h.z * microfacetG1(d, alpha, wi, h) * 2 * M_PI * std::sin(th) * dth;
+          }
+          EXPECT_NEAR(s, ref, 0.005) << int(d) << " " << alpha;
+        }
+      }
+  // Rough plastic with a white base stays at or below 1.
+  for (float alpha : {0.1f, 0.5f}) {
+    Bsdf b = makeLocal(plastic(Microfacet::GGX, alpha, rgb(1.f)));
+    double a = sampledAlbedo(b, normalize(Vec3f{0.5f, 0.f, 0.8f}), 300000);
+    EXPECT_LE(a, 1.01) << alpha;
+    EXPECT_GT(a, 0.9) << alpha;
+  }
+}
+
+TEST(BsdfFurnace, GlassConservesImportanceAndScalesRadiance) {
+  for (BsdfType t : {BsdfType::Dielectric, BsdfType::ThinDielectric})
+    for (bool front : {true, false})
+      for (float cz : {1.f, 0.5f, 0.1f}) {
+        Vec3f wo{std::sqrt(1 - cz * cz), 0.f, cz};
+        Bsdf b = makeLocal(glass(t, 1.5f), front);
+        // Importance: reflection plus transmission is all of it.
+        EXPECT_NEAR(sampledAlbedo(b, wo, 200000, Transport::Importance), 1.0, 1e-6);
+        // Radiance entering a denser medium is compressed into a smaller solid angle.
+        double rad = sampledAlbedo(b, wo, 200000, Transport::Radiance);
+        if (t == BsdfType::ThinDielectric)
+          EXPECT_NEAR(rad, 1.0, 1e-6);
+        else if (front)
+          EXPECT_LT(rad, 1.0);
+      }
+  // Refraction obeys Snell's law, and the sheet passes light straight through.
+  Bsdf g = makeLocal(glass(BsdfType::Dielectric, 1.5f));
+  Vec3f wo = normalize(Vec3f{0.6f, 0.f, 0.8f});
+  for (float u = 0.f; u < 1.f; u += 0.01f) {
+    BsdfSample s;
+    ASSERT_TRUE(g.sample(wo, u, 0.5f, 0.5f, s));
+    EXPECT_TRUE(s.delta);
+    if (s.wi.z < 0.f) {
+      EXPECT_NEAR(std::sqrt(1 - s.wi.z * s.wi.z) * 1.5f, 0.6f, 1e-5f);
+      EXPECT_LT(s.wi.x, 0.f);  // to the other side of the normal
+    }
+  }
+  Bsdf thin = makeLocal(glass(BsdfType::ThinDielectric, 1.5f));
+  BsdfSample s;
+  ASSERT_TRUE(thin.sample(wo, 0.999f, 0.f, 0.f, s));
+  EXPECT_NEAR(dot(s.wi, -wo), 1.f, 1e-6f);
+  // The delta types are invisible to eval and pdf.
+  EXPECT_TRUE(isBlack(g.eval(wo, Vec3f{0, 0, 1})));
+  EXPECT_EQ(g.pdf(wo, Vec3f{0, 0, 1}), 0.f);
+}
+
+TEST(BsdfFurnace, SmoothConductorIsAMirrorOfFresnelReflectance) {
+  Bsdf b = makeLocal(conductor(Microfacet::GGX, 0.f, "Cu"));
+  Vec3f wo = normalize(Vec3f{0.4f, 0.3f, 0.6f});
+  BsdfSample s;
+  ASSERT_TRUE(b.sample(wo, 0.3f, 0.2f, 0.9f, s));
+  EXPECT_TRUE(s.delta);
+  EXPECT_NEAR(length(s.wi - reflect(wo, Vec3f{0, 0, 1})), 0.f, 1e-6f);
+  ComplexIor cu = *namedConductor("Cu");
+  EXPECT_NEAR(s.weight.r, fresnelConductor(wo.z, cu.eta.r, cu.k.r), 1e-6f);
+  EXPECT_TRUE(isBlack(b.eval(wo, s.wi)));
+}
+
+// A glossy VPL's lobe reproduces the BSDF exactly: power * lobe(w) = f(wIn, w) (times the
+// flux and adjoint the generator multiplies in), and the lobe stays at or below 1.
+TEST(BsdfEmission, NonPhongVplLobesAreTheBsdfAndAtMostOne) {
+  Pcg32 rng = makeRng(9, 9);
+  std::vector<BsdfParams> params = {conductor(Microfacet::GGX, 0.2f), conductor(Microfacet::Beckmann, 0.5f, "Al"),
+                                    plastic(Microfacet::GGX, 0.15f, RGB{0.5f, 0.2f, 0.1f}),
+                                    plastic(Microfacet::Beckmann, 0.f, rgb(0.7f), true), conductor(Microfacet::GGX, 1.4f)};
+  for (uint32_t m = 0; m < params.size(); ++m) {
+    Bsdf b = makeLocal(params[m]);
+    for (int i = 0; i < 2000; ++i) {
+      Vec3f wIn = sampleCosineHemisphere(rng.next(), rng.next()), w = sampleCosineHemisphere(rng.next(), rng.next());
+      RGB sum{};
+      GlossyVpl v{};
+      v.n = Vec3f{0, 0, 1};
+      v.axis = wIn;
+      if (params[m].type == BsdfType::Plastic) {
+        v.power = plasticBaseEmissionScale(b, wIn);
+        v.lobe = packLobe(EmissionLobe::PlasticBase, m);
+        RGB l = glossyVplLobe(v, params.data(), w);
+        EXPECT_LE(maxComponent(l), 1.f + 1e-5f);
+        sum += v.power * l;
+      }
+      if (!b.smooth()) {
+        v.power = microfacetEmissionScale(b, wIn);
+        v.lobe = packLobe(EmissionLobe::Microfacet, m);
+        RGB l = glossyVplLobe(v, params.data(), w);
+        EXPECT_LE(maxComponent(l), 1.f + 1e-5f) << m;
+        sum += v.power * l;
+      }
+      RGB f = b.eval(wIn, w);
+      EXPECT_NEAR(sum.r, f.r, 2e-4f * std::max(1.f, f.r)) << "material " << m;
+      EXPECT_NEAR(sum.b, f.b, 2e-4f * std::max(1.f, f.b)) << "material " << m;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace plc
