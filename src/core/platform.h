@@ -3,9 +3,24 @@
 #if defined(__CUDACC__)
 #define PLC_HOST_DEVICE __host__ __device__
 #define PLC_INLINE __forceinline__
+#elif defined(__GNUC__) || defined(__clang__)
+#define PLC_HOST_DEVICE
+// Kernel helpers are small and called from the cut's inner loop: inlined always, so that
+// the compiler's size budget for the large cut function does not decide it.
+#define PLC_INLINE inline __attribute__((always_inline))
 #else
 #define PLC_HOST_DEVICE
 #define PLC_INLINE inline
+#endif
+
+// Keeps a rarely taken branch's body out of a hot loop (the BSDF types other than Phong in
+// the cut's inner loop, say).
+#if defined(__CUDACC__)
+#define PLC_NOINLINE __noinline__
+#elif defined(__GNUC__) || defined(__clang__)
+#define PLC_NOINLINE __attribute__((noinline))
+#else
+#define PLC_NOINLINE
 #endif
 
 // A hint to fetch memory the kernel will read soon (no effect where unsupported).

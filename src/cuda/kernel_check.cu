@@ -54,7 +54,7 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   plc::Vec3f d = plc::sampleUniformSphere(rng.next(), rng.next());
   plc::Vec2f b = plc::sampleTriangleBarycentrics(rng.next(), rng.next());
   // Sampled direct light through a rectangular portal: the spherical rectangle.
-  plc::SphericalRect sr;
+  plc::SphericalRect sr{};
   plc::Vec3f q{};
   if (plc::makeSphericalRect(plc::Vec3f{-1, -1, 2}, plc::Vec3f{2, 0, 0}, plc::Vec3f{0, 2, 0}, points[i].p, sr))
     q = plc::sampleSphericalRect(sr, rng.next(), rng.next());

@@ -70,7 +70,14 @@ struct Receiver {
     if (r.glossy) r.mirror = Frame::fromNormal(reflect(sp.wo, b.frame.n));
     r.phong = b.isPhong();
     r.microfacet = false;
-    if (!r.phong) {
+    if (!r.phong) r.setupOther(sp);
+    return r;
+  }
+
+  PLC_HOST_DEVICE PLC_NOINLINE void setupOther(const ShadingPoint& sp) {
+    Receiver& r = *this;
+    const Bsdf& b = sp.bsdf;
+    {
       r.cosO = dot(sp.wo, b.frame.n);
       if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1
         r.constant = maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(r.cosO, b.eta));
@@ -83,7 +90,6 @@ struct Receiver {
         r.microfacetScale = maxComponent(b.ks) * g1 * maskingOverCosineBound(b.dist, b.alpha) / (4.f * r.cosO);
       }
     }
-    return r;
   }
 };
 
@@ -98,6 +104,22 @@ PLC_HOST_DEVICE PLC_INLINE float incidentCosineBound(const Cluster& c, LightKind
   }
   Bounds3f toLights{c.box.lo - x, c.box.hi - x};
   return boxCosineBound(toLights, f);
+}
+
+// The material term's bound for the BSDF types other than Phong (Receiver::setupOther).
+// cos_h = (cos_o + cos_i) / |wo + wi| is at most (cos_o + cosX) / sqrt(2 + 2 min(wo.wi)), and D
+// grows with cos_h up to the distribution's peak (microfacetDBound).
+PLC_HOST_DEVICE PLC_NOINLINE inline float otherMaterialBound(const Cluster& c, LightKind kind, const Receiver& rc,
+                                                            float cosX) {
+  const Bsdf& b = rc.sp->bsdf;
+  float m = rc.constant;
+  if (rc.microfacet) {
+    float woDotWiMin = -incidentCosineBound(c, kind, rc.sp->p, rc.away);
+    float den = 2.f + 2.f * woDotWiMin;
+    float cosH = den > 1e-12f ? minf(1.f, (rc.cosO + cosX) / sqrtf(den) + 1e-6f) : 1.f;
+    m += rc.microfacetScale * microfacetDBound(b.dist, b.alpha, cosH);
+  }
+  return m;
 }
 
 // Upper bound on max over channels of sum_{j in C} f_j G_j power_j (unoccluded), given that
@@ -126,18 +148,7 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
     else
       g = d2 > 0.f ? minf(cosX * cosY / d2, clamp) : clamp;
   }
-  if (!rc.phong) {
-    // cos_h = (cos_o + cos_i) / |wo + wi| is at most (cos_o + cosX) / sqrt(2 + 2 min(wo.wi)),
-    // and D grows with cos_h up to the distribution's peak (microfacetDBound).
-    float m = rc.constant;
-    if (rc.microfacet) {
-      float woDotWiMin = -incidentCosineBound(c, kind, sp.p, rc.away);
-      float den = 2.f + 2.f * woDotWiMin;
-      float cosH = den > 1e-12f ? minf(1.f, (rc.cosO + cosX) / sqrtf(den) + 1e-6f) : 1.f;
-      m += rc.microfacetScale * microfacetDBound(b.dist, b.alpha, cosH);
-    }
-    return c.intensity * m * g;
-  }
+  if (!rc.phong) return c.intensity * otherMaterialBound(c, kind, rc, cosX) * g;
   // Material bound: Kd/pi plus the Phong lobe at the best cosine to the mirror direction.
   RGB m = b.kd * kInvPi;
   if (rc.glossy) {

@@ -219,16 +219,21 @@ struct Bsdf {
     return a + b > 0.f ? a / (a + b) : 0.f;
   }
 
-  // f(wo, wi) for world directions pointing away from the surface (non-delta lobes).
+  // f(wo, wi) for world directions pointing away from the surface (non-delta lobes). The
+  // Phong type inline (the cut's inner loop), the others out of line.
   PLC_HOST_DEVICE RGB eval(Vec3f wo, Vec3f wi) const {
     float cosO = dot(wo, frame.n), cosI = dot(wi, frame.n);
     if (cosO <= 0.f || cosI <= 0.f) return RGB{};
+    if (type == BsdfType::Phong) {
+      RGB f = diffuseValue();
+      if (!plc::isBlack(ks)) f += ks * glossyLobe(reflect(wo, frame.n), ns, wi);
+      return f;
+    }
+    return evalOther(wo, wi, cosO, cosI);
+  }
+
+  PLC_HOST_DEVICE PLC_NOINLINE RGB evalOther(Vec3f wo, Vec3f wi, float cosO, float cosI) const {
     switch (type) {
-      case BsdfType::Phong: {
-        RGB f = diffuseValue();
-        if (hasGlossy()) f += ks * glossyLobe(reflect(wo, frame.n), ns, wi);
-        return f;
-      }
       case BsdfType::Conductor: {
         if (smooth()) return RGB{};
         float cosOH;
@@ -252,12 +257,16 @@ struct Bsdf {
   PLC_HOST_DEVICE float pdf(Vec3f wo, Vec3f wi) const {
     float cosO = dot(wo, frame.n), cosI = dot(wi, frame.n);
     if (cosO <= 0.f || cosI <= 0.f) return 0.f;
+    if (type == BsdfType::Phong) {
+      float p = diffuseProb * cosI * kInvPi;
+      if (diffuseProb < 1.f) p += (1.f - diffuseProb) * phongLobePdf(dot(reflect(wo, frame.n), wi), ns);
+      return p;
+    }
+    return pdfOther(wo, wi, cosO, cosI);
+  }
+
+  PLC_HOST_DEVICE PLC_NOINLINE float pdfOther(Vec3f wo, Vec3f wi, float cosO, float cosI) const {
     switch (type) {
-      case BsdfType::Phong: {
-        float p = diffuseProb * cosI * kInvPi;
-        if (diffuseProb < 1.f) p += (1.f - diffuseProb) * phongLobePdf(dot(reflect(wo, frame.n), wi), ns);
-        return p;
-      }
       case BsdfType::Conductor: {
         if (smooth()) return 0.f;
         Vec3f lo = frame.toLocal(wo), h = normalize(lo + frame.toLocal(wi));

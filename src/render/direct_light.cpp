@@ -16,7 +16,7 @@ bool isRectangle(const Portal& q) { return fabsf(dot(q.e1, q.e2)) <= 1e-4f * len
 struct PortalView {  // trivial: arrays of it are not zeroed (viewPortal sets every field it reads)
   float weight;
   bool rect;
-  SphericalRect sr;
+  SphericalRect sr{};
 };
 
 PortalView viewPortal(const Portal& q, Vec3f p) {

@@ -140,8 +140,11 @@ TEST(Microfacet, BoundsHoldOverEveryDirection) {
         EXPECT_LE(microfacetG1(d, alpha, w, Vec3f{0, 0, 1}) / c, m * (1 + 1e-5f)) << int(d) << " " << alpha << " " << c;
         EXPECT_LE(microfacetD(d, alpha, w), dMax * (1 + 1e-5f)) << int(d) << " " << alpha << " " << c;
         // Below a cosine bound, D is at most the bound's value.
-        for (float ub : {0.3f, 0.8f, 0.99f})
-          if (c <= ub) EXPECT_LE(microfacetD(d, alpha, w), microfacetDBound(d, alpha, ub) * (1 + 1e-5f));
+        for (float ub : {0.3f, 0.8f, 0.99f}) {
+          if (c <= ub) {
+            EXPECT_LE(microfacetD(d, alpha, w), microfacetDBound(d, alpha, ub) * (1 + 1e-5f));
+          }
+        }
       }
     }
 }
@@ -213,7 +216,9 @@ TEST(BsdfFurnace, RoughLobesConserveEnergyAndSamplingAgreesWithEval) {
         double s = sampledAlbedo(b, wo, 300000), e = evaluatedAlbedo(b, wo, 2000000);
         EXPECT_LE(s, 1.0 + 0.005) << int(d) << " " << alpha << " " << cz;
         EXPECT_GT(s, 0.4) << int(d) << " " << alpha << " " << cz;
-        if (alpha >= 0.3f) EXPECT_NEAR(s, e, 0.03) << int(d) << " " << alpha << " " << cz;
+        if (alpha >= 0.3f) {
+          EXPECT_NEAR(s, e, 0.03) << int(d) << " " << alpha << " " << cz;
+        }
         if (cz == 1.f) {
           // At normal incidence the albedo is a 1D integral over the microfacet angle:
           // integral of D(h) cos(h) G1(wi) dh with wi at twice h's angle, up to 45 degrees.
@@ -247,10 +252,11 @@ TEST(BsdfFurnace, GlassConservesImportanceAndScalesRadiance) {
         EXPECT_NEAR(sampledAlbedo(b, wo, 200000, Transport::Importance), 1.0, 1e-6);
         // Radiance entering a denser medium is compressed into a smaller solid angle.
         double rad = sampledAlbedo(b, wo, 200000, Transport::Radiance);
-        if (t == BsdfType::ThinDielectric)
+        if (t == BsdfType::ThinDielectric) {
           EXPECT_NEAR(rad, 1.0, 1e-6);
-        else if (front)
+        } else if (front) {
           EXPECT_LT(rad, 1.0);
+        }
       }
   // Refraction obeys Snell's law, and the sheet passes light straight through.
   Bsdf g = makeLocal(glass(BsdfType::Dielectric, 1.5f));
