@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fmt/core.h>
 #include <vector>
 
 #include "chi_square.h"
@@ -167,6 +168,7 @@ void expectSamplingMatchesPdf(const BsdfParams& p, Vec3f wo, const char* what) {
       },
       [&](Vec3f w) { return double(b.pdf(wo, w)); }, 500000, 40, 24, &dof);
   EXPECT_LT(chi2, chiSquareLimit(dof)) << what << " dof " << dof;
+  ::testing::Test::RecordProperty(what, fmt::format("chi2 {:.1f}, dof {}, limit {:.1f}", chi2, dof, chiSquareLimit(dof)));
 }
 
 TEST(BsdfSampling, RoughConductorMatchesPdfChiSquare) {
@@ -197,6 +199,8 @@ TEST(BsdfFurnace, SmoothPlasticOfWhiteBaseReflectsEverything) {
         Bsdf b = makeLocal(plastic(Microfacet::GGX, 0.f, rgb(1.f), nonlinear, eta));
         double a = sampledAlbedo(b, wo, 400000);
         EXPECT_NEAR(a, 1.0, 0.01) << "nonlinear " << nonlinear << " eta " << eta << " cos " << cz;
+        ::testing::Test::RecordProperty(fmt::format("white plastic nonlinear={} eta={} cos={}", nonlinear, eta, cz),
+                                        fmt::format("{:.4f}", a));
       }
   // A grey base: F + (1 - F) kd for the linear model.
   Vec3f wo = normalize(Vec3f{0.3f, 0.f, 1.f});
@@ -214,6 +218,9 @@ TEST(BsdfFurnace, RoughLobesConserveEnergyAndSamplingAgreesWithEval) {
         Vec3f wo{std::sqrt(1 - cz * cz), 0.f, cz};
         Bsdf b = makeLocal(conductor(d, alpha, "none"));
         double s = sampledAlbedo(b, wo, 300000), e = evaluatedAlbedo(b, wo, 2000000);
+        ::testing::Test::RecordProperty(
+            fmt::format("mirror metal {} alpha={} cos={}", d == Microfacet::GGX ? "ggx" : "beckmann", alpha, cz),
+            fmt::format("sampled {:.4f}, evaluated {:.4f}", s, e));
         EXPECT_LE(s, 1.0 + 0.005) << int(d) << " " << alpha << " " << cz;
         EXPECT_GT(s, 0.4) << int(d) << " " << alpha << " " << cz;
         if (alpha >= 0.3f) {
