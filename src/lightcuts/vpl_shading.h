@@ -44,7 +44,7 @@ PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const Vpl
       if (cosY <= 0.f || !aboveShadingNormal(v.shadingNormal, -wi)) return RGB{};
       g = minf(cosX * cosY / d2, clamp);
     } else {
-      g = cosX / d2;
+      g = cosX / d2 * omniFalloff(v, -wi);  // point lights 1, spots their falloff
     }
   }
   if (g <= 0.f || dot(wi, sp.ng) <= 0.f) return RGB{};

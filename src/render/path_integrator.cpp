@@ -42,7 +42,8 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
       float dist2 = lengthSquared(d);
       if (!(dist2 > 0.f)) return RGB{};
       wi = d * (1.f / sqrtf(dist2));
-      radiance = pl.intensity / dist2;
+      radiance = pl.intensity * (pl.falloff(-wi) / dist2);
+      if (isBlack(radiance)) return RGB{};
       shadow = spawnShadowRay(sp.p, ng, pl.position, Vec3f{});
       break;
     }

@@ -77,7 +77,11 @@ void Scene::finalize() {
   }
   for (size_t i = 0; i < pointLights.size(); ++i) {
     lights.push_back({LightRef::Point, int(i)});
-    power.push_back(4.0 * kPi * luminance(pointLights[i].intensity));
+    // A spot's power: I times the solid angle of its falloff (full to the beam, then about
+    // half of the transition ring).
+    const PointLight& pl = pointLights[i];
+    double solid = pl.isSpot() ? 2.0 * kPi * (1.0 - std::cos(0.5 * (double(pl.cutoff) + double(pl.beam)))) : 4.0 * kPi;
+    power.push_back(solid * luminance(pl.intensity));
   }
   float r = std::max(sceneRadius(), 1e-3f);
   // With portals, what enters through them: E times the portals' cross-section for a

@@ -10,12 +10,19 @@
 #include "core/sampling.h"
 #include "scene/camera.h"
 #include "scene/material.h"
+#include "vpl/vpl.h"
 
 namespace plc {
 
 struct PointLight {
   Vec3f position;
-  RGB intensity;  // W/sr
+  RGB intensity;  // W/sr (a spot's, on its axis)
+  // A spot light: the unit axis (zero for a point light), the cutoff angle and the beam
+  // width in radians (on packSpot's grid, vpl/vpl.h); the falloff is spotFalloff.
+  Vec3f spotAxis{};
+  float cutoff = 0.f, beam = 0.f;
+  bool isSpot() const { return spotAxis.x != 0.f || spotAxis.y != 0.f || spotAxis.z != 0.f; }
+  float falloff(Vec3f w) const { return isSpot() ? spotFalloff(spotAxis, cutoff, beam, w) : 1.f; }
 };
 
 struct DirectionalLight {

@@ -85,6 +85,24 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) 
     r.onlyKeys(j, where, {"type", "position", "intensity"});
     scene.pointLights.push_back({r.vec3(r.need(j, where, "position"), where + ".position"),
                                  r.color(r.need(j, where, "intensity"), where + ".intensity")});
+  } else if (t == "spot") {
+    // Mitsuba's spot: full intensity within beam_width of the axis, linear in angle to 0 at
+    // cutoff_angle (degrees; defaults 20 and 3/4 of the cutoff).
+    r.onlyKeys(j, where, {"type", "position", "direction", "target", "intensity", "cutoff_angle", "beam_width"});
+    PointLight pl{r.vec3(r.need(j, where, "position"), where + ".position"),
+                  r.color(r.need(j, where, "intensity"), where + ".intensity")};
+    if (j.contains("direction") == j.contains("target")) throw r.err(where, "give a direction or a target (one of them)");
+    Vec3f axis = j.contains("direction") ? r.vec3(j["direction"], where + ".direction")
+                                         : r.vec3(j["target"], where + ".target") - pl.position;
+    if (!(length(axis) > 0.f)) throw r.err(where, "the spot's direction is zero (or its target is its position)");
+    float cutoff = j.contains("cutoff_angle") ? r.number(j["cutoff_angle"], where + ".cutoff_angle") : 20.f;
+    if (!(cutoff > 0.f && cutoff <= 180.f)) throw r.err(where + ".cutoff_angle", "must be in (0, 180] degrees");
+    float beam = j.contains("beam_width") ? r.number(j["beam_width"], where + ".beam_width") : 0.75f * cutoff;
+    if (!(beam >= 0.f && beam <= cutoff)) throw r.err(where + ".beam_width", "must be between 0 and the cutoff angle");
+    pl.spotAxis = normalize(axis);
+    pl.cutoff = quantizeSpotAngle(cutoff * kPi / 180.f);
+    pl.beam = quantizeSpotAngle(beam * kPi / 180.f);
+    scene.pointLights.push_back(pl);
   } else if (t == "directional") {
     r.onlyKeys(j, where, {"type", "direction", "irradiance"});
     Vec3f d = r.vec3(r.need(j, where, "direction"), where + ".direction");
@@ -96,7 +114,7 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) 
     scene.hasEnvironment = true;
     scene.environment.radiance = r.color(r.need(j, where, "radiance"), where + ".radiance");
   } else {
-    throw r.err(where + ".type", "unknown light type '" + t + "' (use point, directional or environment)");
+    throw r.err(where + ".type", "unknown light type '" + t + "' (use point, spot, directional or environment)");
   }
 }
 

@@ -43,6 +43,35 @@ PLC_HOST_DEVICE PLC_INLINE uint32_t packLobe(EmissionLobe kind, uint32_t materia
 PLC_HOST_DEVICE PLC_INLINE EmissionLobe lobeKind(uint32_t lobe) { return EmissionLobe(lobe & 3u); }
 PLC_HOST_DEVICE PLC_INLINE uint32_t lobeMaterial(uint32_t lobe) { return lobe >> 2; }
 
+// Spot lights (Mitsuba's `spot`): full intensity within the beam width, falling linearly in
+// angle to 0 at the cutoff angle. Their omni VPL keeps the axis in n (zero: a point light)
+// and both angles in shadingNormal, 16 bits each (packSpot; the scene stores the angles
+// already rounded to that grid, so every integrator sees the same light).
+constexpr float kSpotAngleScale = 65535.f / 3.14159265358979323846f;
+PLC_HOST_DEVICE PLC_INLINE float quantizeSpotAngle(float radians) {
+  return float(uint32_t(clampf(radians, 0.f, 3.14159265f) * kSpotAngleScale + 0.5f)) / kSpotAngleScale;
+}
+PLC_HOST_DEVICE PLC_INLINE uint32_t packSpot(float cutoff, float beam) {
+  return uint32_t(cutoff * kSpotAngleScale + 0.5f) | (uint32_t(beam * kSpotAngleScale + 0.5f) << 16);
+}
+PLC_HOST_DEVICE PLC_INLINE float spotCutoff(uint32_t packed) { return float(packed & 0xffffu) / kSpotAngleScale; }
+PLC_HOST_DEVICE PLC_INLINE float spotBeam(uint32_t packed) { return float(packed >> 16) / kSpotAngleScale; }
+
+// The spot's falloff toward w (unit, pointing away from the light) about its unit axis.
+PLC_HOST_DEVICE PLC_INLINE float spotFalloff(Vec3f axis, float cutoff, float beam, Vec3f w) {
+  float c = dot(axis, w);
+  if (c <= cosf(cutoff)) return 0.f;
+  if (c >= cosf(beam) || !(cutoff > beam)) return 1.f;
+  float angle = acosf(minf(c, 1.f));
+  return clampf((cutoff - angle) / (cutoff - beam), 0.f, 1.f);
+}
+
+// An omni VPL's factor toward w: 1 for a point light, the falloff for a spot.
+PLC_HOST_DEVICE PLC_INLINE float omniFalloff(const Vpl& v, Vec3f w) {
+  if (v.n.x == 0.f && v.n.y == 0.f && v.n.z == 0.f) return 1.f;
+  return spotFalloff(v.n, spotCutoff(v.shadingNormal), spotBeam(v.shadingNormal), w);
+}
+
 // The glossy part of a VPL (60 bytes): p, n, shadingNormal as for oriented VPLs; power
 // includes the lobe's weight (flux times Ks, or the lobe's peak) and the adjoint factor for
 // shading normals.

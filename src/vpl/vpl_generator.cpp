@@ -77,6 +77,16 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     }
     case LightRef::Point: {
       const PointLight& pl = scene.pointLights[light.index];
+      if (pl.isSpot()) {
+        // Uniform in the cutoff cone: pdf 1 / (2 pi (1 - cos cutoff)).
+        float cosMax = cosf(pl.cutoff);
+        float z = 1.f - u3 * (1.f - cosMax), r = safeSqrt(1.f - z * z), phi = 2.f * kPi * u4;
+        Vec3f d = Frame::fromNormal(pl.spotAxis).toWorld(Vec3f{r * cosf(phi), r * sinf(phi), z});
+        ray = Ray{pl.position, d, kInfinity};
+        flux = pl.intensity * (pl.falloff(d) * 2.f * kPi * (1.f - cosMax) * w);
+        if (isBlack(flux)) return;
+        break;
+      }
       ray = Ray{pl.position, sampleUniformSphere(u3, u4), kInfinity};
       flux = pl.intensity * (4.f * kPi * w);
       break;
@@ -196,7 +206,9 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   VplSet set;
   set.params = scene.bsdfParams.data();
   // Point and directional lights are exact as single VPLs.
-  for (const PointLight& pl : scene.pointLights) set.of(LightKind::Omni).push_back(Vpl{pl.position, Vec3f{}, pl.intensity});
+  for (const PointLight& pl : scene.pointLights)
+    set.of(LightKind::Omni)
+        .push_back(Vpl{pl.position, pl.spotAxis, pl.intensity, pl.isSpot() ? packSpot(pl.cutoff, pl.beam) : kFlatShadingNormal});
   for (const DirectionalLight& dl : scene.directionalLights)
     if (s.directVpls) set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, dl.direction, dl.irradiance});
   // The environment's direct light, a fixed count of stratified VPLs as Walter 2005 converts

@@ -100,8 +100,8 @@ TEST(SceneLoader, BadInputsGiveOneLineNamingFileAndProblem) {
        kTriangleObj, kMtl, "t.json", "fov_y"},
       {"negative light", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}], "lights": [{"type": "point", "position": [0, 0, 1], "intensity": [1, -1, 1]}]})",
        kTriangleObj, kMtl, "t.json", "negative"},
-      {"unknown light type", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}], "lights": [{"type": "spot"}]})",
-       kTriangleObj, kMtl, "t.json", "unknown light type 'spot'"},
+      {"unknown light type", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}], "lights": [{"type": "area"}]})",
+       kTriangleObj, kMtl, "t.json", "unknown light type 'area'"},
       {"missing obj", R"({)" + std::string(kCamera) + R"(, "meshes": [{"obj": "nope.obj"}]})", kTriangleObj, kMtl, "t.json", "not found"},
       {"garbage OBJ line", sceneJson(), std::string(kTriangleObj) + "banana 1 2\n", kMtl, "t.obj", "unknown statement 'banana'"},
       {"NaN vertex", sceneJson(), "mtllib m.mtl\nv 0 0 nan\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n", kMtl, "t.obj", "finite"},
@@ -186,6 +186,31 @@ TEST(SceneLoader, DegenerateTrianglesAreDroppedAndQuadsTriangulated) {
   Scene s = loadScene(dir.file("t.json")).scene;
   EXPECT_EQ(s.triangleCount(), 2u);
   EXPECT_NEAR(s.triangleArea(0) + s.triangleArea(1), 1.f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace plc
+
+namespace plc {
+namespace {
+
+TEST(SceneLoader, SpotLightsReadMitsubaStyleAngles) {
+  test::TempDir dir;
+  test::writeFile(dir.file("mesh.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  test::writeFile(dir.file("scene.json"), R"({"camera": {"eye": [0,0,2], "target": [0,0,0], "up": [0,1,0], "fov_y": 40,
+    "width": 8, "height": 8}, "meshes": [{"obj": "mesh.obj"}],
+    "lights": [{"type": "spot", "position": [0,0,1], "target": [0,0,0], "intensity": [2,2,2], "cutoff_angle": 30},
+               {"type": "spot", "position": [0,0,1], "direction": [0,0,-3], "intensity": [1,1,1], "cutoff_angle": 50,
+                "beam_width": 10}]})");
+  Scene s = loadScene(dir.file("scene.json")).scene;
+  ASSERT_EQ(s.pointLights.size(), 2u);
+  EXPECT_TRUE(s.pointLights[0].isSpot());
+  EXPECT_NEAR(s.pointLights[0].spotAxis.z, -1.f, 1e-6f);
+  EXPECT_NEAR(s.pointLights[0].cutoff, 30.f * kPi / 180.f, 1e-4f);
+  EXPECT_NEAR(s.pointLights[0].beam, 22.5f * kPi / 180.f, 1e-4f);  // 3/4 of the cutoff, Mitsuba's default
+  EXPECT_NEAR(s.pointLights[1].beam, 10.f * kPi / 180.f, 1e-4f);
+  EXPECT_EQ(s.pointLights[0].falloff(Vec3f{0, 0, -1}), 1.f);
+  EXPECT_EQ(s.pointLights[0].falloff(Vec3f{1, 0, 0}), 0.f);
 }
 
 }  // namespace
