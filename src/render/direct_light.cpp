@@ -98,12 +98,18 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
   const Scene& scene = m_scene;
   RGB exact{};
   for (const DirectionalLight& dl : scene.directionalLights) {
+    // A point-like sun exactly; a sun with a disk by one direction from its cone.
+    RGB e = dl.irradiance;
     Vec3f wi = -dl.direction;
+    if (dl.hasCone()) {
+      float a = rng.next(), b = rng.next();
+      wi = -dl.sampleDirection(a, b, e);
+    }
     if (!(dot(wi, sp.ng) > 0.f)) continue;
     RGB f = bsdf.eval(sp.wo, wi);
     if (isBlack(f)) continue;
     ++rays;
-    if (!tracer.occluded(spawnRay(sp.p, sp.ng, wi))) exact += f * dl.irradiance * dot(wi, bsdf.frame.n);
+    if (!tracer.occluded(spawnRay(sp.p, sp.ng, wi))) exact += f * e * dot(wi, bsdf.frame.n);
   }
   if (m_lights.empty() || samples <= 0) return exact;
   const bool portals = m_environmentPmf > 0.f && !scene.portals.empty();

@@ -49,8 +49,7 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
     }
     case LightRef::Directional: {
       const DirectionalLight& dl = scene.directionalLights[light.index];
-      wi = -dl.direction;
-      radiance = dl.irradiance;
+      wi = -dl.sampleDirection(u1, u2, radiance);
       shadow = spawnRay(sp.p, ng, wi);
       break;
     }

@@ -28,6 +28,25 @@ struct PointLight {
 struct DirectionalLight {
   Vec3f direction;  // the direction light travels (unit)
   RGB irradiance;   // W/m^2 on a surface facing the light
+  // A sun of finite size: the cosine of its angular radius (1: a single direction). Its
+  // light comes uniformly from the cone of directions within that radius, radiance
+  // E / (pi sin^2 radius), so shadows are soft; like the point-like light, it is reached by
+  // light samples only (a BSDF-sampled ray does not see the disk).
+  float cosRadius = 1.f;
+  bool hasCone() const { return cosRadius < 1.f; }
+  // One direction of travel from the cone (uniform, from u1, u2) and the irradiance that
+  // sample stands for on a surface facing it: L times the cone's solid angle, so that the
+  // average over the cone is exactly the light's irradiance on any surface it fully lights.
+  Vec3f sampleDirection(float u1, float u2, RGB& e) const {
+    if (!hasCone()) {
+      e = irradiance;
+      return direction;
+    }
+    float z = 1.f - u1 * (1.f - cosRadius), r = safeSqrt(1.f - z * z), phi = 2.f * kPi * u2;
+    float sin2 = 1.f - cosRadius * cosRadius;
+    e = irradiance * (2.f * (1.f - cosRadius) / sin2);  // L 2 pi (1 - cos) with L = E / (pi sin^2)
+    return Frame::fromNormal(direction).toWorld(Vec3f{r * cosf(phi), r * sinf(phi), z});
+  }
 };
 
 struct EnvironmentLight {

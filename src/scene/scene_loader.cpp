@@ -104,10 +104,17 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) 
     pl.beam = quantizeSpotAngle(beam * kPi / 180.f);
     scene.pointLights.push_back(pl);
   } else if (t == "directional") {
-    r.onlyKeys(j, where, {"type", "direction", "irradiance"});
+    r.onlyKeys(j, where, {"type", "direction", "irradiance", "angular_radius"});
     Vec3f d = r.vec3(r.need(j, where, "direction"), where + ".direction");
     if (!(length(d) > 0.f)) throw r.err(where + ".direction", "must not be zero");
-    scene.directionalLights.push_back({normalize(d), r.color(r.need(j, where, "irradiance"), where + ".irradiance")});
+    DirectionalLight dl{normalize(d), r.color(r.need(j, where, "irradiance"), where + ".irradiance")};
+    if (j.contains("angular_radius")) {
+      // degrees; the sun's is about 0.27
+      float a = r.number(j["angular_radius"], where + ".angular_radius");
+      if (!(a >= 0.f && a <= 45.f)) throw r.err(where + ".angular_radius", "must be between 0 and 45 degrees");
+      dl.cosRadius = a > 0.f ? std::cos(double(a) * M_PI / 180.0) : 1.f;
+    }
+    scene.directionalLights.push_back(dl);
   } else if (t == "environment") {
     r.onlyKeys(j, where, {"type", "radiance"});
     if (scene.hasEnvironment) throw r.err(where, "only one environment light is allowed");

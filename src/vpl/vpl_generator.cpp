@@ -17,6 +17,7 @@ namespace {
 constexpr uint64_t kPathStream = 0x4c69676874506174ull;   // "LightPat"
 constexpr uint64_t kPilotStream = 0x50696c6f74506174ull;  // "PilotPat"
 constexpr uint64_t kEnvironmentStream = 0x456e764469727321ull;  // "EnvDirs!"
+constexpr uint64_t kSunStream = 0x53756e4469736b21ull;          // "SunDisk!"
 constexpr int kMaxBounces = 256;
 
 struct PathOutput {
@@ -93,24 +94,31 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     }
     case LightRef::Directional: {
       const DirectionalLight& dl = scene.directionalLights[light.index];
+      // A sun with a disk: each path its own direction from the cone.
+      RGB e = dl.irradiance;
+      Vec3f dir = dl.direction;
+      if (dl.hasCone()) {
+        float a = rng.next(), b = rng.next();
+        dir = dl.sampleDirection(a, b, e);
+      }
       if (!scene.portals.empty()) {
         // A point on a portal, by cross-section; the path counts only if the light reaches
         // that point from outside.
-        float section = scene.portalCrossSection(dl.direction);
+        float section = scene.portalCrossSection(dir);
         if (!(section > 0.f)) return;
-        const Portal* p = pickPortal(scene, u1 * section, [&](const Portal& q) { return q.crossSection(dl.direction); });
+        const Portal* p = pickPortal(scene, u1 * section, [&](const Portal& q) { return q.crossSection(dir); });
         Vec3f y = p->pointAt(u3, u4);
-        if (tracer.occluded(spawnRay(y, -p->n, -dl.direction))) return;
-        ray = spawnRay(y, p->n, dl.direction);
-        flux = dl.irradiance * (section * w);
+        if (tracer.occluded(spawnRay(y, -p->n, -dir))) return;
+        ray = spawnRay(y, p->n, dir);
+        flux = e * (section * w);
         break;
       }
       // Paths start on a disk perpendicular to the light, covering the scene's bounding sphere.
-      Frame f = Frame::fromNormal(dl.direction);
+      Frame f = Frame::fromNormal(dir);
       Vec2f disk = sampleConcentricDisk(u3, u4);
-      Vec3f o = c - dl.direction * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
-      ray = Ray{o, dl.direction, kInfinity};
-      flux = dl.irradiance * (kPi * r * r * w);
+      Vec3f o = c - dir * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
+      ray = Ray{o, dir, kInfinity};
+      flux = e * (kPi * r * r * w);
       break;
     }
     case LightRef::Environment: {
@@ -209,8 +217,20 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   for (const PointLight& pl : scene.pointLights)
     set.of(LightKind::Omni)
         .push_back(Vpl{pl.position, pl.spotAxis, pl.intensity, pl.isSpot() ? packSpot(pl.cutoff, pl.beam) : kFlatShadingNormal});
-  for (const DirectionalLight& dl : scene.directionalLights)
-    if (s.directVpls) set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, dl.direction, dl.irradiance});
+  // A sun with a disk: one direction of its cone per iteration (fresh each iteration, so
+  // its soft shadows converge as iterations average).
+  for (size_t i = 0; i < scene.directionalLights.size(); ++i) {
+    const DirectionalLight& dl = scene.directionalLights[i];
+    if (!s.directVpls) continue;
+    RGB e = dl.irradiance;
+    Vec3f d = dl.direction;
+    if (dl.hasCone()) {
+      Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(i), kSunStream);
+      float a = rng.next(), b = rng.next();
+      d = dl.sampleDirection(a, b, e);
+    }
+    set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, d, e});
+  }
   // The environment's direct light, a fixed count of stratified VPLs as Walter 2005 converts
   // environment maps: directional VPLs in equal-area cells of the sphere, jittered; or, with
   // portals, cosine VPLs of the sky's radiance on jittered grids across the portals.

@@ -3,6 +3,7 @@
 // by next-event estimation, two independent estimates of the same image.
 #include <gtest/gtest.h>
 
+#include "core/rng.h"
 #include "scene/scene_loader.h"
 #include "stat/consistency.h"
 #include "test_util.h"
@@ -60,6 +61,51 @@ TEST(SpotLight, LightcutsMatchesThePathTracer) {
     point.pointLights[0].intensity = point.pointLights[0].intensity * 4.f;
     point.finalize();
     EXPECT_LT(pt[0].mean, 0.8 * pathStats(point, 8, 4, 4)[0].mean);
+  }
+}
+
+// A sun with a disk: averaged over its cone, it gives a surface facing it exactly the
+// irradiance E (and E cos theta, near enough, at an angle).
+TEST(SunDisk, ConeSamplesAverageToTheIrradiance) {
+  DirectionalLight dl{normalize(Vec3f{0.2f, -0.3f, -1.f}), RGB{3.f, 2.f, 1.f}};
+  dl.cosRadius = std::cos(5.f * kPi / 180.f);
+  Pcg32 rng = makeRng(4, 4);
+  double facing = 0, tilted = 0;
+  Vec3f n = -dl.direction, m = Frame::fromNormal(n).toWorld(Vec3f{std::sin(1.f), 0.f, std::cos(1.f)});
+  const int count = 200000;
+  for (int i = 0; i < count; ++i) {
+    RGB e;
+    float a = rng.next(), b = rng.next();
+    Vec3f d = dl.sampleDirection(a, b, e);
+    EXPECT_GE(dot(d, dl.direction), dl.cosRadius - 1e-6f);
+    facing += e.r * std::max(0.f, -dot(d, n));
+    tilted += e.r * std::max(0.f, -dot(d, m));
+  }
+  EXPECT_NEAR(facing / count, 3.0, 3.0 * 2e-3);  // cos within 5 degrees of 1
+  EXPECT_NEAR(tilted / count, 3.0 * std::cos(1.0), 3.0 * 2e-3);
+}
+
+// The Cornell box lit through its open front by a sun with a 3-degree disk: its soft shadows
+// from per-iteration (VPL) or per-sample (sampled direct light) directions converge to the
+// path tracer's.
+TEST(SunDisk, LightcutsMatchesThePathTracer) {
+  Scene s = loadScene(test::sourcePath("scenes/cornell-box/cornell-box.json")).scene;
+  s.camera.width = s.camera.height = 32;
+  DirectionalLight dl{normalize(Vec3f{0.35f, 1.f, -0.45f}), rgb(3.f)};
+  dl.cosRadius = std::cos(3.f * kPi / 180.f);
+  double without = pathStats(s, 8, 4, 5)[0].mean;
+  s.directionalLights.push_back(dl);
+  s.finalize();
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  EXPECT_GT(pt[0].mean, 1.2 * without) << "the sun must light the box";
+  for (bool sampled : {false, true}) {
+    LightcutsSettings ls;
+    ls.vpls = 2000;
+    ls.seed = 37;
+    ls.maxCut = 50;
+    ls.compensate = true;
+    if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
+    expectAgreement(sampled ? "sun disk, sampled direct light" : "sun disk, VPLs", lightcutsStats(s, ls, 200), pt, 0.015);
   }
 }
 
