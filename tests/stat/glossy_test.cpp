@@ -51,7 +51,8 @@ class GlossyBox : public ::testing::Test {
     LightcutsSettings ls;
     ls.vpls = 4000;
     ls.seed = 17;
-    ls.maxCut = 200;  // cheap iterations; the cut stays unbiased at any size
+    ls.maxCut = 60;  // cheap iterations; the cut stays unbiased at any size
+    ls.nestedMaxCut = 20;
     return ls;
   }
   static Scene* scene;
@@ -129,7 +130,7 @@ TEST(GlossyBoxNs1000, RelaxedAndCompensatedLightcutsMatchesThePathTracer) {
   LightcutsSettings ls;
   ls.vpls = 4000;
   ls.seed = 29;
-  ls.maxCut = 200;
+  ls.maxCut = 60;
   ls.compensate = true;  // the default clamp, relaxed with alpha 2/3
   const int iterations = 160;
   std::vector<MeanSe> lc = lightcutsStats(s, ls, iterations);
