@@ -192,6 +192,30 @@ ShadingPoint receiverInLobe(const LightTreeView& v, Pcg32& rng) {
   return sp;
 }
 
+// The cluster r's bound at sp is at least the sum of its lights' contributions, and at least
+// each light's estimate as the cluster's representative (any light may be drawn). `seen`:
+// the largest channel of the sum.
+void expectClusterBoundHolds(const LightTreeView& v, NodeRef r, const ShadingPoint& sp, float clamp, float tolerance,
+                             float& seen) {
+  Cluster c = clusterOf(v, r);
+  float bound = clusterErrorBound(c, v.kind, sp, clamp);
+  std::vector<int32_t> lights;
+  leavesUnder(v, r, lights);
+  RGB sum{};
+  for (int32_t j : lights) {
+    RGB cj = vplContribution(sp, v, j, clamp);
+    sum += cj;
+    float asRep = maxComponent(cj) * c.intensity / lightIntensity(v, j);
+    ASSERT_LE(asRep, bound * (1 + tolerance) + 1e-12f)
+        << "light " << j << (v.kind == LightKind::Glossy
+                                 ? " lobe " + std::to_string(int(lobeKind(v.glossy[j].lobe))) + " exponent " +
+                                       std::to_string(v.glossy[j].exponent)
+                                 : std::string());
+  }
+  ASSERT_LE(maxComponent(sum), bound * (1 + tolerance) + 1e-12f);
+  seen = maxComponent(sum);
+}
+
 TEST(Bounds, NeverBelowTheTrueContributionOfAnyLightInTheCluster) {
   Pcg32 rng = makeRng(11, 11);
   for (LightKind kind : {LightKind::Omni, LightKind::Oriented, LightKind::Directional, LightKind::Glossy}) {
@@ -206,22 +230,10 @@ TEST(Bounds, NeverBelowTheTrueContributionOfAnyLightInTheCluster) {
         bool leaf = kind == LightKind::Glossy && trial % 5 == 0;
         NodeRef r = leaf ? leafRef(int32_t(rng.nextBounded(uint32_t(v.lightCount))))
                          : NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
-        Cluster c = clusterOf(v, r);
-        float bound = clusterErrorBound(c, kind, sp, clamp);
-        std::vector<int32_t> lights;
-        leavesUnder(v, r, lights);
-        RGB sum{};
-        for (int32_t j : lights) {
-          RGB cj = vplContribution(sp, v, j, clamp);
-          sum += cj;
-          // Any light may be the representative: its estimate must be within the bound too.
-          float asRep = maxComponent(cj) * c.intensity / lightIntensity(v, j);
-          ASSERT_LE(asRep, bound * (1 + 1e-4f) + 1e-12f)
-              << "kind " << int(kind) << " trial " << trial << " receiver Ns " << sp.bsdf.ns << " light exponent "
-              << (kind == LightKind::Glossy ? v.glossy[j].exponent : 0.f);
-        }
-        ASSERT_LE(maxComponent(sum), bound * (1 + 1e-4f) + 1e-12f);
-        nonzero += maxComponent(sum) > 0.f;
+        float seen = 0.f;
+        ASSERT_NO_FATAL_FAILURE(expectClusterBoundHolds(v, r, sp, clamp, 1e-4f, seen))
+            << "kind " << int(kind) << " trial " << trial << " receiver Ns " << sp.bsdf.ns;
+        nonzero += seen > 0.f;
         ++trials;
       }
     }
@@ -327,21 +339,10 @@ TEST(Bounds, NeverBelowTheTrueContributionForEveryBsdf) {
         bool leaf = trial % 5 == 0;
         NodeRef r = leaf ? leafRef(int32_t(rng.nextBounded(uint32_t(v.lightCount))))
                          : NodeRef(rng.nextBounded(uint32_t(tree.nodes().size())));
-        Cluster c = clusterOf(v, r);
-        float bound = clusterErrorBound(c, kind, sp, clamp);
-        std::vector<int32_t> lights;
-        leavesUnder(v, r, lights);
-        RGB sum{};
-        for (int32_t j : lights) {
-          RGB cj = vplContribution(sp, v, j, clamp);
-          sum += cj;
-          float asRep = maxComponent(cj) * c.intensity / lightIntensity(v, j);
-          ASSERT_LE(asRep, bound * (1 + 1e-3f) + 1e-12f)
-              << "kind " << int(kind) << " trial " << trial << " receiver type " << int(p.type) << " alpha " << p.alpha
-              << " light lobe " << (kind == LightKind::Glossy ? int(lobeKind(v.glossy[j].lobe)) : -1);
-        }
-        ASSERT_LE(maxComponent(sum), bound * (1 + 1e-3f) + 1e-12f);
-        nonzero += maxComponent(sum) > 0.f;
+        float seen = 0.f;
+        ASSERT_NO_FATAL_FAILURE(expectClusterBoundHolds(v, r, sp, clamp, 1e-3f, seen))
+            << "kind " << int(kind) << " trial " << trial << " receiver type " << int(p.type) << " alpha " << p.alpha;
+        nonzero += seen > 0.f;
         ++trials;
       }
     }
