@@ -126,20 +126,6 @@ struct MtlEntry {
   std::string texturePath;  // map_Kd, resolved
 };
 
-void loadTexture(const std::string& mtlPath, const std::string& texPath, Texture& tex) {
-  int w = 0, h = 0, n = 0;
-  unsigned char* data = stbi_load(texPath.c_str(), &w, &h, &n, 3);
-  if (!data) {
-    throw fileError(mtlPath, "cannot load texture '" + texPath + "': " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown error"));
-  }
-  tex.width = w;
-  tex.height = h;
-  tex.texels.resize(size_t(w) * size_t(h));
-  for (size_t i = 0; i < tex.texels.size(); ++i)
-    tex.texels[i] = RGB{srgbDecode(data[3 * i] / 255.f), srgbDecode(data[3 * i + 1] / 255.f), srgbDecode(data[3 * i + 2] / 255.f)};
-  stbi_image_free(data);
-}
-
 // Our own MTL parser: every key is known or an error that names it.
 std::map<std::string, MtlEntry> parseMtl(const std::string& path) {
   std::string text = readTextFile(path);
@@ -202,6 +188,20 @@ std::map<std::string, MtlEntry> parseMtl(const std::string& path) {
 }
 
 }  // namespace
+
+void loadTexture(const std::string& mtlPath, const std::string& texPath, Texture& tex) {
+  int w = 0, h = 0, n = 0;
+  unsigned char* data = stbi_load(texPath.c_str(), &w, &h, &n, 3);
+  if (!data) {
+    throw fileError(mtlPath, "cannot load texture '" + texPath + "': " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown error"));
+  }
+  tex.width = w;
+  tex.height = h;
+  tex.texels.resize(size_t(w) * size_t(h));
+  for (size_t i = 0; i < tex.texels.size(); ++i)
+    tex.texels[i] = RGB{srgbDecode(data[3 * i] / 255.f), srgbDecode(data[3 * i + 1] / 255.f), srgbDecode(data[3 * i + 2] / 255.f)};
+  stbi_image_free(data);
+}
 
 void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string>* filesRead) {
   std::string text = readTextFile(objPath);

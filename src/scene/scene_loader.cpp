@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -127,7 +128,9 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) 
 
 // A material of the "materials" block (docs/scene-format.md, "Materials (JSON)"): Mitsuba's
 // BSDF names and parameters.
-Material parseMaterial(const JsonReader& r, const json& j, const std::string& name) {
+// `texture(file, where)` loads an image named by a reflectance key and returns its index.
+Material parseMaterial(const JsonReader& r, const json& j, const std::string& name,
+                       const std::function<int(const std::string&, const std::string&)>& texture) {
   std::string where = "materials." + name;
   if (!j.is_object()) throw r.err(where, "expected an object");
   const json& type = r.need(j, where, "type");
@@ -189,12 +192,20 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     for (auto it = j.begin(); it != j.end(); ++it)
       if (!ok.count(it.key())) throw r.err(where, "unknown key '" + it.key() + "' for type " + t);
   };
+  // A diffuse reflectance may be an image file (sRGB, relative to the scene file) instead.
+  auto diffuseAlbedo = [&](const char* key) {
+    if (j.contains(key) && j[key].is_string()) {
+      m.kdTexture = texture(j[key].get<std::string>(), where + "." + key);
+      return rgb(1.f);
+    }
+    return albedo(key, rgb(0.5f));
+  };
   if (t == "diffuse") {
     keys({"reflectance"});
-    m.kd = albedo("reflectance", rgb(0.5f));
+    m.kd = diffuseAlbedo("reflectance");
   } else if (t == "phong") {
     keys({"kd", "ks", "ns"});
-    m.kd = albedo("kd", rgb(0.5f));
+    m.kd = diffuseAlbedo("kd");
     m.ks = albedo("ks", RGB{});
     m.ns = positive("ns", 1.f);
     if (maxComponent(m.kd + m.ks) > 1.f) throw r.err(where, "kd + ks exceeds 1 (the surface would create energy)");
@@ -227,7 +238,7 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
       keys({"diffuse_reflectance", "specular_reflectance", "eta", "int_ior", "ext_ior", "nonlinear", "alpha",
             "distribution"});
     m.type = BsdfType::Plastic;
-    m.kd = albedo("diffuse_reflectance", rgb(0.5f));
+    m.kd = diffuseAlbedo("diffuse_reflectance");
     m.ks = albedo("specular_reflectance", rgb(1.f));
     m.eta = ior(1.49f);  // polypropylene, Mitsuba's default
     m.nonlinear = flag("nonlinear", false);
@@ -303,7 +314,17 @@ LoadedScene loadScene(const std::string& path) {
   if (root.contains("materials")) {
     const json& mats = root["materials"];
     if (!mats.is_object()) throw r.err("materials", "expected an object of named materials");
-    for (auto it = mats.begin(); it != mats.end(); ++it) named[it.key()] = parseMaterial(r, it.value(), it.key());
+    fs::path base = fs::path(path).parent_path();
+    auto texture = [&](const std::string& file, const std::string& where) {
+      std::string texPath = (base / file).string();
+      if (!fs::exists(texPath)) throw r.err(where, "texture '" + texPath + "' not found");
+      Texture tex;
+      loadTexture(path, texPath, tex);
+      out.files.push_back(texPath);
+      scene.textures.push_back(std::move(tex));
+      return int(scene.textures.size()) - 1;
+    };
+    for (auto it = mats.begin(); it != mats.end(); ++it) named[it.key()] = parseMaterial(r, it.value(), it.key(), texture);
   }
   const json& meshes = r.need(root, "scene", "meshes");
   if (!meshes.is_array()) throw r.err("meshes", "expected an array");
@@ -340,7 +361,7 @@ LoadedScene loadScene(const std::string& path) {
     if (it == named.end()) continue;
     Material m = it->second;
     if (!root["materials"][scene.materialNames[i]].contains("emission")) m.ke = scene.materials[i].ke;
-    m.kdTexture = scene.materials[i].kdTexture;
+    if (m.kdTexture < 0) m.kdTexture = scene.materials[i].kdTexture;
     scene.materials[i] = m;
   }
 

@@ -20,6 +20,9 @@ LoadedScene loadScene(const std::string& path);
 // Throws plc::Error naming path unless 1 <= width, height <= 16384.
 void checkResolution(const std::string& path, int width, int height);
 
+// Loads an sRGB 8-bit image (stb_image formats) as linear RGB; errors name `referrer`.
+void loadTexture(const std::string& referrer, const std::string& texPath, Texture& tex);
+
 // Loads one OBJ (and its MTL files and textures) and appends it to the scene.
 void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string>* filesRead = nullptr);
 
