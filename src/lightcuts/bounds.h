@@ -81,6 +81,10 @@ struct Receiver {
       r.cosO = dot(sp.wo, b.frame.n);
       if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1
         r.constant = maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(r.cosO, b.eta));
+      if (b.type == BsdfType::RoughDiffuse) {  // Kd/pi (A + B tan theta_o)
+        r.constant = maxComponent(b.kd) * kInvPi * b.orenNayarPeak(r.cosO);
+        return;
+      }
       if (!b.smooth() && !b.isDelta() && r.cosO > 0.f) {
         // Ks F D G1(wo) G1(wi) / (4 cos_o cos_i) with F <= 1 and G1(wi)/cos_i <= M.
         r.microfacet = true;

@@ -17,6 +17,9 @@
 //   Dielectric     smooth glass: Fresnel reflection (Ks) and refraction (Kt); radiance
 //                  crossing it scales by 1/eta^2 (importance, on light paths, does not).
 //   ThinDielectric a thin sheet: reflection 2F/(1+F) and straight transmission 1 - that.
+//   RoughDiffuse   Oren-Nayar's qualitative model (pbrt's OrenNayar; Mitsuba's roughdiffuse
+//                  with useFastApprox): f = Kd/pi (A + B max(0, cos(phi_i - phi_o)) sin a tan b),
+//                  a, b the larger and smaller polar angle, sigma = alpha / sqrt(2).
 // Smooth lobes are deltas: eval and pdf leave them out and sample() returns them with
 // `delta` set, their weight in place of f cos / pdf.
 //
@@ -61,7 +64,7 @@ struct GlossyEmission {
   RGB weight;
 };
 
-enum class BsdfType : uint8_t { Phong = 0, Conductor = 1, Plastic = 2, Dielectric = 3, ThinDielectric = 4 };
+enum class BsdfType : uint8_t { Phong = 0, Conductor = 1, Plastic = 2, Dielectric = 3, ThinDielectric = 4, RoughDiffuse = 5 };
 
 // Which quantity a path carries: camera paths radiance, light paths importance (flux). They
 // differ only where light refracts (the 1/eta^2 of radiance).
@@ -138,6 +141,10 @@ struct Bsdf {
     b.kC = p.kC;
     b.nonlinear = p.nonlinear;
     b.diffuseProb = 0.f;
+    if (p.type == BsdfType::RoughDiffuse) {
+      b.kd = kd;
+      return b;
+    }
     if (p.type == BsdfType::Plastic) {
       b.kd = kd;
       b.eta = p.eta;
@@ -174,6 +181,7 @@ struct Bsdf {
     switch (type) {
       case BsdfType::Phong:
       case BsdfType::Plastic: return plc::isBlack(kd) && plc::isBlack(ks);
+      case BsdfType::RoughDiffuse: return plc::isBlack(kd);
       case BsdfType::Conductor: return plc::isBlack(ks);
       default: return plc::isBlack(ks) && plc::isBlack(kt);
     }
@@ -250,8 +258,37 @@ struct Bsdf {
         }
         return f;
       }
+      case BsdfType::RoughDiffuse:
+        return kd * (kInvPi * orenNayarShape(frame.toLocal(wo), frame.toLocal(wi)));
       default: return RGB{};
     }
+  }
+
+  // Oren-Nayar's A + B max(0, cos(phi_i - phi_o)) sin a tan b (local directions, both up).
+  PLC_HOST_DEVICE float orenNayarShape(Vec3f lo, Vec3f li) const {
+    float s2 = 0.5f * alpha * alpha;  // sigma^2, sigma = alpha / sqrt 2
+    float a = 1.f - s2 / (2.f * (s2 + 0.33f)), b = 0.45f * s2 / (s2 + 0.09f);
+    float sinO = safeSqrt(1.f - lo.z * lo.z), sinI = safeSqrt(1.f - li.z * li.z);
+    float cosPhi = 0.f;
+    if (sinO > 1e-4f && sinI > 1e-4f) cosPhi = maxf(0.f, (lo.x * li.x + lo.y * li.y) / (sinO * sinI));
+    // sin(max angle) tan(min angle): the larger angle has the smaller cosine.
+    float sinA, tanB;
+    if (li.z < lo.z) {
+      sinA = sinI;
+      tanB = sinO / lo.z;
+    } else {
+      sinA = sinO;
+      tanB = sinI / li.z;
+    }
+    return a + b * cosPhi * sinA * tanB;
+  }
+  // The largest orenNayarShape with one direction fixed at polar cosine c: whichever angle
+  // is the smaller, sin a tan b <= tan(theta_c), so A + B tan(theta_c).
+  PLC_HOST_DEVICE float orenNayarPeak(float c) const {
+    float s2 = 0.5f * alpha * alpha;
+    float a = 1.f - s2 / (2.f * (s2 + 0.33f)), b = 0.45f * s2 / (s2 + 0.09f);
+    c = maxf(c, 1e-4f);
+    return a + b * safeSqrt(1.f - c * c) / c;
   }
 
   PLC_HOST_DEVICE float pdf(Vec3f wo, Vec3f wi) const {
@@ -281,6 +318,7 @@ struct Bsdf {
         }
         return p;
       }
+      case BsdfType::RoughDiffuse: return cosI * kInvPi;
       default: return 0.f;
     }
   }
@@ -355,6 +393,10 @@ struct Bsdf {
         }
         return true;
       }
+      case BsdfType::RoughDiffuse: {
+        s.wi = frame.toWorld(sampleCosineHemisphere(u1, u2));
+        return finishSample(wo, s);
+      }
       case BsdfType::ThinDielectric: {
         float f = fresnelDielectric(cosO, eta);
         float r = f < 1.f ? 2.f * f / (1.f + f) : 1.f;
@@ -388,7 +430,8 @@ struct Bsdf {
 // or a very glossy microfacet lobe).
 PLC_HOST_DEVICE PLC_INLINE bool hasSpecularLobe(const BsdfParams& p) {
   switch (p.type) {
-    case BsdfType::Phong: return false;
+    case BsdfType::Phong:
+    case BsdfType::RoughDiffuse: return false;
     case BsdfType::Conductor: return p.alpha < kVeryGlossyAlpha;
     case BsdfType::Plastic: return p.alpha == 0.f;
     default: return true;

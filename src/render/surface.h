@@ -58,7 +58,8 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
   if (!front && !m.twoSided && m.type != BsdfType::Dielectric && m.type != BsdfType::ThinDielectric)
     return Bsdf::make(ns, RGB{}, RGB{}, 1.f);
   if (m.type == BsdfType::Phong) return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), m.ks, m.ns);
-  return Bsdf::make(ns, m, m.type == BsdfType::Plastic ? diffuseAlbedo(scene, sp, hit) : RGB{}, front);
+  bool diffuse = m.type == BsdfType::Plastic || m.type == BsdfType::RoughDiffuse;
+  return Bsdf::make(ns, m, diffuse ? diffuseAlbedo(scene, sp, hit) : RGB{}, front);
 }
 
 // The side of ng that wo lies on.

@@ -203,6 +203,12 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
   if (t == "diffuse") {
     keys({"reflectance"});
     m.kd = diffuseAlbedo("reflectance");
+  } else if (t == "roughdiffuse") {
+    keys({"reflectance", "alpha"});
+    m.type = BsdfType::RoughDiffuse;
+    m.kd = diffuseAlbedo("reflectance");
+    m.alpha = positive("alpha", 0.2f);  // Mitsuba's default
+    if (m.alpha > 4.f) throw r.err(where + ".alpha", "must be at most 4");
   } else if (t == "phong") {
     keys({"kd", "ks", "ns"});
     m.kd = diffuseAlbedo("kd");
@@ -251,7 +257,7 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     m.kt = albedo("specular_transmittance", rgb(1.f));
   } else {
     throw r.err(where + ".type", "unknown material type '" + t +
-                                     "' (use diffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric or thindielectric)");
+                                     "' (use diffuse, roughdiffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric or thindielectric)");
   }
   m.twoSided = flag("twosided", true);
   if (j.contains("emission")) m.ke = r.color(j["emission"], where + ".emission");

@@ -6,6 +6,8 @@
 // light tree's bound for it is the power alone (exponent 0):
 //   plastic's base   f = B (1 - F(cos_in)) (1 - F(cos_w)), B = Kd' / (pi eta^2):
 //                    power = flux adjoint B (1 - F(cos_in)), lobe = 1 - F(cos_w);
+//   Oren-Nayar       f = Kd/pi S(wIn, w), S <= A + B tan(theta_in) = P:
+//                    power = flux adjoint Kd/pi P, lobe = S / P;
 //   microfacet       f = Ks F(wIn.h) D(h) G1(wIn) G1(w) / (4 cos_in cos_w), with D <= Dmax
 //                    (1 / (pi alpha^2) for alpha <= 1/sqrt 2) and G1(w)/cos_w <= M (microfacet.h):
 //                    power = flux adjoint Ks G1(wIn) Dmax M / (4 cos_in),
@@ -35,6 +37,12 @@ PLC_HOST_DEVICE PLC_INLINE RGB microfacetEmissionScale(const Bsdf& b, Vec3f wIn)
   return b.ks * (g1 * microfacetPeak(b.dist, b.alpha) / (4.f * ci));
 }
 
+PLC_HOST_DEVICE PLC_INLINE RGB orenNayarEmissionScale(const Bsdf& b, Vec3f wIn) {
+  float ci = dot(wIn, b.frame.n);
+  if (!(ci > 0.f)) return RGB{};
+  return b.kd * (kInvPi * b.orenNayarPeak(ci));
+}
+
 // The shading normal a VPL keeps (its geometric normal on flat surfaces).
 PLC_HOST_DEVICE PLC_INLINE Vec3f vplShadingNormal(uint32_t shadingNormal, Vec3f n) {
   return shadingNormal == kFlatShadingNormal ? n : decodeOctahedral(shadingNormal);
@@ -52,6 +60,11 @@ PLC_HOST_DEVICE PLC_INLINE RGB glossyVplLobe(const GlossyVpl& v, const BsdfParam
   Frame f = Frame::fromNormal(ns);
   Vec3f li = f.toLocal(v.axis), lw = f.toLocal(w);
   if (!(li.z > 0.f)) return RGB{};
+  if (kind == EmissionLobe::OrenNayar) {
+    Bsdf b;
+    b.alpha = p.alpha;
+    return rgb(b.orenNayarShape(li, lw) / b.orenNayarPeak(li.z));
+  }
   Vec3f h = normalize(li + lw);
   float cosH = dot(li, h);
   if (!(cosH > 0.f)) return RGB{};

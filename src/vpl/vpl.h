@@ -36,7 +36,7 @@ struct Vpl {
 
 // What a glossy VPL's lobe is (GlossyVpl::lobe: the kind in the low 2 bits, the material
 // index above them for the kinds that read the material's parameters).
-enum class EmissionLobe : uint32_t { Phong = 0, PlasticBase = 1, Microfacet = 2 };
+enum class EmissionLobe : uint32_t { Phong = 0, PlasticBase = 1, Microfacet = 2, OrenNayar = 3 };
 PLC_HOST_DEVICE PLC_INLINE uint32_t packLobe(EmissionLobe kind, uint32_t material) {
   return (material << 2) | uint32_t(kind);
 }

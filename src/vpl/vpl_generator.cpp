@@ -178,6 +178,13 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       }
     } else {
       uint32_t material = uint32_t(scene.triMaterial[hit.prim]);
+      if (bsdf.type == BsdfType::RoughDiffuse) {
+        RGB power = flux * orenNayarEmissionScale(bsdf, wo) * adjoint;
+        if (!isBlack(power)) {
+          emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(EmissionLobe::OrenNayar, material)});
+          ++out.indirect;
+        }
+      }
       if (bsdf.type == BsdfType::Plastic && !isBlack(bsdf.kd)) {
         RGB power = flux * plasticBaseEmissionScale(bsdf, wo) * adjoint;
         if (!isBlack(power)) {
@@ -185,7 +192,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
           ++out.indirect;
         }
       }
-      if (!bsdf.smooth() && !isBlack(bsdf.ks)) {
+      if (bsdf.type != BsdfType::RoughDiffuse && !bsdf.smooth() && !isBlack(bsdf.ks)) {
         RGB power = flux * microfacetEmissionScale(bsdf, wo) * adjoint;
         if (!isBlack(power)) {
           emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(EmissionLobe::Microfacet, material)});

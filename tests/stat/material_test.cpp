@@ -96,6 +96,16 @@ TEST(MaterialBox, PlasticAndRoughPlastic) {
   expectConsistent("plastics", plastic(RGB{0.7f, 0.2f, 0.1f}, 0.f), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.25f, true));
 }
 
+TEST(MaterialBox, RoughDiffuse) {
+  BsdfParams a, b;
+  a.type = b.type = BsdfType::RoughDiffuse;
+  a.kd = RGB{0.8f, 0.7f, 0.3f};
+  a.alpha = 0.3f;
+  b.kd = rgb(0.6f);
+  b.alpha = 1.f;
+  expectConsistent("rough diffuse", a, b);
+}
+
 TEST(MaterialBox, ThinGlassAndVeryGlossyMetal) {
   expectConsistent("thin glass, very glossy metal", glass(BsdfType::ThinDielectric), conductor("Al", 0.04f));
 }

@@ -189,6 +189,47 @@ TEST(BsdfSampling, PlasticMatchesPdfChiSquare) {
                            "beckmann nonlinear plastic");
 }
 
+BsdfParams roughDiffuse(float alpha, RGB kd = rgb(1.f)) {
+  BsdfParams p;
+  p.type = BsdfType::RoughDiffuse;
+  p.alpha = alpha;
+  p.kd = kd;
+  return p;
+}
+
+TEST(BsdfSampling, RoughDiffuseMatchesPdfChiSquareAndIsReciprocal) {
+  for (float alpha : {0.2f, 0.8f})
+    expectSamplingMatchesPdf(roughDiffuse(alpha, rgb(0.6f)), normalize(Vec3f{0.7f, 0.2f, 0.4f}),
+                             ("roughdiffuse alpha " + std::to_string(alpha)).c_str());
+  Pcg32 rng = makeRng(8, 8);
+  Bsdf b = makeLocal(roughDiffuse(0.5f, rgb(0.6f)));
+  for (int i = 0; i < 1000; ++i) {
+    Vec3f a = sampleCosineHemisphere(rng.next(), rng.next()), c = sampleCosineHemisphere(rng.next(), rng.next());
+    EXPECT_NEAR(b.eval(a, c).r, b.eval(c, a).r, 1e-5f);
+    // The bound with one direction fixed holds.
+    EXPECT_LE(b.orenNayarShape(a, c), b.orenNayarPeak(a.z) * (1 + 1e-5f));
+    EXPECT_LE(b.orenNayarShape(a, c), b.orenNayarPeak(c.z) * (1 + 1e-5f));
+  }
+  // alpha -> 0 is Lambertian.
+  Bsdf l = makeLocal(roughDiffuse(1e-4f, rgb(0.6f)));
+  EXPECT_NEAR(l.eval(normalize(Vec3f{0.3f, 0.f, 1.f}), normalize(Vec3f{-0.5f, 0.2f, 0.7f})).r, 0.6f / kPi, 1e-5f);
+}
+
+TEST(BsdfFurnace, RoughDiffuseIsDarkerThanLambertAtNormalIncidence) {
+  // Oren-Nayar's A < 1 at normal incidence (the back-scattering term B vanishes there), and
+  // a white surface never reflects more than it receives at the angles a scene uses.
+  for (float alpha : {0.2f, 0.5f, 1.f}) {
+    Bsdf b = makeLocal(roughDiffuse(alpha));
+    double normal = evaluatedAlbedo(b, Vec3f{0, 0, 1}, 400000);
+    EXPECT_LT(normal, 1.0) << alpha;
+    EXPECT_GT(normal, 0.6) << alpha;
+    double oblique = evaluatedAlbedo(b, normalize(Vec3f{1.f, 0.f, 1.f}), 400000);
+    EXPECT_LT(oblique, 1.02) << alpha;
+    ::testing::Test::RecordProperty(fmt::format("roughdiffuse alpha={}", alpha),
+                                    fmt::format("albedo {:.4f} at normal incidence, {:.4f} at 45 degrees", normal, oblique));
+  }
+}
+
 TEST(BsdfFurnace, SmoothPlasticOfWhiteBaseReflectsEverything) {
   // Linear or not, a white base under a clear coat loses nothing: F + (1 - F) * 1 = 1, the
   // internal bounces summed by the 1 / (1 - Fdr) factor.
@@ -304,7 +345,8 @@ TEST(BsdfEmission, NonPhongVplLobesAreTheBsdfAndAtMostOne) {
   Pcg32 rng = makeRng(9, 9);
   std::vector<BsdfParams> params = {conductor(Microfacet::GGX, 0.2f), conductor(Microfacet::Beckmann, 0.5f, "Al"),
                                     plastic(Microfacet::GGX, 0.15f, RGB{0.5f, 0.2f, 0.1f}),
-                                    plastic(Microfacet::Beckmann, 0.f, rgb(0.7f), true), conductor(Microfacet::GGX, 1.4f)};
+                                    plastic(Microfacet::Beckmann, 0.f, rgb(0.7f), true), conductor(Microfacet::GGX, 1.4f),
+                                    roughDiffuse(0.6f, RGB{0.6f, 0.5f, 0.3f})};
   for (uint32_t m = 0; m < params.size(); ++m) {
     Bsdf b = makeLocal(params[m]);
     for (int i = 0; i < 2000; ++i) {
@@ -313,6 +355,13 @@ TEST(BsdfEmission, NonPhongVplLobesAreTheBsdfAndAtMostOne) {
       GlossyVpl v{};
       v.n = Vec3f{0, 0, 1};
       v.axis = wIn;
+      if (params[m].type == BsdfType::RoughDiffuse) {
+        v.power = orenNayarEmissionScale(b, wIn);
+        v.lobe = packLobe(EmissionLobe::OrenNayar, m);
+        RGB l = glossyVplLobe(v, params.data(), w);
+        EXPECT_LE(maxComponent(l), 1.f + 1e-5f);
+        sum += v.power * l;
+      }
       if (params[m].type == BsdfType::Plastic) {
         v.power = plasticBaseEmissionScale(b, wIn);
         v.lobe = packLobe(EmissionLobe::PlasticBase, m);
@@ -320,7 +369,7 @@ TEST(BsdfEmission, NonPhongVplLobesAreTheBsdfAndAtMostOne) {
         EXPECT_LE(maxComponent(l), 1.f + 1e-5f);
         sum += v.power * l;
       }
-      if (!b.smooth()) {
+      if (!b.smooth() && params[m].type != BsdfType::RoughDiffuse) {
         v.power = microfacetEmissionScale(b, wIn);
         v.lobe = packLobe(EmissionLobe::Microfacet, m);
         RGB l = glossyVplLobe(v, params.data(), w);

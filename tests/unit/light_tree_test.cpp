@@ -251,7 +251,11 @@ BsdfParams randomMaterial(Pcg32& rng) {
   float alphas[] = {0.03f, 0.08f, 0.15f, 0.4f, 0.9f, 1.6f};
   p.alpha = alphas[rng.nextBounded(6)];
   p.ks = RGB{0.2f + 0.8f * rng.next(), 0.2f + 0.8f * rng.next(), 0.2f + 0.8f * rng.next()};
-  if (u < 0.5f) {
+  if (u < 0.15f) {
+    p.type = BsdfType::RoughDiffuse;
+    p.kd = RGB{rng.next(), rng.next(), rng.next()};
+    p.ks = RGB{};
+  } else if (u < 0.5f) {
     p.type = BsdfType::Conductor;
     p.etaC = RGB{0.2f + 2 * rng.next(), 0.2f + 2 * rng.next(), 0.2f + 2 * rng.next()};
     p.kC = RGB{4 * rng.next(), 4 * rng.next(), 4 * rng.next()};
@@ -287,7 +291,10 @@ std::vector<GlossyVpl> randomGeneralGlossyLights(int n, const std::vector<BsdfPa
     RGB flux{rng.next() * s, rng.next() * s, rng.next() * s};
     v.axis = wIn;
     v.exponent = 0.f;
-    if (b.type == BsdfType::Plastic && rng.next() < 0.5f) {
+    if (b.type == BsdfType::RoughDiffuse) {
+      v.power = flux * orenNayarEmissionScale(b, wIn);
+      v.lobe = packLobe(EmissionLobe::OrenNayar, m);
+    } else if (b.type == BsdfType::Plastic && rng.next() < 0.5f) {
       v.power = flux * plasticBaseEmissionScale(b, wIn);
       v.lobe = packLobe(EmissionLobe::PlasticBase, m);
     } else if (!b.smooth()) {

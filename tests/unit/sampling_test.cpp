@@ -159,7 +159,7 @@ double numericSolidAngle(const RectCase& r, int n) {
 
 TEST(Sampling, SphericalRectangleSolidAngleMatchesTheIntegral) {
   for (const RectCase& r : rectCases()) {
-    SphericalRect sr;
+    SphericalRect sr{};
     ASSERT_TRUE(makeSphericalRect(r.corner, r.ex, r.ey, r.o, sr));
     double expected = numericSolidAngle(r, 1200);
     EXPECT_NEAR(sr.solidAngle, expected, 2e-3 * expected + 1e-7) << "viewpoint " << r.o.x << " " << r.o.y << " " << r.o.z;
@@ -170,7 +170,7 @@ TEST(Sampling, SphericalRectangleSolidAngleMatchesTheIntegral) {
 // rectangle receives its share of the solid angle (chi-square against the numerical share).
 TEST(Sampling, SphericalRectangleSamplesAreUniformInSolidAngle) {
   for (const RectCase& r : rectCases()) {
-    SphericalRect sr;
+    SphericalRect sr{};
     ASSERT_TRUE(makeSphericalRect(r.corner, r.ex, r.ey, r.o, sr));
     const int cells = 4, n = 200000;
     std::vector<double> observed(cells * cells, 0.0), expected(cells * cells, 0.0);
