@@ -55,7 +55,7 @@ PLC_HOST_DEVICE PLC_INLINE uint32_t encodeOctahedral(Vec3f v) {
   return q(u) | (q(w) << 16);
 }
 
-PLC_HOST_DEVICE PLC_INLINE Vec3f decodeOctahedral(uint32_t code) {
+PLC_HOST_DEVICE PLC_FORCEINLINE Vec3f decodeOctahedral(uint32_t code) {
   float u = float(int16_t(uint16_t(code & 0xffffu))) * (1.f / 32767.f);
   float w = float(int16_t(uint16_t(code >> 16))) * (1.f / 32767.f);
   Vec3f v{u, w, 1.f - fabsf(u) - fabsf(w)};

@@ -17,8 +17,8 @@ struct Frame {
     f.n = n;
     return f;
   }
-  PLC_HOST_DEVICE Vec3f toLocal(Vec3f v) const { return Vec3f{dot(v, s), dot(v, t), dot(v, n)}; }
-  PLC_HOST_DEVICE Vec3f toWorld(Vec3f v) const { return s * v.x + t * v.y + n * v.z; }
+  PLC_HOST_DEVICE PLC_FORCEINLINE Vec3f toLocal(Vec3f v) const { return Vec3f{dot(v, s), dot(v, t), dot(v, n)}; }
+  PLC_HOST_DEVICE PLC_FORCEINLINE Vec3f toWorld(Vec3f v) const { return s * v.x + t * v.y + n * v.z; }
 };
 
 }  // namespace plc

@@ -3,14 +3,19 @@
 #if defined(__CUDACC__)
 #define PLC_HOST_DEVICE __host__ __device__
 #define PLC_INLINE __forceinline__
-#elif defined(__GNUC__) || defined(__clang__)
-#define PLC_HOST_DEVICE
-// Kernel helpers are small and called from the cut's inner loop: inlined always, so that
-// the compiler's size budget for the large cut function does not decide it.
-#define PLC_INLINE inline __attribute__((always_inline))
 #else
 #define PLC_HOST_DEVICE
 #define PLC_INLINE inline
+#endif
+
+// The small helpers of the cut's inner loop (bounds, cluster unpacking, VPL shading): always
+// inlined, so that the compiler's size budget for the large cut function does not decide it.
+#if defined(__CUDACC__)
+#define PLC_FORCEINLINE __forceinline__
+#elif defined(__GNUC__) || defined(__clang__)
+#define PLC_FORCEINLINE inline __attribute__((always_inline))
+#else
+#define PLC_FORCEINLINE inline
 #endif
 
 // Keeps a rarely taken branch's body out of a hot loop (the BSDF types other than Phong in

@@ -13,7 +13,7 @@ namespace plc {
 // origin): in the frame, cos_max = z_max / sqrt(x_min^2 + y_min^2 + z_max^2), with x_min,
 // y_min the smallest magnitudes over the box (0 where it spans the axis). The box in the
 // frame is the rotated box's own bounding box: center +- |R| half-extent.
-PLC_HOST_DEVICE PLC_INLINE float boxCosineBound(const Bounds3f& b, const Frame& f) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float boxCosineBound(const Bounds3f& b, const Frame& f) {
   if (b.contains(Vec3f{0, 0, 0})) return 1.f;
   Vec3f c = b.center(), h = b.extent() * 0.5f;
   Vec3f lc = f.toLocal(c);
@@ -31,13 +31,13 @@ PLC_HOST_DEVICE PLC_INLINE float boxCosineBound(const Bounds3f& b, const Frame& 
   return len > 0.f ? hi.z / len : 1.f;
 }
 
-PLC_HOST_DEVICE PLC_INLINE float boxCosineBound(const Bounds3f& b, Vec3f axis) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float boxCosineBound(const Bounds3f& b, Vec3f axis) {
   return boxCosineBound(b, Frame::fromNormal(axis));
 }
 
 // cos(max(0, theta - thetaCone)) from cos(theta) and the cone's cosine: Walter's widening of
 // a box bound by the half-angle of the cluster's normal cone.
-PLC_HOST_DEVICE PLC_INLINE float widenCosine(float cosTheta, float cosCone) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float widenCosine(float cosTheta, float cosCone) {
   if (cosTheta >= cosCone) return 1.f;
   float sinTheta = safeSqrt(1.f - cosTheta * cosTheta), sinCone = safeSqrt(1.f - cosCone * cosCone);
   return maxf(0.f, cosTheta * cosCone + sinTheta * sinCone);
@@ -45,7 +45,7 @@ PLC_HOST_DEVICE PLC_INLINE float widenCosine(float cosTheta, float cosCone) {
 
 // cos^e from a bound on cos: a high exponent magnifies the bound's rounding error, so the
 // cosine gets a little slack first.
-PLC_HOST_DEVICE PLC_INLINE float lobePowerBound(float cosBound, float exponent) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float lobePowerBound(float cosBound, float exponent) {
   return powf(minf(1.f, cosBound + 2e-6f), exponent);
 }
 
@@ -98,7 +98,7 @@ struct Receiver {
 };
 
 // Bound on the cosine between f's axis and the incident directions from the cluster.
-PLC_HOST_DEVICE PLC_INLINE float incidentCosineBound(const Cluster& c, LightKind kind, Vec3f x, const Frame& f) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float incidentCosineBound(const Cluster& c, LightKind kind, Vec3f x, const Frame& f) {
   if (kind == LightKind::Directional) {
     // Incident directions are -d over the cluster's directions d.
     Bounds3f neg{-c.box.hi, -c.box.lo};
@@ -128,7 +128,7 @@ PLC_HOST_DEVICE PLC_NOINLINE inline float otherMaterialBound(const Cluster& c, L
 
 // Upper bound on max over channels of sum_{j in C} f_j G_j power_j (unoccluded), given that
 // every light's power is at most its intensity in every channel.
-PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind kind, const Receiver& rc, float clamp) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightKind kind, const Receiver& rc, float clamp) {
   const ShadingPoint& sp = *rc.sp;
   const Bsdf& b = sp.bsdf;
   float cosX = incidentCosineBound(c, kind, sp.p, rc.normal);
@@ -162,7 +162,7 @@ PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind k
   return c.intensity * maxComponent(m) * g;
 }
 
-PLC_HOST_DEVICE PLC_INLINE float clusterErrorBound(const Cluster& c, LightKind kind, const ShadingPoint& sp, float clamp) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightKind kind, const ShadingPoint& sp, float clamp) {
   return clusterErrorBound(c, kind, Receiver::make(sp), clamp);
 }
 

@@ -50,11 +50,11 @@ struct Cluster {
   float exponent = 0.f;  // glossy: the smallest lobe exponent
 };
 
-PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const LightTreeView& t, int32_t j) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float lightIntensity(const LightTreeView& t, int32_t j) {
   return t.kind == LightKind::Glossy ? lightIntensity(t.glossy[j]) : lightIntensity(t.lights[j]);
 }
 
-PLC_HOST_DEVICE PLC_INLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) {
+PLC_HOST_DEVICE PLC_FORCEINLINE Cluster clusterOf(const LightTreeView& t, NodeRef r) {
   Cluster c;
   if (isLeaf(r) && t.kind == LightKind::Glossy) {
     const GlossyVpl& v = t.glossy[leafLight(r)];

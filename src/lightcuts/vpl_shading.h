@@ -23,11 +23,11 @@ struct ShadingPoint {
 };
 
 // Light leaves a surface VPL toward w only above its shading normal too (the BSDF's hemisphere).
-PLC_HOST_DEVICE PLC_INLINE bool aboveShadingNormal(uint32_t shadingNormal, Vec3f w) {
+PLC_HOST_DEVICE PLC_FORCEINLINE bool aboveShadingNormal(uint32_t shadingNormal, Vec3f w) {
   return shadingNormal == kFlatShadingNormal || dot(w, decodeOctahedral(shadingNormal)) > 0.f;
 }
 
-PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const Vpl& v, LightKind kind, float clamp) {
+PLC_HOST_DEVICE PLC_FORCEINLINE RGB vplContribution(const ShadingPoint& sp, const Vpl& v, LightKind kind, float clamp) {
   Vec3f wi;
   float g;
   if (kind == LightKind::Directional) {
@@ -52,7 +52,7 @@ PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const Vpl
 }
 
 // params: the scene's materials (vpl/emission.h), read by non-Phong lobes only.
-PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const GlossyVpl& v, float clamp,
+PLC_HOST_DEVICE PLC_FORCEINLINE RGB vplContribution(const ShadingPoint& sp, const GlossyVpl& v, float clamp,
                                                const BsdfParams* params = nullptr) {
   Vec3f d = v.p - sp.p;
   float d2 = lengthSquared(d);
@@ -68,18 +68,18 @@ PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const Glo
 }
 
 // Light j of a tree.
-PLC_HOST_DEVICE PLC_INLINE RGB vplContribution(const ShadingPoint& sp, const LightTreeView& t, int32_t j, float clamp) {
+PLC_HOST_DEVICE PLC_FORCEINLINE RGB vplContribution(const ShadingPoint& sp, const LightTreeView& t, int32_t j, float clamp) {
   return t.kind == LightKind::Glossy ? vplContribution(sp, t.glossy[j], clamp, t.params)
                                       : vplContribution(sp, t.lights[j], t.kind, clamp);
 }
 
 // The shadow ray a VPL needs.
-PLC_HOST_DEVICE PLC_INLINE Ray vplShadowRay(const ShadingPoint& sp, const Vpl& v, LightKind kind) {
+PLC_HOST_DEVICE PLC_FORCEINLINE Ray vplShadowRay(const ShadingPoint& sp, const Vpl& v, LightKind kind) {
   if (kind == LightKind::Directional) return spawnRay(sp.p, sp.ng, -v.n);
   return spawnShadowRay(sp.p, sp.ng, v.p, kind == LightKind::Oriented ? v.n : Vec3f{});
 }
 
-PLC_HOST_DEVICE PLC_INLINE Ray vplShadowRay(const ShadingPoint& sp, const LightTreeView& t, int32_t j) {
+PLC_HOST_DEVICE PLC_FORCEINLINE Ray vplShadowRay(const ShadingPoint& sp, const LightTreeView& t, int32_t j) {
   if (t.kind == LightKind::Glossy) return spawnShadowRay(sp.p, sp.ng, t.glossy[j].p, t.glossy[j].n);
   return vplShadowRay(sp, t.lights[j], t.kind);
 }

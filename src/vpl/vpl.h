@@ -67,7 +67,7 @@ PLC_HOST_DEVICE PLC_INLINE float spotFalloff(Vec3f axis, float cutoff, float bea
 }
 
 // An omni VPL's factor toward w: 1 for a point light, the falloff for a spot.
-PLC_HOST_DEVICE PLC_INLINE float omniFalloff(const Vpl& v, Vec3f w) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float omniFalloff(const Vpl& v, Vec3f w) {
   if (v.n.x == 0.f && v.n.y == 0.f && v.n.z == 0.f) return 1.f;
   return spotFalloff(v.n, spotCutoff(v.shadingNormal), spotBeam(v.shadingNormal), w);
 }
@@ -88,8 +88,8 @@ struct GlossyVpl {
 
 // The intensity that clusters sum and representatives are drawn by: the largest channel of
 // the power at the lobe's peak, so that every channel of a cluster's power is at most the sum.
-PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const Vpl& v) { return maxComponent(v.power); }
-PLC_HOST_DEVICE PLC_INLINE float lightIntensity(const GlossyVpl& v) {
+PLC_HOST_DEVICE PLC_FORCEINLINE float lightIntensity(const Vpl& v) { return maxComponent(v.power); }
+PLC_HOST_DEVICE PLC_FORCEINLINE float lightIntensity(const GlossyVpl& v) {
   return lobeKind(v.lobe) == EmissionLobe::Phong ? maxComponent(v.power) * (v.exponent + 2.f) * kInv2Pi
                                                 : maxComponent(v.power);
 }
