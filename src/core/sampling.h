@@ -21,6 +21,14 @@ PLC_HOST_DEVICE PLC_INLINE Vec3f sampleUniformSphere(float u1, float u2) {
   return Vec3f{r * cosf(phi), r * sinf(phi), z};
 }
 
+// Direction uniform in the cone of directions within angle acos(cosMax) of the local z axis:
+// pdf 1 / (2 pi (1 - cosMax)), uniformConeSolidAngle's inverse.
+PLC_HOST_DEVICE PLC_INLINE Vec3f sampleUniformCone(float u1, float u2, float cosMax) {
+  float z = 1.f - u1 * (1.f - cosMax), r = safeSqrt(1.f - z * z), phi = 2.f * kPi * u2;
+  return Vec3f{r * cosf(phi), r * sinf(phi), z};
+}
+PLC_HOST_DEVICE PLC_INLINE float uniformConeSolidAngle(float cosMax) { return 2.f * kPi * (1.f - cosMax); }
+
 // Uniform point on the unit disk (concentric map, Shirley & Chiu 1997).
 PLC_HOST_DEVICE PLC_INLINE Vec2f sampleConcentricDisk(float u1, float u2) {
   float a = 2.f * u1 - 1.f, b = 2.f * u2 - 1.f;

@@ -99,12 +99,8 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
   RGB exact{};
   for (const DirectionalLight& dl : scene.directionalLights) {
     // A point-like sun exactly; a sun with a disk by one direction from its cone.
-    RGB e = dl.irradiance;
-    Vec3f wi = -dl.direction;
-    if (dl.hasCone()) {
-      float a = rng.next(), b = rng.next();
-      wi = -dl.sampleDirection(a, b, e);
-    }
+    RGB e;
+    Vec3f wi = -dl.sampleDirection(rng, e);
     if (!(dot(wi, sp.ng) > 0.f)) continue;
     RGB f = bsdf.eval(sp.wo, wi);
     if (isBlack(f)) continue;

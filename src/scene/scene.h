@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/bbox.h"
+#include "core/rng.h"
 #include "core/rgb.h"
 #include "core/sampling.h"
 #include "scene/camera.h"
@@ -42,10 +43,16 @@ struct DirectionalLight {
       e = irradiance;
       return direction;
     }
-    float z = 1.f - u1 * (1.f - cosRadius), r = safeSqrt(1.f - z * z), phi = 2.f * kPi * u2;
     float sin2 = 1.f - cosRadius * cosRadius;
     e = irradiance * (2.f * (1.f - cosRadius) / sin2);  // L 2 pi (1 - cos) with L = E / (pi sin^2)
-    return Frame::fromNormal(direction).toWorld(Vec3f{r * cosf(phi), r * sinf(phi), z});
+    return Frame::fromNormal(direction).toWorld(sampleUniformCone(u1, u2, cosRadius));
+  }
+  // The same, drawing its two numbers from rng only for a sun with a disk (a point-like one
+  // leaves the stream as it is).
+  Vec3f sampleDirection(Pcg32& rng, RGB& e) const {
+    if (!hasCone()) return sampleDirection(0.f, 0.f, e);
+    float u1 = rng.next(), u2 = rng.next();
+    return sampleDirection(u1, u2, e);
   }
 };
 

@@ -79,12 +79,11 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     case LightRef::Point: {
       const PointLight& pl = scene.pointLights[light.index];
       if (pl.isSpot()) {
-        // Uniform in the cutoff cone: pdf 1 / (2 pi (1 - cos cutoff)).
+        // Uniform in the cutoff cone.
         float cosMax = cosf(pl.cutoff);
-        float z = 1.f - u3 * (1.f - cosMax), r = safeSqrt(1.f - z * z), phi = 2.f * kPi * u4;
-        Vec3f d = Frame::fromNormal(pl.spotAxis).toWorld(Vec3f{r * cosf(phi), r * sinf(phi), z});
+        Vec3f d = Frame::fromNormal(pl.spotAxis).toWorld(sampleUniformCone(u3, u4, cosMax));
         ray = Ray{pl.position, d, kInfinity};
-        flux = pl.intensity * (pl.falloff(d) * 2.f * kPi * (1.f - cosMax) * w);
+        flux = pl.intensity * (pl.falloff(d) * uniformConeSolidAngle(cosMax) * w);
         if (isBlack(flux)) return;
         break;
       }
@@ -95,12 +94,8 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     case LightRef::Directional: {
       const DirectionalLight& dl = scene.directionalLights[light.index];
       // A sun with a disk: each path its own direction from the cone.
-      RGB e = dl.irradiance;
-      Vec3f dir = dl.direction;
-      if (dl.hasCone()) {
-        float a = rng.next(), b = rng.next();
-        dir = dl.sampleDirection(a, b, e);
-      }
+      RGB e;
+      Vec3f dir = dl.sampleDirection(rng, e);
       if (!scene.portals.empty()) {
         // A point on a portal, by cross-section; the path counts only if the light reaches
         // that point from outside.
@@ -177,28 +172,19 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
         ++out.indirect;
       }
     } else {
+      // One glossy VPL per non-delta lobe, its power the lobe's scale (vpl/emission.h).
       uint32_t material = uint32_t(scene.triMaterial[hit.prim]);
-      if (bsdf.type == BsdfType::RoughDiffuse) {
-        RGB power = flux * orenNayarEmissionScale(bsdf, wo) * adjoint;
-        if (!isBlack(power)) {
-          emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(EmissionLobe::OrenNayar, material)});
-          ++out.indirect;
-        }
-      }
-      if (bsdf.type == BsdfType::Plastic && !isBlack(bsdf.kd)) {
-        RGB power = flux * plasticBaseEmissionScale(bsdf, wo) * adjoint;
-        if (!isBlack(power)) {
-          emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(EmissionLobe::PlasticBase, material)});
-          ++out.indirect;
-        }
-      }
-      if (bsdf.type != BsdfType::RoughDiffuse && !bsdf.smooth() && !isBlack(bsdf.ks)) {
-        RGB power = flux * microfacetEmissionScale(bsdf, wo) * adjoint;
-        if (!isBlack(power)) {
-          emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(EmissionLobe::Microfacet, material)});
-          ++out.indirect;
-        }
-      }
+      auto emitLobe = [&](RGB scale, EmissionLobe kind) {
+        RGB power = flux * scale * adjoint;
+        if (isBlack(power)) return;
+        emit(out.glossy, GlossyVpl{sp.p, ng, power, shadingNormal, wo, 0.f, packLobe(kind, material)});
+        ++out.indirect;
+      };
+      if (bsdf.type == BsdfType::RoughDiffuse) emitLobe(orenNayarEmissionScale(bsdf, wo), EmissionLobe::OrenNayar);
+      if (bsdf.type == BsdfType::Plastic && !isBlack(bsdf.kd))
+        emitLobe(plasticBaseEmissionScale(bsdf, wo), EmissionLobe::PlasticBase);
+      if (bsdf.type != BsdfType::RoughDiffuse && !bsdf.smooth() && !isBlack(bsdf.ks))
+        emitLobe(microfacetEmissionScale(bsdf, wo), EmissionLobe::Microfacet);
     }
     float uLobe = rng.next(), v1 = rng.next(), v2 = rng.next(), uRR = rng.next();
     BsdfSample bs;
@@ -229,13 +215,9 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   for (size_t i = 0; i < scene.directionalLights.size(); ++i) {
     const DirectionalLight& dl = scene.directionalLights[i];
     if (!s.directVpls) continue;
-    RGB e = dl.irradiance;
-    Vec3f d = dl.direction;
-    if (dl.hasCone()) {
-      Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(i), kSunStream);
-      float a = rng.next(), b = rng.next();
-      d = dl.sampleDirection(a, b, e);
-    }
+    Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(i), kSunStream);
+    RGB e;
+    Vec3f d = dl.sampleDirection(rng, e);
     set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, d, e});
   }
   // The environment's direct light, a fixed count of stratified VPLs as Walter 2005 converts
