@@ -211,6 +211,27 @@ RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWo
   return L;
 }
 
+// One vertex of a path that follows delta lobes and pass-through surfaces (the camera's and
+// followSpecular's), with the BSDF sample's numbers given. Follow: beta, ray and `emission`
+// (the next hit's emission and the sky count, since a delta was followed) are updated. Shade:
+// sp is where a cut shades, its non-delta part chosen with probability 1 - deltaProb. End: the
+// sample left nothing to follow. At a very glossy vertex, `direct` receives its direct light
+// (times beta), Follow or End.
+enum class SpecularStep { Follow, Shade, End };
+SpecularStep specularStep(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
+                          ShadeCounts& n, float uLobe, float u1, float u2, RGB& beta, Ray& ray, bool& emission,
+                          RGB& direct) {
+  BsdfSample bs;
+  bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
+  if (!sp.bsdf.passThrough() && !(ok && bs.delta)) return SpecularStep::Shade;
+  if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) direct = beta * passThroughDirect(c, sp, ws, rng, n);
+  if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return SpecularStep::End;
+  emission = bs.delta;
+  beta *= bs.weight;
+  ray = spawnRay(sp.p, sp.ng, bs.wi);
+  return SpecularStep::Follow;
+}
+
 // Follows `ray` through delta lobes and pass-through surfaces (Bsdf::passThrough) and returns
 // the light that comes back along it through at least one such bounce: what a light or
 // emitter seen through them sends, and at the first shadeable vertex after them all the
@@ -233,19 +254,16 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
-    BsdfSample bs;
-    bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
-    if (sp.bsdf.passThrough() || (ok && bs.delta)) {
-      if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) L += beta * passThroughDirect(c, sp, ws, rng, n);
-      if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
-      emission = bs.delta;
-      beta *= bs.weight;
+    RGB direct{};
+    SpecularStep step = specularStep(c, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct);
+    L += direct;
+    if (step == SpecularStep::End) break;
+    if (step == SpecularStep::Follow) {
       if (k > 0 || depth > 0) {
         float q = minf(1.f, maxComponent(beta));
         if (!(q > 0.f) || !isFinite(beta) || uRR >= q) break;
         beta = beta / q;
       }
-      ray = spawnRay(sp.p, sp.ng, bs.wi);
       first = false;
       continue;
     }
@@ -499,15 +517,12 @@ PassResult LightcutsRenderer::renderPass(int index) {
           break;
         }
         float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
-        BsdfSample bs;
-        bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
-        if (sp.bsdf.passThrough() || (ok && bs.delta)) {
-          if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) add(beta * passThroughDirect(ctx, sp, ws, rng, n));
-          if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
-          emission = bs.delta;
-          beta *= bs.weight;
+        RGB direct{};
+        SpecularStep step = specularStep(ctx, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct);
+        add(direct);
+        if (step == SpecularStep::End) break;
+        if (step == SpecularStep::Follow) {
           if (isBlack(beta) || !isFinite(beta)) break;
-          ray = spawnRay(sp.p, sp.ng, bs.wi);
           continue;
         }
         beta = beta / (1.f - sp.bsdf.deltaProb(sp.wo));  // the shadeable part, chosen with that probability
