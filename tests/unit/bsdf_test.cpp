@@ -355,27 +355,17 @@ TEST(BsdfEmission, NonPhongVplLobesAreTheBsdfAndAtMostOne) {
       GlossyVpl v{};
       v.n = Vec3f{0, 0, 1};
       v.axis = wIn;
-      if (params[m].type == BsdfType::RoughDiffuse) {
-        v.power = orenNayarEmissionScale(b, wIn);
-        v.lobe = packLobe(EmissionLobe::OrenNayar, m);
+      auto addLobe = [&](RGB scale, EmissionLobe kind) {
+        v.power = scale;
+        v.lobe = packLobe(kind, m);
         RGB l = glossyVplLobe(v, params.data(), w);
-        EXPECT_LE(maxComponent(l), 1.f + 1e-5f);
+        EXPECT_LE(maxComponent(l), 1.f + 1e-5f) << "material " << m << " lobe " << int(kind);
         sum += v.power * l;
-      }
-      if (params[m].type == BsdfType::Plastic) {
-        v.power = plasticBaseEmissionScale(b, wIn);
-        v.lobe = packLobe(EmissionLobe::PlasticBase, m);
-        RGB l = glossyVplLobe(v, params.data(), w);
-        EXPECT_LE(maxComponent(l), 1.f + 1e-5f);
-        sum += v.power * l;
-      }
-      if (!b.smooth() && params[m].type != BsdfType::RoughDiffuse) {
-        v.power = microfacetEmissionScale(b, wIn);
-        v.lobe = packLobe(EmissionLobe::Microfacet, m);
-        RGB l = glossyVplLobe(v, params.data(), w);
-        EXPECT_LE(maxComponent(l), 1.f + 1e-5f) << m;
-        sum += v.power * l;
-      }
+      };
+      if (params[m].type == BsdfType::RoughDiffuse) addLobe(orenNayarEmissionScale(b, wIn), EmissionLobe::OrenNayar);
+      if (params[m].type == BsdfType::Plastic) addLobe(plasticBaseEmissionScale(b, wIn), EmissionLobe::PlasticBase);
+      if (!b.smooth() && params[m].type != BsdfType::RoughDiffuse)
+        addLobe(microfacetEmissionScale(b, wIn), EmissionLobe::Microfacet);
       RGB f = b.eval(wIn, w);
       EXPECT_NEAR(sum.r, f.r, 2e-4f * std::max(1.f, f.r)) << "material " << m;
       EXPECT_NEAR(sum.b, f.b, 2e-4f * std::max(1.f, f.b)) << "material " << m;

@@ -12,14 +12,20 @@
 namespace plc {
 namespace {
 
+// A 2x2 image in dir (top row red (255,0,0) and black; bottom row 128 grey and white) and a
+// triangle m.obj with texture coordinates, of material `material` from `mtl` (m.mtl).
+void writeTexturedTriangle(const test::TempDir& dir, const std::string& image, const std::string& material,
+                           const std::string& mtl) {
+  unsigned char px[12] = {255, 0, 0, 0, 0, 0, 128, 128, 128, 255, 255, 255};
+  ASSERT_NE(stbi_write_png(dir.file(image).c_str(), 2, 2, 3, px, 6), 0);
+  test::writeFile(dir.file("m.mtl"), mtl);
+  test::writeFile(dir.file("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl " +
+                                         material + "\nf 1/1 2/2 3/3\n");
+}
+
 TEST(Texture, MapKdIsLoadedAsLinearAndLookedUpWithVUp) {
   test::TempDir dir;
-  // 2x2 image: top row red (255,0,0) and black; bottom row 128 grey and white.
-  unsigned char px[12] = {255, 0, 0, 0, 0, 0, 128, 128, 128, 255, 255, 255};
-  ASSERT_NE(stbi_write_png(dir.file("t.png").c_str(), 2, 2, 3, px, 6), 0);
-  test::writeFile(dir.file("m.mtl"), "newmtl tex\nKd 1 1 1\nmap_Kd t.png\n");
-  test::writeFile(dir.file("m.obj"),
-                  "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl tex\nf 1/1 2/2 3/3\n");
+  ASSERT_NO_FATAL_FAILURE(writeTexturedTriangle(dir, "t.png", "tex", "newmtl tex\nKd 1 1 1\nmap_Kd t.png\n"));
   Scene s;
   appendObj(s, dir.file("m.obj"));
   ASSERT_EQ(s.textures.size(), 1u);
@@ -42,11 +48,7 @@ TEST(Texture, MapKdIsLoadedAsLinearAndLookedUpWithVUp) {
 // texture colours (the classroom's desks).
 TEST(Texture, JsonMaterialReflectanceMayBeAnImage) {
   test::TempDir dir;
-  unsigned char px[12] = {255, 0, 0, 0, 0, 0, 128, 128, 128, 255, 255, 255};
-  ASSERT_NE(stbi_write_png(dir.file("wood.png").c_str(), 2, 2, 3, px, 6), 0);
-  test::writeFile(dir.file("m.mtl"), "newmtl desk\nKd 0.5 0.5 0.5\n");
-  test::writeFile(dir.file("m.obj"),
-                  "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl desk\nf 1/1 2/2 3/3\n");
+  ASSERT_NO_FATAL_FAILURE(writeTexturedTriangle(dir, "wood.png", "desk", "newmtl desk\nKd 0.5 0.5 0.5\n"));
   test::writeFile(dir.file("s.json"), R"({"camera": {"eye": [0,0,2], "target": [0,0,0], "up": [0,1,0], "fov_y": 40,
     "width": 8, "height": 8}, "meshes": [{"obj": "m.obj"}],
     "materials": {"desk": {"type": "plastic", "diffuse_reflectance": "wood.png"}},
