@@ -82,7 +82,7 @@ struct Receiver {
       if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1
         r.constant = maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(r.cosO, b.eta));
       if (b.type == BsdfType::RoughDiffuse) {  // Kd/pi (A + B tan theta_o)
-        r.constant = maxComponent(b.kd) * kInvPi * b.orenNayarPeak(r.cosO);
+        r.constant = maxComponent(b.kd) * kInvPi * orenNayarPeak(b.alpha, r.cosO);
         return;
       }
       if (!b.smooth() && !b.isDelta() && r.cosO > 0.f) {

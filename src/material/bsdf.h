@@ -91,6 +91,35 @@ struct BsdfParams {
   }
 };
 
+// Oren-Nayar's A + B max(0, cos(phi_i - phi_o)) sin a tan b for roughness alpha (sigma =
+// alpha / sqrt 2), local directions, both up; symmetric in them.
+PLC_HOST_DEVICE PLC_INLINE float orenNayarShape(float alpha, Vec3f lo, Vec3f li) {
+  float s2 = 0.5f * alpha * alpha;  // sigma^2
+  float a = 1.f - s2 / (2.f * (s2 + 0.33f)), b = 0.45f * s2 / (s2 + 0.09f);
+  float sinO = safeSqrt(1.f - lo.z * lo.z), sinI = safeSqrt(1.f - li.z * li.z);
+  float cosPhi = 0.f;
+  if (sinO > 1e-4f && sinI > 1e-4f) cosPhi = maxf(0.f, (lo.x * li.x + lo.y * li.y) / (sinO * sinI));
+  // sin(max angle) tan(min angle): the larger angle has the smaller cosine.
+  float sinA, tanB;
+  if (li.z < lo.z) {
+    sinA = sinI;
+    tanB = sinO / lo.z;
+  } else {
+    sinA = sinO;
+    tanB = sinI / li.z;
+  }
+  return a + b * cosPhi * sinA * tanB;
+}
+
+// The largest orenNayarShape with one direction fixed at polar cosine c: whichever angle is
+// the smaller, sin a tan b <= tan(theta_c), so A + B tan(theta_c).
+PLC_HOST_DEVICE PLC_INLINE float orenNayarPeak(float alpha, float c) {
+  float s2 = 0.5f * alpha * alpha;
+  float a = 1.f - s2 / (2.f * (s2 + 0.33f)), b = 0.45f * s2 / (s2 + 0.09f);
+  c = maxf(c, 1e-4f);
+  return a + b * safeSqrt(1.f - c * c) / c;
+}
+
 struct BsdfSample {
   Vec3f wi;
   RGB weight;          // f |cos_i| / pdf, or a delta lobe's weight
@@ -169,8 +198,6 @@ struct Bsdf {
     if (isDelta()) return true;
     return type == BsdfType::Conductor && alpha < kVeryGlossyAlpha;
   }
-  // Some lobe is a delta (smooth plastic's coat; every lobe of isDelta()).
-  PLC_HOST_DEVICE bool hasDeltaLobe() const { return isDelta() || (type == BsdfType::Plastic && smooth()); }
   // The probability that sample() returns a delta lobe from wo.
   PLC_HOST_DEVICE float deltaProb(Vec3f wo) const {
     if (isDelta()) return 1.f;
@@ -190,8 +217,6 @@ struct Bsdf {
   PLC_HOST_DEVICE bool isPhong() const { return type == BsdfType::Phong; }
   PLC_HOST_DEVICE bool hasDiffuse() const { return isPhong() && !plc::isBlack(kd); }
   PLC_HOST_DEVICE bool hasGlossy() const { return isPhong() && !plc::isBlack(ks); }
-  // A non-Phong lobe that eval sees (rough microfacet, plastic's base).
-  PLC_HOST_DEVICE bool hasGeneralLobe() const { return !isPhong() && !isDelta() && !isZero(); }
 
   // The diffuse lobe's value (the same for every pair of directions on the hemisphere).
   PLC_HOST_DEVICE RGB diffuseValue() const { return kd * kInvPi; }
@@ -259,36 +284,9 @@ struct Bsdf {
         return f;
       }
       case BsdfType::RoughDiffuse:
-        return kd * (kInvPi * orenNayarShape(frame.toLocal(wo), frame.toLocal(wi)));
+        return kd * (kInvPi * orenNayarShape(alpha, frame.toLocal(wo), frame.toLocal(wi)));
       default: return RGB{};
     }
-  }
-
-  // Oren-Nayar's A + B max(0, cos(phi_i - phi_o)) sin a tan b (local directions, both up).
-  PLC_HOST_DEVICE float orenNayarShape(Vec3f lo, Vec3f li) const {
-    float s2 = 0.5f * alpha * alpha;  // sigma^2, sigma = alpha / sqrt 2
-    float a = 1.f - s2 / (2.f * (s2 + 0.33f)), b = 0.45f * s2 / (s2 + 0.09f);
-    float sinO = safeSqrt(1.f - lo.z * lo.z), sinI = safeSqrt(1.f - li.z * li.z);
-    float cosPhi = 0.f;
-    if (sinO > 1e-4f && sinI > 1e-4f) cosPhi = maxf(0.f, (lo.x * li.x + lo.y * li.y) / (sinO * sinI));
-    // sin(max angle) tan(min angle): the larger angle has the smaller cosine.
-    float sinA, tanB;
-    if (li.z < lo.z) {
-      sinA = sinI;
-      tanB = sinO / lo.z;
-    } else {
-      sinA = sinO;
-      tanB = sinI / li.z;
-    }
-    return a + b * cosPhi * sinA * tanB;
-  }
-  // The largest orenNayarShape with one direction fixed at polar cosine c: whichever angle
-  // is the smaller, sin a tan b <= tan(theta_c), so A + B tan(theta_c).
-  PLC_HOST_DEVICE float orenNayarPeak(float c) const {
-    float s2 = 0.5f * alpha * alpha;
-    float a = 1.f - s2 / (2.f * (s2 + 0.33f)), b = 0.45f * s2 / (s2 + 0.09f);
-    c = maxf(c, 1e-4f);
-    return a + b * safeSqrt(1.f - c * c) / c;
   }
 
   PLC_HOST_DEVICE float pdf(Vec3f wo, Vec3f wi) const {

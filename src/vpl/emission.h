@@ -40,7 +40,7 @@ PLC_HOST_DEVICE PLC_INLINE RGB microfacetEmissionScale(const Bsdf& b, Vec3f wIn)
 PLC_HOST_DEVICE PLC_INLINE RGB orenNayarEmissionScale(const Bsdf& b, Vec3f wIn) {
   float ci = dot(wIn, b.frame.n);
   if (!(ci > 0.f)) return RGB{};
-  return b.kd * (kInvPi * b.orenNayarPeak(ci));
+  return b.kd * (kInvPi * orenNayarPeak(b.alpha, ci));
 }
 
 // The shading normal a VPL keeps (its geometric normal on flat surfaces).
@@ -60,11 +60,7 @@ PLC_HOST_DEVICE PLC_INLINE RGB glossyVplLobe(const GlossyVpl& v, const BsdfParam
   Frame f = Frame::fromNormal(ns);
   Vec3f li = f.toLocal(v.axis), lw = f.toLocal(w);
   if (!(li.z > 0.f)) return RGB{};
-  if (kind == EmissionLobe::OrenNayar) {
-    Bsdf b;
-    b.alpha = p.alpha;
-    return rgb(b.orenNayarShape(li, lw) / b.orenNayarPeak(li.z));
-  }
+  if (kind == EmissionLobe::OrenNayar) return rgb(orenNayarShape(p.alpha, li, lw) / orenNayarPeak(p.alpha, li.z));
   Vec3f h = normalize(li + lw);
   float cosH = dot(li, h);
   if (!(cosH > 0.f)) return RGB{};

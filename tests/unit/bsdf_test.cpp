@@ -207,8 +207,8 @@ TEST(BsdfSampling, RoughDiffuseMatchesPdfChiSquareAndIsReciprocal) {
     Vec3f a = sampleCosineHemisphere(rng.next(), rng.next()), c = sampleCosineHemisphere(rng.next(), rng.next());
     EXPECT_NEAR(b.eval(a, c).r, b.eval(c, a).r, 1e-5f);
     // The bound with one direction fixed holds.
-    EXPECT_LE(b.orenNayarShape(a, c), b.orenNayarPeak(a.z) * (1 + 1e-5f));
-    EXPECT_LE(b.orenNayarShape(a, c), b.orenNayarPeak(c.z) * (1 + 1e-5f));
+    EXPECT_LE(orenNayarShape(0.5f, a, c), orenNayarPeak(0.5f, a.z) * (1 + 1e-5f));
+    EXPECT_LE(orenNayarShape(0.5f, a, c), orenNayarPeak(0.5f, c.z) * (1 + 1e-5f));
   }
   // alpha -> 0 is Lambertian.
   Bsdf l = makeLocal(roughDiffuse(1e-4f, rgb(0.6f)));
