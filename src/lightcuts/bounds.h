@@ -75,24 +75,21 @@ struct Receiver {
   }
 
   PLC_HOST_DEVICE PLC_NOINLINE void setupOther(const ShadingPoint& sp) {
-    Receiver& r = *this;
     const Bsdf& b = sp.bsdf;
-    {
-      r.cosO = dot(sp.wo, b.frame.n);
-      if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1
-        r.constant = maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(r.cosO, b.eta));
-      if (b.type == BsdfType::RoughDiffuse) {  // Kd/pi (A + B tan theta_o)
-        r.constant = maxComponent(b.kd) * kInvPi * orenNayarPeak(b.alpha, r.cosO);
-        return;
-      }
-      if (!b.smooth() && !b.isDelta() && r.cosO > 0.f) {
-        // Ks F D G1(wo) G1(wi) / (4 cos_o cos_i) with F <= 1 and G1(wi)/cos_i <= M.
-        r.microfacet = true;
-        r.away = Frame::fromNormal(-sp.wo);
-        Vec3f lo = b.frame.toLocal(sp.wo);
-        float g1 = 1.f / (1.f + microfacetLambda(b.dist, b.alpha, lo));
-        r.microfacetScale = maxComponent(b.ks) * g1 * maskingOverCosineBound(b.dist, b.alpha) / (4.f * r.cosO);
-      }
+    cosO = dot(sp.wo, b.frame.n);
+    if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1
+      constant = maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(cosO, b.eta));
+    if (b.type == BsdfType::RoughDiffuse) {  // Kd/pi (A + B tan theta_o)
+      constant = maxComponent(b.kd) * kInvPi * orenNayarPeak(b.alpha, cosO);
+      return;
+    }
+    if (!b.smooth() && !b.isDelta() && cosO > 0.f) {
+      // Ks F D G1(wo) G1(wi) / (4 cos_o cos_i) with F <= 1 and G1(wi)/cos_i <= M.
+      microfacet = true;
+      away = Frame::fromNormal(-sp.wo);
+      Vec3f lo = b.frame.toLocal(sp.wo);
+      float g1 = 1.f / (1.f + microfacetLambda(b.dist, b.alpha, lo));
+      microfacetScale = maxComponent(b.ks) * g1 * maskingOverCosineBound(b.dist, b.alpha) / (4.f * cosO);
     }
   }
 };

@@ -166,9 +166,12 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     }
     return one("int_ior", defInt) / one("ext_ior", 1.000277f);
   };
-  auto roughness = [&]() {
-    m.alpha = positive("alpha", 0.1f);
+  auto alpha = [&](float def) {
+    m.alpha = positive("alpha", def);
     if (m.alpha > 4.f) throw r.err(where + ".alpha", "must be at most 4");
+  };
+  auto roughness = [&]() {
+    alpha(0.1f);
     m.distribution = Microfacet::Beckmann;  // Mitsuba's default
     if (j.contains("distribution")) {
       const json& d = j["distribution"];
@@ -207,8 +210,7 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     keys({"reflectance", "alpha"});
     m.type = BsdfType::RoughDiffuse;
     m.kd = diffuseAlbedo("reflectance");
-    m.alpha = positive("alpha", 0.2f);  // Mitsuba's default
-    if (m.alpha > 4.f) throw r.err(where + ".alpha", "must be at most 4");
+    alpha(0.2f);  // Mitsuba's default
   } else if (t == "phong") {
     keys({"kd", "ks", "ns"});
     m.kd = diffuseAlbedo("kd");
