@@ -78,9 +78,15 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   RendererSetup out;
   if (opt.integrator == "path" && opt.compensate)
     throw Error("--compensate applies to the lightcuts and vpl integrators, not to path (which does not clamp)");
+  if (opt.integrator != "path" && opt.sampling != "mis")
+    throw Error("--sampling applies to the path integrator (the VPL integrators' direct light is --direct)");
   if (opt.integrator == "path") {
     PathSettings ps;
     ps.maxDepth = opt.maxDepth;
+    if (opt.sampling != "mis" && opt.sampling != "light" && opt.sampling != "bsdf")
+      throw Error("unknown sampling '" + opt.sampling + "' (available: mis, light, bsdf)");
+    ps.lightSampling = opt.sampling != "bsdf";
+    ps.bsdfSampling = opt.sampling != "light";
     out.renderer = std::make_unique<PathRenderer>(scene, tracer, ps, opt.spp, opt.seed);
     return out;
   }

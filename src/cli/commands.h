@@ -23,6 +23,7 @@ struct RenderOptions {
   int threads = 0;  // 0: all cores
   int width = 0, height = 0;  // 0: the camera's
   int maxDepth = -1;
+  std::string sampling = "mis";  // path tracer: "mis", "light" (next-event estimation only) or "bsdf"
   float exposure = 0.f;
   bool quiet = false;
   // Lightcuts and brute-force VPL integrators.

@@ -44,6 +44,10 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_option("--height", ro.height, "Image height (overrides the camera)")->check(CLI::Range(1, 16384));
   app->add_option("--max-depth", ro.maxDepth, "Path tracer: maximum bounces (-1 = unlimited, Russian roulette)")
       ->check(CLI::Range(-1, 1 << 20));
+  app->add_option("--sampling", ro.sampling,
+                  "Path tracer: mis (light and BSDF samples, power heuristic), light (light samples only) or bsdf "
+                  "(BSDF samples only: point and directional lights go unseen)")
+      ->check(CLI::IsMember({"mis", "light", "bsdf"}));
   app->add_flag("-q,--quiet", ro.quiet, "No progress output");
   if (!lightcuts) return;
   app->add_option("--vpls", ro.vpls, "VPLs per iteration, direct lights included (default 100000)")

@@ -6,6 +6,7 @@ namespace plc::cli {
 nlohmann::json imageOptions(const RenderOptions& o) {
   nlohmann::json j{{"integrator", o.integrator}, {"spp", o.spp},       {"seed", o.seed},
                    {"width", o.width},           {"height", o.height}, {"max-depth", o.maxDepth}};
+  if (o.sampling != "mis") j["sampling"] = o.sampling;
   if (o.integrator != "path") {
     j["vpls"] = o.vpls;
     j["error"] = o.error;
@@ -39,6 +40,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("width", o.width);
   set("height", o.height);
   set("max-depth", o.maxDepth);
+  set("sampling", o.sampling);
   set("vpls", o.vpls);
   set("error", o.error);
   set("max-cut", o.maxCut);

@@ -82,6 +82,20 @@ PLC_HOST_DEVICE PLC_INLINE int sampleCdf(const float* cdf, int n, float u) {
   return lo;
 }
 
+// A piecewise-constant density on [0, 1) with n cells of value func[i] (pbrt's
+// Distribution1D): cdf holds n+1 entries, cdf[0] = 0 and cdf[n] = 1, and `integral` is the
+// mean of func. Returns x (continuous, uniform within its cell), its density and its cell.
+PLC_HOST_DEVICE PLC_INLINE float samplePiecewiseConstant(const float* func, const float* cdf, int n, float integral,
+                                                         float u, float& pdf, int& cell) {
+  int i = sampleCdf(cdf, n, u);
+  float width = cdf[i + 1] - cdf[i];
+  float du = width > 0.f ? (u - cdf[i]) / width : 0.5f;
+  cell = i;
+  pdf = integral > 0.f ? func[i] / integral : 0.f;
+  float x = (float(i) + du) / float(n);
+  return x < 1.f ? x : 0.99999994f;
+}
+
 // A rectangle as seen from a point, sampled uniformly by solid angle (Urena, Fajardo and
 // King 2013, "An Area-Preserving Parametrization for Spherical Rectangles"). The setup and
 // the mapping run in double: the solid angle is a small difference of angles near pi/2.

@@ -6,6 +6,7 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStdIO.h>
+#include <stb_image.h>
 #include <stb_image_write.h>
 #include <unistd.h>
 
@@ -251,9 +252,25 @@ void writeImage(const std::string& path, const Image& img, float exposureStops) 
 
 Image readImage(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".exr" && ext != ".pfm")
-    throw fileError(path, "cannot read image extension '" + ext + "' (use .exr or .pfm)");
+  if (ext != ".exr" && ext != ".pfm" && ext != ".hdr")
+    throw fileError(path, "cannot read image extension '" + ext + "' (use .exr, .pfm or .hdr)");
   const std::string bytes = readWholeFile(path);
+  if (ext == ".hdr") {  // Radiance RGBE, through stb_image
+    int w = 0, h = 0, n = 0;
+    float* data = stbi_loadf_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n, 3);
+    if (!data)
+      throw fileError(path, std::string("not a Radiance HDR image: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown error"));
+    Image img;
+    try {
+      img = Image(w, h);
+    } catch (const std::bad_alloc&) {
+      stbi_image_free(data);
+      throw fileError(path, "out of memory while reading");
+    }
+    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = RGB{data[3 * i], data[3 * i + 1], data[3 * i + 2]};
+    stbi_image_free(data);
+    return img;
+  }
   try {
     return ext == ".exr" ? decodeExr(path, bytes) : decodePfm(path, bytes);
   } catch (const std::bad_alloc&) {

@@ -1,5 +1,6 @@
 #pragma once
-// Reading and writing plc::Image files: OpenEXR (float), PFM, and 8-bit sRGB PNG (write only).
+// Reading and writing plc::Image files: OpenEXR (float), PFM, Radiance HDR (read only) and
+// 8-bit sRGB PNG (write only).
 // Every failure is a plc::Error whose one-line message starts with the file's path.
 #include <string>
 
@@ -13,7 +14,8 @@ namespace plc {
 // failed write never leaves a half-written or missing destination behind.
 void writeImage(const std::string& path, const Image& img, float exposureStops = 0.f);
 
-// Reads an .exr (any of half/float/uint channels R, G, B) or .pfm (color or grayscale) file.
+// Reads an .exr (any of half/float/uint channels R, G, B), .pfm (color or grayscale) or
+// Radiance .hdr file.
 Image readImage(const std::string& path);
 
 // The exact sRGB transfer functions (IEC 61966-2-1), applied to one channel value.

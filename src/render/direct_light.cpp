@@ -111,7 +111,10 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
   const bool portals = m_environmentPmf > 0.f && !scene.portals.empty();
   std::optional<PortalViews> views;
   if (portals) views.emplace(scene.portals, sp.p);
-  auto envPdf = [&](Vec3f wi) { return portals ? views->pdf(wi) : cosineHemispherePdf(dot(bsdf.frame.n, wi)); };
+  const EnvironmentLight& env = scene.environment;
+  auto envPdf = [&](Vec3f wi) {
+    return portals ? views->pdf(wi) : env.hasMap() ? env.pdf(wi) : cosineHemispherePdf(dot(bsdf.frame.n, wi));
+  };
   RGB sum{};
   for (int s = 0; s < samples; ++s) {
     float uLight = rng.next(), uPortal = rng.next(), u1 = rng.next(), u2 = rng.next();
@@ -147,10 +150,18 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
         }
       }
     } else if (scene.portals.empty()) {
-      Vec3f local = sampleCosineHemisphere(u1, u2);
-      wi = bsdf.frame.toWorld(local);
-      pdf = pmf * cosineHemispherePdf(local.z);
-      radiance = scene.environment.radiance;
+      // A map by its importance; a constant sky cosine-weighted about the shading normal.
+      if (env.hasMap()) {
+        if (env.sample(u1, u2, wi, pdf)) {
+          pdf *= pmf;
+          radiance = env.eval(wi);
+        }
+      } else {
+        Vec3f local = sampleCosineHemisphere(u1, u2);
+        wi = bsdf.frame.toWorld(local);
+        pdf = pmf * cosineHemispherePdf(local.z);
+        radiance = env.radiance;
+      }
       shadow = spawnRay(sp.p, sp.ng, wi);
     } else {
       // A portal by its weight from sp.p.
@@ -170,7 +181,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
         wi = d * (1.f / sqrtf(dist2));
         // The pdf of every portal the direction passes through (overlapping portals).
         pdf = pmf * envPdf(wi);
-        radiance = scene.environment.radiance;
+        radiance = env.eval(wi);
         shadow = spawnRay(sp.p, sp.ng, wi);
         break;
       }
@@ -205,7 +216,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
       sum += beta * scene.material(hit.prim).ke * powerHeuristic(pdfB, lightPdf);
     } else if (m_environmentPmf > 0.f) {
       float lightPdf = m_environmentPmf * envPdf(wi);
-      sum += beta * scene.environment.radiance * powerHeuristic(pdfB, lightPdf);
+      sum += beta * env.eval(wi) * powerHeuristic(pdfB, lightPdf);
     }
   }
   return exact + sum / float(samples);

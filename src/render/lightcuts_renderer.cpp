@@ -96,7 +96,7 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     ++n.compShadowRays;
     // estimate() leaves delta lobes out: what a delta sample finds counts here.
     if (!c.tracer.intersect(ray, hit)) {
-      if (bs.delta && c.scene.hasEnvironment) L += beta * c.scene.environment.radiance;
+      if (bs.delta && c.scene.hasEnvironment) L += beta * c.scene.environment.eval(ray.d);
       break;
     }
     if (bs.delta && dot(ray.d, c.scene.geometricNormal(hit.prim)) < 0.f) L += beta * c.scene.material(hit.prim).ke;
@@ -148,11 +148,11 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
   ++n.rays;
   Hit hit;
   if (!c.tracer.intersect(ray, hit)) {
-    if (!portal || c.direct) return RGB{};
+    if (!portal || c.direct || !c.scene.skyOnPortals()) return RGB{};
     float g = cosX * -dot(wi, portal->n) / (tPortal * tPortal);
     if (!(g > b)) return RGB{};
     ++n.compHits;
-    return beta * c.scene.environment.radiance * (1.f - b / g);
+    return beta * c.scene.environment.eval(wi) * (1.f - b / g);
   }
   SurfacePoint y = surfacePoint(c.scene, ray, hit);
   float g = cosX * fabsf(dot(wi, y.ng)) / (hit.t * hit.t);
@@ -246,7 +246,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     Hit hit;
     ++n.rays;
     if (!c.tracer.intersect(ray, hit)) {
-      if (emission && c.scene.hasEnvironment) L += beta * c.scene.environment.radiance;
+      if (emission && c.scene.hasEnvironment) L += beta * c.scene.environment.eval(ray.d);
       break;
     }
     SurfacePoint y = surfacePoint(c.scene, ray, hit);
@@ -505,7 +505,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
         Hit hit;
         ++n.rays;
         if (!m_tracer.intersect(ray, hit)) {
-          if (m_scene.hasEnvironment && emission) sum += beta * m_scene.environment.radiance;
+          if (m_scene.hasEnvironment && emission) sum += beta * m_scene.environment.eval(ray.d);
           break;
         }
         SurfacePoint surf = surfacePoint(m_scene, ray, hit);

@@ -36,6 +36,10 @@ float Scene::environmentPmf() const {
   return 0.f;
 }
 
+bool Scene::environmentLit() const {
+  return hasEnvironment && !isBlack(environment.radiance) && (!environment.hasMap() || environment.distribution.integral > 0.f);
+}
+
 float Scene::portalArea() const {
   float a = 0.f;
   for (const Portal& p : portals) a += p.area;
@@ -91,10 +95,19 @@ void Scene::finalize() {
     double section = portals.empty() ? double(kPi) * r * r : double(portalCrossSection(directionalLights[i].direction));
     power.push_back(section * luminance(directionalLights[i].irradiance));
   }
-  if (hasEnvironment && !isBlack(environment.radiance)) {
+  if (hasEnvironment) environment.finalize();
+  if (environmentLit()) {
     lights.push_back({LightRef::Environment, 0});
-    double flux = portals.empty() ? 4.0 * kPi * kPi * r * r : double(kPi) * portalArea();
-    power.push_back(flux * luminance(environment.radiance));
+    if (!environment.hasMap()) {
+      double flux = portals.empty() ? 4.0 * kPi * kPi * r * r : double(kPi) * portalArea();
+      power.push_back(flux * luminance(environment.radiance));
+    } else if (portals.empty()) {
+      power.push_back(double(kPi) * r * r * environment.luminanceIntegral());
+    } else {
+      double flux = 0.0;
+      for (const Portal& p : portals) flux += double(p.area) * environment.luminanceThrough(p.n);
+      power.push_back(flux);
+    }
   }
   double total = 0;
   for (double& p : power) {

@@ -10,6 +10,7 @@
 #include "core/rgb.h"
 #include "core/sampling.h"
 #include "scene/camera.h"
+#include "scene/environment.h"
 #include "scene/material.h"
 #include "vpl/vpl.h"
 
@@ -54,10 +55,6 @@ struct DirectionalLight {
     float u1 = rng.next(), u2 = rng.next();
     return sampleDirection(u1, u2, e);
   }
-};
-
-struct EnvironmentLight {
-  RGB radiance;  // uniform sky radiance seen by rays that leave the scene
 };
 
 // An opening through which the infinitely distant lights (directional and environment)
@@ -155,6 +152,11 @@ struct Scene {
   // Pmf of sampling the light for triangle tri (0 if not an emitter).
   float areaLightPmf(size_t tri) const { return triLightIndex[tri] >= 0 ? lightPmf[triLightIndex[tri]] : 0.f; }
   float environmentPmf() const;
+  // The environment gives light: it is present and not black.
+  bool environmentLit() const;
+  // The environment's direct light is cosine VPLs across the portals (a constant sky with
+  // portals; a map's is directional VPLs by its importance, vpl_generator.cpp).
+  bool skyOnPortals() const { return environmentLit() && !portals.empty() && !environment.hasMap(); }
   float portalArea() const;
   // Sum over portals of area * cos(light direction, portal normal), lit side only: the
   // cross-section the portals offer to a directional light travelling along d.

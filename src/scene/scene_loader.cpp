@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "image/image_io.h"
 #include "material/named.h"
 
 namespace plc {
@@ -53,6 +54,25 @@ struct JsonReader {
     if (!v.is_array() || v.size() != 3) throw err(where, "expected an array of 3 numbers");
     return Vec3f{number(v[0], where), number(v[1], where), number(v[2], where)};
   }
+  // A 3x3 or 4x4 matrix (rows; nested or flat, the translation of a 4x4 ignored) that must
+  // be orthonormal: the world images of the local x, y and z axes (its columns) in axes.
+  void rotation(const json& v, const std::string& where, Vec3f axes[3]) const {
+    std::vector<float> e;
+    if (v.is_array())
+      for (const json& x : v) {
+        if (x.is_array())
+          for (const json& y : x) e.push_back(number(y, where));
+        else
+          e.push_back(number(x, where));
+      }
+    int n = e.size() == 9 ? 3 : e.size() == 16 ? 4 : 0;
+    if (n == 0) throw err(where, "expected a 3x3 or 4x4 matrix (rows)");
+    for (int c = 0; c < 3; ++c) axes[c] = Vec3f{e[size_t(c)], e[size_t(n + c)], e[size_t(2 * n + c)]};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        if (std::fabs(dot(axes[a], axes[b]) - (a == b ? 1.f : 0.f)) > 1e-3f)
+          throw err(where, "must be a rotation (orthonormal rows and columns)");
+  }
   RGB color(const json& v, const std::string& where) const {
     Vec3f c = vec3(v, where);
     if (c.x < 0 || c.y < 0 || c.z < 0) throw err(where, "must not be negative");
@@ -76,7 +96,7 @@ void parseCamera(const JsonReader& r, const json& j, Scene& scene) {
   scene.camera = Camera::lookAt(eye, target, up, fov, w, h);
 }
 
-void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) {
+void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, std::vector<std::string>& files) {
   std::string where = "lights[" + std::to_string(index) + "]";
   if (!j.is_object()) throw r.err(where, "expected an object");
   const json& type = r.need(j, where, "type");
@@ -117,10 +137,37 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene) 
     }
     scene.directionalLights.push_back(dl);
   } else if (t == "environment") {
-    r.onlyKeys(j, where, {"type", "radiance"});
+    r.onlyKeys(j, where, {"type", "radiance", "map", "scale", "to_world"});
     if (scene.hasEnvironment) throw r.err(where, "only one environment light is allowed");
     scene.hasEnvironment = true;
-    scene.environment.radiance = r.color(r.need(j, where, "radiance"), where + ".radiance");
+    EnvironmentLight& env = scene.environment;
+    if (!j.contains("map")) {
+      if (j.contains("scale") || j.contains("to_world")) throw r.err(where, "scale and to_world belong to a map (give \"map\")");
+      env.radiance = r.color(r.need(j, where, "radiance"), where + ".radiance");
+      return;
+    }
+    if (j.contains("radiance")) throw r.err(where, "give radiance (a constant sky) or map, not both");
+    const json& m = j["map"];
+    if (!m.is_string()) throw r.err(where + ".map", "expected an image file name");
+    std::string file = (fs::path(r.path).parent_path() / m.get<std::string>()).string();
+    if (!fs::exists(file)) throw r.err(where + ".map", "image '" + file + "' not found");
+    loadEnvironmentMap(r.path, file, env);
+    files.push_back(file);
+    env.radiance = rgb(1.f);
+    if (j.contains("scale")) {
+      if (j["scale"].is_number()) {
+        float k = r.number(j["scale"], where + ".scale");
+        if (k < 0.f) throw r.err(where + ".scale", "must not be negative");
+        env.radiance = rgb(k);
+      } else {
+        env.radiance = r.color(j["scale"], where + ".scale");
+      }
+    }
+    if (j.contains("to_world")) {
+      Vec3f a[3];
+      r.rotation(j["to_world"], where + ".to_world", a);
+      for (int k = 0; k < 3; ++k) env.axes[k] = a[k];
+    }
   } else {
     throw r.err(where + ".type", "unknown light type '" + t + "' (use point, spot, directional or environment)");
   }
@@ -289,6 +336,29 @@ void parsePortal(const JsonReader& r, const json& j, size_t index, Scene& scene)
 
 }  // namespace
 
+void loadEnvironmentMap(const std::string& referrer, const std::string& file, EnvironmentLight& env) {
+  std::string ext = lowerExtension(file);
+  Image img;
+  if (ext == ".exr" || ext == ".pfm" || ext == ".hdr") {
+    img = readImage(file);
+  } else {  // an 8-bit image (PNG, JPEG, ...): sRGB
+    Texture tex;
+    loadTexture(referrer, file, tex);
+    img.width = tex.width;
+    img.height = tex.height;
+    img.pixels = std::move(tex.texels);
+  }
+  if (img.width < 1 || img.height < 1 || size_t(img.width) * size_t(img.height) > (size_t(1) << 26))
+    throw fileError(file, "environment map of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                              " texels is out of range (1 to 2^26 texels)");
+  for (const RGB& c : img.pixels)
+    if (!isFinite(c) || c.r < 0.f || c.g < 0.f || c.b < 0.f)
+      throw fileError(file, "environment map has a negative, NaN or infinite texel");
+  env.width = img.width;
+  env.height = img.height;
+  env.texels = std::move(img.pixels);
+}
+
 void checkResolution(const std::string& path, int width, int height) {
   if (width <= 0 || height <= 0 || width > kMaxResolution || height > kMaxResolution)
     throw fileError(path, "resolution " + std::to_string(width) + "x" + std::to_string(height) +
@@ -376,7 +446,7 @@ LoadedScene loadScene(const std::string& path) {
   if (root.contains("lights")) {
     const json& lights = root["lights"];
     if (!lights.is_array()) throw r.err("lights", "expected an array");
-    for (size_t i = 0; i < lights.size(); ++i) parseLight(r, lights[i], i, scene);
+    for (size_t i = 0; i < lights.size(); ++i) parseLight(r, lights[i], i, scene, out.files);
   }
   if (root.contains("portals")) {
     const json& portals = root["portals"];

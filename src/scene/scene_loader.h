@@ -23,6 +23,10 @@ void checkResolution(const std::string& path, int width, int height);
 // Loads an sRGB 8-bit image (stb_image formats) as linear RGB; errors name `referrer`.
 void loadTexture(const std::string& referrer, const std::string& texPath, Texture& tex);
 
+// Loads an environment map (EXR, PFM or Radiance HDR linear; 8-bit formats as sRGB) into
+// env's texels; errors name the image file.
+void loadEnvironmentMap(const std::string& referrer, const std::string& file, EnvironmentLight& env);
+
 // Loads one OBJ (and its MTL files and textures) and appends it to the scene.
 void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string>* filesRead = nullptr);
 

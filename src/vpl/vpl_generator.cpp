@@ -117,7 +117,33 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       break;
     }
     case LightRef::Environment: {
-      RGB le = scene.environment.radiance;
+      const EnvironmentLight& env = scene.environment;
+      if (env.hasMap()) {
+        // A direction by the map's importance, then a start point as for a directional
+        // light: on a portal by its cross-section, or on a disk facing the direction.
+        Vec3f toSky;
+        float pdf;
+        if (!env.sample(u1, u2, toSky, pdf)) return;
+        RGB le = env.eval(toSky) / pdf;  // the irradiance this direction stands for
+        Vec3f dir = -toSky;
+        if (!scene.portals.empty()) {
+          float section = scene.portalCrossSection(dir);
+          if (!(section > 0.f)) return;
+          float u5 = rng.next();
+          const Portal* p = pickPortal(scene, u5 * section, [&](const Portal& q) { return q.crossSection(dir); });
+          Vec3f y = p->pointAt(u3, u4);
+          if (tracer.occluded(spawnRay(y, -p->n, toSky))) return;
+          ray = spawnRay(y, p->n, dir);
+          flux = le * (section * w);
+          break;
+        }
+        Frame f = Frame::fromNormal(dir);
+        Vec2f disk = sampleConcentricDisk(u3, u4);
+        ray = Ray{c - dir * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r, dir, kInfinity};
+        flux = le * (kPi * r * r * w);
+        break;
+      }
+      RGB le = env.radiance;
       if (!scene.portals.empty()) {
         // A point on a portal by area and a cosine-distributed direction into the interior;
         // the sky's direct light is the fixed set of portal VPLs (generateVpls).
@@ -223,10 +249,24 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   // The environment's direct light, a fixed count of stratified VPLs as Walter 2005 converts
   // environment maps: directional VPLs in equal-area cells of the sphere, jittered; or, with
   // portals, cosine VPLs of the sky's radiance on jittered grids across the portals.
-  if (s.directVpls && scene.hasEnvironment && !isBlack(scene.environment.radiance)) {
+  // A map's: directional VPLs by its importance, the stratified grid warped through its
+  // distribution (with or without portals: the map is not uniform across a portal's
+  // directions, which a cosine VPL would need).
+  if (s.directVpls && scene.environmentLit()) {
     size_t m = s.environmentDirections > 0 ? s.environmentDirections : std::clamp<size_t>(s.count / 16, 64, 4096);
     Pcg32 rng = makeRng(s.seed, s.iteration, 0, kEnvironmentStream);
-    if (scene.portals.empty()) {
+    const EnvironmentLight& env = scene.environment;
+    if (env.hasMap()) {
+      int g = std::max(1, int(std::lround(std::sqrt(double(m)))));
+      for (int i = 0; i < g; ++i)
+        for (int j = 0; j < g; ++j) {
+          float u1 = (float(i) + rng.next()) / float(g), u2 = (float(j) + rng.next()) / float(g);
+          Vec3f toSky;
+          float pdf;
+          if (!env.sample(u1, u2, toSky, pdf)) continue;
+          set.of(LightKind::Directional).push_back(Vpl{Vec3f{}, -toSky, env.eval(toSky) / (pdf * float(g * g))});
+        }
+    } else if (scene.portals.empty()) {
       int g = std::max(1, int(std::lround(std::sqrt(double(m)))));
       RGB e = scene.environment.radiance * (4.f * kPi / float(g * g));
       for (int i = 0; i < g; ++i)

@@ -55,9 +55,10 @@ inline std::vector<MeanSe> lightcutsStats(const Scene& scene, const LightcutsSet
   return summarize(samples);
 }
 
-inline std::vector<MeanSe> pathStats(const Scene& scene, int spp, int passes, uint64_t seed) {
+inline std::vector<MeanSe> pathStats(const Scene& scene, int spp, int passes, uint64_t seed,
+                                     const PathSettings& settings = PathSettings{}) {
   Tracer tracer(scene);
-  PathRenderer r(scene, tracer, PathSettings{}, spp, seed);
+  PathRenderer r(scene, tracer, settings, spp, seed);
   std::vector<BlockMeans> samples;
   for (int i = 0; i < passes; ++i) samples.push_back(blockMeans(r.renderPass(i).image));
   return summarize(samples);

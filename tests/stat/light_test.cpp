@@ -1,6 +1,7 @@
 // Light types beyond point, directional and the uniform sky (issue 11): spot lights, whose
 // VPL integrators start light paths in the cutoff cone while the path tracer samples the spot
-// by next-event estimation, two independent estimates of the same image.
+// by next-event estimation, two independent estimates of the same image; suns with a disk;
+// and environment maps, by importance in every integrator.
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
@@ -106,6 +107,66 @@ TEST(SunDisk, LightcutsMatchesThePathTracer) {
     ls.compensate = true;
     if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
     expectAgreement(sampled ? "sun disk, sampled direct light" : "sun disk, VPLs", lightcutsStats(s, ls, 200), pt, 0.015);
+  }
+}
+
+// scenes/envmap (a ground, three spheres, an HDR sky with a small sun) at 48x27: 6x3 blocks.
+Scene envScene() {
+  Scene s = loadScene(test::sourcePath("scenes/envmap/envmap.json")).scene;
+  s.camera.width = 48;
+  s.camera.height = 27;
+  return s;
+}
+
+// The path tracer's three ways to find the map's light (light samples by its importance,
+// BSDF samples, both with MIS) estimate the same image.
+TEST(EnvironmentMap, PathTracerSamplingStrategiesAgree) {
+  Scene s = envScene();
+  std::vector<MeanSe> mis = pathStats(s, 32, 24, 3);
+  PathSettings light, bsdf;
+  light.bsdfSampling = false;
+  bsdf.lightSampling = false;
+  expectAgreement("envmap, light samples only", pathStats(s, 64, 24, 4, light), mis, 0.01);
+  expectAgreement("envmap, BSDF samples only", pathStats(s, 64, 24, 5, bsdf), mis, 0.01);
+}
+
+// Lightcuts with the map's direct light as directional VPLs by importance, or sampled per
+// shading point, against the path tracer.
+TEST(EnvironmentMap, LightcutsMatchesThePathTracer) {
+  Scene s = envScene();
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  for (bool sampled : {false, true}) {
+    LightcutsSettings ls;
+    ls.vpls = 2000;
+    ls.seed = 41;
+    ls.maxCut = 50;
+    ls.compensate = true;
+    if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
+    expectAgreement(sampled ? "envmap, sampled direct light" : "envmap, VPLs", lightcutsStats(s, ls, 200), pt, 0.01);
+  }
+}
+
+// The map through a window: scenes/sunpatch with its sun and constant sky replaced by the
+// envmap scene's sky (its sun shines through the portal). Light paths start on the portal
+// from directions by the map's importance; the direct light is directional VPLs.
+TEST(EnvironmentMap, ThroughAPortalLightcutsMatchesThePathTracer) {
+  Scene s = loadScene(test::sourcePath("scenes/sunpatch/sunpatch.json")).scene;
+  s.camera.width = s.camera.height = 32;
+  Scene env = envScene();
+  s.directionalLights.clear();
+  s.environment = env.environment;
+  s.finalize();
+  ASSERT_FALSE(s.skyOnPortals());
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  for (bool sampled : {false, true}) {
+    LightcutsSettings ls;
+    ls.vpls = 2000;
+    ls.seed = 43;
+    ls.maxCut = 50;
+    ls.compensate = true;
+    if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
+    expectAgreement(sampled ? "envmap through a portal, sampled direct light" : "envmap through a portal, VPLs",
+                    lightcutsStats(s, ls, 200), pt, 0.015);
   }
 }
 
