@@ -1,6 +1,7 @@
 // Embree 3 backend of Tracer.
 #include <embree3/rtcore.h>
 
+#include <cstring>
 #include <string>
 
 #include "accel/tracer.h"
@@ -13,6 +14,44 @@ struct Tracer::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
 };
+
+namespace {
+
+// A hash of the ray and the triangle to [0, 1): the same ray meets the same masked point
+// the same way every time (images repeat bit for bit, for any thread count), while
+// different rays see the opacity as a probability.
+float maskNumber(const float* v, int n, unsigned prim) {
+  uint64_t h = 0x9e3779b97f4a7c15ull ^ prim;
+  for (int i = 0; i < n; ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, &v[i], 4);
+    h ^= bits;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+  }
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  return float(h >> 40) * 0x1p-24f;
+}
+
+// Opacity masks (Material::opacity): a hit on a masked triangle stands with the
+// probability of its opacity there, for closest-hit and occlusion rays alike.
+void maskFilter(const RTCFilterFunctionNArguments* args) {
+  const Scene& scene = *static_cast<const Scene*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    if (!scene.material(prim).masked()) continue;
+    float a = scene.opacity(prim, RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i));
+    if (a >= 1.f) continue;
+    float ray[6] = {RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                    RTCRayN_org_z(args->ray, args->N, i), RTCRayN_dir_x(args->ray, args->N, i),
+                    RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i)};
+    if (!(maskNumber(ray, 6, prim) < a)) args->valid[i] = 0;
+  }
+}
+
+}  // namespace
 
 Tracer::Tracer(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
   m_impl->device = rtcNewDevice(nullptr);
@@ -33,6 +72,11 @@ Tracer::Tracer(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
   auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                              3 * sizeof(uint32_t), scene.triangleCount()));
   std::copy(scene.indices.begin(), scene.indices.end(), idx);
+  if (scene.hasMasks()) {
+    rtcSetGeometryUserData(geom, const_cast<Scene*>(&scene));
+    rtcSetGeometryIntersectFilterFunction(geom, maskFilter);
+    rtcSetGeometryOccludedFilterFunction(geom, maskFilter);
+  }
   rtcCommitGeometry(geom);
   rtcAttachGeometry(m_impl->scene, geom);
   rtcReleaseGeometry(geom);

@@ -11,6 +11,8 @@ struct Scene;
 
 class Tracer {
  public:
+  // With opacity masks (Material::opacity) the tracer reads the scene's materials while
+  // tracing: the scene must outlive it.
   explicit Tracer(const Scene& scene);
   ~Tracer();
   Tracer(const Tracer&) = delete;

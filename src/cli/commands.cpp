@@ -267,7 +267,7 @@ int runInfo(const std::string& path) {
   LoadedScene loaded = loadSceneWithWarnings(path);
   const Scene& s = loaded.scene;
   RGB emitted{};
-  for (int t : s.emitters) emitted += s.material(size_t(t)).ke * (s.triangleArea(size_t(t)) * kPi);
+  for (int t : s.emitters) emitted += s.emission(size_t(t), 1.f / 3.f, 1.f / 3.f) * (s.triangleArea(size_t(t)) * kPi);
   fmt::print("scene: {}\n", path);
   fmt::print("triangles: {}\n", s.triangleCount());
   fmt::print("vertices: {}\n", s.positions.size());

@@ -136,7 +136,8 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
     Ray shadow;
     if (light.kind == LightRef::Area) {
       size_t tri = size_t(light.index);
-      Vec3f y = scene.samplePoint(tri, u1, u2);
+      Vec2f b = sampleTriangleBarycentrics(u1, u2);
+      Vec3f y = scene.pointAt(tri, b.x, b.y);
       Vec3f ny = scene.geometricNormal(tri);
       Vec3f d = y - sp.p;
       float dist2 = lengthSquared(d);
@@ -145,7 +146,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
         float cosL = -dot(wi, ny);
         if (cosL > 0.f) {  // emitters emit from the front face only
           pdf = pmf / scene.triangleArea(tri) * dist2 / cosL;
-          radiance = scene.material(tri).ke;
+          radiance = scene.emission(tri, b.x, b.y);
           shadow = spawnShadowRay(sp.p, sp.ng, y, ny);
         }
       }
@@ -213,7 +214,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
       float cosL = -dot(wi, ny);
       if (!(cosL > 0.f)) continue;
       float lightPdf = m_pmf[size_t(l)] / scene.triangleArea(hit.prim) * hit.t * hit.t / cosL;
-      sum += beta * scene.material(hit.prim).ke * powerHeuristic(pdfB, lightPdf);
+      sum += beta * scene.emission(hit.prim, hit.b1, hit.b2) * powerHeuristic(pdfB, lightPdf);
     } else if (m_environmentPmf > 0.f) {
       float lightPdf = m_environmentPmf * envPdf(wi);
       sum += beta * env.eval(wi) * powerHeuristic(pdfB, lightPdf);

@@ -99,7 +99,7 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
       if (bs.delta && c.scene.hasEnvironment) L += beta * c.scene.environment.eval(ray.d);
       break;
     }
-    if (bs.delta && dot(ray.d, c.scene.geometricNormal(hit.prim)) < 0.f) L += beta * c.scene.material(hit.prim).ke;
+    if (bs.delta && dot(ray.d, c.scene.geometricNormal(hit.prim)) < 0.f) L += beta * c.scene.emission(hit.prim, hit.b1, hit.b2);
   }
   return L;
 }
@@ -176,7 +176,7 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     }
     return beta * L * (1.f - b / g);
   }
-  if (y.frontFace && !c.direct) L += y.material->ke;
+  if (!c.direct) L += y.emitted(c.scene);
   if (depth + 1 < c.maxDepth) {
     ShadingPoint spy = shadingPoint(c.scene, y, hit, ray);
     if (!spy.bsdf.isZero()) L += shadePoint(c, spy, ws, rng, depth + 1, n);
@@ -250,7 +250,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
       break;
     }
     SurfacePoint y = surfacePoint(c.scene, ray, hit);
-    if (emission && y.frontFace) L += beta * y.material->ke;
+    if (emission) L += beta * y.emitted(c.scene);
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
@@ -509,7 +509,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
           break;
         }
         SurfacePoint surf = surfacePoint(m_scene, ray, hit);
-        if (surf.frontFace && emission) sum += beta * surf.material->ke;
+        if (emission) sum += beta * surf.emitted(m_scene);
         sp = shadingPoint(m_scene, surf, hit, ray);
         if (sp.bsdf.isZero()) break;
         if (!ctx.specular) {

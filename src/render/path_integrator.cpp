@@ -22,7 +22,8 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
   switch (light.kind) {
     case LightRef::Area: {
       size_t tri = size_t(light.index);
-      Vec3f y = scene.samplePoint(tri, u1, u2);
+      Vec2f b = sampleTriangleBarycentrics(u1, u2);
+      Vec3f y = scene.pointAt(tri, b.x, b.y);
       Vec3f ny = scene.geometricNormal(tri);
       Vec3f d = y - sp.p;
       float dist2 = lengthSquared(d);
@@ -31,7 +32,7 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
       float cosL = -dot(wi, ny);
       if (cosL <= 0.f) return RGB{};  // emitters emit from the front face only
       pdf = pmf / scene.triangleArea(tri) * dist2 / cosL;
-      radiance = scene.material(tri).ke;
+      radiance = scene.emission(tri, b.x, b.y);
       shadow = spawnShadowRay(sp.p, ng, y, ny);
       mis = true;
       break;
@@ -119,7 +120,7 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
         float lightPdf = scene.areaLightPmf(hit.prim) / scene.triangleArea(hit.prim) * hit.t * hit.t / cosL;
         w = powerHeuristic(prevPdf, lightPdf);
       }
-      L += beta * m.ke * w;
+      L += beta * sp.emitted(scene) * w;
     }
     if (s.maxDepth >= 0 && depth >= s.maxDepth) break;
 

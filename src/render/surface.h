@@ -14,7 +14,41 @@ struct SurfacePoint {
   bool frontFace;  // the ray arrived at the front side
   const Material* material;
   uint32_t prim;
+  float b1, b2;  // barycentrics of the hit
+  // Emitted radiance toward the ray (front face only, else black).
+  RGB emitted(const Scene& scene) const { return frontFace ? scene.emission(prim, b1, b2) : RGB{}; }
 };
+
+// A bump map (Mitsuba's bumpmap): the surface displaced along its shading normal n by the
+// height h(u, v) gets the tangents dp/du + n (dh/du - n.dp/du) and the same in v, and the
+// shading normal their cross product, on n's side. The height's derivatives are central
+// differences of the bilinear texture half a texel apart. Unchanged where the triangle has
+// no (u, v) parametrization or the bumped normal would fall behind the surface.
+inline void applyBump(const Scene& scene, const Hit& hit, SurfacePoint& sp) {
+  const Material& m = *sp.material;
+  const Texture& tex = scene.textures[size_t(m.bumpTexture)];
+  size_t t = hit.prim;
+  const Vec2f* uv = &scene.cornerUVs[3 * t];
+  Vec3f p0 = scene.vertex(t, 0), p1 = scene.vertex(t, 1), p2 = scene.vertex(t, 2);
+  float du02 = uv[0].x - uv[2].x, dv02 = uv[0].y - uv[2].y, du12 = uv[1].x - uv[2].x, dv12 = uv[1].y - uv[2].y;
+  float det = du02 * dv12 - dv02 * du12;
+  if (!(fabsf(det) > 1e-12f)) return;
+  Vec3f dp02 = p0 - p2, dp12 = p1 - p2;
+  Vec3f dpdu = (dp02 * dv12 - dp12 * dv02) * (1.f / det);
+  Vec3f dpdv = (dp12 * du02 - dp02 * du12) * (1.f / det);
+  Vec2f st = scene.uvAt(t, hit.b1, hit.b2);
+  float eu = 0.5f / float(tex.width), ev = 0.5f / float(tex.height);
+  auto h = [&](float u, float v) { return m.bumpScale * luminance(tex.lookup(u, v)); };
+  float dhdu = (h(st.x + eu, st.y) - h(st.x - eu, st.y)) / (2.f * eu);
+  float dhdv = (h(st.x, st.y + ev) - h(st.x, st.y - ev)) / (2.f * ev);
+  Vec3f n = sp.ns;
+  Vec3f a = dpdu + n * (dhdu - dot(n, dpdu)), b = dpdv + n * (dhdv - dot(n, dpdv));
+  Vec3f nb = normalize(cross(a, b));
+  if (dot(nb, n) < 0.f) nb = -nb;
+  if (!isFinite(nb) || !(dot(nb, sp.ng) > 1e-4f)) return;
+  sp.ns = nb;
+  sp.smooth = true;
+}
 
 inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& hit) {
   SurfacePoint sp;
@@ -36,17 +70,17 @@ inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& 
   sp.frontFace = dot(ray.d, sp.ng) < 0.f;
   sp.material = &scene.materials[scene.triMaterial[t]];
   sp.prim = hit.prim;
+  sp.b1 = hit.b1;
+  sp.b2 = hit.b2;
+  if (sp.material->bumpTexture >= 0) applyBump(scene, hit, sp);
   return sp;
 }
 
 inline RGB diffuseAlbedo(const Scene& scene, const SurfacePoint& sp, const Hit& hit) {
   const Material& m = *sp.material;
   if (m.kdTexture < 0) return m.kd;
-  const Vec2f* uv = &scene.cornerUVs[3 * sp.prim];
-  float b0 = 1.f - hit.b1 - hit.b2;
-  float u = uv[0].x * b0 + uv[1].x * hit.b1 + uv[2].x * hit.b2;
-  float v = uv[0].y * b0 + uv[1].y * hit.b1 + uv[2].y * hit.b2;
-  return m.kd * scene.textures[m.kdTexture].lookup(u, v);
+  Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
+  return m.kd * scene.textures[m.kdTexture].lookup(uv.x, uv.y);
 }
 
 // BSDF at the hit, with normals flipped toward wo (two-sided reflection, unless the material

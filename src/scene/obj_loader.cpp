@@ -124,6 +124,7 @@ ObjRefs validateObj(const std::string& path, const std::string& text) {
 struct MtlEntry {
   Material material;
   std::string texturePath;  // map_Kd, resolved
+  std::string emissionPath, opacityPath, bumpPath;  // map_Ke, map_d, bump (or map_bump)
 };
 
 // Our own MTL parser: every key is known or an error that names it.
@@ -164,14 +165,25 @@ std::map<std::string, MtlEntry> parseMtl(const std::string& path) {
       cur->material.ke = color();
     } else if (k == "Ns") {
       cur->material.ns = numbers(1, 1)[0];
-    } else if (k == "map_Kd") {
-      if (toks.size() < 2) throw where("map_Kd needs a file name");
-      if (toks.size() > 2) throw where("map_Kd options are not supported ('" + toks[1] + "')");
-      cur->texturePath = (fs::path(path).parent_path() / toks[1]).string();
-    } else if (k == "d") {
-      if (numbers(1, 1)[0] != 1.f) throw where("transparency ('d' below 1) is not supported");
-    } else if (k == "Tr") {
-      if (numbers(1, 1)[0] != 0.f) throw where("transparency ('Tr' above 0) is not supported");
+    } else if (k == "map_Kd" || k == "map_Ke" || k == "map_d") {
+      if (toks.size() < 2) throw where(k + " needs a file name");
+      if (toks.size() > 2) throw where(k + " options are not supported ('" + toks[1] + "')");
+      std::string file = (fs::path(path).parent_path() / toks[1]).string();
+      (k == "map_Kd" ? cur->texturePath : k == "map_Ke" ? cur->emissionPath : cur->opacityPath) = file;
+    } else if (k == "bump" || k == "map_bump") {
+      // bump [-bm scale] file
+      size_t i = 1;
+      if (toks.size() == 4 && toks[1] == "-bm") {
+        if (!parseFloatToken(toks[2], cur->material.bumpScale)) throw where("'" + toks[2] + "' is not a finite number");
+        i = 3;
+      }
+      if (toks.size() != i + 1) throw where(k + " takes [-bm scale] and a file name");
+      cur->bumpPath = (fs::path(path).parent_path() / toks[i]).string();
+    } else if (k == "d" || k == "Tr") {
+      // Opacity ("dissolve"), or its complement.
+      float v = numbers(1, 1)[0];
+      if (v > 1.f) throw where("'" + k + "' must be between 0 and 1");
+      cur->material.opacity = k == "d" ? v : 1.f - v;
     } else if (k == "Ka" || k == "Ni" || k == "illum") {
       numbers(1, 3);  // ambient, index of refraction and illumination model carry no meaning here
     } else {
@@ -190,6 +202,17 @@ std::map<std::string, MtlEntry> parseMtl(const std::string& path) {
 }  // namespace
 
 void loadTexture(const std::string& mtlPath, const std::string& texPath, Texture& tex) {
+  std::string ext = lowerExtension(texPath);
+  if (ext == ".exr" || ext == ".pfm" || ext == ".hdr") {  // linear already
+    Image img = readImage(texPath);
+    tex.width = img.width;
+    tex.height = img.height;
+    tex.texels = std::move(img.pixels);
+    for (const RGB& c : tex.texels)
+      if (!isFinite(c) || c.r < 0.f || c.g < 0.f || c.b < 0.f)
+        throw fileError(texPath, "texture has a negative, NaN or infinite texel");
+    return;
+  }
   int w = 0, h = 0, n = 0;
   unsigned char* data = stbi_load(texPath.c_str(), &w, &h, &n, 3);
   if (!data) {
@@ -218,13 +241,19 @@ void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string
     mtlText += readTextFile(mtlPath) + "\n";
     if (filesRead) filesRead->push_back(mtlPath);
     for (auto& [name, e] : entries) {
-      if (!e.texturePath.empty()) {
+      auto load = [&](const std::string& file, int& index) {
+        if (file.empty()) return;
+        if (!fs::exists(file)) throw fileError(mtlPath, "texture '" + file + "' not found");
         Texture tex;
-        loadTexture(mtlPath, e.texturePath, tex);
-        if (filesRead) filesRead->push_back(e.texturePath);
-        e.material.kdTexture = int(scene.textures.size());
+        loadTexture(mtlPath, file, tex);
+        if (filesRead) filesRead->push_back(file);
+        index = int(scene.textures.size());
         scene.textures.push_back(std::move(tex));
-      }
+      };
+      load(e.texturePath, e.material.kdTexture);
+      load(e.emissionPath, e.material.keTexture);
+      load(e.opacityPath, e.material.opacityTexture);
+      load(e.bumpPath, e.material.bumpTexture);
       mtl[name] = e;
     }
   }

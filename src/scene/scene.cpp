@@ -30,6 +30,12 @@ Vec3f Scene::geometricNormal(size_t tri) const {
   return normalize(cross(vertex(tri, 1) - vertex(tri, 0), vertex(tri, 2) - vertex(tri, 0)));
 }
 
+bool Scene::hasMasks() const {
+  for (const Material& m : materials)
+    if (m.masked()) return true;
+  return false;
+}
+
 float Scene::environmentPmf() const {
   for (size_t i = 0; i < lights.size(); ++i)
     if (lights[i].kind == LightRef::Environment) return lightPmf[i];
@@ -77,7 +83,15 @@ void Scene::finalize() {
     emitters.push_back(int(t));
     triLightIndex[t] = int(lights.size());
     lights.push_back({LightRef::Area, int(t)});
-    power.push_back(double(luminance(m.ke)) * area * kPi);
+    // A textured emitter's by its mean over a few points (any estimate is unbiased: the
+    // 1% uniform share below keeps every light's probability above zero).
+    double le = luminance(m.ke);
+    if (m.keTexture >= 0) {
+      static const float pts[4][2] = {{1.f / 3, 1.f / 3}, {1.f / 6, 1.f / 6}, {2.f / 3, 1.f / 6}, {1.f / 6, 2.f / 3}};
+      le = 0.0;
+      for (const auto& p : pts) le += 0.25 * luminance(emission(t, p[0], p[1]));
+    }
+    power.push_back(le * area * kPi);
   }
   for (size_t i = 0; i < pointLights.size(); ++i) {
     lights.push_back({LightRef::Point, int(i)});

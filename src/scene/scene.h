@@ -138,12 +138,28 @@ struct Scene {
   Vec3f pointAt(size_t tri, float b1, float b2) const {
     return vertex(tri, 0) * (1.f - b1 - b2) + vertex(tri, 1) * b1 + vertex(tri, 2) * b2;
   }
-  // A point distributed uniformly over the triangle's area (pdf 1/area).
-  Vec3f samplePoint(size_t tri, float u1, float u2) const {
-    Vec2f b = sampleTriangleBarycentrics(u1, u2);
-    return pointAt(tri, b.x, b.y);
-  }
   const Material& material(size_t tri) const { return materials[triMaterial[tri]]; }
+  // Texture coordinates at barycentrics (b1, b2).
+  Vec2f uvAt(size_t tri, float b1, float b2) const {
+    const Vec2f* uv = &cornerUVs[3 * tri];
+    float b0 = 1.f - b1 - b2;
+    return Vec2f{uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2, uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2};
+  }
+  // Emitted radiance (front face) at barycentrics (b1, b2): Ke, times its texture.
+  RGB emission(size_t tri, float b1, float b2) const {
+    const Material& m = material(tri);
+    if (m.keTexture < 0) return m.ke;
+    Vec2f uv = uvAt(tri, b1, b2);
+    return m.ke * textures[size_t(m.keTexture)].lookup(uv.x, uv.y);
+  }
+  // Opacity at barycentrics (b1, b2), in [0, 1].
+  float opacity(size_t tri, float b1, float b2) const {
+    const Material& m = material(tri);
+    if (m.opacityTexture < 0) return m.opacity;
+    Vec2f uv = uvAt(tri, b1, b2);
+    return clampf(m.opacity * average(textures[size_t(m.opacityTexture)].lookup(uv.x, uv.y)), 0.f, 1.f);
+  }
+  bool hasMasks() const;
   // Radius of the bounding sphere, for the power of infinite lights.
   float sceneRadius() const { return 0.5f * bounds.diagonal(); }
 

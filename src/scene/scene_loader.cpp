@@ -234,7 +234,8 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     if (!j[key].is_boolean()) throw r.err(where + "." + key, "expected true or false");
     return j[key].get<bool>();
   };
-  std::initializer_list<const char*> common = {"type", "twosided", "emission"};
+  std::initializer_list<const char*> common = {"type", "twosided", "emission", "emission_scale", "opacity", "bump",
+                                               "bump_scale"};
   auto keys = [&](std::initializer_list<const char*> extra) {
     std::vector<const char*> all(common);
     all.insert(all.end(), extra.begin(), extra.end());
@@ -309,7 +310,38 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
                                      "' (use diffuse, roughdiffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric or thindielectric)");
   }
   m.twoSided = flag("twosided", true);
-  if (j.contains("emission")) m.ke = r.color(j["emission"], where + ".emission");
+  // Emission: a color, or an image (its texels times emission_scale, default 1).
+  if (j.contains("emission")) {
+    if (j["emission"].is_string()) {
+      m.keTexture = texture(j["emission"].get<std::string>(), where + ".emission");
+      m.ke = rgb(1.f);
+    } else {
+      m.ke = r.color(j["emission"], where + ".emission");
+    }
+  }
+  if (j.contains("emission_scale")) {
+    if (m.keTexture < 0) throw r.err(where + ".emission_scale", "scales an emission image (give \"emission\" a file)");
+    const json& k = j["emission_scale"];
+    m.ke = k.is_number() ? rgb(r.number(k, where + ".emission_scale")) : r.color(k, where + ".emission_scale");
+    if (m.ke.r < 0.f) throw r.err(where + ".emission_scale", "must not be negative");
+  }
+  // Opacity (Mitsuba's mask): a number in [0, 1] or an image (its channel average).
+  if (j.contains("opacity")) {
+    if (j["opacity"].is_string()) {
+      m.opacityTexture = texture(j["opacity"].get<std::string>(), where + ".opacity");
+    } else {
+      m.opacity = r.number(j["opacity"], where + ".opacity");
+      if (!(m.opacity >= 0.f && m.opacity <= 1.f)) throw r.err(where + ".opacity", "must be between 0 and 1");
+    }
+  }
+  // A bump map: a height image, its luminance times bump_scale.
+  if (j.contains("bump")) {
+    if (!j["bump"].is_string()) throw r.err(where + ".bump", "expected a height image file name");
+    m.bumpTexture = texture(j["bump"].get<std::string>(), where + ".bump");
+    if (j.contains("bump_scale")) m.bumpScale = r.number(j["bump_scale"], where + ".bump_scale");
+  } else if (j.contains("bump_scale")) {
+    throw r.err(where + ".bump_scale", "scales a bump map (give \"bump\" a file)");
+  }
   return m;
 }
 
@@ -337,26 +369,14 @@ void parsePortal(const JsonReader& r, const json& j, size_t index, Scene& scene)
 }  // namespace
 
 void loadEnvironmentMap(const std::string& referrer, const std::string& file, EnvironmentLight& env) {
-  std::string ext = lowerExtension(file);
-  Image img;
-  if (ext == ".exr" || ext == ".pfm" || ext == ".hdr") {
-    img = readImage(file);
-  } else {  // an 8-bit image (PNG, JPEG, ...): sRGB
-    Texture tex;
-    loadTexture(referrer, file, tex);
-    img.width = tex.width;
-    img.height = tex.height;
-    img.pixels = std::move(tex.texels);
-  }
-  if (img.width < 1 || img.height < 1 || size_t(img.width) * size_t(img.height) > (size_t(1) << 26))
-    throw fileError(file, "environment map of " + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                              " texels is out of range (1 to 2^26 texels)");
-  for (const RGB& c : img.pixels)
-    if (!isFinite(c) || c.r < 0.f || c.g < 0.f || c.b < 0.f)
-      throw fileError(file, "environment map has a negative, NaN or infinite texel");
-  env.width = img.width;
-  env.height = img.height;
-  env.texels = std::move(img.pixels);
+  Texture tex;
+  loadTexture(referrer, file, tex);
+  if (size_t(tex.width) * size_t(tex.height) > (size_t(1) << 26))
+    throw fileError(file, "environment map of " + std::to_string(tex.width) + "x" + std::to_string(tex.height) +
+                              " texels is too large (at most 2^26 texels)");
+  env.width = tex.width;
+  env.height = tex.height;
+  env.texels = std::move(tex.texels);
 }
 
 void checkResolution(const std::string& path, int width, int height) {
@@ -440,6 +460,15 @@ LoadedScene loadScene(const std::string& path) {
     Material m = it->second;
     if (!root["materials"][scene.materialNames[i]].contains("emission")) m.ke = scene.materials[i].ke;
     if (m.kdTexture < 0) m.kdTexture = scene.materials[i].kdTexture;
+    if (!root["materials"][scene.materialNames[i]].contains("emission")) m.keTexture = scene.materials[i].keTexture;
+    if (m.opacityTexture < 0 && !root["materials"][scene.materialNames[i]].contains("opacity")) {
+      m.opacityTexture = scene.materials[i].opacityTexture;
+      m.opacity = scene.materials[i].opacity;
+    }
+    if (m.bumpTexture < 0) {
+      m.bumpTexture = scene.materials[i].bumpTexture;
+      m.bumpScale = scene.materials[i].bumpScale;
+    }
     scene.materials[i] = m;
   }
 

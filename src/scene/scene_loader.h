@@ -20,11 +20,11 @@ LoadedScene loadScene(const std::string& path);
 // Throws plc::Error naming path unless 1 <= width, height <= 16384.
 void checkResolution(const std::string& path, int width, int height);
 
-// Loads an sRGB 8-bit image (stb_image formats) as linear RGB; errors name `referrer`.
+// Loads an image as linear RGB texels: EXR, PFM and Radiance HDR as they are, 8-bit formats
+// (stb_image's: PNG, JPEG, ...) as sRGB. Errors name `referrer` or the image file.
 void loadTexture(const std::string& referrer, const std::string& texPath, Texture& tex);
 
-// Loads an environment map (EXR, PFM or Radiance HDR linear; 8-bit formats as sRGB) into
-// env's texels; errors name the image file.
+// Loads an environment map (any loadTexture format) into env's texels.
 void loadEnvironmentMap(const std::string& referrer, const std::string& file, EnvironmentLight& env);
 
 // Loads one OBJ (and its MTL files and textures) and appends it to the scene.

@@ -62,9 +62,10 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
   switch (light.kind) {
     case LightRef::Area: {
       size_t tri = size_t(light.index);
-      Vec3f y = scene.samplePoint(tri, u1, u2);
+      Vec2f b = sampleTriangleBarycentrics(u1, u2);
+      Vec3f y = scene.pointAt(tri, b.x, b.y);
       Vec3f ny = scene.geometricNormal(tri);
-      RGB le = scene.material(tri).ke;
+      RGB le = scene.emission(tri, b.x, b.y);
       float area = scene.triangleArea(tri);
       // Direct light: a cosine emitter with I0 = Le * A / pdf.
       if (out.directVpls) {

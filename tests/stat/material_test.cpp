@@ -6,6 +6,10 @@
 // errors (stat/consistency.h).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
 #include "material/named.h"
 #include "scene/scene_loader.h"
 #include "stat/consistency.h"
@@ -121,6 +125,91 @@ TEST(MaterialBox, NoJumpAtTheVeryGlossyThreshold) {
   Scene above = box(diffuse, conductor("Au", kVeryGlossyAlpha * 1.05f));
   expectAgreement("below against above", lightcutsStats(below, settings(false), 200),
                   lightcutsStats(above, settings(false), 200), 0.015);
+}
+
+// Textured materials (issue 11): emission images, opacity masks and bump maps. Texture
+// coordinates are planar (each triangle projected along its dominant normal axis, 2 (u, v)
+// units per metre) on the triangles of the named materials; textures are made here.
+void planarUvs(Scene& s, const std::string& material) {
+  for (size_t t = 0; t < s.triangleCount(); ++t) {
+    if (s.materialNames[size_t(s.triMaterial[t])] != material) continue;
+    Vec3f n = vabs(s.geometricNormal(t));
+    int axis = n.x > n.y && n.x > n.z ? 0 : n.y > n.z ? 1 : 2;
+    for (int k = 0; k < 3; ++k) {
+      Vec3f p = s.vertex(t, k);
+      s.cornerUVs[3 * t + size_t(k)] = Vec2f{2.f * p[(axis + 1) % 3], 2.f * p[(axis + 2) % 3]};
+    }
+  }
+}
+
+int addTexture(Scene& s, int w, int h, const std::function<RGB(int, int)>& texel) {
+  Texture t;
+  t.width = w;
+  t.height = h;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) t.texels.push_back(texel(x, y));
+  s.textures.push_back(t);
+  return int(s.textures.size()) - 1;
+}
+
+Material& named(Scene& s, const std::string& name) {
+  for (size_t i = 0; i < s.materials.size(); ++i)
+    if (s.materialNames[i] == name) return s.materials[i];
+  throw std::runtime_error("no material " + name);
+}
+
+void expectTexturedConsistent(const char* what, Scene s) {
+  s.finalize();
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  for (bool sampled : {false, true})
+    expectAgreement((std::string(what) + (sampled ? ", sampled direct light" : ", VPLs")).c_str(),
+                    lightcutsStats(s, settings(sampled), 200), pt, 0.015);
+}
+
+BsdfParams diffuse(RGB kd) {
+  BsdfParams p;
+  p.kd = kd;
+  return p;
+}
+
+// The ceiling light as a 4x4 checker of black and its full radiance: light samples, light
+// paths and emission hits all read the image.
+TEST(MaterialBox, EmissionImage) {
+  Scene s = box(diffuse(rgb(0.6f)), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.2f));
+  planarUvs(s, "light");
+  named(s, "light").keTexture = addTexture(s, 4, 4, [](int x, int y) { return rgb((x + y) % 2 ? 1.f : 0.f); });
+  expectTexturedConsistent("emission image", s);
+  // About half the light is black: the box gets about half the light.
+  s.finalize();
+  Scene plain = s;
+  named(plain, "light").keTexture = -1;
+  plain.finalize();
+  double ratio = pathStats(s, 8, 4, 5)[0].mean / pathStats(plain, 8, 4, 5)[0].mean;
+  EXPECT_GT(ratio, 0.3);
+  EXPECT_LT(ratio, 0.7);
+}
+
+// Masked spheres: a constant opacity of 0.5 on one, stripes of opacity 0 and 1 on the other
+// (every ray, shadow rays and light paths included, passes through the clear parts).
+TEST(MaterialBox, OpacityMasks) {
+  Scene s = box(diffuse(RGB{0.8f, 0.7f, 0.3f}), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.2f));
+  planarUvs(s, "sphere_left");
+  named(s, "sphere_left").opacityTexture = addTexture(s, 4, 1, [](int x, int) { return rgb(x < 2 ? 1.f : 0.f); });
+  named(s, "sphere_right").opacity = 0.5f;
+  expectTexturedConsistent("opacity masks", s);
+}
+
+// A bump map on the white walls, floor and ceiling: a bumpy height field (2 by 2 bumps per
+// texture repeat) that tilts shading normals by up to about 20 degrees.
+TEST(MaterialBox, BumpMap) {
+  Scene s = box(diffuse(rgb(0.6f)), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.2f));
+  planarUvs(s, "white");
+  Material& white = named(s, "white");
+  white.bumpTexture = addTexture(s, 16, 16, [](int x, int y) {
+    return rgb(0.5f + 0.5f * std::sin(kPi * float(x) / 4.f) * std::sin(kPi * float(y) / 4.f));
+  });
+  white.bumpScale = 0.15f;
+  expectTexturedConsistent("bump map", s);
 }
 
 }  // namespace

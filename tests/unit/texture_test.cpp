@@ -1,10 +1,15 @@
-// map_Kd textures: sRGB-decoded, bilinear, v up (OBJ), multiplied by Kd.
+// Textures: map_Kd (sRGB-decoded, bilinear, v up as in OBJ, multiplied by Kd), emission
+// images, opacity masks and bump maps.
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "accel/tracer.h"
 #include "core/error.h"
+#include "core/rng.h"
+#include "render/surface.h"
 #include "image/image_io.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
@@ -71,6 +76,103 @@ TEST(Texture, JsonMaterialReflectanceMayBeAnImage) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("materials.desk.reflectance: texture"), std::string::npos) << e.what();
   }
+}
+
+// A unit quad in the z = 0 plane, (u, v) = (x, y), of one material, built in code.
+Scene quad(const Material& m) {
+  Scene s;
+  s.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  s.indices = {0, 1, 2, 0, 2, 3};
+  s.triMaterial = {0, 0};
+  s.cornerNormals.assign(6, Vec3f{});
+  s.cornerUVs = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
+  s.materials = {m};
+  s.materialNames = {"m"};
+  s.pointLights.push_back({Vec3f{0.5f, 0.5f, 1.f}, rgb(1.f)});
+  s.finalize();
+  return s;
+}
+
+// Opacity: the fraction of rays that stop at a masked surface is its opacity, for
+// closest-hit and occlusion rays; the same ray always gets the same answer.
+TEST(Texture, OpacityIsTheFractionOfRaysThatStop) {
+  Material m;
+  m.opacity = 0.3f;
+  Scene s = quad(m);
+  Tracer tracer(s);
+  Pcg32 rng = makeRng(2, 2);
+  const int n = 40000;
+  int hits = 0, blocked = 0;
+  for (int i = 0; i < n; ++i) {
+    Vec3f o{0.1f + 0.8f * rng.next(), 0.1f + 0.8f * rng.next(), 1.f};
+    Ray r{o, normalize(Vec3f{0.1f * (rng.next() - 0.5f), 0.1f * (rng.next() - 0.5f), -1.f}), kInfinity};
+    Hit h, again;
+    bool hit = tracer.intersect(r, h);
+    hits += hit;
+    blocked += tracer.occluded(r);
+    EXPECT_EQ(hit, tracer.intersect(r, again));
+  }
+  double se = std::sqrt(0.3 * 0.7 / n);
+  EXPECT_NEAR(hits / double(n), 0.3, 4 * se);
+  EXPECT_NEAR(blocked / double(n), 0.3, 4 * se);
+  // A texture: opaque where x < 0.5, clear beyond (texel average, times the constant).
+  Material t;
+  Scene s2 = quad(t);
+  s2.textures.push_back(Texture{4, 1, {rgb(1.f), rgb(1.f), rgb(0.f), rgb(0.f)}});
+  s2.materials[0].opacityTexture = 0;
+  s2.finalize();
+  Tracer tracer2(s2);
+  for (float x : {0.1f, 0.2f, 0.8f, 0.9f}) {
+    Ray r{Vec3f{x, 0.5f, 1.f}, Vec3f{0, 0, -1}, kInfinity};
+    Hit h;
+    EXPECT_EQ(tracer2.intersect(r, h), x < 0.5f) << x;
+    EXPECT_EQ(tracer2.occluded(r), x < 0.5f) << x;
+  }
+}
+
+// A height that rises linearly in u (a linear PFM texture, so bilinear lookups are exact)
+// tilts the shading normal to (-s, 0, 1) / |.| for slope s = bump_scale dh/du.
+TEST(Texture, BumpMapTiltsTheNormalByTheHeightsSlope) {
+  test::TempDir dir;
+  Image h(64, 1);
+  for (int x = 0; x < 64; ++x) h.at(x, 0) = rgb((float(x) + 0.5f) / 64.f);
+  writeImage(dir.file("h.pfm"), h);
+  Material m;
+  Scene s = quad(m);
+  loadTexture(dir.file("m.mtl"), dir.file("h.pfm"), s.textures.emplace_back());
+  s.materials[0].bumpTexture = 0;
+  s.materials[0].bumpScale = 0.4f;
+  s.finalize();
+  Ray r{Vec3f{0.5f, 0.3f, 1.f}, Vec3f{0, 0, -1}, kInfinity};
+  Tracer tracer(s);
+  Hit hit;
+  ASSERT_TRUE(tracer.intersect(r, hit));
+  SurfacePoint sp = surfacePoint(s, r, hit);
+  // luminance of a grey texel is its value: dh/du = 1 in (u, v) units, times 0.4.
+  Vec3f expect = normalize(Vec3f{-0.4f, 0.f, 1.f});
+  EXPECT_NEAR(sp.ns.x, expect.x, 1e-3f);
+  EXPECT_NEAR(sp.ns.y, expect.y, 1e-3f);
+  EXPECT_NEAR(sp.ns.z, expect.z, 1e-3f);
+  EXPECT_TRUE(sp.smooth);
+  EXPECT_EQ(sp.ng.z, 1.f);  // the geometry is unchanged
+}
+
+// An emission image: Ke times the texel, from JSON ("emission": file, "emission_scale").
+TEST(Texture, EmissionImageTimesItsScale) {
+  test::TempDir dir;
+  ASSERT_NO_FATAL_FAILURE(writeTexturedTriangle(dir, "e.png", "lamp", "newmtl lamp\nKd 0 0 0\n"));
+  test::writeFile(dir.file("s.json"), R"({"camera": {"eye": [0,0,2], "target": [0,0,0], "up": [0,1,0], "fov_y": 40,
+    "width": 8, "height": 8}, "meshes": [{"obj": "m.obj"}],
+    "materials": {"lamp": {"type": "diffuse", "reflectance": [0,0,0], "emission": "e.png", "emission_scale": 3}}})");
+  LoadedScene ls = loadScene(dir.file("s.json"));
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.emitters.size(), 1u);
+  // At the (u, v) of the bottom-right texel (white): 3.
+  RGB e = s.emission(0, 0.75f, 0.2f);  // barycentrics: u = 0.75, v = 0.2 on this triangle
+  Vec2f uv = s.uvAt(0, 0.75f, 0.2f);
+  RGB expect = s.textures[0].lookup(uv.x, uv.y) * 3.f;
+  EXPECT_FLOAT_EQ(e.g, expect.g);
+  EXPECT_GT(e.g, 0.f);
 }
 
 }  // namespace
