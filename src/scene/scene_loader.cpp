@@ -2,6 +2,8 @@
 // known or an error naming it; every number must be finite.
 #include "scene/scene_loader.h"
 
+#include <fmt/core.h>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "material/named.h"
+#include "scene/sky.h"
 
 namespace plc {
 namespace {
@@ -138,7 +141,7 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, 
     scene.directionalLights.push_back(dl);
   } else if (t == "environment") {
     r.onlyKeys(j, where, {"type", "radiance", "map", "scale", "to_world"});
-    if (scene.hasEnvironment) throw r.err(where, "only one environment light is allowed");
+    if (scene.hasEnvironment) throw r.err(where, "only one environment light (environment, sky or sunsky) is allowed");
     scene.hasEnvironment = true;
     EnvironmentLight& env = scene.environment;
     if (!j.contains("map")) {
@@ -168,8 +171,47 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, 
       r.rotation(j["to_world"], where + ".to_world", a);
       for (int k = 0; k < 3; ++k) env.axes[k] = a[k];
     }
+  } else if (t == "sky" || t == "sun" || t == "sunsky") {
+    // Preetham's daylight (scene/sky.h), with Mitsuba's parameters.
+    if (t == "sky")
+      r.onlyKeys(j, where, {"type", "sun_direction", "up", "turbidity", "scale", "resolution"});
+    else if (t == "sun")
+      r.onlyKeys(j, where, {"type", "sun_direction", "up", "turbidity", "scale", "radius_scale"});
+    else
+      r.onlyKeys(j, where, {"type", "sun_direction", "up", "turbidity", "sky_scale", "sun_scale", "sun_radius_scale",
+                            "resolution"});
+    SkySettings sky;
+    Vec3f toSun = r.vec3(r.need(j, where, "sun_direction"), where + ".sun_direction");
+    if (!(length(toSun) > 0.f)) throw r.err(where + ".sun_direction", "must not be zero");
+    sky.toSun = normalize(toSun);
+    if (j.contains("up")) {
+      Vec3f up = r.vec3(j["up"], where + ".up");
+      if (!(length(up) > 0.f)) throw r.err(where + ".up", "must not be zero");
+      sky.up = normalize(up);
+    }
+    if (!(dot(sky.toSun, sky.up) > 0.f)) throw r.err(where + ".sun_direction", "the sun is below the horizon (the sky model needs it above)");
+    auto num = [&](const char* key, float def, float lo, float hi) {
+      if (!j.contains(key)) return def;
+      float v = r.number(j[key], where + "." + key);
+      if (!(v >= lo && v <= hi)) throw r.err(where + "." + key, fmt::format("must be between {} and {}", lo, hi));
+      return v;
+    };
+    sky.turbidity = num("turbidity", 3.f, 1.f, 10.f);
+    if (j.contains("resolution")) {
+      sky.resolution = r.integer(j["resolution"], where + ".resolution");
+      if (sky.resolution < 8 || sky.resolution > 8192) throw r.err(where + ".resolution", "must be between 8 and 8192");
+    }
+    sky.skyScale = num(t == "sky" ? "scale" : "sky_scale", 1.f, 0.f, 1e30f);
+    sky.sunScale = num(t == "sun" ? "scale" : "sun_scale", 1.f, 0.f, 1e30f);
+    sky.sunRadiusScale = num(t == "sun" ? "radius_scale" : "sun_radius_scale", 1.f, 0.f, 300.f);
+    if (t != "sun") {
+      if (scene.hasEnvironment) throw r.err(where, "only one environment light (environment, sky or sunsky) is allowed");
+      scene.hasEnvironment = true;
+      bakeSky(sky, scene.environment);
+    }
+    if (t != "sky") scene.directionalLights.push_back(makeSun(sky));
   } else {
-    throw r.err(where + ".type", "unknown light type '" + t + "' (use point, spot, directional or environment)");
+    throw r.err(where + ".type", "unknown light type '" + t + "' (use point, spot, directional, environment, sky, sun or sunsky)");
   }
 }
 

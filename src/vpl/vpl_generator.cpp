@@ -188,6 +188,10 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
     // glossy metal) get none: the camera's paths follow them instead.
     if (bsdf.passThrough()) {
       // No VPL: the camera's paths follow this surface.
+    } else if (!(dot(wo, bsdf.frame.n) > 0.f)) {
+      // Light arriving below the shading normal (above the geometric one) is not reflected:
+      // the BSDF is zero there, as eval() says for the camera's paths (and sample() ends
+      // the path below).
     } else if (bsdf.isPhong()) {
       if (bsdf.hasDiffuse()) {
         emit(out.oriented, Vpl{sp.p, ng, flux * bsdf.diffuseValue() * adjoint, shadingNormal});

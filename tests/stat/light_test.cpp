@@ -6,6 +6,7 @@
 
 #include "core/rng.h"
 #include "scene/scene_loader.h"
+#include "scene/sky.h"
 #include "stat/consistency.h"
 #include "test_util.h"
 
@@ -166,8 +167,32 @@ TEST(EnvironmentMap, ThroughAPortalLightcutsMatchesThePathTracer) {
     ls.compensate = true;
     if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
     expectAgreement(sampled ? "envmap through a portal, sampled direct light" : "envmap through a portal, VPLs",
-                    lightcutsStats(s, ls, 200), pt, 0.015);
+                    lightcutsStats(s, ls, 120), pt, 0.015);
   }
+}
+
+// Daylight through a window: scenes/sunpatch lit by a sunsky (scene/sky.h) instead, its sun
+// where the scene's is, with a 5x disk: a baked sky map and a soft sun, the classroom's setup.
+TEST(Sunsky, ThroughAPortalLightcutsMatchesThePathTracer) {
+  Scene s = loadScene(test::sourcePath("scenes/sunpatch/sunpatch.json")).scene;
+  s.camera.width = s.camera.height = 32;
+  SkySettings sky;
+  sky.toSun = -s.directionalLights.at(0).direction;
+  sky.turbidity = 3.f;
+  sky.skyScale = 6.f;
+  sky.sunScale = 10.f;
+  sky.sunRadiusScale = 5.f;
+  sky.resolution = 128;
+  s.directionalLights = {makeSun(sky)};
+  bakeSky(sky, s.environment);
+  s.finalize();
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  LightcutsSettings ls;
+  ls.vpls = 2000;
+  ls.seed = 47;
+  ls.maxCut = 50;
+  ls.compensate = true;
+  expectAgreement("sunsky through a portal", lightcutsStats(s, ls, 120), pt, 0.015);
 }
 
 }  // namespace

@@ -1,13 +1,19 @@
 // Environment maps (scene/environment.h): the lat-long mapping and its rotation, importance
-// sampling against its pdf (chi-square), and the integrals that set the light's power.
+// sampling against its pdf (chi-square), and the integrals that set the light's power; and
+// the daylight model that bakes a sky into one (scene/sky.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/core.h>
 
 #include "chi_square.h"
 #include "core/rng.h"
 #include "scene/environment.h"
+#include "scene/scene.h"
+#include "scene/scene_loader.h"
+#include "scene/sky.h"
+#include "image/image_io.h"
 #include "test_util.h"
 
 namespace plc {
@@ -133,6 +139,99 @@ TEST(EnvironmentMap, IntegralsOfAConstantMapAreExact) {
   EnvironmentLight sky;
   sky.radiance = rgb(1.f);
   EXPECT_DOUBLE_EQ(sky.luminanceThrough(Vec3f{0, 0, 1}), double(kPi));
+}
+
+// The daylight model (scene/sky.h): Preetham's zenith luminance, and the physical trends a
+// sky and sun must show, in Mitsuba's units (radiance per nm).
+SkySettings sunAt(float elevationDeg, float turbidity = 3.f) {
+  SkySettings s;
+  float e = elevationDeg * kPi / 180.f;
+  s.toSun = Vec3f{std::cos(e), 0.f, std::sin(e)};
+  s.turbidity = turbidity;
+  return s;
+}
+
+// The sky's horizontal illuminance (luminance times cosine over the upper hemisphere).
+double skyIrradiance(const SkySettings& s) {
+  EnvironmentLight env;
+  bakeSky(s, env);
+  double e = 0;
+  for (int y = 0; y < env.height; ++y)
+    for (int x = 0; x < env.width; ++x) {
+      Vec3f w = env.toWorld(
+          EnvironmentLight::uvToDirection(Vec2f{(x + 0.5f) / float(env.width), (y + 0.5f) / float(env.height)}));
+      double t0 = M_PI * y / env.height, t1 = M_PI * (y + 1) / env.height;
+      if (w.z > 0.f)
+        e += luminance(env.texels[size_t(y * env.width + x)]) * w.z * 2 * M_PI / env.width * (std::cos(t0) - std::cos(t1));
+    }
+  return e;
+}
+
+TEST(Sky, ZenithLuminanceIsPreethams) {
+  // Preetham's zenith luminance for T = 3 and the sun 30 degrees from the zenith, kcd/m^2,
+  // in radiance per nm of a flat spectrum.
+  double T = 3, ts = 30 * M_PI / 180, chi = (4.0 / 9 - T / 120) * (M_PI - 2 * ts);
+  double yz = (4.0453 * T - 4.9710) * std::tan(chi) - 0.2155 * T + 2.4192;
+  RGB z = preethamSky(sunAt(60.f), Vec3f{0, 0, 1});
+  EXPECT_NEAR(luminance(z), yz * 1000 / (683 * 106.857), 2e-3 * luminance(z));
+  EXPECT_GT(z.b, z.r);  // the zenith is blue
+  EXPECT_TRUE(isBlack(preethamSky(sunAt(60.f), normalize(Vec3f{1, 0, -0.1f}))));  // black below the horizon
+}
+
+TEST(Sky, SunAndSkyFollowTheAtmosphere) {
+  // A clear noon sun gives about 1 (W m^-2 nm^-1: 75 to 100 klux), reddening and dimming
+  // as it sets; a hazier sky takes more of the light.
+  DirectionalLight noon = makeSun(sunAt(89.f)), low = makeSun(sunAt(10.f));
+  EXPECT_GT(luminance(noon.irradiance), 1.0);
+  EXPECT_LT(luminance(noon.irradiance), 1.5);
+  EXPECT_LT(luminance(low.irradiance), 0.5 * luminance(noon.irradiance));
+  EXPECT_GT(low.irradiance.r / low.irradiance.b, 1.5 * noon.irradiance.r / noon.irradiance.b);
+  double clear = skyIrradiance(sunAt(60.f, 2.f)) / (luminance(makeSun(sunAt(60.f, 2.f)).irradiance) * std::sin(kPi / 3));
+  double hazy = skyIrradiance(sunAt(60.f, 8.f)) / (luminance(makeSun(sunAt(60.f, 8.f)).irradiance) * std::sin(kPi / 3));
+  EXPECT_GT(clear, 0.05);
+  EXPECT_GT(hazy, 1.5 * clear);
+  // Scaling the disk keeps the sun's irradiance (Mitsuba's sunRadiusScale).
+  SkySettings big = sunAt(60.f);
+  big.sunRadiusScale = 20.f;
+  DirectionalLight a = makeSun(sunAt(60.f)), b = makeSun(big);
+  EXPECT_FLOAT_EQ(a.irradiance.g, b.irradiance.g);
+  EXPECT_NEAR(std::acos(double(b.cosRadius)), 20.0 * kSunRadius, 1e-3 * 20.0 * kSunRadius);
+}
+
+// The JSON forms: a map with a scale and a rotation, and a sunsky (a baked sky map and a sun
+// with Mitsuba's parameters).
+TEST(EnvironmentJson, MapAndSunskyLoad) {
+  test::TempDir dir;
+  Image img(8, 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) img.at(x, y) = rgb(float(y + 1));
+  writeImage(dir.file("sky.pfm"), img);
+  test::writeFile(dir.file("m.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  std::string head = R"({"camera": {"eye": [0,0,2], "target": [0,0,0], "up": [0,1,0], "fov_y": 40,
+    "width": 8, "height": 8}, "meshes": [{"obj": "m.obj"}], "lights": [)";
+  test::writeFile(dir.file("map.json"), head + R"({"type": "environment", "map": "sky.pfm", "scale": [2, 2, 2],
+    "to_world": [[1,0,0],[0,0,-1],[0,1,0]]}]})");
+  LoadedScene a = loadScene(dir.file("map.json"));
+  ASSERT_TRUE(a.scene.environment.hasMap());
+  EXPECT_FLOAT_EQ(a.scene.environment.eval(Vec3f{0, 0, 1}).g, 2.f);   // world up: the top row (1) times 2
+  EXPECT_FLOAT_EQ(a.scene.environment.eval(Vec3f{0, 0, -1}).g, 8.f);  // down: the bottom row (4) times 2
+  EXPECT_NE(std::find(a.files.begin(), a.files.end(), dir.file("sky.pfm")), a.files.end());
+  test::writeFile(dir.file("sunsky.json"), head + R"({"type": "sunsky", "sun_direction": [0, 1, 1],
+    "turbidity": 4, "sky_scale": 6, "sun_scale": 10, "sun_radius_scale": 5, "resolution": 64}]})");
+  LoadedScene b = loadScene(dir.file("sunsky.json"));
+  const Scene& s = b.scene;
+  ASSERT_TRUE(s.environment.hasMap());
+  EXPECT_EQ(s.environment.width, 64);
+  ASSERT_EQ(s.directionalLights.size(), 1u);
+  SkySettings k;
+  k.toSun = normalize(Vec3f{0, 1, 1});
+  k.turbidity = 4.f;
+  RGB zenith = preethamSky(k, Vec3f{0, 0, 1}) * 6.f;
+  EXPECT_NEAR(s.environment.eval(Vec3f{0, 0, 1}).b, zenith.b, 0.05f * zenith.b);  // the top row, near the zenith
+  k.sunScale = 10.f;
+  EXPECT_FLOAT_EQ(s.directionalLights[0].irradiance.g, makeSun(k).irradiance.g);
+  EXPECT_NEAR(std::acos(double(s.directionalLights[0].cosRadius)), 5.0 * kSunRadius, 2e-3 * 5.0 * kSunRadius);
+  EXPECT_NEAR(s.directionalLights[0].direction.y, -std::sqrt(0.5f), 1e-6f);
 }
 
 }  // namespace
