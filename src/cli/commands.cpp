@@ -274,8 +274,11 @@ int runInfo(const std::string& path) {
   fmt::print("materials: {}\n", s.materials.size());
   fmt::print("textures: {}\n", s.textures.size());
   fmt::print("emitters: {} triangles, power {:.6g} {:.6g} {:.6g} W\n", s.emitters.size(), emitted.r, emitted.g, emitted.b);
-  fmt::print("lights: {} point, {} directional, {} environment\n", s.pointLights.size(), s.directionalLights.size(),
-             s.hasEnvironment ? 1 : 0);
+  std::string env = !s.hasEnvironment ? "0 environment"
+                    : s.environment.hasMap()
+                        ? fmt::format("1 environment ({}x{} map)", s.environment.width, s.environment.height)
+                        : "1 environment (uniform)";
+  fmt::print("lights: {} point, {} directional, {}\n", s.pointLights.size(), s.directionalLights.size(), env);
   fmt::print("portals: {}, {:.6g} m^2\n", s.portals.size(), s.portalArea());
   fmt::print("bounds: [{:.6g} {:.6g} {:.6g}] - [{:.6g} {:.6g} {:.6g}]\n", s.bounds.lo.x, s.bounds.lo.y, s.bounds.lo.z,
              s.bounds.hi.x, s.bounds.hi.y, s.bounds.hi.z);

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <half.h>
 #include <stb_image.h>
+#include <stb_image_write.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -106,6 +107,32 @@ TEST_F(ImageIoTest, PfmRoundTripIsBitExact) {
     const Image img = randomImage(w, h, unsigned(w * 100 + h));
     writeImage(path("a.PFM"), img);  // extension matching ignores case
     expectBitExact(readImage(path("a.PFM")), img);
+  }
+}
+
+// Radiance HDR (RGBE: 8-bit mantissas with a shared exponent), read through stb_image: within
+// RGBE's precision, rows top to bottom; a file that is not HDR is a one-line error naming it.
+TEST_F(ImageIoTest, RadianceHdrIsReadWithinRgbePrecision) {
+  const int w = 5, h = 3;
+  std::vector<float> data;
+  for (int i = 0; i < w * h * 3; ++i) data.push_back(0.01f * float(i * i + 1));
+  ASSERT_NE(stbi_write_hdr(path("a.hdr").c_str(), w, h, 3, data.data()), 0);
+  Image img = readImage(path("a.hdr"));
+  ASSERT_EQ(img.width, w);
+  ASSERT_EQ(img.height, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const float* px = &data[size_t((y * w + x) * 3)];
+        // The shared exponent: each channel to 1/128 of the pixel's largest.
+        EXPECT_NEAR(img.at(x, y)[c], px[c], maxf(px[0], maxf(px[1], px[2])) / 128.f) << x << "," << y;
+      }
+  std::ofstream(path("bad.hdr")) << "not an image";
+  try {
+    readImage(path("bad.hdr"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path("bad.hdr") + ": not a Radiance HDR image", 0), 0u) << e.what();
   }
 }
 
