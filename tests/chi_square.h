@@ -10,6 +10,28 @@
 
 namespace plc::test {
 
+// Chi-square of observed against expected counts per cell, cells expected below 5 pooled
+// into one (as usual for chi-square); dof = cells - 1.
+inline double chiSquareOfCounts(const std::vector<double>& observed, const std::vector<double>& expected, int* dof) {
+  double chi2 = 0, pooledObs = 0, pooledExp = 0;
+  int cells = 0;
+  for (size_t i = 0; i < observed.size(); ++i) {
+    if (expected[i] < 5) {
+      pooledObs += observed[i];
+      pooledExp += expected[i];
+      continue;
+    }
+    chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+    ++cells;
+  }
+  if (pooledExp >= 5) {
+    chi2 += (pooledObs - pooledExp) * (pooledObs - pooledExp) / pooledExp;
+    ++cells;
+  }
+  *dof = cells - 1;
+  return chi2;
+}
+
 // Chi-square statistic of sampled directions against a pdf over (cos theta, phi) bins of
 // the full sphere; the expected counts come from integrating the pdf numerically.
 template <typename SampleFn, typename PdfFn>
@@ -40,24 +62,7 @@ inline double chiSquareSphere(SampleFn sample, PdfFn pdf, int n, int thetaBins, 
       // Each (cos theta, phi) cell has solid angle (2/thetaBins) * (2 pi/phiBins).
       expected[size_t(tb * phiBins + pb)] = acc / (sub * sub) * (2.0 / thetaBins) * (2 * M_PI / phiBins) * n;
     }
-  // Pool cells with small expected counts, as usual for chi-square.
-  double chi2 = 0, pooledObs = 0, pooledExp = 0;
-  int cells = 0;
-  for (size_t i = 0; i < observed.size(); ++i) {
-    if (expected[i] < 5) {
-      pooledObs += observed[i];
-      pooledExp += expected[i];
-      continue;
-    }
-    chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
-    ++cells;
-  }
-  if (pooledExp >= 5) {
-    chi2 += (pooledObs - pooledExp) * (pooledObs - pooledExp) / pooledExp;
-    ++cells;
-  }
-  *dof = cells - 1;
-  return chi2;
+  return chiSquareOfCounts(observed, expected, dof);
 }
 
 // Upper bound on chi-square for a tiny false-alarm rate: mean + 6 standard deviations.

@@ -13,12 +13,15 @@ import json
 import math
 import os
 import struct
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from make_materials_box import RADIUS, sphere  # noqa: E402  (the same UV sphere, radius 0.5)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OUT = os.path.join(ROOT, "scenes", "envmap")
 W, H = 256, 128
 SUN_ELEV, SUN_AZ, SUN_RADIUS, SUN_L = math.radians(35), math.radians(60), math.radians(3), 600.0
-RADIUS, RINGS, SEGMENTS = 0.5, 24, 48
 SPHERES = {"sphere_diffuse": (-1.2, 0.3), "sphere_plastic": (0.0, -0.2), "sphere_gold": (1.2, 0.3)}
 
 
@@ -50,25 +53,6 @@ def write_pfm(path):
         fh.write(b"PF\n%d %d\n-1.0\n" % (W, H))
         for row in reversed(rows):  # PFM stores the bottom row first
             fh.write(struct.pack("<%df" % len(row), *row))
-
-
-def sphere(center, base):
-    cx, cy, cz = center
-    verts, faces = [], []
-    for i in range(RINGS + 1):
-        th = math.pi * i / RINGS
-        for j in range(SEGMENTS):
-            ph = 2 * math.pi * j / SEGMENTS
-            verts.append((math.sin(th) * math.cos(ph), math.sin(th) * math.sin(ph), math.cos(th)))
-    idx = lambda i, j: base + i * SEGMENTS + (j % SEGMENTS)
-    for i in range(RINGS):
-        for j in range(SEGMENTS):
-            a, b, c, d = idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)
-            if i > 0:
-                faces.append((a, b, d))
-            if i < RINGS - 1:
-                faces.append((d, b, c))
-    return [(cx + RADIUS * n[0], cy + RADIUS * n[1], cz + RADIUS * n[2]) for n in verts], verts, faces
 
 
 def main():

@@ -112,9 +112,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
   std::optional<PortalViews> views;
   if (portals) views.emplace(scene.portals, sp.p);
   const EnvironmentLight& env = scene.environment;
-  auto envPdf = [&](Vec3f wi) {
-    return portals ? views->pdf(wi) : env.hasMap() ? env.pdf(wi) : cosineHemispherePdf(dot(bsdf.frame.n, wi));
-  };
+  auto envPdf = [&](Vec3f wi) { return portals ? views->pdf(wi) : env.pdfFor(bsdf.frame.n, wi); };
   RGB sum{};
   for (int s = 0; s < samples; ++s) {
     float uLight = rng.next(), uPortal = rng.next(), u1 = rng.next(), u2 = rng.next();
@@ -151,17 +149,9 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
         }
       }
     } else if (scene.portals.empty()) {
-      // A map by its importance; a constant sky cosine-weighted about the shading normal.
-      if (env.hasMap()) {
-        if (env.sample(u1, u2, wi, pdf)) {
-          pdf *= pmf;
-          radiance = env.eval(wi);
-        }
-      } else {
-        Vec3f local = sampleCosineHemisphere(u1, u2);
-        wi = bsdf.frame.toWorld(local);
-        pdf = pmf * cosineHemispherePdf(local.z);
-        radiance = env.radiance;
+      if (env.sampleFor(bsdf.frame.n, u1, u2, wi, pdf)) {
+        pdf *= pmf;
+        radiance = env.eval(wi);
       }
       shadow = spawnRay(sp.p, sp.ng, wi);
     } else {

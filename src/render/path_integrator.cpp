@@ -55,20 +55,10 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
       break;
     }
     case LightRef::Environment: {
-      // A map by its importance; a constant sky cosine-weighted about the shading normal
-      // (the part of the sky a diffuse surface sees).
-      const EnvironmentLight& env = scene.environment;
-      if (env.hasMap()) {
-        float pdfW;
-        if (!env.sample(u1, u2, wi, pdfW)) return RGB{};
-        pdf = pmf * pdfW;
-        radiance = env.eval(wi);
-      } else {
-        Vec3f local = sampleCosineHemisphere(u1, u2);
-        wi = bsdf.frame.toWorld(local);
-        pdf = pmf * cosineHemispherePdf(local.z);
-        radiance = env.radiance;
-      }
+      float pdfW;
+      if (!scene.environment.sampleFor(bsdf.frame.n, u1, u2, wi, pdfW)) return RGB{};
+      pdf = pmf * pdfW;
+      radiance = scene.environment.eval(wi);
       shadow = spawnRay(sp.p, ng, wi);
       mis = true;
       break;
@@ -103,11 +93,9 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
     if (!found) {
       if (scene.hasEnvironment && (depth == 0 || s.bsdfSampling || prevDelta)) {
         float w = 1.f;
-        const EnvironmentLight& env = scene.environment;
         if (depth > 0 && s.lightSampling && !prevDelta)
-          w = powerHeuristic(prevPdf, scene.environmentPmf() *
-                                          (env.hasMap() ? env.pdf(ray.d) : cosineHemispherePdf(dot(prevN, ray.d))));
-        L += beta * env.eval(ray.d) * w;
+          w = powerHeuristic(prevPdf, scene.environmentPmf() * scene.environment.pdfFor(prevN, ray.d));
+        L += beta * scene.environment.eval(ray.d) * w;
       }
       break;
     }

@@ -47,6 +47,17 @@ struct EnvironmentLight {
   // none, the map is black). Only for a map.
   bool sample(float u1, float u2, Vec3f& w, float& pdf) const;
   float pdf(Vec3f w) const;
+  // A light sample for a shading point of normal n: a map by its importance, a constant sky
+  // cosine-weighted about n (the part of it a diffuse surface sees); false: none. And the
+  // pdf of w under that sampling.
+  bool sampleFor(Vec3f n, float u1, float u2, Vec3f& w, float& pdf) const {
+    if (hasMap()) return sample(u1, u2, w, pdf);
+    Vec3f local = sampleCosineHemisphere(u1, u2);
+    w = Frame::fromNormal(n).toWorld(local);
+    pdf = cosineHemispherePdf(local.z);
+    return pdf > 0.f;
+  }
+  float pdfFor(Vec3f n, Vec3f w) const { return hasMap() ? pdf(w) : cosineHemispherePdf(dot(n, w)); }
   // The light's luminance per unit area that crosses a plane of normal n toward the side n
   // points to (a portal's, n into the interior): the integral of luminance(L(w))
   // max(0, -w.n) over directions w toward the sky; and the integral of luminance(L) over the

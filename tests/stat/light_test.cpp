@@ -16,6 +16,18 @@ namespace {
 using test::MeanSe;
 using namespace test::consistency;
 
+// Progressive lightcuts as every test here runs it: 2000 VPLs, max cut 50, the scene-scale
+// clamp relaxed with alpha 2/3 and compensation; VPL or sampled direct light.
+LightcutsSettings lightcuts(uint64_t seed, bool sampledDirect = false) {
+  LightcutsSettings ls;
+  ls.vpls = 2000;
+  ls.seed = seed;
+  ls.maxCut = 50;
+  ls.compensate = true;
+  if (sampledDirect) ls.direct = LightcutsSettings::Direct::Sample;
+  return ls;
+}
+
 // The point-lit Cornell box with its lamp turned into a spot aimed at the floor's right half:
 // a disk of full light, a soft rim, and the rest of the box lit by bounces only.
 Scene spotBox(float cutoffDeg, float beamDeg) {
@@ -48,11 +60,7 @@ TEST(SpotLight, FalloffIsFullInTheBeamAndLinearInAngleToTheCutoff) {
 TEST(SpotLight, LightcutsMatchesThePathTracer) {
   for (auto [cutoff, beam] : {std::pair{35.f, 25.f}, std::pair{60.f, 0.f}}) {
     Scene s = spotBox(cutoff, beam);
-    LightcutsSettings ls;
-    ls.vpls = 2000;
-    ls.seed = 31;
-    ls.maxCut = 50;
-    ls.compensate = true;
+    LightcutsSettings ls = lightcuts(31);
     std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
     std::vector<MeanSe> lc = lightcutsStats(s, ls, 200);
     expectAgreement(("spot, cutoff " + std::to_string(int(cutoff)) + " beam " + std::to_string(int(beam))).c_str(), lc,
@@ -101,12 +109,7 @@ TEST(SunDisk, LightcutsMatchesThePathTracer) {
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
   EXPECT_GT(pt[0].mean, 1.2 * without) << "the sun must light the box";
   for (bool sampled : {false, true}) {
-    LightcutsSettings ls;
-    ls.vpls = 2000;
-    ls.seed = 37;
-    ls.maxCut = 50;
-    ls.compensate = true;
-    if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
+    LightcutsSettings ls = lightcuts(37, sampled);
     expectAgreement(sampled ? "sun disk, sampled direct light" : "sun disk, VPLs", lightcutsStats(s, ls, 200), pt, 0.015);
   }
 }
@@ -137,12 +140,7 @@ TEST(EnvironmentMap, LightcutsMatchesThePathTracer) {
   Scene s = envScene();
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
   for (bool sampled : {false, true}) {
-    LightcutsSettings ls;
-    ls.vpls = 2000;
-    ls.seed = 41;
-    ls.maxCut = 50;
-    ls.compensate = true;
-    if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
+    LightcutsSettings ls = lightcuts(41, sampled);
     expectAgreement(sampled ? "envmap, sampled direct light" : "envmap, VPLs", lightcutsStats(s, ls, 200), pt, 0.01);
   }
 }
@@ -160,12 +158,7 @@ TEST(EnvironmentMap, ThroughAPortalLightcutsMatchesThePathTracer) {
   ASSERT_FALSE(s.skyOnPortals());
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
   for (bool sampled : {false, true}) {
-    LightcutsSettings ls;
-    ls.vpls = 2000;
-    ls.seed = 43;
-    ls.maxCut = 50;
-    ls.compensate = true;
-    if (sampled) ls.direct = LightcutsSettings::Direct::Sample;
+    LightcutsSettings ls = lightcuts(43, sampled);
     expectAgreement(sampled ? "envmap through a portal, sampled direct light" : "envmap through a portal, VPLs",
                     lightcutsStats(s, ls, 120), pt, 0.015);
   }
@@ -187,11 +180,7 @@ TEST(Sunsky, ThroughAPortalLightcutsMatchesThePathTracer) {
   bakeSky(sky, s.environment);
   s.finalize();
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
-  LightcutsSettings ls;
-  ls.vpls = 2000;
-  ls.seed = 47;
-  ls.maxCut = 50;
-  ls.compensate = true;
+  LightcutsSettings ls = lightcuts(47);
   expectAgreement("sunsky through a portal", lightcutsStats(s, ls, 120), pt, 0.015);
 }
 

@@ -85,19 +85,8 @@ TEST(EnvironmentMap, ImportanceSamplingMatchesItsPdfChiSquare) {
     int x = std::min(env.width - 1, int(uv.x * env.width)), y = std::min(env.height - 1, int(uv.y * env.height));
     observed[size_t(y * env.width + x)] += 1;
   }
-  double chi2 = 0, pooledObs = 0, pooledExp = 0;
-  int cells = 0;
-  for (size_t i = 0; i < observed.size(); ++i) {
-    if (expected[i] < 5) {
-      pooledObs += observed[i];
-      pooledExp += expected[i];
-      continue;
-    }
-    chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
-    ++cells;
-  }
-  if (pooledExp >= 5) chi2 += (pooledObs - pooledExp) * (pooledObs - pooledExp) / pooledExp, ++cells;
-  int dof = cells - 1;
+  int dof;
+  double chi2 = test::chiSquareOfCounts(observed, expected, &dof);
   EXPECT_LT(chi2, chiSquareLimit(dof)) << "dof " << dof;
   ::testing::Test::RecordProperty("envmap", fmt::format("chi2 {:.1f}, dof {}, limit {:.1f}", chi2, dof, chiSquareLimit(dof)));
 }
