@@ -15,8 +15,8 @@
 namespace plc::cli {
 namespace fs = std::filesystem;
 
-LoadedScene loadSceneWithWarnings(const std::string& path) {
-  LoadedScene loaded = loadScene(path);
+LoadedScene loadSceneWithWarnings(const std::string& path, bool strict) {
+  LoadedScene loaded = loadScene(path, strict);
   for (const std::string& w : loaded.warnings) fmt::print(stderr, "plc: warning: {}\n", w);
   return loaded;
 }

@@ -15,7 +15,7 @@ namespace plc::cli {
 void prepareOutput(const std::string& path);
 
 // loadScene, printing its warnings ("plc: warning: ...") on stderr.
-LoadedScene loadSceneWithWarnings(const std::string& path);
+LoadedScene loadSceneWithWarnings(const std::string& path, bool strict = false);
 
 // "1.5G", "512M", "64k", "1000000": bytes. Throws plc::Error on anything else.
 size_t parseByteSize(const std::string& text);

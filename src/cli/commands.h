@@ -26,6 +26,7 @@ struct RenderOptions {
   std::string sampling = "mis";  // path tracer: "mis", "light" (next-event estimation only) or "bsdf"
   float exposure = 0.f;
   bool quiet = false;
+  bool strict = false;  // Mitsuba scenes: what plc does not support is an error, not a warning
   // Lightcuts and brute-force VPL integrators.
   size_t vpls = 100000;
   bool vplsGiven = false;  // --vpls was set (on the command line or in the scene)

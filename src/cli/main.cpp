@@ -48,6 +48,7 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
                   "Path tracer: mis (light and BSDF samples, power heuristic), light (light samples only) or bsdf "
                   "(BSDF samples only: point and directional lights go unseen)")
       ->check(CLI::IsMember({"mis", "light", "bsdf"}));
+  app->add_flag("--strict", ro.strict, "Mitsuba scenes: an unsupported feature is an error, not a warning");
   app->add_flag("-q,--quiet", ro.quiet, "No progress output");
   if (!lightcuts) return;
   app->add_option("--vpls", ro.vpls, "VPLs per iteration, direct lights included (default 100000)")
@@ -211,7 +212,7 @@ int main(int argc, char** argv) {
 
   std::string infoScene;
   CLI::App* info = app.add_subcommand("info", "Print scene statistics");
-  info->add_option("scene", infoScene, "Scene file (.json)")->required();
+  info->add_option("scene", infoScene, "Scene file (.json, or Mitsuba .xml)")->required();
 
   std::string cmpA, cmpB, cmpDiff;
   CLI::App* compare = app.add_subcommand("compare", "Compare image A against reference B");
@@ -235,7 +236,7 @@ int main(int argc, char** argv) {
       CLI::App* sub = *render ? render : reference;
       RenderOptions& o = *render ? ro : refo;
       if (*reference) o.integrator = "path";
-      plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(o.scene);
+      plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(o.scene, o.strict);
       CLI::Option* compensateOption = sub->get_option_no_throw("--compensate");
       bool compensateOnCommandLine = compensateOption && compensateOption->count() > 0;
       applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
@@ -247,7 +248,7 @@ int main(int argc, char** argv) {
     }
     if (*converge) {
       co.alphas = parseAlphas(alphas);
-      plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene);
+      plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene, co.render.strict);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
       // After the scene's defaults: its render block may turn compensation on.
       co.compensation = parseCompensation(compensation, co.render.compensate);

@@ -201,7 +201,7 @@ std::map<std::string, MtlEntry> parseMtl(const std::string& path) {
 
 }  // namespace
 
-void loadTexture(const std::string& mtlPath, const std::string& texPath, Texture& tex) {
+void loadTexture(const std::string& mtlPath, const std::string& texPath, Texture& tex, bool srgb) {
   std::string ext = lowerExtension(texPath);
   if (ext == ".exr" || ext == ".pfm" || ext == ".hdr") {  // linear already
     Image img = readImage(texPath);
@@ -222,7 +222,8 @@ void loadTexture(const std::string& mtlPath, const std::string& texPath, Texture
   tex.height = h;
   tex.texels.resize(size_t(w) * size_t(h));
   for (size_t i = 0; i < tex.texels.size(); ++i)
-    tex.texels[i] = RGB{srgbDecode(data[3 * i] / 255.f), srgbDecode(data[3 * i + 1] / 255.f), srgbDecode(data[3 * i + 2] / 255.f)};
+    tex.texels[i] = srgb ? RGB{srgbDecode(data[3 * i] / 255.f), srgbDecode(data[3 * i + 1] / 255.f), srgbDecode(data[3 * i + 2] / 255.f)}
+                         : RGB{data[3 * i] / 255.f, data[3 * i + 1] / 255.f, data[3 * i + 2] / 255.f};
   stbi_image_free(data);
 }
 

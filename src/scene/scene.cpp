@@ -8,6 +8,8 @@ namespace plc {
 
 RGB Texture::lookup(float u, float v) const {
   if (width <= 0 || height <= 0) return rgb(1.f);
+  u *= uScale;
+  v *= vScale;
   // Texel centers at half-integers; OBJ's v runs bottom to top, image rows top to bottom.
   float x = (u - floorf(u)) * float(width) - 0.5f;
   float y = (1.f - (v - floorf(v))) * float(height) - 0.5f;

@@ -427,7 +427,8 @@ void checkResolution(const std::string& path, int width, int height) {
                               " is out of range (1 to " + std::to_string(kMaxResolution) + " per side)");
 }
 
-LoadedScene loadScene(const std::string& path) {
+LoadedScene loadScene(const std::string& path, bool strict) {
+  if (lowerExtension(path) == ".xml") return loadMitsubaScene(path, strict);
   if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw fileError(path, std::string("cannot open: ") + std::strerror(errno));

@@ -15,14 +15,19 @@ struct LoadedScene {
 };
 
 // Throws plc::Error with one line "<file>: <problem>" on any bad input.
-LoadedScene loadScene(const std::string& path);
+// A file ending in .xml is a Mitsuba scene (loadMitsubaScene); strict applies to it.
+LoadedScene loadScene(const std::string& path, bool strict = false);
 
 // Throws plc::Error naming path unless 1 <= width, height <= 16384.
 void checkResolution(const std::string& path, int width, int height);
 
 // Loads an image as linear RGB texels: EXR, PFM and Radiance HDR as they are, 8-bit formats
 // (stb_image's: PNG, JPEG, ...) as sRGB. Errors name `referrer` or the image file.
-void loadTexture(const std::string& referrer, const std::string& texPath, Texture& tex);
+// srgb false: 8-bit values are linear (Mitsuba's gamma 1).
+void loadTexture(const std::string& referrer, const std::string& texPath, Texture& tex, bool srgb = true);
+
+// A Mitsuba scene file (scene/mitsuba_loader.cpp); strict turns its warnings into errors.
+LoadedScene loadMitsubaScene(const std::string& path, bool strict = false);
 
 // Loads an environment map (any loadTexture format) into env's texels.
 void loadEnvironmentMap(const std::string& referrer, const std::string& file, EnvironmentLight& env);

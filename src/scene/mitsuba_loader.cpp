@@ -1,0 +1,802 @@
+// Mitsuba scene files (0.6 and 3; both XML), read with pugixml into a plc Scene: the sensor,
+// shapes with their BSDFs and area emitters, the other emitters, textures, <default> with
+// $name substitution and <include>. Names are compared without case and underscores, so
+// Mitsuba 0.6's camelCase (toWorld, intIOR) and Mitsuba 3's snake_case (to_world, int_ior)
+// both work. What plc does not support is one warning naming the element (an error with
+// strict), and the scene still renders; malformed input is the usual one-line error.
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/core.h>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "image/image_io.h"
+#include "material/named.h"
+#include "scene/scene_loader.h"
+#include "scene/sky.h"
+
+namespace plc {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Mitsuba's property and parameter names in either version: toWorld = to_world.
+std::string norm(const std::string& s) {
+  std::string out;
+  for (char c : s)
+    if (c != '_') out += char(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// A 4x4 matrix, row-major, applied to column vectors.
+struct Mat4 {
+  double m[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  Mat4 operator*(const Mat4& b) const {
+    Mat4 r;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        r.m[i][j] = 0;
+        for (int k = 0; k < 4; ++k) r.m[i][j] += m[i][k] * b.m[k][j];
+      }
+    return r;
+  }
+  Vec3f point(Vec3f p) const {
+    double v[3];
+    for (int i = 0; i < 3; ++i) v[i] = m[i][0] * p.x + m[i][1] * p.y + m[i][2] * p.z + m[i][3];
+    return Vec3f{float(v[0]), float(v[1]), float(v[2])};
+  }
+  Vec3f vector(Vec3f d) const {
+    return Vec3f{float(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z), float(m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z),
+                 float(m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z)};
+  }
+  double det3() const {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  }
+  // Normals: the inverse transpose of the 3x3 part (its cofactor matrix, up to the
+  // determinant's scale and sign, which normalization and facing remove... the sign is kept).
+  Vec3f normal(Vec3f n) const {
+    double c[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        c[i][j] = m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1];
+      }
+    double s = det3() < 0 ? -1.0 : 1.0;
+    return normalize(Vec3f{float(s * (c[0][0] * n.x + c[0][1] * n.y + c[0][2] * n.z)),
+                           float(s * (c[1][0] * n.x + c[1][1] * n.y + c[1][2] * n.z)),
+                           float(s * (c[2][0] * n.x + c[2][1] * n.y + c[2][2] * n.z))});
+  }
+};
+
+struct Reader {
+  std::string path;  // the scene file
+  bool strict = false;
+  LoadedScene* out = nullptr;
+  std::map<std::string, std::string> defaults;
+  std::string text;  // the file being read, for line numbers
+  std::map<std::string, pugi::xml_node> namedBsdfs;
+  std::map<std::string, Material> bsdfCache;
+  std::vector<std::unique_ptr<pugi::xml_document>> docs;  // includes, kept alive
+
+  std::string where(const pugi::xml_node& n) const {
+    std::string s = "<" + std::string(n.name());
+    if (n.attribute("type")) s += std::string(" type=\"") + n.attribute("type").value() + "\"";
+    if (n.attribute("name")) s += std::string(" name=\"") + n.attribute("name").value() + "\"";
+    if (n.attribute("id")) s += std::string(" id=\"") + n.attribute("id").value() + "\"";
+    s += ">";
+    ptrdiff_t off = n.offset_debug();
+    if (off >= 0 && size_t(off) <= text.size()) s = "line " + std::to_string(1 + std::count(text.begin(), text.begin() + off, '\n')) + ": " + s;
+    return s;
+  }
+  Error err(const pugi::xml_node& n, const std::string& what) const { return fileError(path, where(n) + ": " + what); }
+  void warn(const pugi::xml_node& n, const std::string& what) const {
+    if (strict) throw fileError(path, where(n) + ": " + what + " (--strict)");
+    out->warnings.push_back(path + ": " + where(n) + ": " + what);
+  }
+
+  // An attribute's value with $name substituted from <default>s.
+  std::string attr(const pugi::xml_node& n, const char* a) const {
+    std::string v = n.attribute(a).value(), r;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (v[i] != '$') {
+        r += v[i];
+        continue;
+      }
+      size_t j = i + 1;
+      while (j < v.size() && (std::isalnum(static_cast<unsigned char>(v[j])) || v[j] == '_')) ++j;
+      std::string name = v.substr(i + 1, j - i - 1);
+      auto it = defaults.find(name);
+      if (it == defaults.end()) throw err(n, "$" + name + " has no <default> and no value");
+      r += it->second;
+      i = j - 1;
+    }
+    return r;
+  }
+  std::string type(const pugi::xml_node& n) const { return attr(n, "type"); }
+
+  std::vector<double> numbers(const pugi::xml_node& n, const std::string& s) const {
+    std::vector<double> v;
+    std::string t = s;
+    for (char& c : t)
+      if (c == ',') c = ' ';
+    const char* p = t.c_str();
+    while (*p) {
+      while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') ++p;
+      if (!*p) break;
+      char* end = nullptr;
+      double d = std::strtod(p, &end);
+      if (end == p || !std::isfinite(d) || std::fabs(d) > 1e30) throw err(n, "'" + s + "' is not a list of finite numbers");
+      v.push_back(d);
+      p = end;
+    }
+    return v;
+  }
+  double number(const pugi::xml_node& n) const {
+    auto v = numbers(n, attr(n, "value"));
+    if (v.size() != 1) throw err(n, "expected one number");
+    return v[0];
+  }
+  // x, y, z attributes, or a value of three numbers.
+  Vec3f vec(const pugi::xml_node& n) const {
+    if (n.attribute("value")) {
+      auto v = numbers(n, attr(n, "value"));
+      if (v.size() == 1) return Vec3f{float(v[0]), float(v[0]), float(v[0])};
+      if (v.size() != 3) throw err(n, "expected 3 numbers");
+      return Vec3f{float(v[0]), float(v[1]), float(v[2])};
+    }
+    auto c = [&](const char* a, double def) {
+      if (!n.attribute(a)) return def;
+      auto v = numbers(n, attr(n, a));
+      if (v.size() != 1) throw err(n, std::string("attribute ") + a + ": expected a number");
+      return v[0];
+    };
+    return Vec3f{float(c("x", 0)), float(c("y", 0)), float(c("z", 0))};
+  }
+
+  // The property child named `name`.
+  pugi::xml_node prop(const pugi::xml_node& n, const char* name) const {
+    std::string k = norm(name);
+    for (pugi::xml_node c : n.children())
+      if (c.type() == pugi::node_element && norm(attr(c, "name")) == k) return c;
+    return {};
+  }
+  double num(const pugi::xml_node& n, const char* name, double def) const {
+    pugi::xml_node p = prop(n, name);
+    return p ? number(p) : def;
+  }
+  bool flag(const pugi::xml_node& n, const char* name, bool def) const {
+    pugi::xml_node p = prop(n, name);
+    if (!p) return def;
+    std::string v = attr(p, "value");
+    if (v == "true") return true;
+    if (v == "false") return false;
+    throw err(p, "expected true or false");
+  }
+  std::string str(const pugi::xml_node& n, const char* name, const std::string& def) const {
+    pugi::xml_node p = prop(n, name);
+    return p ? attr(p, "value") : def;
+  }
+
+  // A colour property: <rgb>, <srgb>, <spectrum> (one value; a sampled spectrum is averaged,
+  // with a warning), <float>. A texture is loaded if `texture` is given.
+  RGB color(const pugi::xml_node& p) const {
+    std::string tag = p.name();
+    if (tag == "float") return rgb(float(number(p)));
+    if (tag == "rgb" || tag == "srgb" || tag == "color") {
+      auto v = numbers(p, attr(p, "value"));
+      if (v.size() == 1) v = {v[0], v[0], v[0]};
+      if (v.size() != 3) throw err(p, "expected 1 or 3 numbers");
+      RGB c{float(v[0]), float(v[1]), float(v[2])};
+      if (tag == "srgb") c = RGB{srgbDecode(c.r), srgbDecode(c.g), srgbDecode(c.b)};
+      return c;
+    }
+    if (tag == "spectrum") {
+      std::string s = attr(p, "value");
+      if (s.find(':') == std::string::npos) {
+        auto v = numbers(p, s);
+        if (v.size() != 1) throw err(p, "expected one value or wavelength:value pairs");
+        return rgb(float(v[0]));
+      }
+      std::string t = s;
+      for (char& c : t)
+        if (c == ':') c = ' ';
+      auto v = numbers(p, t);
+      if (v.size() < 2 || v.size() % 2) throw err(p, "expected wavelength:value pairs");
+      double sum = 0;
+      for (size_t i = 1; i < v.size(); i += 2) sum += v[i];
+      warn(p, "a sampled spectrum is averaged to grey");
+      return rgb(float(sum / double(v.size() / 2)));
+    }
+    if (tag == "blackbody") {
+      warn(p, "blackbody is not supported: white of radiance 1");
+      return rgb(1.f);
+    }
+    throw err(p, "expected a colour (rgb, srgb, spectrum or float)");
+  }
+  RGB colorOr(const pugi::xml_node& n, const char* name, RGB def) const {
+    pugi::xml_node p = prop(n, name);
+    if (!p) return def;
+    if (std::string(p.name()) == "texture") {
+      warn(p, "a texture is not supported for this parameter: its default is used");
+      return def;
+    }
+    return color(p);
+  }
+
+  // A texture: bitmap (filename, gamma, uvscale / uscale, vscale) or scale (of a nested
+  // texture): its index, and the scale factor, in `scale`.
+  int texture(const pugi::xml_node& t, float& scale) {
+    std::string ty = type(t);
+    if (ty == "scale") {
+      float s = float(num(t, "scale", 1.0));
+      for (pugi::xml_node c : t.children("texture")) {
+        int i = texture(c, scale);
+        scale *= s;
+        return i;
+      }
+      throw err(t, "a scale texture needs a nested texture");
+    }
+    if (ty != "bitmap") {
+      warn(t, "texture type '" + ty + "' is not supported: white");
+      return -1;
+    }
+    std::string file = str(t, "filename", "");
+    if (file.empty()) throw err(t, "a bitmap needs a filename");
+    std::string full = (fs::path(path).parent_path() / file).string();
+    if (!fs::exists(full)) throw err(t, "texture '" + full + "' not found");
+    float gamma = float(num(t, "gamma", -1.0));
+    Texture tex;
+    loadTexture(path, full, tex, !(gamma == 1.f));
+    if (gamma != -1.f && gamma != 1.f) warn(t, "gamma other than 1 or sRGB (-1) is read as sRGB");
+    float uv = float(num(t, "uvscale", 1.0));
+    tex.uScale = float(num(t, "uscale", 1.0)) * uv;
+    tex.vScale = float(num(t, "vscale", 1.0)) * uv;
+    out->files.push_back(full);
+    out->scene.textures.push_back(std::move(tex));
+    return int(out->scene.textures.size()) - 1;
+  }
+
+  // A reflectance: a colour or a texture (then kd = 1 times its scale, texture index set).
+  RGB albedo(const pugi::xml_node& n, const char* name, RGB def, int& tex) {
+    pugi::xml_node p = prop(n, name);
+    if (!p) return def;
+    if (std::string(p.name()) == "texture") {
+      float s = 1.f;
+      tex = texture(p, s);
+      return rgb(s);
+    }
+    RGB c = color(p);
+    if (maxComponent(c) > 1.f) {
+      warn(p, "a reflectance above 1 is clamped to 1");
+      c = rgbMin(c, 1.f);
+    }
+    return c;
+  }
+  float ior(const pugi::xml_node& n, const char* name, float def) const {
+    pugi::xml_node p = prop(n, name);
+    if (!p) return def;
+    if (std::string(p.name()) == "string") {
+      auto v = namedIor(attr(p, "value"));
+      if (!v) throw err(p, "unknown index of refraction '" + attr(p, "value") + "'");
+      return *v;
+    }
+    float v = float(number(p));
+    if (!(v > 0.f)) throw err(p, "must be positive");
+    return v;
+  }
+  void roughness(const pugi::xml_node& n, Material& m) const {
+    m.alpha = float(num(n, "alpha", 0.1));
+    if (prop(n, "alphaU") || prop(n, "alphaV")) {
+      warn(n, "anisotropic roughness is not supported: the mean of alphaU and alphaV");
+      m.alpha = float(0.5 * (num(n, "alphaU", 0.1) + num(n, "alphaV", 0.1)));
+    }
+    if (!(m.alpha > 0.f) || m.alpha > 4.f) throw err(n, "alpha must be in (0, 4]");
+    std::string d = str(n, "distribution", "beckmann");
+    if (d == "ggx")
+      m.distribution = Microfacet::GGX;
+    else if (d == "beckmann")
+      m.distribution = Microfacet::Beckmann;
+    else {
+      warn(n, "distribution '" + d + "' is not supported: beckmann");
+      m.distribution = Microfacet::Beckmann;
+    }
+  }
+
+  Material bsdf(const pugi::xml_node& n, bool twoSided) {
+    std::string t = type(n);
+    auto child = [&]() {
+      for (pugi::xml_node c : n.children())
+        if (std::string(c.name()) == "bsdf") return c;
+        else if (std::string(c.name()) == "ref") return resolve(c);
+      throw err(n, "needs a nested bsdf");
+    };
+    Material m;
+    m.twoSided = twoSided;
+    if (t == "twosided") return bsdf(child(), true);
+    if (t == "bumpmap") {
+      Material inner = bsdf(child(), twoSided);
+      for (pugi::xml_node c : n.children("texture")) {
+        float s = 1.f;
+        inner.bumpTexture = texture(c, s);
+        inner.bumpScale = s;
+        break;
+      }
+      return inner;
+    }
+    if (t == "mask") {
+      Material inner = bsdf(child(), twoSided);
+      pugi::xml_node p = prop(n, "opacity");
+      if (p && std::string(p.name()) == "texture") {
+        float s = 1.f;
+        inner.opacityTexture = texture(p, s);
+        inner.opacity = std::clamp(s, 0.f, 1.f);
+      } else if (p) {
+        inner.opacity = std::clamp(average(color(p)), 0.f, 1.f);
+      } else {
+        inner.opacity = 0.5f;
+      }
+      return inner;
+    }
+    if (t == "diffuse" || t == "roughdiffuse") {
+      m.kd = albedo(n, "reflectance", rgb(0.5f), m.kdTexture);
+      if (t == "roughdiffuse") {
+        m.type = BsdfType::RoughDiffuse;
+        m.alpha = float(num(n, "alpha", 0.2));
+      }
+    } else if (t == "conductor" || t == "roughconductor") {
+      m.type = BsdfType::Conductor;
+      ComplexIor c = *namedConductor("Cu");
+      std::string mat = str(n, "material", "");
+      if (!mat.empty()) {
+        auto named = namedConductor(mat);
+        if (!named) {
+          warn(n, "conductor '" + mat + "' is not known (" + namedConductorList() + "): Cu");
+        } else {
+          c = *named;
+        }
+      }
+      if (prop(n, "eta")) c.eta = color(prop(n, "eta"));
+      if (prop(n, "k")) c.k = color(prop(n, "k"));
+      float ext = float(num(n, "extEta", 1.0));
+      if (!(ext > 0.f)) throw err(n, "extEta must be positive");
+      m.etaC = c.eta / ext;
+      m.kC = c.k / ext;
+      m.ks = colorOr(n, "specularReflectance", rgb(1.f));
+      if (t == "roughconductor") roughness(n, m);
+    } else if (t == "plastic" || t == "roughplastic") {
+      m.type = BsdfType::Plastic;
+      m.kd = albedo(n, "diffuseReflectance", rgb(0.5f), m.kdTexture);
+      m.ks = colorOr(n, "specularReflectance", rgb(1.f));
+      m.eta = ior(n, "intIOR", 1.49f) / ior(n, "extIOR", 1.000277f);
+      m.nonlinear = flag(n, "nonlinear", false);
+      if (t == "roughplastic") roughness(n, m);
+    } else if (t == "dielectric" || t == "thindielectric" || t == "roughdielectric") {
+      if (t == "roughdielectric") warn(n, "rough glass is not supported: smooth dielectric");
+      m.type = t == "thindielectric" ? BsdfType::ThinDielectric : BsdfType::Dielectric;
+      m.eta = ior(n, "intIOR", 1.5046f) / ior(n, "extIOR", 1.000277f);
+      m.ks = colorOr(n, "specularReflectance", rgb(1.f));
+      m.kt = colorOr(n, "specularTransmittance", rgb(1.f));
+    } else if (t == "phong") {
+      m.kd = albedo(n, "diffuseReflectance", rgb(0.5f), m.kdTexture);
+      m.ks = colorOr(n, "specularReflectance", rgb(0.2f));
+      m.ns = float(num(n, "exponent", 30.0));
+    } else if (t == "null") {
+      m.opacity = 0.f;
+    } else {
+      warn(n, "bsdf type '" + t + "' is not supported: grey diffuse");
+    }
+    return m;
+  }
+
+  pugi::xml_node resolve(const pugi::xml_node& ref) const {
+    std::string id = attr(ref, "id");
+    auto it = namedBsdfs.find(id);
+    if (it == namedBsdfs.end()) throw err(ref, "refers to no bsdf with id '" + id + "'");
+    return it->second;
+  }
+
+  Mat4 transform(const pugi::xml_node& t) const {
+    Mat4 m;
+    for (pugi::xml_node op : t.children()) {
+      if (op.type() != pugi::node_element) continue;
+      std::string k = op.name();
+      Mat4 a;
+      if (k == "matrix") {
+        auto v = numbers(op, attr(op, "value"));
+        if (v.size() == 16) {
+          for (int i = 0; i < 16; ++i) a.m[i / 4][i % 4] = v[size_t(i)];
+        } else if (v.size() == 9) {
+          for (int i = 0; i < 9; ++i) a.m[i / 3][i % 3] = v[size_t(i)];
+        } else {
+          throw err(op, "expected 16 (or 9) numbers");
+        }
+      } else if (k == "translate") {
+        Vec3f d = vec(op);
+        a.m[0][3] = d.x;
+        a.m[1][3] = d.y;
+        a.m[2][3] = d.z;
+      } else if (k == "scale") {
+        Vec3f s = op.attribute("value") ? vec(op) : Vec3f{1, 1, 1};
+        if (!op.attribute("value")) {
+          auto c = [&](const char* n) { return op.attribute(n) ? float(numbers(op, attr(op, n)).at(0)) : 1.f; };
+          s = Vec3f{c("x"), c("y"), c("z")};
+        }
+        a.m[0][0] = s.x;
+        a.m[1][1] = s.y;
+        a.m[2][2] = s.z;
+      } else if (k == "rotate") {
+        Vec3f axis = op.attribute("axis") ? Vec3f{} : vec(op);
+        if (op.attribute("axis")) {
+          auto v = numbers(op, attr(op, "axis"));
+          if (v.size() != 3) throw err(op, "axis: expected 3 numbers");
+          axis = Vec3f{float(v[0]), float(v[1]), float(v[2])};
+        }
+        if (!(length(axis) > 0.f)) throw err(op, "the rotation axis is zero");
+        axis = normalize(axis);
+        auto an = numbers(op, attr(op, "angle"));
+        if (an.size() != 1) throw err(op, "angle: expected a number (degrees)");
+        double th = an[0] * M_PI / 180.0, c = std::cos(th), s = std::sin(th), x = axis.x, y = axis.y, z = axis.z;
+        double r[3][3] = {{c + x * x * (1 - c), x * y * (1 - c) - z * s, x * z * (1 - c) + y * s},
+                          {y * x * (1 - c) + z * s, c + y * y * (1 - c), y * z * (1 - c) - x * s},
+                          {z * x * (1 - c) - y * s, z * y * (1 - c) + x * s, c + z * z * (1 - c)}};
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) a.m[i][j] = r[i][j];
+      } else if (k == "lookat" || k == "lookAt") {
+        auto v3 = [&](const char* n) {
+          auto v = numbers(op, attr(op, n));
+          if (v.size() != 3) throw err(op, std::string(n) + ": expected 3 numbers");
+          return Vec3f{float(v[0]), float(v[1]), float(v[2])};
+        };
+        Vec3f o = v3("origin"), tg = v3("target"), up = op.attribute("up") ? v3("up") : Vec3f{0, 1, 0};
+        Vec3f dir = normalize(tg - o);
+        Vec3f left = cross(up, dir);
+        if (!(length(left) > 0.f) || !(length(tg - o) > 0.f)) throw err(op, "origin, target and up are degenerate");
+        left = normalize(left);
+        Vec3f nu = cross(dir, left);
+        Vec3f cols[4] = {left, nu, dir, o};
+        for (int j = 0; j < 4; ++j) {
+          a.m[0][j] = cols[j].x;
+          a.m[1][j] = cols[j].y;
+          a.m[2][j] = cols[j].z;
+        }
+      } else {
+        warn(op, "transform operation '" + k + "' is not supported: ignored");
+        continue;
+      }
+      m = a * m;
+    }
+    return m;
+  }
+  Mat4 toWorld(const pugi::xml_node& n) const {
+    pugi::xml_node t = prop(n, "toWorld");
+    return t && std::string(t.name()) == "transform" ? transform(t) : Mat4{};
+  }
+};
+
+}  // namespace
+
+namespace {
+
+// Meshes of Mitsuba's built-in shapes, in their own frames, appended as flat triangles with
+// texture coordinates (and normals for the sphere).
+struct MeshBuilder {
+  Scene& s;
+  size_t firstVertex, firstTri;
+  explicit MeshBuilder(Scene& scene) : s(scene), firstVertex(scene.positions.size()), firstTri(scene.triangleCount()) {}
+  void tri(Vec3f a, Vec3f b, Vec3f c, Vec2f ua, Vec2f ub, Vec2f uc, Vec3f na = {}, Vec3f nb = {}, Vec3f nc = {}) {
+    if (!(length(cross(b - a, c - a)) > 0.f)) return;
+    uint32_t base = uint32_t(s.positions.size());
+    s.positions.insert(s.positions.end(), {a, b, c});
+    s.indices.insert(s.indices.end(), {base, base + 1, base + 2});
+    s.triMaterial.push_back(0);
+    s.cornerNormals.insert(s.cornerNormals.end(), {na, nb, nc});
+    s.cornerUVs.insert(s.cornerUVs.end(), {ua, ub, uc});
+  }
+  void quad(Vec3f a, Vec3f b, Vec3f c, Vec3f d) {  // counter-clockwise, uv (0,0) (1,0) (1,1) (0,1)
+    tri(a, b, c, {0, 0}, {1, 0}, {1, 1});
+    tri(a, c, d, {0, 0}, {1, 1}, {0, 1});
+  }
+};
+
+void rectangle(MeshBuilder& b) { b.quad({-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}); }
+
+void cube(MeshBuilder& b) {
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.f, 1.f}) {
+      auto p = [&](float u, float v) {
+        Vec3f q;
+        q[axis] = side;
+        q[(axis + 1) % 3] = u;
+        q[(axis + 2) % 3] = v;
+        return q;
+      };
+      if (side > 0)
+        b.quad(p(-1, -1), p(1, -1), p(1, 1), p(-1, 1));
+      else
+        b.quad(p(-1, -1), p(-1, 1), p(1, 1), p(1, -1));
+    }
+}
+
+void disk(MeshBuilder& b) {
+  const int n = 64;
+  for (int i = 0; i < n; ++i) {
+    float a0 = 2.f * kPi * float(i) / n, a1 = 2.f * kPi * float(i + 1) / n;
+    Vec3f p0{std::cos(a0), std::sin(a0), 0}, p1{std::cos(a1), std::sin(a1), 0};
+    b.tri({0, 0, 0}, p0, p1, {0.5f, 0.5f}, {0.5f + 0.5f * p0.x, 0.5f + 0.5f * p0.y}, {0.5f + 0.5f * p1.x, 0.5f + 0.5f * p1.y});
+  }
+}
+
+void sphere(MeshBuilder& b, Vec3f c, float r) {
+  const int rings = 32, segments = 64;
+  auto at = [&](int i, int j) {
+    float th = kPi * float(i) / rings, ph = 2.f * kPi * float(j) / segments;
+    return Vec3f{std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
+  };
+  auto uv = [&](int i, int j) { return Vec2f{float(j) / segments, 1.f - float(i) / rings}; };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      Vec3f n00 = at(i, j), n10 = at(i + 1, j), n11 = at(i + 1, j + 1), n01 = at(i, j + 1);
+      b.tri(c + n00 * r, c + n10 * r, c + n11 * r, uv(i, j), uv(i + 1, j), uv(i + 1, j + 1), n00, n10, n11);
+      b.tri(c + n00 * r, c + n11 * r, c + n01 * r, uv(i, j), uv(i + 1, j + 1), uv(i, j + 1), n00, n11, n01);
+    }
+}
+
+void readShape(Reader& r, const pugi::xml_node& n) {
+  Scene& s = r.out->scene;
+  std::string t = r.type(n);
+  size_t firstVertex = s.positions.size(), firstTri = s.triangleCount();
+  Mat4 m = r.toWorld(n);
+  if (t == "obj") {
+    std::string file = r.str(n, "filename", "");
+    if (file.empty()) throw r.err(n, "an obj shape needs a filename");
+    std::string full = (fs::path(r.path).parent_path() / file).string();
+    if (!fs::exists(full)) throw r.err(n, "mesh '" + full + "' not found");
+    appendObj(s, full, &r.out->files);
+    if (r.flag(n, "faceNormals", false))
+      std::fill(s.cornerNormals.begin() + ptrdiff_t(3 * firstTri), s.cornerNormals.end(), Vec3f{});
+  } else if (t == "rectangle" || t == "cube" || t == "disk" || t == "sphere") {
+    MeshBuilder b(s);
+    if (t == "rectangle") rectangle(b);
+    if (t == "cube") cube(b);
+    if (t == "disk") disk(b);
+    if (t == "sphere") {
+      pugi::xml_node c = r.prop(n, "center");
+      sphere(b, c ? r.vec(c) : Vec3f{}, float(r.num(n, "radius", 1.0)));
+    }
+  } else {
+    r.warn(n, "shape type '" + t + "' is not supported: skipped");
+    return;
+  }
+  // The shape's frame.
+  for (size_t i = firstVertex; i < s.positions.size(); ++i) s.positions[i] = m.point(s.positions[i]);
+  for (size_t i = 3 * firstTri; i < s.cornerNormals.size(); ++i)
+    if (lengthSquared(s.cornerNormals[i]) > 0.f) s.cornerNormals[i] = m.normal(s.cornerNormals[i]);
+  if (r.flag(n, "flipNormals", false))
+    for (size_t tr = firstTri; tr < s.triangleCount(); ++tr) {
+      std::swap(s.indices[3 * tr + 1], s.indices[3 * tr + 2]);
+      std::swap(s.cornerNormals[3 * tr + 1], s.cornerNormals[3 * tr + 2]);
+      std::swap(s.cornerUVs[3 * tr + 1], s.cornerUVs[3 * tr + 2]);
+    }
+  // Its material: a nested or referenced bsdf (grey diffuse without), and an area emitter.
+  Material mat;
+  mat.twoSided = false;
+  std::string key;
+  for (pugi::xml_node c : n.children()) {
+    std::string tag = c.name();
+    if (tag == "bsdf") {
+      mat = r.bsdf(c, false);
+    } else if (tag == "ref") {
+      pugi::xml_node b = r.resolve(c);
+      key = r.attr(c, "id");
+      auto it = r.bsdfCache.find(key);
+      if (it == r.bsdfCache.end()) it = r.bsdfCache.emplace(key, r.bsdf(b, false)).first;
+      mat = it->second;
+    } else if (tag == "emitter") {
+      if (r.type(c) != "area") {
+        r.warn(c, "only area emitters attach to shapes: ignored");
+        continue;
+      }
+      mat.ke = r.colorOr(c, "radiance", rgb(1.f));
+    }
+  }
+  int index = -1;
+  if (!key.empty() && isBlack(mat.ke)) {
+    // Shapes that share a named bsdf share one material.
+    for (size_t i = 0; i < s.materialNames.size(); ++i)
+      if (s.materialNames[i] == key) index = int(i);
+  }
+  if (index < 0) {
+    index = int(s.materials.size());
+    s.materials.push_back(mat);
+    s.materialNames.push_back(key.empty() || !isBlack(mat.ke) ? "(shape " + std::to_string(firstTri) + ")" : key);
+  }
+  for (size_t tr = firstTri; tr < s.triangleCount(); ++tr) s.triMaterial[tr] = index;
+}
+
+void readEmitter(Reader& r, const pugi::xml_node& n) {
+  Scene& s = r.out->scene;
+  std::string t = r.type(n);
+  Mat4 m = r.toWorld(n);
+  if (t == "point") {
+    pugi::xml_node p = r.prop(n, "position");
+    PointLight pl{p ? r.vec(p) : m.point(Vec3f{}), r.colorOr(n, "intensity", rgb(1.f))};
+    s.pointLights.push_back(pl);
+  } else if (t == "spot") {
+    PointLight pl{m.point(Vec3f{}), r.colorOr(n, "intensity", rgb(1.f))};
+    float cutoff = float(r.num(n, "cutoffAngle", 20.0)), beam = float(r.num(n, "beamWidth", 0.75 * cutoff));
+    if (!(cutoff > 0.f && cutoff <= 180.f) || !(beam >= 0.f && beam <= cutoff))
+      throw r.err(n, "needs 0 < cutoffAngle <= 180 and 0 <= beamWidth <= cutoffAngle");
+    pl.spotAxis = normalize(m.vector(Vec3f{0, 0, 1}));
+    pl.cutoff = quantizeSpotAngle(cutoff * kPi / 180.f);
+    pl.beam = quantizeSpotAngle(beam * kPi / 180.f);
+    s.pointLights.push_back(pl);
+  } else if (t == "directional") {
+    pugi::xml_node d = r.prop(n, "direction");
+    Vec3f dir = d ? r.vec(d) : m.vector(Vec3f{0, 0, 1});
+    if (!(length(dir) > 0.f)) throw r.err(n, "the direction is zero");
+    s.directionalLights.push_back({normalize(dir), r.colorOr(n, "irradiance", rgb(1.f))});
+  } else if (t == "constant" || t == "envmap" || t == "sky" || t == "sunsky" || t == "sun") {
+    if (t != "sun") {
+      if (s.hasEnvironment) throw r.err(n, "only one environment emitter (constant, envmap, sky, sunsky) is supported");
+      s.hasEnvironment = true;
+    }
+    if (t == "constant") {
+      s.environment.radiance = r.colorOr(n, "radiance", rgb(1.f));
+    } else if (t == "envmap") {
+      std::string file = r.str(n, "filename", "");
+      if (file.empty()) throw r.err(n, "an envmap needs a filename");
+      std::string full = (fs::path(r.path).parent_path() / file).string();
+      if (!fs::exists(full)) throw r.err(n, "image '" + full + "' not found");
+      loadEnvironmentMap(r.path, full, s.environment);
+      r.out->files.push_back(full);
+      s.environment.radiance = rgb(float(r.num(n, "scale", 1.0)));
+      // The rotation of toWorld (a scale is removed; a shear is not supported).
+      for (int k = 0; k < 3; ++k) {
+        Vec3f e{};
+        e[k] = 1.f;
+        s.environment.axes[k] = normalize(m.vector(e));
+      }
+    } else {
+      SkySettings sky;
+      pugi::xml_node d = r.prop(n, "sunDirection");
+      if (!d) throw r.err(n, "needs sunDirection (a sun placed by date, time and location is not supported)");
+      sky.toSun = normalize(r.vec(d));
+      sky.up = normalize(m.vector(Vec3f{0, 1, 0}));  // Mitsuba's sky frame: +Y up
+      if (!(dot(sky.toSun, sky.up) > 0.f)) throw r.err(n, "the sun is below the horizon");
+      sky.turbidity = float(r.num(n, "turbidity", 3.0));
+      if (!(sky.turbidity >= 1.f && sky.turbidity <= 10.f)) throw r.err(n, "turbidity must be between 1 and 10");
+      sky.resolution = int(r.num(n, "resolution", 512));
+      if (sky.resolution < 8 || sky.resolution > 8192) throw r.err(n, "resolution must be between 8 and 8192");
+      sky.skyScale = float(r.num(n, t == "sky" ? "scale" : "skyScale", 1.0));
+      sky.sunScale = float(r.num(n, t == "sun" ? "scale" : "sunScale", 1.0));
+      sky.sunRadiusScale = float(r.num(n, "sunRadiusScale", 1.0));
+      for (const char* k : {"albedo", "stretch", "extend"})
+        if (r.prop(n, k)) r.warn(r.prop(n, k), std::string(k) + " is not supported: ignored");
+      if (t != "sun") bakeSky(sky, s.environment);
+      if (t != "sky") s.directionalLights.push_back(makeSun(sky));
+    }
+  } else if (t == "area") {
+    throw r.err(n, "an area emitter belongs inside a shape");
+  } else {
+    r.warn(n, "emitter type '" + t + "' is not supported: skipped");
+  }
+}
+
+void readSensor(Reader& r, const pugi::xml_node& n) {
+  std::string t = r.type(n);
+  if (t != "perspective") r.warn(n, "sensor type '" + t + "' is read as a pinhole perspective camera");
+  int w = 768, h = 576;
+  for (pugi::xml_node f : n.children("film")) {
+    w = int(r.num(f, "width", 768));
+    h = int(r.num(f, "height", 576));
+    for (pugi::xml_node rf : f.children("rfilter"))
+      if (r.type(rf) != "box") r.warn(rf, "reconstruction filter '" + r.type(rf) + "': plc uses a box filter");
+  }
+  checkResolution(r.path, w, h);
+  Mat4 m = r.toWorld(n);
+  Vec3f eye = m.point(Vec3f{}), dir = normalize(m.vector(Vec3f{0, 0, 1})), up = normalize(m.vector(Vec3f{0, 1, 0}));
+  if (dot(m.vector(Vec3f{1, 0, 0}), cross(up, dir)) < 0.f)
+    r.warn(n, "a mirrored camera (a left-handed toWorld) is not supported: the image is not mirrored");
+  double fov = r.num(n, "fov", 0.0);
+  if (!(fov > 0.0)) {
+    // A focal length on 35 mm film (36 mm wide), "50mm" by default, along x.
+    std::string f = r.str(n, "focalLength", "50mm");
+    double mm = std::strtod(f.c_str(), nullptr);
+    if (!(mm > 0.0)) throw r.err(n, "focalLength must be a positive length in mm");
+    fov = 2.0 * std::atan(18.0 / mm) * 180.0 / M_PI;
+  }
+  if (!(fov < 180.0)) throw r.err(n, "fov must be between 0 and 180 degrees");
+  std::string axis = r.str(n, "fovAxis", "x");
+  double aspect = double(w) / double(h), tx = std::tan(fov * M_PI / 360.0), fovY;
+  if (axis == "x" || (axis == "larger" && w >= h) || (axis == "smaller" && w < h))
+    fovY = 2.0 * std::atan(tx / aspect) * 180.0 / M_PI;
+  else if (axis == "y" || axis == "larger" || axis == "smaller")
+    fovY = fov;
+  else if (axis == "diagonal")
+    fovY = 2.0 * std::atan(tx / std::sqrt(1.0 + aspect * aspect)) * 180.0 / M_PI;
+  else
+    throw r.err(n, "fovAxis must be x, y, diagonal, smaller or larger");
+  r.out->scene.camera = Camera::lookAt(eye, eye + dir, up, float(fovY), w, h);
+}
+
+// The elements of a scene (or of an included file), in order.
+void readChildren(Reader& r, const pugi::xml_node& scene) {
+  for (pugi::xml_node n : scene.children()) {
+    if (n.type() != pugi::node_element) continue;
+    std::string tag = n.name();
+    if (tag == "default") {
+      std::string name = n.attribute("name").value();
+      if (!r.defaults.count(name)) r.defaults[name] = n.attribute("value").value();
+    } else if (tag == "bsdf") {
+      // Every id in it, nested ones too (Mitsuba's ids are global: a bumpmap's inner bsdf
+      // may be referred to without the bump).
+      std::function<void(const pugi::xml_node&)> ids = [&](const pugi::xml_node& b) {
+        if (b.attribute("id")) r.namedBsdfs[r.attr(b, "id")] = b;
+        for (pugi::xml_node c : b.children("bsdf")) ids(c);
+      };
+      ids(n);
+      if (!n.attribute("id")) r.warn(n, "a top-level bsdf without an id is never used as a whole");
+    } else if (tag == "shape") {
+      readShape(r, n);
+    } else if (tag == "emitter") {
+      readEmitter(r, n);
+    } else if (tag == "sensor") {
+      readSensor(r, n);
+    } else if (tag == "include") {
+      std::string file = (fs::path(r.path).parent_path() / r.attr(n, "filename")).string();
+      if (!fs::exists(file)) throw r.err(n, "included file '" + file + "' not found");
+      auto doc = std::make_unique<pugi::xml_document>();
+      pugi::xml_parse_result res = doc->load_file(file.c_str());
+      if (!res) throw fileError(file, std::string("invalid XML: ") + res.description());
+      r.out->files.push_back(file);
+      pugi::xml_node root = doc->child("scene");
+      if (!root) throw fileError(file, "an included file needs a <scene> element");
+      r.docs.push_back(std::move(doc));
+      readChildren(r, root);
+    } else if (tag == "integrator" || tag == "sampler" || tag == "film" || tag == "rfilter") {
+      // plc's own integrators and sampling: the command line chooses.
+    } else if (tag == "texture") {
+      r.warn(n, "a top-level texture is not supported (nest it where it is used)");
+    } else {
+      r.warn(n, "element <" + tag + "> is not supported: skipped");
+    }
+  }
+}
+
+}  // namespace
+
+LoadedScene loadMitsubaScene(const std::string& path, bool strict) {
+  if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a scene file");
+  std::string text = readWholeFile(path);
+  pugi::xml_document doc;
+  pugi::xml_parse_result res = doc.load_buffer(text.data(), text.size());
+  if (!res) {
+    int line = 1 + int(std::count(text.begin(), text.begin() + std::min<ptrdiff_t>(res.offset, ptrdiff_t(text.size())), '\n'));
+    throw fileError(path, "invalid XML at line " + std::to_string(line) + ": " + res.description());
+  }
+  pugi::xml_node root = doc.child("scene");
+  if (!root) throw fileError(path, "expected a Mitsuba <scene> element");
+  LoadedScene out;
+  out.files.push_back(path);
+  out.scene.sourcePath = path;
+  out.scene.camera = Camera::lookAt(Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, Vec3f{0, 1, 0}, 30.f, 768, 576);
+  Reader r;
+  r.path = path;
+  r.strict = strict;
+  r.out = &out;
+  r.text = text;
+  readChildren(r, root);
+  if (out.scene.triangleCount() == 0) throw fileError(path, "no shapes with triangles");
+  out.scene.finalize();
+  if (out.scene.lights.empty()) throw fileError(path, "scene has no emitters");
+  return out;
+}
+
+}  // namespace plc
