@@ -551,7 +551,7 @@ void sphere(MeshBuilder& b, Vec3f c, float r) {
 void readShape(Reader& r, const pugi::xml_node& n) {
   Scene& s = r.out->scene;
   std::string t = r.type(n);
-  size_t firstVertex = s.positions.size(), firstTri = s.triangleCount();
+  size_t firstVertex = s.positions.size(), firstTri = s.triangleCount(), firstMaterial = s.materials.size();
   Mat4 m = r.toWorld(n);
   if (t == "obj") {
     std::string file = r.str(n, "filename", "");
@@ -584,10 +584,20 @@ void readShape(Reader& r, const pugi::xml_node& n) {
       std::swap(s.cornerNormals[3 * tr + 1], s.cornerNormals[3 * tr + 2]);
       std::swap(s.cornerUVs[3 * tr + 1], s.cornerUVs[3 * tr + 2]);
     }
-  // Its material: a nested or referenced bsdf (grey diffuse without), and an area emitter.
+  // Its material: a nested or referenced bsdf, and an area emitter. Without either, an OBJ
+  // keeps the materials of its MTL files (as Mitsuba 0.6 converts them); other shapes are
+  // grey diffuse.
   Material mat;
   mat.twoSided = false;
   std::string key;
+  bool given = false;
+  for (pugi::xml_node c : n.children()) {
+    std::string tag = c.name();
+    given |= tag == "bsdf" || tag == "ref" || tag == "emitter";
+  }
+  if (!given && t == "obj") return;
+  s.materials.resize(firstMaterial);  // the OBJ's own, which this shape's replaces
+  s.materialNames.resize(firstMaterial);
   for (pugi::xml_node c : n.children()) {
     std::string tag = c.name();
     if (tag == "bsdf") {

@@ -1,0 +1,172 @@
+// Mitsuba XML scenes (scene/mitsuba_loader.cpp): transforms, the sensor, <default> and
+// $name, <include>, BSDF nesting and names, emitters, and warnings against --strict. Files
+// are written here; tests/stat/mitsuba_test.cpp renders an exported scene both ways.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "image/image_io.h"
+#include "scene/scene_loader.h"
+#include "test_util.h"
+
+namespace plc {
+namespace {
+
+const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n";
+
+// A scene of `body` with a pinhole sensor (2:1 film) and one point light.
+std::string sceneXml(const std::string& body, const std::string& sensor = "") {
+  return R"(<?xml version="1.0"?><scene version="0.6.0">)" +
+         (sensor.empty() ? std::string(R"(<sensor type="perspective"><float name="fov" value="90"/>
+         <transform name="toWorld"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+         <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="32"/></film></sensor>)")
+                         : sensor) +
+         body + R"(<emitter type="point"><point name="position" x="0" y="0" z="3"/></emitter></scene>)";
+}
+
+LoadedScene load(const test::TempDir& dir, const std::string& xml, bool strict = false) {
+  test::writeFile(dir.file("t.obj"), kTriangle);
+  test::writeFile(dir.file("s.xml"), xml);
+  return loadScene(dir.file("s.xml"), strict);
+}
+
+TEST(Mitsuba, TransformsComposeInOrder) {
+  test::TempDir dir;
+  // A rectangle ([-1,1]^2 at z = 0) scaled by 2, turned 90 degrees about x, then moved.
+  LoadedScene a = load(dir, sceneXml(R"(<shape type="rectangle"><transform name="toWorld">
+      <scale value="2"/><rotate x="1" angle="90"/><translate x="1" y="2" z="3"/></transform></shape>)"));
+  const Bounds3f& b = a.scene.bounds;
+  EXPECT_NEAR(b.lo.x, -1.f, 1e-5f);
+  EXPECT_NEAR(b.hi.x, 3.f, 1e-5f);
+  EXPECT_NEAR(b.lo.z, 1.f, 1e-5f);
+  EXPECT_NEAR(b.hi.z, 5.f, 1e-5f);
+  EXPECT_NEAR(a.scene.geometricNormal(0).y, -1.f, 1e-5f);  // +z turned to -y
+  // The same as one matrix (row-major), in Mitsuba 3's snake_case.
+  LoadedScene m = load(dir, sceneXml(R"(<shape type="rectangle"><transform name="to_world">
+      <matrix value="2 0 0 1  0 0 -2 2  0 2 0 3  0 0 0 1"/></transform></shape>)"));
+  for (size_t i = 0; i < a.scene.positions.size(); ++i) {
+    EXPECT_NEAR(m.scene.positions[i].x, a.scene.positions[i].x, 1e-5f);
+    EXPECT_NEAR(m.scene.positions[i].y, a.scene.positions[i].y, 1e-5f);
+    EXPECT_NEAR(m.scene.positions[i].z, a.scene.positions[i].z, 1e-5f);
+  }
+}
+
+TEST(Mitsuba, SensorLookatAndFovAxis) {
+  test::TempDir dir;
+  LoadedScene s = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/></shape>)"));
+  const Camera& c = s.scene.camera;
+  EXPECT_EQ(c.width, 64);
+  EXPECT_EQ(c.height, 32);
+  EXPECT_NEAR(c.eye.z, 5.f, 1e-6f);
+  // fov 90 along x (Mitsuba's default axis) on a 2:1 film: tan(fov_y / 2) = 1/2.
+  EXPECT_NEAR(c.tanHalfFov, 0.5f, 1e-5f);
+  // The image's right is world +x (Mitsuba's lookat: up +y, looking down -z).
+  EXPECT_GT(c.direction(63.9f, 16.f).x, 0.5f);
+  EXPECT_GT(c.direction(32.f, 0.1f).y, 0.2f);
+  LoadedScene y = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/></shape>)",
+                                     R"(<sensor type="perspective"><float name="fov" value="40"/><string name="fovAxis" value="y"/>
+      <film type="hdrfilm"><integer name="width" value="64"/><integer name="height" value="32"/></film></sensor>)"));
+  EXPECT_NEAR(y.scene.camera.tanHalfFov, std::tan(20.0 * M_PI / 180.0), 1e-5);
+}
+
+TEST(Mitsuba, DefaultsParametersAndIncludes) {
+  test::TempDir dir;
+  test::writeFile(dir.file("part.xml"), R"(<scene version="0.6.0"><shape type="cube"/></scene>)");
+  LoadedScene s = load(dir, R"(<?xml version="1.0"?><scene version="0.6.0"><default name="res" value="24"/>
+      <default name="mesh" value="t.obj"/>
+      <sensor type="perspective"><float name="fov" value="30"/><film type="hdrfilm">
+      <integer name="width" value="$res"/><integer name="height" value="$res"/></film></sensor>
+      <shape type="obj"><string name="filename" value="$mesh"/></shape><include filename="part.xml"/>
+      <emitter type="constant"><spectrum name="radiance" value="0.5"/></emitter></scene>)");
+  EXPECT_EQ(s.scene.camera.width, 24);
+  EXPECT_EQ(s.scene.triangleCount(), 1u + 12u);  // the triangle and the included cube
+  EXPECT_FLOAT_EQ(s.scene.environment.radiance.g, 0.5f);
+  EXPECT_NE(std::find(s.files.begin(), s.files.end(), dir.file("part.xml")), s.files.end());
+}
+
+TEST(Mitsuba, BsdfsNestAndReferByIdWithMitsubasDefaults) {
+  test::TempDir dir;
+  Image h(4, 4);
+  writeImage(dir.file("h.pfm"), h);
+  LoadedScene ls = load(dir, sceneXml(R"(
+      <bsdf type="twosided" id="gold"><bsdf type="roughconductor"><string name="material" value="Au"/>
+        <float name="alpha" value="0.2"/><string name="distribution" value="ggx"/></bsdf></bsdf>
+      <bsdf type="roughplastic" id="coat"><string name="intIOR" value="bk7"/>
+        <rgb name="diffuseReflectance" value="0.1, 0.2, 0.3"/></bsdf>
+      <shape type="obj"><string name="filename" value="t.obj"/><ref id="gold"/></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><ref id="coat"/></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><ref id="gold"/></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="bumpmap">
+        <texture type="scale"><float name="scale" value="0.5"/><texture type="bitmap">
+          <string name="filename" value="h.pfm"/></texture></texture>
+        <bsdf type="dielectric"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse"/>
+        <emitter type="area"><rgb name="radiance" value="2, 2, 2"/></emitter></shape>)"));
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.triangleCount(), 5u);
+  const Material& gold = s.material(0);
+  EXPECT_EQ(gold.type, BsdfType::Conductor);
+  EXPECT_EQ(gold.distribution, Microfacet::GGX);
+  EXPECT_FLOAT_EQ(gold.alpha, 0.2f);
+  EXPECT_TRUE(gold.twoSided);
+  EXPECT_EQ(s.triMaterial[0], s.triMaterial[2]);  // one material for one id
+  const Material& coat = s.material(1);
+  EXPECT_EQ(coat.type, BsdfType::Plastic);
+  EXPECT_EQ(coat.distribution, Microfacet::Beckmann);  // Mitsuba's default
+  EXPECT_FLOAT_EQ(coat.alpha, 0.1f);
+  EXPECT_NEAR(coat.eta, 1.5046f / 1.000277f, 1e-4f);
+  EXPECT_FALSE(coat.twoSided);  // a bare BSDF is one-sided in Mitsuba
+  const Material& glass = s.material(3);
+  EXPECT_EQ(glass.type, BsdfType::Dielectric);
+  EXPECT_EQ(glass.bumpTexture, 0);
+  EXPECT_FLOAT_EQ(glass.bumpScale, 0.5f);
+  EXPECT_FLOAT_EQ(s.material(4).ke.g, 2.f);
+  EXPECT_EQ(s.emitters.size(), 1u);
+}
+
+TEST(Mitsuba, EmittersInTheirFrames) {
+  test::TempDir dir;
+  LoadedScene ls = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/></shape>
+      <emitter type="spot"><transform name="toWorld"><lookat origin="1, 2, 3" target="1, 2, 0"/></transform>
+        <float name="cutoffAngle" value="30"/><rgb name="intensity" value="5, 5, 5"/></emitter>
+      <emitter type="sunsky"><vector name="sunDirection" x="0" y="1" z="1"/><float name="sunScale" value="2"/></emitter>)"));
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.pointLights.size(), 2u);
+  const PointLight& spot = s.pointLights[0];  // the scene's own point light comes after
+  EXPECT_TRUE(spot.isSpot());
+  EXPECT_NEAR(spot.position.y, 2.f, 1e-6f);
+  EXPECT_NEAR(spot.spotAxis.z, -1.f, 1e-6f);
+  EXPECT_NEAR(spot.cutoff, 30.f * kPi / 180.f, 1e-3f);
+  EXPECT_NEAR(spot.beam, 22.5f * kPi / 180.f, 1e-3f);  // Mitsuba's default beam: 3/4 of the cutoff
+  // The sky's zenith is Mitsuba's +y.
+  ASSERT_TRUE(s.environment.hasMap());
+  EXPECT_NEAR(s.environment.axes[1].y, 1.f, 1e-6f);
+  ASSERT_EQ(s.directionalLights.size(), 1u);
+  EXPECT_NEAR(s.directionalLights[0].direction.z, -std::sqrt(0.5f), 1e-6f);
+}
+
+// What plc does not support is one warning naming the element, and the scene still loads;
+// with strict it is an error naming the file, the line and the element.
+TEST(Mitsuba, UnsupportedFeaturesWarnOrFailWithStrict) {
+  test::TempDir dir;
+  std::string xml = sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/>
+      <bsdf type="hair"/></shape><shape type="ply"><string name="filename" value="x.ply"/></shape>)");
+  LoadedScene ls = load(dir, xml);
+  ASSERT_EQ(ls.warnings.size(), 2u);
+  EXPECT_NE(ls.warnings[0].find("<bsdf type=\"hair\">: bsdf type 'hair' is not supported"), std::string::npos) << ls.warnings[0];
+  EXPECT_NE(ls.warnings[1].find("shape type 'ply'"), std::string::npos) << ls.warnings[1];
+  EXPECT_EQ(ls.scene.triangleCount(), 1u);
+  try {
+    load(dir, xml, true);
+    FAIL() << "strict must fail";
+  } catch (const Error& e) {
+    std::string m = e.what();
+    EXPECT_EQ(m.rfind(dir.file("s.xml") + ": line ", 0), 0u) << m;
+    EXPECT_NE(m.find(": <bsdf type=\"hair\">: bsdf type 'hair' is not supported"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace plc

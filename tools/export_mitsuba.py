@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""Exports a plc scene (JSON with OBJ/MTL meshes of MTL materials: Kd, Ks/Ns, Ke) to a
+Mitsuba 0.6 XML scene beside one OBJ per material, for the tests that load a scene both ways
+(tests/stat/mitsuba_test.cpp) and for users who want to check plc against Mitsuba.
+
+    python3 tools/export_mitsuba.py scenes/cornell-box/cornell-box.json scenes/cornell-box/mitsuba
+
+The camera becomes a perspective sensor (lookat, fov along y); each MTL material a
+twosided diffuse, or phong when it has Ks (plc's modified Phong is Mitsuba's phong); Ke an
+area emitter on that material's shape; point, directional and uniform environment lights
+their Mitsuba emitters. Only what the bundled scenes use is handled: anything else stops the
+export with a message.
+"""
+import json
+import os
+import sys
+
+
+def parse_mtl(path):
+    mats, cur = {}, None
+    for line in open(path):
+        t = line.split()
+        if not t or t[0].startswith("#"):
+            continue
+        if t[0] == "newmtl":
+            cur = mats.setdefault(t[1], {"Kd": [0.5] * 3})
+        elif t[0] in ("Kd", "Ks", "Ke"):
+            v = [float(x) for x in t[1:]]
+            cur[t[0]] = v * 3 if len(v) == 1 else v
+        elif t[0] == "Ns":
+            cur["Ns"] = float(t[1])
+        elif t[0] in ("Ka", "Ni", "illum", "d", "Tr"):
+            pass
+        else:
+            sys.exit("export_mitsuba: %s: unsupported MTL key %s" % (path, t[0]))
+    return mats
+
+
+def split_obj(path):
+    """Faces per material, with positions (and normals, texture coordinates) re-indexed."""
+    v, vn, vt, faces, mtllib, mat = [], [], [], {}, None, None
+    for line in open(path):
+        t = line.split()
+        if not t or t[0].startswith("#"):
+            continue
+        if t[0] == "v":
+            v.append(t[1:4])
+        elif t[0] == "vn":
+            vn.append(t[1:4])
+        elif t[0] == "vt":
+            vt.append(t[1:3])
+        elif t[0] == "f":
+            faces.setdefault(mat, []).append(t[1:])
+        elif t[0] == "usemtl":
+            mat = t[1]
+        elif t[0] == "mtllib":
+            mtllib = os.path.join(os.path.dirname(path), " ".join(t[1:]))
+    return v, vn, vt, faces, mtllib
+
+
+def write_obj(path, v, vn, vt, faces):
+    maps = [{}, {}, {}]
+    out_v, out_vt, out_vn, out_f = [], [], [], []
+    for f in faces:
+        corners = []
+        for c in f:
+            parts = (c.split("/") + ["", ""])[:3]
+            idx = []
+            for k, (src, dst) in enumerate(((v, out_v), (vt, out_vt), (vn, out_vn))):
+                if parts[k] == "":
+                    idx.append("")
+                    continue
+                i = int(parts[k])
+                i = i - 1 if i > 0 else len(src) + i
+                if i not in maps[k]:
+                    maps[k][i] = len(dst) + 1
+                    dst.append(src[i])
+                idx.append(str(maps[k][i]))
+            while idx and idx[-1] == "":
+                idx.pop()
+            corners.append("/".join(idx))
+        out_f.append("f " + " ".join(corners))
+    with open(path, "w") as fh:
+        fh.write("# exported by tools/export_mitsuba.py\n")
+        fh.writelines("v %s\n" % " ".join(p) for p in out_v)
+        fh.writelines("vt %s\n" % " ".join(p) for p in out_vt)
+        fh.writelines("vn %s\n" % " ".join(p) for p in out_vn)
+        fh.write("\n".join(out_f) + "\n")
+
+
+def rgb(name, c):
+    return '<rgb name="%s" value="%g, %g, %g"/>' % (name, c[0], c[1], c[2])
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    src, out = sys.argv[1], sys.argv[2]
+    scene = json.load(open(src))
+    os.makedirs(out, exist_ok=True)
+    cam = scene["camera"]
+    x = ['<?xml version="1.0" encoding="utf-8"?>', "<!-- exported from %s by tools/export_mitsuba.py -->" % os.path.basename(src),
+         '<scene version="0.6.0">', '  <sensor type="perspective">', '    <string name="fovAxis" value="y"/>',
+         '    <float name="fov" value="%g"/>' % cam["fov_y"], '    <transform name="toWorld">',
+         '      <lookat origin="%g, %g, %g" target="%g, %g, %g" up="%g, %g, %g"/>'
+         % tuple(cam["eye"] + cam["target"] + cam.get("up", [0, 0, 1])), "    </transform>",
+         '    <film type="hdrfilm">', '      <integer name="width" value="%d"/>' % cam["width"],
+         '      <integer name="height" value="%d"/>' % cam["height"], '      <rfilter type="box"/>', "    </film>", "  </sensor>"]
+    for k in scene.get("materials", {}):
+        sys.exit("export_mitsuba: JSON materials are not exported (%s)" % k)
+    for i, mesh in enumerate(scene["meshes"]):
+        obj = os.path.join(os.path.dirname(src), mesh["obj"])
+        v, vn, vt, faces, mtllib = split_obj(obj)
+        mats = parse_mtl(mtllib) if mtllib else {}
+        for name, fs in faces.items():
+            m = mats.get(name, {"Kd": [0.5] * 3})
+            file = "mesh%d_%s.obj" % (i, name or "default")
+            write_obj(os.path.join(out, file), v, vn, vt, fs)
+            x.append('  <shape type="obj">')
+            x.append('    <string name="filename" value="%s"/>' % file)
+            if any(m.get("Ks", [0])):
+                x.append('    <bsdf type="twosided"><bsdf type="phong">%s%s<float name="exponent" value="%g"/></bsdf></bsdf>'
+                         % (rgb("diffuseReflectance", m["Kd"]), rgb("specularReflectance", m["Ks"]), m.get("Ns", 1)))
+            else:
+                x.append('    <bsdf type="twosided"><bsdf type="diffuse">%s</bsdf></bsdf>' % rgb("reflectance", m["Kd"]))
+            if any(m.get("Ke", [0])):
+                x.append('    <emitter type="area">%s</emitter>' % rgb("radiance", m["Ke"]))
+            x.append("  </shape>")
+    for l in scene.get("lights", []):
+        if l["type"] == "point":
+            x.append('  <emitter type="point"><point name="position" x="%g" y="%g" z="%g"/>%s</emitter>'
+                     % tuple(l["position"] + [rgb("intensity", l["intensity"])]))
+        elif l["type"] == "directional" and "angular_radius" not in l:
+            x.append('  <emitter type="directional"><vector name="direction" x="%g" y="%g" z="%g"/>%s</emitter>'
+                     % tuple(l["direction"] + [rgb("irradiance", l["irradiance"])]))
+        elif l["type"] == "environment" and "radiance" in l:
+            x.append('  <emitter type="constant">%s</emitter>' % rgb("radiance", l["radiance"]))
+        else:
+            sys.exit("export_mitsuba: light %s is not exported" % json.dumps(l))
+    x.append("</scene>")
+    name = os.path.splitext(os.path.basename(src))[0]
+    with open(os.path.join(out, name + ".xml"), "w") as fh:
+        fh.write("\n".join(x) + "\n")
+
+
+if __name__ == "__main__":
+    main()
