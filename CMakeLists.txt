@@ -34,6 +34,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(pugixml REQUIRED)
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # header-only (Debian's libtinygltf-dev)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
@@ -44,6 +45,7 @@ file(GLOB_RECURSE PLC_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/image/*.cpp)
 add_library(plc_lib STATIC ${PLC_LIB_SOURCES})
 target_include_directories(plc_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(plc_lib SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloader::tinyobjloader
                       nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB pugixml::pugixml)
 

@@ -429,6 +429,7 @@ void checkResolution(const std::string& path, int width, int height) {
 
 LoadedScene loadScene(const std::string& path, bool strict) {
   if (lowerExtension(path) == ".xml") return loadMitsubaScene(path, strict);
+  if (lowerExtension(path) == ".gltf" || lowerExtension(path) == ".glb") return loadGltfScene(path, strict);
   if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw fileError(path, std::string("cannot open: ") + std::strerror(errno));
@@ -479,7 +480,13 @@ LoadedScene loadScene(const std::string& path, bool strict) {
     std::string objPath = (dir / obj.get<std::string>()).string();
     if (!fs::exists(objPath)) throw r.err(where + ".obj", "file '" + objPath + "' not found");
     size_t firstTri = scene.triangleCount();
-    appendObj(scene, objPath, &out.files);
+    std::string meshExt = lowerExtension(objPath);
+    if (meshExt == ".gltf" || meshExt == ".glb") {
+      appendGltf(scene, objPath, &out.warnings);
+      out.files.push_back(objPath);
+    } else {
+      appendObj(scene, objPath, &out.files);
+    }
     if (meshes[i].contains("material")) {
       const json& mj = meshes[i]["material"];
       if (!mj.is_string()) throw r.err(where + ".material", "expected a material name");

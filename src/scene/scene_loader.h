@@ -15,7 +15,8 @@ struct LoadedScene {
 };
 
 // Throws plc::Error with one line "<file>: <problem>" on any bad input.
-// A file ending in .xml is a Mitsuba scene (loadMitsubaScene); strict applies to it.
+// A file ending in .xml is a Mitsuba scene (loadMitsubaScene), .gltf or .glb a glTF one;
+// strict applies to them.
 LoadedScene loadScene(const std::string& path, bool strict = false);
 
 // Throws plc::Error naming path unless 1 <= width, height <= 16384.
@@ -25,6 +26,12 @@ void checkResolution(const std::string& path, int width, int height);
 // (stb_image's: PNG, JPEG, ...) as sRGB. Errors name `referrer` or the image file.
 // srgb false: 8-bit values are linear (Mitsuba's gamma 1).
 void loadTexture(const std::string& referrer, const std::string& texPath, Texture& tex, bool srgb = true);
+
+// A glTF 2.0 file (.gltf, .glb; scene/gltf_loader.cpp) as a whole scene, or its meshes and
+// materials appended to a scene (a JSON scene's mesh); what is not supported is a warning
+// (an error with strict).
+LoadedScene loadGltfScene(const std::string& path, bool strict = false);
+void appendGltf(Scene& scene, const std::string& path, std::vector<std::string>* warnings);
 
 // A Mitsuba scene file (scene/mitsuba_loader.cpp); strict turns its warnings into errors.
 LoadedScene loadMitsubaScene(const std::string& path, bool strict = false);

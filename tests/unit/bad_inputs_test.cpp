@@ -35,8 +35,10 @@ TEST(BadInputs, EveryCaseFailsCleanly) {
     std::string extra = fs::exists(dir / "args.txt") ? trimmed(test::readFile((dir / "args.txt").string())) : "";
     extra = substitute(substitute(extra, "{dir}", dir.string()), "{out}", out.path().string());
     test::writeFile(out.file("keep.exr"), "precious bytes");
-    // scene.json, or a Mitsuba scene.xml
-    std::string scene = (dir / (fs::exists(dir / "scene.xml") ? "scene.xml" : "scene.json")).string();
+    // scene.json, or a Mitsuba scene.xml, or a glTF scene.gltf
+    std::string scene = (dir / "scene.json").string();
+    for (const char* other : {"scene.xml", "scene.gltf"})
+      if (fs::exists(dir / other)) scene = (dir / other).string();
     for (const std::string& output : {out.file("new.exr"), out.file("keep.exr")}) {
       auto r = test::runPlc("render " + scene + " -q -o " + output + " " + extra);
       EXPECT_EQ(r.exitCode, 2) << r.err;

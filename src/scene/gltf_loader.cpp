@@ -1,0 +1,425 @@
+// glTF 2.0 scenes (.gltf, .glb) through tinygltf: the default scene's node hierarchy with its
+// transforms, triangle meshes (indices, normals, texture coordinates), metallic-roughness
+// materials mapped onto plc's BSDFs, the first perspective camera, and KHR_lights_punctual.
+// A plc JSON scene may also name a .gltf or .glb file as a mesh (its meshes and materials).
+// plc's headers first: nlohmann/json keeps its default visibility (tinygltf includes it
+// hidden), as every other translation unit sees it.
+#include "core/error.h"
+#include "image/image_io.h"
+#include "scene/scene_loader.h"
+
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+namespace plc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Mat4d {
+  double m[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  Mat4d operator*(const Mat4d& b) const {
+    Mat4d r;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        r.m[i][j] = 0;
+        for (int k = 0; k < 4; ++k) r.m[i][j] += m[i][k] * b.m[k][j];
+      }
+    return r;
+  }
+  Vec3f point(Vec3f p) const {
+    return Vec3f{float(m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3]),
+                 float(m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3]),
+                 float(m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3])};
+  }
+  Vec3f vector(Vec3f d) const {
+    return Vec3f{float(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z), float(m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z),
+                 float(m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z)};
+  }
+  Vec3f normal(Vec3f n) const {  // the cofactor matrix: the inverse transpose up to scale
+    double c[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        c[i][j] = m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1];
+      }
+    return normalize(Vec3f{float(c[0][0] * n.x + c[0][1] * n.y + c[0][2] * n.z),
+                           float(c[1][0] * n.x + c[1][1] * n.y + c[1][2] * n.z),
+                           float(c[2][0] * n.x + c[2][1] * n.y + c[2][2] * n.z)});
+  }
+  double det3() const {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  }
+};
+
+Mat4d localMatrix(const tinygltf::Node& n) {
+  Mat4d r;
+  if (n.matrix.size() == 16) {  // column-major
+    for (int c = 0; c < 4; ++c)
+      for (int row = 0; row < 4; ++row) r.m[row][c] = n.matrix[size_t(c * 4 + row)];
+    return r;
+  }
+  Mat4d t, rot, s;
+  if (n.translation.size() == 3)
+    for (int i = 0; i < 3; ++i) t.m[i][3] = n.translation[size_t(i)];
+  if (n.rotation.size() == 4) {
+    double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
+    double q[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                      {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                      {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) rot.m[i][j] = q[i][j];
+  }
+  if (n.scale.size() == 3)
+    for (int i = 0; i < 3; ++i) s.m[i][i] = n.scale[size_t(i)];
+  return t * rot * s;
+}
+
+struct GltfReader {
+  std::string path;
+  bool strict = false;
+  tinygltf::Model model;
+  Scene* scene = nullptr;
+  std::vector<std::string>* warnings = nullptr;
+  std::map<int, int> materials;             // glTF material -> plc material
+  std::map<std::pair<int, int>, int> textures;  // (image, kind) -> plc texture
+  bool cameraSet = false;
+
+  void warn(const std::string& what) const {
+    if (strict) throw fileError(path, what + " (--strict)");
+    if (warnings) warnings->push_back(path + ": " + what);
+  }
+
+  // Element `i` of a float accessor of `n` components (normalized integers too).
+  template <int N>
+  std::vector<std::array<float, N>> read(int accessor, const char* what) const {
+    if (accessor < 0 || size_t(accessor) >= model.accessors.size()) throw fileError(path, std::string(what) + ": no such accessor");
+    const tinygltf::Accessor& a = model.accessors[size_t(accessor)];
+    int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+    if (comps != N) throw fileError(path, std::string(what) + ": expected " + std::to_string(N) + " components");
+    std::vector<std::array<float, N>> out(a.count);
+    if (a.bufferView < 0) return out;  // all zeros (sparse accessors are not supported)
+    const tinygltf::BufferView& bv = model.bufferViews.at(size_t(a.bufferView));
+    const tinygltf::Buffer& buf = model.buffers.at(size_t(bv.buffer));
+    int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+    if (csize <= 0) throw fileError(path, std::string(what) + ": bad component type");
+    size_t stride = bv.byteStride ? bv.byteStride : size_t(csize * N);
+    size_t base = bv.byteOffset + a.byteOffset;
+    if (a.count > 0 && base + stride * (a.count - 1) + size_t(csize * N) > buf.data.size())
+      throw fileError(path, std::string(what) + ": accessor runs past its buffer");
+    for (size_t i = 0; i < a.count; ++i)
+      for (int k = 0; k < N; ++k) {
+        const unsigned char* p = buf.data.data() + base + stride * i + size_t(csize * k);
+        float v = 0.f;
+        switch (a.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = float(*p) / 255.f; break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t u;
+            std::memcpy(&u, p, 2);
+            v = float(u) / 65535.f;
+            break;
+          }
+          default: throw fileError(path, std::string(what) + ": unsupported component type");
+        }
+        if (!std::isfinite(v)) throw fileError(path, std::string(what) + ": a value is not finite");
+        out[i][size_t(k)] = v;
+      }
+    return out;
+  }
+  std::vector<uint32_t> indices(int accessor) const {
+    const tinygltf::Accessor& a = model.accessors.at(size_t(accessor));
+    const tinygltf::BufferView& bv = model.bufferViews.at(size_t(a.bufferView));
+    const tinygltf::Buffer& buf = model.buffers.at(size_t(bv.buffer));
+    int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+    size_t stride = bv.byteStride ? bv.byteStride : size_t(csize);
+    size_t base = bv.byteOffset + a.byteOffset;
+    if (a.count > 0 && base + stride * (a.count - 1) + size_t(csize) > buf.data.size())
+      throw fileError(path, "indices run past their buffer");
+    std::vector<uint32_t> out(a.count);
+    for (size_t i = 0; i < a.count; ++i) {
+      const unsigned char* p = buf.data.data() + base + stride * i;
+      if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) out[i] = *p;
+      else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+        uint16_t u;
+        std::memcpy(&u, p, 2);
+        out[i] = u;
+      } else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) std::memcpy(&out[i], p, 4);
+      else throw fileError(path, "indices of an unsupported type");
+    }
+    return out;
+  }
+
+  // kind 0: colour (sRGB), 1: data (linear), 2: the alpha channel (linear), 3: blue (metallic), 4: green (roughness)
+  int texture(int gltfTexture, int kind) {
+    if (gltfTexture < 0 || size_t(gltfTexture) >= model.textures.size()) return -1;
+    int src = model.textures[size_t(gltfTexture)].source;
+    if (src < 0 || size_t(src) >= model.images.size()) return -1;
+    auto key = std::make_pair(src, kind);
+    auto it = textures.find(key);
+    if (it != textures.end()) return it->second;
+    const tinygltf::Image& im = model.images[size_t(src)];
+    if (im.width <= 0 || im.height <= 0 || im.image.empty()) {
+      warn("image " + std::to_string(src) + " could not be decoded: white");
+      return -1;
+    }
+    Texture t;
+    t.width = im.width;
+    t.height = im.height;
+    int c = im.component, bytes = im.bits / 8;
+    auto ch = [&](size_t px, int k) -> float {
+      if (k >= c) {
+        if (k == 3) return 1.f;
+        k = 0;  // grey images
+      }
+      const unsigned char* p = im.image.data() + (px * size_t(c) + size_t(k)) * size_t(bytes);
+      if (bytes == 2) {
+        uint16_t u;
+        std::memcpy(&u, p, 2);
+        return float(u) / 65535.f;
+      }
+      return float(*p) / 255.f;
+    };
+    for (size_t px = 0; px < size_t(im.width) * size_t(im.height); ++px) {
+      RGB v{ch(px, 0), ch(px, 1), ch(px, 2)};
+      if (kind == 0) v = RGB{srgbDecode(v.r), srgbDecode(v.g), srgbDecode(v.b)};
+      if (kind == 2) v = rgb(ch(px, 3));
+      if (kind == 3) v = rgb(v.b);
+      if (kind == 4) v = rgb(v.g);
+      t.texels.push_back(v);
+    }
+    scene->textures.push_back(std::move(t));
+    return textures[key] = int(scene->textures.size()) - 1;
+  }
+
+  // glTF's metallic-roughness material on plc's BSDFs: metallic >= 0.5 a rough conductor
+  // whose normal-incidence reflectance is the base colour (a real index giving that F0),
+  // otherwise rough plastic (index 1.5: glTF's F0 of 0.04) over the base colour, its coat
+  // scaled by KHR_materials_specular (0: Lambertian); alpha = roughness^2 (GGX).
+  int material(int index) {
+    auto it = materials.find(index);
+    if (it != materials.end()) return it->second;
+    Material m;
+    m.kd = rgb(1.f);
+    m.type = BsdfType::Plastic;
+    m.distribution = Microfacet::GGX;
+    m.eta = 1.5f;
+    m.ks = rgb(1.f);
+    m.alpha = 1.f;
+    std::string name = "(glTF default)";
+    if (index >= 0 && size_t(index) < model.materials.size()) {
+      const tinygltf::Material& g = model.materials[size_t(index)];
+      name = g.name.empty() ? "(glTF material " + std::to_string(index) + ")" : g.name;
+      const auto& pbr = g.pbrMetallicRoughness;
+      RGB base{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])};
+      base = rgbMin(base, 1.f);
+      int baseTex = texture(pbr.baseColorTexture.index, 0);
+      float metallic = float(pbr.metallicFactor), rough = float(pbr.roughnessFactor);
+      if (pbr.metallicRoughnessTexture.index >= 0)
+        warn("material '" + name + "': a metallic-roughness texture is not supported: its factors are used");
+      if (metallic > 0.f && metallic < 1.f)
+        warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metallic >= 0.5f ? "1" : "0"));
+      m.alpha = std::max(rough * rough, 1e-4f);
+      if (metallic >= 0.5f) {
+        m.type = BsdfType::Conductor;
+        if (baseTex >= 0) warn("material '" + name + "': a metal's base colour texture is not supported: its factor is used");
+        // F0 = ((eta - 1) / (eta + 1))^2 with k = 0.
+        auto eta = [](float f0) {
+          float s = std::sqrt(std::clamp(f0, 0.f, 0.999f));
+          return (1.f + s) / (1.f - s);
+        };
+        m.etaC = RGB{eta(base.r), eta(base.g), eta(base.b)};
+        m.kC = RGB{};
+        m.ks = rgb(1.f);
+        if (rough <= 0.f) m.alpha = 0.f;  // a mirror
+      } else {
+        m.kd = base;
+        m.kdTexture = baseTex;
+        if (rough <= 0.f) m.alpha = 0.f;
+        // KHR_materials_specular's factor scales the coat; 0 leaves a Lambertian base.
+        auto spec = g.extensions.find("KHR_materials_specular");
+        if (spec != g.extensions.end() && spec->second.Has("specularFactor")) {
+          float k = std::clamp(float(spec->second.Get("specularFactor").GetNumberAsDouble()), 0.f, 1.f);
+          m.ks = rgb(k);
+          if (k == 0.f) {
+            m.type = BsdfType::Phong;
+            m.ks = RGB{};
+          }
+        }
+      }
+      RGB e{float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
+      auto ext = g.extensions.find("KHR_materials_emissive_strength");
+      if (ext != g.extensions.end() && ext->second.Has("emissiveStrength"))
+        e = e * float(ext->second.Get("emissiveStrength").GetNumberAsDouble());
+      m.ke = e;
+      m.keTexture = isBlack(e) ? -1 : texture(g.emissiveTexture.index, 0);
+      if (g.normalTexture.index >= 0) warn("material '" + name + "': normal maps are not supported: ignored");
+      if (g.alphaMode == "MASK" || g.alphaMode == "BLEND") {
+        m.opacity = float(pbr.baseColorFactor[3]);
+        m.opacityTexture = texture(pbr.baseColorTexture.index, 2);
+        if (g.alphaMode == "MASK") warn("material '" + name + "': alphaMode MASK is read as a fractional opacity");
+      }
+      m.twoSided = true;  // glTF's doubleSided is about culling; plc reflects on both sides
+      for (const auto& [k, v] : g.extensions)
+        if (k != "KHR_materials_emissive_strength" && k != "KHR_materials_specular") warn("material '" + name + "': extension " + k + " is not supported");
+    }
+    int idx = int(scene->materials.size());
+    scene->materials.push_back(m);
+    scene->materialNames.push_back(name);
+    materials[index] = idx;
+    return idx;
+  }
+
+  void mesh(const tinygltf::Mesh& mesh, const Mat4d& w) {
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
+        warn("mesh '" + mesh.name + "': a primitive that is not triangles is skipped");
+        continue;
+      }
+      auto pos = p.attributes.find("POSITION");
+      if (pos == p.attributes.end()) continue;
+      auto P = read<3>(pos->second, "POSITION");
+      std::vector<std::array<float, 3>> N;
+      std::vector<std::array<float, 2>> T;
+      if (auto it = p.attributes.find("NORMAL"); it != p.attributes.end()) N = read<3>(it->second, "NORMAL");
+      if (auto it = p.attributes.find("TEXCOORD_0"); it != p.attributes.end()) T = read<2>(it->second, "TEXCOORD_0");
+      std::vector<uint32_t> idx;
+      if (p.indices >= 0) {
+        idx = indices(p.indices);
+      } else {
+        idx.resize(P.size());
+        for (size_t i = 0; i < idx.size(); ++i) idx[i] = uint32_t(i);
+      }
+      int mat = material(p.material);
+      bool flip = w.det3() < 0;  // a mirroring transform keeps counter-clockwise fronts
+      uint32_t base = uint32_t(scene->positions.size());
+      for (const auto& v : P) scene->positions.push_back(w.point(Vec3f{v[0], v[1], v[2]}));
+      for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+        uint32_t c[3] = {idx[t], idx[t + 1], idx[t + 2]};
+        if (flip) std::swap(c[1], c[2]);
+        bool ok = true;
+        for (uint32_t k : c) ok &= k < P.size();
+        if (!ok) throw fileError(path, "mesh '" + (mesh.name.empty() ? std::string("(unnamed)") : mesh.name) + "': an index refers to no vertex");
+        Vec3f a = scene->positions[base + c[0]], b = scene->positions[base + c[1]], d = scene->positions[base + c[2]];
+        if (!(length(cross(b - a, d - a)) > 0.f)) continue;
+        for (uint32_t k : c) {
+          scene->indices.push_back(base + k);
+          scene->cornerNormals.push_back(N.size() == P.size() ? w.normal(Vec3f{N[k][0], N[k][1], N[k][2]}) : Vec3f{});
+          // glTF's v runs down the image; plc's (OBJ's) up.
+          scene->cornerUVs.push_back(T.size() == P.size() ? Vec2f{T[k][0], 1.f - T[k][1]} : Vec2f{});
+        }
+        scene->triMaterial.push_back(mat);
+      }
+    }
+  }
+
+  void node(int index, const Mat4d& parent, bool all, int depth) {
+    if (depth > 256) throw fileError(path, "the node hierarchy is too deep (a cycle?)");
+    const tinygltf::Node& n = model.nodes.at(size_t(index));
+    Mat4d w = parent * localMatrix(n);
+    if (n.mesh >= 0) mesh(model.meshes.at(size_t(n.mesh)), w);
+    if (all && n.camera >= 0 && !cameraSet) {
+      const tinygltf::Camera& c = model.cameras.at(size_t(n.camera));
+      if (c.type == "perspective" && c.perspective.yfov > 0) {
+        double aspect = c.perspective.aspectRatio > 0 ? c.perspective.aspectRatio : 16.0 / 9.0;
+        int width = 960, height = std::max(1, int(std::lround(width / aspect)));
+        Vec3f eye = w.point(Vec3f{}), fwd = normalize(w.vector(Vec3f{0, 0, -1})), up = normalize(w.vector(Vec3f{0, 1, 0}));
+        scene->camera = Camera::lookAt(eye, eye + fwd, up, float(c.perspective.yfov * 180.0 / M_PI), width, height);
+        cameraSet = true;
+      } else {
+        warn("camera '" + c.name + "': only perspective cameras are supported");
+      }
+    }
+    if (all) {
+      auto ext = n.extensions.find("KHR_lights_punctual");
+      if (ext != n.extensions.end() && ext->second.Has("light")) {
+        int li = ext->second.Get("light").GetNumberAsInt();
+        if (li < 0 || size_t(li) >= model.lights.size()) throw fileError(path, "a node refers to no light");
+        const tinygltf::Light& l = model.lights[size_t(li)];
+        RGB color = l.color.size() == 3 ? RGB{float(l.color[0]), float(l.color[1]), float(l.color[2])} : rgb(1.f);
+        // Photometric to radiometric: 683 lm/W (as Blender's exporter).
+        RGB power = color * float(l.intensity / 683.0);
+        Vec3f pos = w.point(Vec3f{}), dir = normalize(w.vector(Vec3f{0, 0, -1}));
+        if (l.type == "point") {
+          scene->pointLights.push_back({pos, power});
+        } else if (l.type == "spot") {
+          PointLight pl{pos, power};
+          pl.spotAxis = dir;
+          pl.cutoff = quantizeSpotAngle(float(l.spot.outerConeAngle));
+          pl.beam = quantizeSpotAngle(std::min(float(l.spot.innerConeAngle), float(l.spot.outerConeAngle)));
+          scene->pointLights.push_back(pl);
+        } else if (l.type == "directional") {
+          scene->directionalLights.push_back({dir, power});
+        } else {
+          warn("light type '" + l.type + "' is not supported");
+        }
+        if (l.range > 0) warn("light '" + l.name + "': range is not supported: ignored");
+      }
+    }
+    for (int c : n.children) node(c, w, all, depth + 1);
+  }
+};
+
+void readGltf(GltfReader& r, bool all) {
+  std::string err, warn;
+  tinygltf::TinyGLTF loader;
+  bool ok = lowerExtension(r.path) == ".glb" ? loader.LoadBinaryFromFile(&r.model, &err, &warn, r.path)
+                                              : loader.LoadASCIIFromFile(&r.model, &err, &warn, r.path);
+  auto oneLine = [](std::string s) {
+    for (char& c : s)
+      if (c == '\n' || c == '\r') c = ' ';
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s;
+  };
+  if (!ok) throw fileError(r.path, "invalid glTF: " + oneLine(err.empty() ? warn : err));
+  if (!warn.empty()) r.warn(oneLine(warn));
+  for (const std::string& e : r.model.extensionsRequired)
+    if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && e != "KHR_materials_specular")
+      throw fileError(r.path, "requires extension " + e + ", which plc does not support");
+  int sceneIndex = r.model.defaultScene >= 0 ? r.model.defaultScene : 0;
+  if (r.model.scenes.empty()) {
+    for (size_t i = 0; i < r.model.nodes.size(); ++i) r.node(int(i), Mat4d{}, all, 0);
+  } else {
+    for (int n : r.model.scenes.at(size_t(sceneIndex)).nodes) r.node(n, Mat4d{}, all, 0);
+  }
+}
+
+}  // namespace
+
+void appendGltf(Scene& scene, const std::string& path, std::vector<std::string>* warnings) {
+  GltfReader r;
+  r.path = path;
+  r.scene = &scene;
+  r.warnings = warnings;
+  readGltf(r, false);
+}
+
+LoadedScene loadGltfScene(const std::string& path, bool strict) {
+  if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a scene file");
+  if (!fs::exists(path)) throw fileError(path, "cannot open: no such file");
+  LoadedScene out;
+  out.files.push_back(path);
+  Scene& s = out.scene;
+  s.sourcePath = path;
+  s.camera = Camera::lookAt(Vec3f{0, 0, 5}, Vec3f{0, 0, 0}, Vec3f{0, 1, 0}, 40.f, 960, 540);
+  GltfReader r;
+  r.path = path;
+  r.strict = strict;
+  r.scene = &s;
+  r.warnings = &out.warnings;
+  readGltf(r, true);
+  if (!r.cameraSet) out.warnings.push_back(path + ": no perspective camera: one at (0, 0, 5) looking at the origin");
+  if (s.triangleCount() == 0) throw fileError(path, "no triangles");
+  s.finalize();
+  if (s.lights.empty()) throw fileError(path, "scene has no lights (no emissive material or KHR_lights_punctual light)");
+  return out;
+}
+
+}  // namespace plc

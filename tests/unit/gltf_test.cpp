@@ -1,0 +1,120 @@
+// glTF 2.0 scenes (scene/gltf_loader.cpp): node transforms, materials on plc's BSDFs, the
+// camera, KHR_lights_punctual, and a glTF mesh inside a JSON scene. Files are written here
+// (one triangle in an embedded base64 buffer); tests/stat/mitsuba_test.cpp renders the
+// exported Cornell box.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+#include "scene/scene_loader.h"
+#include "test_util.h"
+
+namespace plc {
+namespace {
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < in.size(); i += 3) {
+    uint32_t v = uint32_t(uint8_t(in[i])) << 16;
+    if (i + 1 < in.size()) v |= uint32_t(uint8_t(in[i + 1])) << 8;
+    if (i + 2 < in.size()) v |= uint32_t(uint8_t(in[i + 2]));
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? t[v & 63] : '=';
+  }
+  return out;
+}
+
+// A glTF with one triangle (0,0,0) (1,0,0) (0,1,0) in mesh 0, `nodes` and `extra` top-level
+// JSON (materials, cameras, extensions), written to dir/name.
+std::string writeGltf(const test::TempDir& dir, const std::string& name, const std::string& nodes,
+                      const std::string& extra, int material = 0) {
+  float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::string bytes(reinterpret_cast<const char*>(p), sizeof p);
+  std::string j = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": )" + nodes +
+                  R"(, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": )" + std::to_string(material) +
+                  R"(}]}], "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+      "min": [0, 0, 0], "max": [1, 1, 0]}], "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+      "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" +
+                  base64(bytes) + "\"}]" + extra + "}";
+  test::writeFile(dir.file(name), j);
+  return dir.file(name);
+}
+
+const char* kMaterials = R"(, "materials": [
+    {"name": "gold", "pbrMetallicRoughness": {"baseColorFactor": [1, 0.8, 0.3, 1], "metallicFactor": 1, "roughnessFactor": 0.5}},
+    {"name": "lamp", "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 0.6, 1], "metallicFactor": 0, "roughnessFactor": 0.8},
+     "emissiveFactor": [1, 0.5, 0.25], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 4}}}])";
+
+TEST(Gltf, NodeTransformsCameraAndLights) {
+  test::TempDir dir;
+  // Node 0: translated by (0, 0, 2) and scaled by 2, with a child camera 10 up the z axis and a
+  // rotated child light (a quaternion turning -z to -y: 90 degrees about x).
+  std::string f = writeGltf(dir, "s.gltf", R"([
+      {"mesh": 0, "translation": [0, 0, 2], "scale": [2, 2, 2], "children": [1, 2]},
+      {"camera": 0, "translation": [0, 0, 5]},
+      {"rotation": [0.7071068, 0, 0, 0.7071068], "extensions": {"KHR_lights_punctual": {"light": 0}}}])",
+                            std::string(kMaterials) + R"(, "cameras": [{"type": "perspective", "perspective":
+      {"yfov": 0.5, "aspectRatio": 2, "znear": 0.1}}], "extensionsUsed": ["KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "spot", "intensity": 683, "color": [1, 1, 1],
+      "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.4}}]}})", 1);
+  LoadedScene ls = loadScene(f);
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.triangleCount(), 1u);
+  EXPECT_NEAR(s.vertex(0, 1).x, 2.f, 1e-6f);
+  EXPECT_NEAR(s.vertex(0, 1).z, 2.f, 1e-6f);
+  EXPECT_NEAR(s.camera.eye.z, 12.f, 1e-5f);  // 2 + 2 x 5: the parent's scale applies
+  EXPECT_NEAR(s.camera.forward.z, -1.f, 1e-5f);
+  EXPECT_NEAR(s.camera.tanHalfFov, std::tan(0.25f), 1e-5f);
+  EXPECT_EQ(s.camera.width, 2 * s.camera.height);
+  ASSERT_EQ(s.pointLights.size(), 1u);
+  const PointLight& spot = s.pointLights[0];
+  EXPECT_NEAR(spot.intensity.g, 1.f, 1e-6f);  // 683 cd at 683 lm/W: 1 W/sr
+  EXPECT_NEAR(spot.spotAxis.y, 1.f, 1e-5f);   // -z turned 90 degrees about x
+  EXPECT_NEAR(spot.cutoff, 0.4f, 2e-3f);
+  EXPECT_NEAR(spot.beam, 0.2f, 2e-3f);
+  // The material: rough plastic over the base colour, emissive times its strength.
+  const Material& m = s.material(0);
+  EXPECT_EQ(m.type, BsdfType::Plastic);
+  EXPECT_NEAR(m.alpha, 0.64f, 1e-6f);
+  EXPECT_FLOAT_EQ(m.kd.b, 0.6f);
+  EXPECT_FLOAT_EQ(m.ke.g, 2.f);
+  EXPECT_EQ(s.emitters.size(), 1u);
+}
+
+TEST(Gltf, MetalsAndAJsonSceneThatUsesAGltfMesh) {
+  test::TempDir dir;
+  writeGltf(dir, "m.gltf", R"([{"mesh": 0}])", kMaterials, 0);
+  test::writeFile(dir.file("s.json"), R"({"camera": {"eye": [0,0,2], "target": [0,0,0], "up": [0,1,0], "fov_y": 40,
+    "width": 8, "height": 8}, "meshes": [{"obj": "m.gltf"}],
+    "lights": [{"type": "point", "position": [0,0,1], "intensity": [1,1,1]}]})");
+  LoadedScene ls = loadScene(dir.file("s.json"));
+  const Material& m = ls.scene.material(0);
+  EXPECT_EQ(m.type, BsdfType::Conductor);
+  EXPECT_NEAR(m.alpha, 0.25f, 1e-6f);
+  // A real index whose normal-incidence Fresnel reflectance is the base colour.
+  float eta = m.etaC.g, f0 = (eta - 1.f) * (eta - 1.f) / ((eta + 1.f) * (eta + 1.f));
+  EXPECT_NEAR(f0, 0.8f, 1e-4f);
+  EXPECT_NE(std::find(ls.files.begin(), ls.files.end(), dir.file("m.gltf")), ls.files.end());
+}
+
+TEST(Gltf, BrokenFilesAreOneLineErrors) {
+  test::TempDir dir;
+  test::writeFile(dir.file("bad.gltf"), "{ not json");
+  try {
+    loadScene(dir.file("bad.gltf"));
+    FAIL();
+  } catch (const Error& e) {
+    std::string m = e.what();
+    EXPECT_EQ(m.rfind(dir.file("bad.gltf") + ": invalid glTF", 0), 0u) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace plc
