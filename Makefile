@@ -43,9 +43,9 @@ test-asan: deps
 	@cmake --build $(BUILD)-asan -j $(JOBS)
 	@cd $(BUILD)-asan && ctest --output-on-failure -j $(JOBS)
 
-# libFuzzer (clang, ASan+UBSan) on the JSON scene loader, the OBJ/MTL path, the Mitsuba XML and the glTF loaders. fuzz-run runs
-# each target for FUZZ_TIME seconds from the seed corpus in fuzz/corpus; crashes land in
-# build-fuzz/crashes (add each, fixed, to tests/bad-inputs).
+# libFuzzer (clang, ASan+UBSan) on the JSON scene loader, the OBJ/MTL path, the Mitsuba XML
+# and the glTF loaders. fuzz-run runs each target for FUZZ_TIME seconds from the seed corpus
+# in fuzz/corpus; crashes land in build-fuzz/crashes (add each, fixed, to tests/bad-inputs).
 fuzz: deps
 	@cmake -S . -B $(BUILD)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLC_FUZZ=ON \
 	    -DPLC_BUILD_TESTS=OFF -DPLC_BUILD_BENCH=OFF -DPLC_CUDA_CHECK=OFF > /dev/null

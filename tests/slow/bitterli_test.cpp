@@ -2,7 +2,7 @@
 // project: skipped, saying so, where absent): each loads with nothing unsupported beyond the
 // one warning docs/scene-format.md lists, renders without a NaN with the path tracer and with
 // progressive lightcuts at low resolution, and lightcuts' image mean agrees with the path
-// tracer's within 2%. `make test-slow` (label slow).
+// tracer's within 2% (several minutes). `make test-slow` (label slow).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -20,13 +20,14 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Mean {
-  double value = 0;
+  double value = 0, se = 0;  // the image mean over passes and its standard error
   size_t nonFinite = 0;
 };
 
 template <typename Renderer>
 Mean meanOver(Renderer& r, int passes) {
   Mean m;
+  std::vector<double> means;
   for (int i = 0; i < passes; ++i) {
     Image img = r.renderPass(i).image;
     double sum = 0;
@@ -34,8 +35,11 @@ Mean meanOver(Renderer& r, int passes) {
       if (!isFinite(c)) ++m.nonFinite;
       sum += average(c);
     }
-    m.value += sum / double(img.pixels.size()) / passes;
+    means.push_back(sum / double(img.pixels.size()));
   }
+  test::MeanSe ms = test::meanAndStandardError(means);
+  m.value = ms.mean;
+  m.se = ms.se;
   return m;
 }
 
@@ -50,7 +54,7 @@ void checkScene(const std::string& name, int width, int height, size_t allowedWa
   s.camera.height = height;
   Tracer tracer(s);
   PathRenderer pt(s, tracer, PathSettings{}, 64, 1);
-  Mean p = meanOver(pt, 16);
+  Mean p = meanOver(pt, 64);
   LightcutsSettings settings;
   settings.vpls = 20000;
   settings.maxCut = 100;
@@ -61,15 +65,16 @@ void checkScene(const std::string& name, int width, int height, size_t allowedWa
   EXPECT_EQ(p.nonFinite, 0u);
   EXPECT_EQ(l.nonFinite, 0u);
   double rel = (l.value - p.value) / p.value;
-  ::testing::Test::RecordProperty(name, fmt::format("path {:.5f}, lightcuts {:.5f} ({:+.2f}%)", p.value, l.value, 100 * rel));
+  ::testing::Test::RecordProperty(name, fmt::format("path {:.5f} +- {:.5f}, lightcuts {:.5f} +- {:.5f} ({:+.2f}%)", p.value,
+                                                    p.se, l.value, l.se, 100 * rel));
   EXPECT_LT(std::fabs(rel), 0.02) << "path tracer " << p.value << ", lightcuts " << l.value;
 }
 
-TEST(Bitterli, ClassroomLightcutsMatchesThePathTracer) { checkScene("classroom", 64, 36, 0, 64); }
+TEST(Bitterli, ClassroomLightcutsMatchesThePathTracer) { checkScene("classroom", 64, 36, 0, 400); }
 // Rough plastic (GGX 0.1) on most of the staircase makes glossy-to-glossy light paths whose
 // VPLs are rare and bright: the estimate's tail is heavy and its mean arrives late (at 64
-// iterations it is typically 5-10% low), so this one runs longer.
-TEST(Bitterli, StaircaseLightcutsMatchesThePathTracer) { checkScene("staircase", 36, 64, 1, 400); }
+// iterations it is typically 5-10% low, at 400 within 2.5%), so this one runs longer.
+TEST(Bitterli, StaircaseLightcutsMatchesThePathTracer) { checkScene("staircase", 36, 64, 1, 1200); }
 
 }  // namespace
 }  // namespace plc
