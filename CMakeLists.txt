@@ -34,6 +34,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(assimp REQUIRED)  # PLY meshes of Mitsuba scenes
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # header-only (Debian's libtinygltf-dev)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
@@ -46,8 +47,13 @@ file(GLOB_RECURSE PLC_LIB_SOURCES CONFIGURE_DEPENDS
 add_library(plc_lib STATIC ${PLC_LIB_SOURCES})
 target_include_directories(plc_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(plc_lib SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
+# The scene-file parsers are not on any hot path: -O1 halves their (tinygltf's) build time.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/scene/gltf_loader.cpp ${CMAKE_SOURCE_DIR}/src/scene/mitsuba_loader.cpp
+                              PROPERTIES COMPILE_OPTIONS -O1)
+endif()
 target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloader::tinyobjloader
-                      nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB pugixml::pugixml)
+                      nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB pugixml::pugixml assimp::assimp)
 
 file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(plc ${PLC_CLI_SOURCES})

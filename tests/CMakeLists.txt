@@ -11,6 +11,11 @@ function(plc_test_binary name dir)
   add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_util.cpp)
   target_link_libraries(${name} PRIVATE plc_lib GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # The tests' own code is light (the renderers they run are in plc_lib, optimized fully):
+  # -O1 builds it in much less time, which `make test` on a fresh machine mostly spends.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   target_compile_definitions(${name} PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              PLC_BINARY="$<TARGET_FILE:plc>")
   add_dependencies(${name} plc)

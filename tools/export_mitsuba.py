@@ -118,6 +118,8 @@ def main():
             write_obj(os.path.join(out, file), v, vn, vt, fs)
             x.append('  <shape type="obj">')
             x.append('    <string name="filename" value="%s"/>' % file)
+            if not vn:  # Mitsuba would smooth a mesh without normals
+                x.append('    <boolean name="faceNormals" value="true"/>')
             if any(m.get("Ks", [0])):
                 x.append('    <bsdf type="twosided"><bsdf type="phong">%s%s<float name="exponent" value="%g"/></bsdf></bsdf>'
                          % (rgb("diffuseReflectance", m["Kd"]), rgb("specularReflectance", m["Ks"]), m.get("Ns", 1)))

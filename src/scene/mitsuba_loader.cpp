@@ -4,6 +4,9 @@
 // Mitsuba 0.6's camelCase (toWorld, intIOR) and Mitsuba 3's snake_case (to_world, int_ior)
 // both work. What plc does not support is one warning naming the element (an error with
 // strict), and the scene still renders; malformed input is the usual one-line error.
+#include <assimp/cimport.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <pugixml.hpp>
 
 #include <algorithm>
@@ -548,6 +551,67 @@ void sphere(MeshBuilder& b, Vec3f c, float r) {
     }
 }
 
+// A PLY mesh through Assimp, appended like an OBJ (texture coordinates turned to plc's v-up:
+// Mitsuba keeps a PLY's as they are, v down, where it flips an OBJ's).
+void appendPly(Scene& s, const std::string& file) {
+  const aiScene* sc = aiImportFile(file.c_str(), aiProcess_Triangulate | aiProcess_SortByPType);
+  if (!sc) {
+    std::string e = aiGetErrorString();
+    for (char& c : e)
+      if (c == '\n' || c == '\r') c = ' ';
+    throw fileError(file, "cannot read the PLY mesh: " + e);
+  }
+  for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
+    const aiMesh* m = sc->mMeshes[mi];
+    uint32_t base = uint32_t(s.positions.size());
+    for (unsigned v = 0; v < m->mNumVertices; ++v) {
+      Vec3f p{m->mVertices[v].x, m->mVertices[v].y, m->mVertices[v].z};
+      if (!isFinite(p)) {
+        aiReleaseImport(sc);
+        throw fileError(file, "a vertex is not finite");
+      }
+      s.positions.push_back(p);
+    }
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& face = m->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines
+      Vec3f a = s.positions[base + face.mIndices[0]], b = s.positions[base + face.mIndices[1]],
+            c = s.positions[base + face.mIndices[2]];
+      if (!(length(cross(b - a, c - a)) > 0.f)) continue;
+      for (int k = 0; k < 3; ++k) {
+        unsigned v = face.mIndices[k];
+        s.indices.push_back(base + v);
+        s.cornerNormals.push_back(m->mNormals ? normalize(Vec3f{m->mNormals[v].x, m->mNormals[v].y, m->mNormals[v].z}) : Vec3f{});
+        s.cornerUVs.push_back(m->mTextureCoords[0] ? Vec2f{m->mTextureCoords[0][v].x, 1.f - m->mTextureCoords[0][v].y}
+                                                   : Vec2f{});
+      }
+      s.triMaterial.push_back(0);
+    }
+  }
+  aiReleaseImport(sc);
+}
+
+// Vertex normals for a mesh that has none, as Mitsuba computes them unless faceNormals: the
+// faces around each shared vertex, weighted by their angle there.
+void smoothNormals(Scene& s, size_t firstTri) {
+  for (size_t i = 3 * firstTri; i < s.cornerNormals.size(); ++i)
+    if (lengthSquared(s.cornerNormals[i]) > 0.f) return;  // the mesh has its own
+  std::map<uint32_t, Vec3f> sum;
+  for (size_t t = firstTri; t < s.triangleCount(); ++t) {
+    Vec3f n = s.geometricNormal(t);
+    for (int k = 0; k < 3; ++k) {
+      Vec3f p = s.vertex(t, k), e1 = normalize(s.vertex(t, (k + 1) % 3) - p), e2 = normalize(s.vertex(t, (k + 2) % 3) - p);
+      float angle = std::acos(clampf(dot(e1, e2), -1.f, 1.f));
+      sum[s.indices[3 * t + size_t(k)]] += n * angle;
+    }
+  }
+  for (size_t t = firstTri; t < s.triangleCount(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      Vec3f n = normalize(sum[s.indices[3 * t + size_t(k)]]);
+      s.cornerNormals[3 * t + size_t(k)] = isFinite(n) && lengthSquared(n) > 0.f ? n : Vec3f{};
+    }
+}
+
 void readShape(Reader& r, const pugi::xml_node& n) {
   Scene& s = r.out->scene;
   std::string t = r.type(n);
@@ -559,8 +623,16 @@ void readShape(Reader& r, const pugi::xml_node& n) {
     std::string full = (fs::path(r.path).parent_path() / file).string();
     if (!fs::exists(full)) throw r.err(n, "mesh '" + full + "' not found");
     appendObj(s, full, &r.out->files);
-    if (r.flag(n, "faceNormals", false))
-      std::fill(s.cornerNormals.begin() + ptrdiff_t(3 * firstTri), s.cornerNormals.end(), Vec3f{});
+    // Mitsuba flips an OBJ's v to its own v-down convention (flipTexCoords); plc keeps OBJ's.
+    if (!r.flag(n, "flipTexCoords", true))
+      for (size_t i = 3 * firstTri; i < s.cornerUVs.size(); ++i) s.cornerUVs[i].y = 1.f - s.cornerUVs[i].y;
+  } else if (t == "ply") {
+    std::string file = r.str(n, "filename", "");
+    if (file.empty()) throw r.err(n, "a ply shape needs a filename");
+    std::string full = (fs::path(r.path).parent_path() / file).string();
+    if (!fs::exists(full)) throw r.err(n, "mesh '" + full + "' not found");
+    appendPly(s, full);
+    r.out->files.push_back(full);
   } else if (t == "rectangle" || t == "cube" || t == "disk" || t == "sphere") {
     MeshBuilder b(s);
     if (t == "rectangle") rectangle(b);
@@ -573,6 +645,12 @@ void readShape(Reader& r, const pugi::xml_node& n) {
   } else {
     r.warn(n, "shape type '" + t + "' is not supported: skipped");
     return;
+  }
+  if (t == "obj" || t == "ply") {
+    if (r.flag(n, "faceNormals", false))
+      std::fill(s.cornerNormals.begin() + ptrdiff_t(3 * firstTri), s.cornerNormals.end(), Vec3f{});
+    else
+      smoothNormals(s, firstTri);
   }
   // The shape's frame.
   for (size_t i = firstVertex; i < s.positions.size(); ++i) s.positions[i] = m.point(s.positions[i]);

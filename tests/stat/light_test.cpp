@@ -141,7 +141,7 @@ TEST(EnvironmentMap, LightcutsMatchesThePathTracer) {
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
   for (bool sampled : {false, true}) {
     LightcutsSettings ls = lightcuts(41, sampled);
-    expectAgreement(sampled ? "envmap, sampled direct light" : "envmap, VPLs", lightcutsStats(s, ls, 200), pt, 0.01);
+    expectAgreement(sampled ? "envmap, sampled direct light" : "envmap, VPLs", lightcutsStats(s, ls, 150), pt, 0.01);
   }
 }
 

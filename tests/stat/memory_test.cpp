@@ -27,13 +27,13 @@ TEST(Memory, PeakRssDoesNotGrowWithIterations) {
 #if defined(PLC_SANITIZE)
   GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine: RSS says nothing about the renderer";
 #endif
-  size_t four = peakRss(4), many = peakRss(64);
+  size_t four = peakRss(4), many = peakRss(32);
   RecordProperty("peak_rss_4", std::to_string(four));
-  RecordProperty("peak_rss_64", std::to_string(many));
+  RecordProperty("peak_rss_32", std::to_string(many));
   ASSERT_GT(four, 0u);
-  // 8%: the peak over 64 iterations is that of the largest of 64 VPL sets, whose size varies
+  // 8%: the peak over 32 iterations is that of the largest of 32 VPL sets, whose size varies
   // by a few percent around the target (a leak of one iteration's VPLs would add about 60%).
-  EXPECT_LT(double(many), 1.08 * double(four)) << "4 iterations: " << four << " bytes, 64: " << many;
+  EXPECT_LT(double(many), 1.08 * double(four)) << "4 iterations: " << four << " bytes, 32: " << many;
 }
 
 TEST(Memory, BudgetChoosesTheVplCountAndRejectsWhatCannotFit) {

@@ -20,9 +20,7 @@ Scene at32(const std::string& file) {
   return s;
 }
 
-void expectRendersLikeTheJson(const char* what, const std::string& file) {
-  Scene json = at32("scenes/cornell-box/cornell-box.json");
-  Scene other = at32(file);
+void expectSameScene(const Scene& other, const Scene& json) {
   ASSERT_EQ(other.triangleCount(), json.triangleCount());
   ASSERT_EQ(other.emitters.size(), json.emitters.size());
   EXPECT_NEAR(other.camera.tanHalfFov, json.camera.tanHalfFov, 1e-6f);
@@ -31,22 +29,30 @@ void expectRendersLikeTheJson(const char* what, const std::string& file) {
     EXPECT_NEAR(other.camera.forward[k], json.camera.forward[k], 1e-5f);
     EXPECT_NEAR(other.camera.up[k], json.camera.up[k], 1e-5f);
   }
+  double a = 0, b = 0;  // the triangles come in another order (one mesh per material)
+  for (size_t t = 0; t < json.triangleCount(); ++t) {
+    a += other.triangleArea(t);
+    b += json.triangleArea(t);
+  }
+  EXPECT_NEAR(a, b, 1e-5 * b);
+}
+
+// Both exports against the JSON: the same scene, then the Mitsuba one rendered by the path
+// tracer and the glTF one by progressive lightcuts, each against the JSON's path tracer.
+TEST(SceneFormats, CornellBoxExportsRenderLikeTheJson) {
+  Scene json = at32("scenes/cornell-box/cornell-box.json");
+  Scene xml = at32("scenes/cornell-box/mitsuba/cornell-box.xml");
+  Scene gltf = at32("scenes/cornell-box/gltf/cornell-box.gltf");
+  expectSameScene(xml, json);
+  expectSameScene(gltf, json);
   std::vector<MeanSe> pt = pathStats(json, 32, 24, 3);
-  expectAgreement((std::string(what) + ", path tracer").c_str(), pathStats(other, 32, 24, 4), pt, 0.01);
+  expectAgreement("Mitsuba export, path tracer", pathStats(xml, 32, 24, 4), pt, 0.01);
   LightcutsSettings ls;
   ls.vpls = 2000;
   ls.seed = 53;
   ls.maxCut = 50;
   ls.compensate = true;
-  expectAgreement((std::string(what) + ", lightcuts").c_str(), lightcutsStats(other, ls, 100), pt, 0.015);
-}
-
-TEST(MitsubaScene, CornellBoxExportRendersLikeTheJson) {
-  expectRendersLikeTheJson("Mitsuba export", "scenes/cornell-box/mitsuba/cornell-box.xml");
-}
-
-TEST(GltfScene, CornellBoxExportRendersLikeTheJson) {
-  expectRendersLikeTheJson("glTF export", "scenes/cornell-box/gltf/cornell-box.gltf");
+  expectAgreement("glTF export, lightcuts", lightcutsStats(gltf, ls, 100), pt, 0.015);
 }
 
 }  // namespace

@@ -147,16 +147,43 @@ TEST(Mitsuba, EmittersInTheirFrames) {
   EXPECT_NEAR(s.directionalLights[0].direction.z, -std::sqrt(0.5f), 1e-6f);
 }
 
+// PLY through Assimp (texture coordinates kept as Mitsuba does: v down, plc's v up), and the
+// vertex normals Mitsuba gives a mesh without them unless faceNormals.
+TEST(Mitsuba, PlyMeshesAndMitsubasVertexNormals) {
+  test::TempDir dir;
+  test::writeFile(dir.file("q.ply"), "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                     "property float z\nproperty float u\nproperty float v\nelement face 1\n"
+                                     "property list uchar int vertex_indices\nend_header\n"
+                                     "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 0.25\n0 1 0 0 0.25\n4 0 1 2 3\n");
+  // A bent strip of two triangles sharing an edge, without normals.
+  test::writeFile(dir.file("bent.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\nf 2 4 3\n");
+  LoadedScene ls = load(dir, sceneXml(R"(<shape type="ply"><string name="filename" value="q.ply"/></shape>
+      <shape type="obj"><string name="filename" value="bent.obj"/></shape>
+      <shape type="obj"><string name="filename" value="bent.obj"/><boolean name="faceNormals" value="true"/></shape>)"));
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.triangleCount(), 2u + 2u + 2u);
+  float vmax = 0.f;
+  for (int k = 0; k < 6; ++k) vmax = std::max(vmax, s.cornerUVs[size_t(k)].y);
+  EXPECT_FLOAT_EQ(vmax, 1.f);  // PLY's v = 0 is plc's 1
+  // The strip's shared vertices get one normal, between the two faces'; faceNormals none.
+  Vec3f n1 = s.cornerNormals[3 * 2 + 1], n2 = s.cornerNormals[3 * 3 + 0];  // vertex 2 in both triangles
+  EXPECT_NEAR(n1.x, n2.x, 1e-6f);
+  EXPECT_NEAR(n1.z, n2.z, 1e-6f);
+  EXPECT_GT(dot(n1, s.geometricNormal(2)), 0.8f);
+  EXPECT_LT(dot(n1, s.geometricNormal(2)), 0.9999f);
+  EXPECT_EQ(lengthSquared(s.cornerNormals[3 * 4]), 0.f);
+}
+
 // What plc does not support is one warning naming the element, and the scene still loads;
 // with strict it is an error naming the file, the line and the element.
 TEST(Mitsuba, UnsupportedFeaturesWarnOrFailWithStrict) {
   test::TempDir dir;
   std::string xml = sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/>
-      <bsdf type="hair"/></shape><shape type="ply"><string name="filename" value="x.ply"/></shape>)");
+      <bsdf type="hair"/></shape><shape type="serialized"><string name="filename" value="x.serialized"/></shape>)");
   LoadedScene ls = load(dir, xml);
   ASSERT_EQ(ls.warnings.size(), 2u);
   EXPECT_NE(ls.warnings[0].find("<bsdf type=\"hair\">: bsdf type 'hair' is not supported"), std::string::npos) << ls.warnings[0];
-  EXPECT_NE(ls.warnings[1].find("shape type 'ply'"), std::string::npos) << ls.warnings[1];
+  EXPECT_NE(ls.warnings[1].find("shape type 'serialized'"), std::string::npos) << ls.warnings[1];
   EXPECT_EQ(ls.scene.triangleCount(), 1u);
   try {
     load(dir, xml, true);

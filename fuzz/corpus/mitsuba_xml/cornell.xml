@@ -15,18 +15,22 @@
   </sensor>
   <shape type="obj">
     <string name="filename" value="mesh0_white.obj"/>
+    <boolean name="faceNormals" value="true"/>
     <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.803922, 0.803922, 0.803922"/></bsdf></bsdf>
   </shape>
   <shape type="obj">
     <string name="filename" value="mesh0_green.obj"/>
+    <boolean name="faceNormals" value="true"/>
     <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.156863, 0.803922, 0.172549"/></bsdf></bsdf>
   </shape>
   <shape type="obj">
     <string name="filename" value="mesh0_red.obj"/>
+    <boolean name="faceNormals" value="true"/>
     <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0.803922, 0.152941, 0.152941"/></bsdf></bsdf>
   </shape>
   <shape type="obj">
     <string name="filename" value="mesh0_light.obj"/>
+    <boolean name="faceNormals" value="true"/>
     <bsdf type="twosided"><bsdf type="diffuse"><rgb name="reflectance" value="0, 0, 0"/></bsdf></bsdf>
     <emitter type="area"><rgb name="radiance" value="25.0333, 25.0333, 25.0333"/></emitter>
   </shape>
