@@ -97,3 +97,18 @@ if(PLC_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+
+# What `make test` builds: the command, the test binaries and the CUDA compile check (not
+# the benchmarks).
+add_custom_target(plc_test_deps)
+add_dependencies(plc_test_deps plc)
+if(TARGET plc_cuda_check)
+  add_dependencies(plc_test_deps plc_cuda_check)
+endif()
+if(PLC_BUILD_TESTS)
+  foreach(t plc_unit_tests plc_stat_tests plc_golden_tests plc_slow_tests)
+    if(TARGET ${t})
+      add_dependencies(plc_test_deps ${t})
+    endif()
+  endforeach()
+endif()

@@ -30,8 +30,12 @@ render: build
 	@mkdir -p out
 	$(BUILD)/plc render $(SCENE) $(RENDER_ARGS)
 
-test: build
-	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow
+# The tests build what they run (plc_test_deps: not the benchmarks), and ctest runs one more
+# test than there are cores: the statistical tests' small images leave cores idle between
+# their passes.
+test: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target plc_test_deps
+	@cd $(BUILD) && ctest --output-on-failure -j $(shell echo $$(( $(JOBS) + 1 ))) -LE slow
 
 test-slow: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L slow
