@@ -19,8 +19,11 @@ deps:
 plot-deps:
 	@bash scripts/deps.sh --plot
 
+# Ninja for a new build folder when it is installed (make deps installs it): it compiles the
+# tests while the library's last objects build, which Make's per-target order does not.
+GENERATOR = $(if $(wildcard $(BUILD)/CMakeCache.txt),,$(if $(shell command -v ninja),-G Ninja))
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > /dev/null
+	@cmake -S . -B $(BUILD) $(GENERATOR) -DCMAKE_BUILD_TYPE=Release > /dev/null
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)

@@ -19,7 +19,14 @@ function(plc_test_binary name dir)
   target_compile_definitions(${name} PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              PLC_BINARY="$<TARGET_FILE:plc>")
   add_dependencies(${name} plc)
-  gtest_discover_tests(${name} TEST_PREFIX "${dir}." PROPERTIES LABELS ${dir} DISCOVERY_TIMEOUT 60)
+  # COST: ctest starts the long statistical tests first and fills in with the short unit
+  # tests, so that no long test starts last on a fresh build (which has no timing history).
+  if(dir STREQUAL "unit")
+    set(cost 1)
+  else()
+    set(cost 10)
+  endif()
+  gtest_discover_tests(${name} TEST_PREFIX "${dir}." PROPERTIES LABELS ${dir} COST ${cost} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 plc_test_binary(plc_unit_tests unit)
@@ -32,5 +39,5 @@ plc_test_binary(plc_slow_tests slow)
 add_test(NAME suite.EqualTimeSmoke
          COMMAND ${CMAKE_COMMAND} -E env PLC=$<TARGET_FILE:plc>
                  bash ${CMAKE_SOURCE_DIR}/tools/equal_time.sh --smoke --out ${CMAKE_BINARY_DIR}/suite-smoke)
-set_tests_properties(suite.EqualTimeSmoke PROPERTIES LABELS suite TIMEOUT 120
+set_tests_properties(suite.EqualTimeSmoke PROPERTIES LABELS suite COST 12 TIMEOUT 120
                      PASS_REGULAR_EXPRESSION "\\| sunpatch \\| [0-9]+ \\| [0-9.]+ \\| [0-9]+\\.[0-9][0-9] \\|")
