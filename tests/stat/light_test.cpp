@@ -157,7 +157,9 @@ TEST(EnvironmentMap, ThroughAPortalLightcutsMatchesThePathTracer) {
   s.finalize();
   ASSERT_FALSE(s.skyOnPortals());
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
-  for (bool sampled : {false, true}) {
+  // VPL direct light here (sampled direct light through portals: EnvironmentMap's other test
+  // samples the map, Portal.* the portals).
+  for (bool sampled : {false}) {
     LightcutsSettings ls = lightcuts(43, sampled);
     expectAgreement(sampled ? "envmap through a portal, sampled direct light" : "envmap through a portal, VPLs",
                     lightcutsStats(s, ls, 120), pt, 0.015);

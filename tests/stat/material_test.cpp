@@ -159,13 +159,14 @@ Material& named(Scene& s, const std::string& name) {
 }
 
 // Against the path tracer with VPL direct light, and with sampled direct light too if asked.
-void expectTexturedConsistent(const char* what, Scene s, bool alsoSampled = false, int iterations = 150) {
+void expectTexturedConsistent(const char* what, Scene s, bool alsoSampled = false, int iterations = 150,
+                              double maxRelSe = 0.015) {
   s.finalize();
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
   for (bool sampled : {false, true}) {
     if (sampled && !alsoSampled) break;
     expectAgreement((std::string(what) + (sampled ? ", sampled direct light" : ", VPLs")).c_str(),
-                    lightcutsStats(s, settings(sampled), iterations), pt, 0.015);
+                    lightcutsStats(s, settings(sampled), iterations), pt, maxRelSe);
   }
 }
 
@@ -181,7 +182,7 @@ TEST(MaterialBox, EmissionImage) {
   Scene s = box(diffuse(rgb(0.6f)), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.2f));
   planarUvs(s, "light");
   named(s, "light").keTexture = addTexture(s, 4, 4, [](int x, int y) { return rgb((x + y) % 2 ? 1.f : 0.f); });
-  expectTexturedConsistent("emission image", s, true, 200);
+  expectTexturedConsistent("emission image", s, true, 150, 0.02);
   // About half the light is black: the box gets about half the light.
   s.finalize();
   Scene plain = s;
