@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "scene/scene_loader.h"
+#include "scene/transform.h"
 
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -22,42 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Mat4d {
-  double m[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
-  Mat4d operator*(const Mat4d& b) const {
-    Mat4d r;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) {
-        r.m[i][j] = 0;
-        for (int k = 0; k < 4; ++k) r.m[i][j] += m[i][k] * b.m[k][j];
-      }
-    return r;
-  }
-  Vec3f point(Vec3f p) const {
-    return Vec3f{float(m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3]),
-                 float(m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3]),
-                 float(m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3])};
-  }
-  Vec3f vector(Vec3f d) const {
-    return Vec3f{float(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z), float(m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z),
-                 float(m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z)};
-  }
-  Vec3f normal(Vec3f n) const {  // the cofactor matrix: the inverse transpose up to scale
-    double c[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-        c[i][j] = m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1];
-      }
-    return normalize(Vec3f{float(c[0][0] * n.x + c[0][1] * n.y + c[0][2] * n.z),
-                           float(c[1][0] * n.x + c[1][1] * n.y + c[1][2] * n.z),
-                           float(c[2][0] * n.x + c[2][1] * n.y + c[2][2] * n.z)});
-  }
-  double det3() const {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  }
-};
 
 Mat4d localMatrix(const tinygltf::Node& n) {
   Mat4d r;

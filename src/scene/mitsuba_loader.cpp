@@ -22,6 +22,7 @@
 #include "image/image_io.h"
 #include "material/named.h"
 #include "scene/scene_loader.h"
+#include "scene/transform.h"
 #include "scene/sky.h"
 
 namespace plc {
@@ -37,46 +38,6 @@ std::string norm(const std::string& s) {
   return out;
 }
 
-// A 4x4 matrix, row-major, applied to column vectors.
-struct Mat4 {
-  double m[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
-  Mat4 operator*(const Mat4& b) const {
-    Mat4 r;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) {
-        r.m[i][j] = 0;
-        for (int k = 0; k < 4; ++k) r.m[i][j] += m[i][k] * b.m[k][j];
-      }
-    return r;
-  }
-  Vec3f point(Vec3f p) const {
-    double v[3];
-    for (int i = 0; i < 3; ++i) v[i] = m[i][0] * p.x + m[i][1] * p.y + m[i][2] * p.z + m[i][3];
-    return Vec3f{float(v[0]), float(v[1]), float(v[2])};
-  }
-  Vec3f vector(Vec3f d) const {
-    return Vec3f{float(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z), float(m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z),
-                 float(m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z)};
-  }
-  double det3() const {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  }
-  // Normals: the inverse transpose of the 3x3 part (its cofactor matrix, up to the
-  // determinant's scale and sign, which normalization and facing remove... the sign is kept).
-  Vec3f normal(Vec3f n) const {
-    double c[3][3];
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-        c[i][j] = m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1];
-      }
-    double s = det3() < 0 ? -1.0 : 1.0;
-    return normalize(Vec3f{float(s * (c[0][0] * n.x + c[0][1] * n.y + c[0][2] * n.z)),
-                           float(s * (c[1][0] * n.x + c[1][1] * n.y + c[1][2] * n.z)),
-                           float(s * (c[2][0] * n.x + c[2][1] * n.y + c[2][2] * n.z))});
-  }
-};
 
 struct Reader {
   std::string path;  // the scene file
@@ -405,12 +366,12 @@ struct Reader {
     return it->second;
   }
 
-  Mat4 transform(const pugi::xml_node& t) const {
-    Mat4 m;
+  Mat4d transform(const pugi::xml_node& t) const {
+    Mat4d m;
     for (pugi::xml_node op : t.children()) {
       if (op.type() != pugi::node_element) continue;
       std::string k = op.name();
-      Mat4 a;
+      Mat4d a;
       if (k == "matrix") {
         auto v = numbers(op, attr(op, "value"));
         if (v.size() == 16) {
@@ -477,9 +438,9 @@ struct Reader {
     }
     return m;
   }
-  Mat4 toWorld(const pugi::xml_node& n) const {
+  Mat4d toWorld(const pugi::xml_node& n) const {
     pugi::xml_node t = prop(n, "toWorld");
-    return t && std::string(t.name()) == "transform" ? transform(t) : Mat4{};
+    return t && std::string(t.name()) == "transform" ? transform(t) : Mat4d{};
   }
 };
 
@@ -616,7 +577,7 @@ void readShape(Reader& r, const pugi::xml_node& n) {
   Scene& s = r.out->scene;
   std::string t = r.type(n);
   size_t firstVertex = s.positions.size(), firstTri = s.triangleCount(), firstMaterial = s.materials.size();
-  Mat4 m = r.toWorld(n);
+  Mat4d m = r.toWorld(n);
   if (t == "obj") {
     std::string file = r.str(n, "filename", "");
     if (file.empty()) throw r.err(n, "an obj shape needs a filename");
@@ -711,7 +672,7 @@ void readShape(Reader& r, const pugi::xml_node& n) {
 void readEmitter(Reader& r, const pugi::xml_node& n) {
   Scene& s = r.out->scene;
   std::string t = r.type(n);
-  Mat4 m = r.toWorld(n);
+  Mat4d m = r.toWorld(n);
   if (t == "point") {
     pugi::xml_node p = r.prop(n, "position");
     PointLight pl{p ? r.vec(p) : m.point(Vec3f{}), r.colorOr(n, "intensity", rgb(1.f))};
@@ -788,7 +749,7 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
       if (r.type(rf) != "box") r.warn(rf, "reconstruction filter '" + r.type(rf) + "': plc uses a box filter");
   }
   checkResolution(r.path, w, h);
-  Mat4 m = r.toWorld(n);
+  Mat4d m = r.toWorld(n);
   Vec3f eye = m.point(Vec3f{}), dir = normalize(m.vector(Vec3f{0, 0, 1})), up = normalize(m.vector(Vec3f{0, 1, 0}));
   if (dot(m.vector(Vec3f{1, 0, 0}), cross(up, dir)) < 0.f)
     r.warn(n, "a mirrored camera (a left-handed toWorld) is not supported: the image is not mirrored");
