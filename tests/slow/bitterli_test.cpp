@@ -2,9 +2,10 @@
 // project: skipped, saying so, where absent): each loads with nothing unsupported beyond the
 // one warning docs/scene-format.md lists, renders without a NaN with the path tracer and with
 // progressive lightcuts at low resolution, and lightcuts' image mean agrees with the path
-// tracer's within 2% (several minutes). `make test-slow` (label slow).
+// tracer's within 2% plus its measured noise (several minutes). `make test-slow` (label slow).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fmt/core.h>
 
@@ -67,7 +68,12 @@ void checkScene(const std::string& name, int width, int height, size_t allowedWa
   double rel = (l.value - p.value) / p.value;
   ::testing::Test::RecordProperty(name, fmt::format("path {:.5f} +- {:.5f}, lightcuts {:.5f} +- {:.5f} ({:+.2f}%)", p.value,
                                                     p.se, l.value, l.se, 100 * rel));
-  EXPECT_LT(std::fabs(rel), 0.02) << "path tracer " << p.value << ", lightcuts " << l.value;
+  // Within 2%, plus three of the difference's standard errors: at this size one iteration's
+  // image mean swings by about 80% (the few pixels a bright VPL or compensation path lands on
+  // weigh heavily in 2304), so the mean of a few hundred iterations is only known to a few
+  // percent. The 5-minute renders at 640x360 pin it to under 1% (docs/results.md).
+  double se = std::sqrt(p.se * p.se + l.se * l.se) / p.value;
+  EXPECT_LT(std::fabs(rel), 0.02 + 3.0 * se) << "path tracer " << p.value << ", lightcuts " << l.value << " (se " << se << ")";
 }
 
 TEST(Bitterli, ClassroomLightcutsMatchesThePathTracer) { checkScene("classroom", 64, 36, 0, 400); }
