@@ -34,13 +34,6 @@ constexpr int64_t kMaxDimension = 65536;
 constexpr int64_t kMaxPixels = int64_t(1) << 28;
 
 
-// Library messages may span lines; plc::Error promises one.
-std::string oneLine(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  return s;
-}
-
 void checkImage(const std::string& path, const Image& img) {
   if (img.width <= 0 || img.height <= 0 || img.width > kMaxDimension || img.height > kMaxDimension ||
       img.pixels.size() != size_t(img.width) * size_t(img.height))

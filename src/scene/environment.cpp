@@ -109,14 +109,18 @@ float EnvironmentLight::pdf(Vec3f w) const {
   return distribution.pdf(directionToUv(d)) / (2.f * kPi * kPi * s);
 }
 
-// Sums over texels, each its solid angle (2 pi / width) (cos theta0 - cos theta1) and, for
-// luminanceThrough, the cosine at its centre; a constant sky exactly.
+double EnvironmentLight::texelSolidAngle(int y) const {
+  double t0 = M_PI * y / height, t1 = M_PI * (y + 1) / height;
+  return 2.0 * M_PI / width * (std::cos(t0) - std::cos(t1));
+}
+
+// Sums over texels, each its solid angle and, for luminanceThrough, the cosine at its
+// centre; a constant sky exactly.
 double EnvironmentLight::luminanceThrough(Vec3f n) const {
   if (!hasMap()) return double(kPi) * luminance(radiance);
   double sum = 0.0;
   for (int y = 0; y < height; ++y) {
-    double t0 = M_PI * y / height, t1 = M_PI * (y + 1) / height;
-    double solid = 2.0 * M_PI / width * (std::cos(t0) - std::cos(t1));
+    double solid = texelSolidAngle(y);
     for (int x = 0; x < width; ++x) {
       Vec3f w = toWorld(uvToDirection(Vec2f{(float(x) + 0.5f) / float(width), (float(y) + 0.5f) / float(height)}));
       float c = -dot(w, n);
@@ -130,11 +134,9 @@ double EnvironmentLight::luminanceIntegral() const {
   if (!hasMap()) return 4.0 * M_PI * luminance(radiance);
   double sum = 0.0;
   for (int y = 0; y < height; ++y) {
-    double t0 = M_PI * y / height, t1 = M_PI * (y + 1) / height;
-    double solid = 2.0 * M_PI / width * (std::cos(t0) - std::cos(t1));
     double row = 0.0;
     for (int x = 0; x < width; ++x) row += double(luminance(texels[size_t(y) * size_t(width) + size_t(x)] * radiance));
-    sum += row * solid;
+    sum += row * texelSolidAngle(y);
   }
   return sum;
 }

@@ -71,6 +71,8 @@ struct EnvironmentLight {
   static Vec2f directionToUv(Vec3f d);
   static Vec3f uvToDirection(Vec2f uv);
   RGB texel(Vec2f uv) const;
+  // The solid angle of a texel of row y: (2 pi / width) (cos theta0 - cos theta1).
+  double texelSolidAngle(int y) const;
 };
 
 }  // namespace plc

@@ -191,7 +191,7 @@ struct GltfReader {
         warn("material '" + name + "': a metallic-roughness texture is not supported: its factors are used");
       if (metallic > 0.f && metallic < 1.f)
         warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metallic >= 0.5f ? "1" : "0"));
-      m.alpha = std::max(rough * rough, 1e-4f);
+      m.alpha = rough > 0.f ? std::max(rough * rough, 1e-4f) : 0.f;  // 0: smooth (a mirror, a clear coat)
       if (metallic >= 0.5f) {
         m.type = BsdfType::Conductor;
         if (baseTex >= 0) warn("material '" + name + "': a metal's base colour texture is not supported: its factor is used");
@@ -203,11 +203,9 @@ struct GltfReader {
         m.etaC = RGB{eta(base.r), eta(base.g), eta(base.b)};
         m.kC = RGB{};
         m.ks = rgb(1.f);
-        if (rough <= 0.f) m.alpha = 0.f;  // a mirror
       } else {
         m.kd = base;
         m.kdTexture = baseTex;
-        if (rough <= 0.f) m.alpha = 0.f;
         // KHR_materials_specular's factor scales the coat; 0 leaves a Lambertian base.
         auto spec = g.extensions.find("KHR_materials_specular");
         if (spec != g.extensions.end() && spec->second.Has("specularFactor")) {
@@ -315,11 +313,8 @@ struct GltfReader {
         if (l.type == "point") {
           scene->pointLights.push_back({pos, power});
         } else if (l.type == "spot") {
-          PointLight pl{pos, power};
-          pl.spotAxis = dir;
-          pl.cutoff = quantizeSpotAngle(float(l.spot.outerConeAngle));
-          pl.beam = quantizeSpotAngle(std::min(float(l.spot.innerConeAngle), float(l.spot.outerConeAngle)));
-          scene->pointLights.push_back(pl);
+          float outer = float(l.spot.outerConeAngle);
+          scene->pointLights.push_back(PointLight::spot(pos, power, dir, outer, std::min(float(l.spot.innerConeAngle), outer)));
         } else if (l.type == "directional") {
           scene->directionalLights.push_back({dir, power});
         } else {
@@ -337,12 +332,6 @@ void readGltf(GltfReader& r, bool all) {
   tinygltf::TinyGLTF loader;
   bool ok = lowerExtension(r.path) == ".glb" ? loader.LoadBinaryFromFile(&r.model, &err, &warn, r.path)
                                               : loader.LoadASCIIFromFile(&r.model, &err, &warn, r.path);
-  auto oneLine = [](std::string s) {
-    for (char& c : s)
-      if (c == '\n' || c == '\r') c = ' ';
-    while (!s.empty() && s.back() == ' ') s.pop_back();
-    return s;
-  };
   if (!ok) throw fileError(r.path, "invalid glTF: " + oneLine(err.empty() ? warn : err));
   if (!warn.empty()) r.warn(oneLine(warn));
   for (const std::string& e : r.model.extensionsRequired)

@@ -46,7 +46,8 @@ struct Reader {
   std::map<std::string, std::string> defaults;
   std::string text;  // the file being read, for line numbers
   std::map<std::string, pugi::xml_node> namedBsdfs;
-  std::map<std::string, Material> bsdfCache;
+  std::map<std::string, Material> bsdfCache;  // a referenced bsdf, read once (its textures loaded once)
+  std::map<std::string, int> materialOfId;    // its scene material, shared by the shapes without emission
   std::vector<std::unique_ptr<pugi::xml_document>> docs;  // includes, kept alive
 
   std::string where(const pugi::xml_node& n) const {
@@ -216,15 +217,13 @@ struct Reader {
     std::string full = (fs::path(path).parent_path() / file).string();
     if (!fs::exists(full)) throw err(t, "texture '" + full + "' not found");
     float gamma = float(num(t, "gamma", -1.0));
-    Texture tex;
-    loadTexture(path, full, tex, !(gamma == 1.f));
     if (gamma != -1.f && gamma != 1.f) warn(t, "gamma other than 1 or sRGB (-1) is read as sRGB");
+    int index = addTexture(out->scene, path, full, &out->files, !(gamma == 1.f));
+    Texture& tex = out->scene.textures[size_t(index)];
     float uv = float(num(t, "uvscale", 1.0));
     tex.uScale = float(num(t, "uscale", 1.0)) * uv;
     tex.vScale = float(num(t, "vscale", 1.0)) * uv;
-    out->files.push_back(full);
-    out->scene.textures.push_back(std::move(tex));
-    return int(out->scene.textures.size()) - 1;
+    return index;
   }
 
   // A reflectance: a colour or a texture (then kd = 1 times its scale, texture index set).
@@ -516,12 +515,7 @@ void sphere(MeshBuilder& b, Vec3f c, float r) {
 // Mitsuba keeps a PLY's as they are, v down, where it flips an OBJ's).
 void appendPly(Scene& s, const std::string& file) {
   const aiScene* sc = aiImportFile(file.c_str(), aiProcess_Triangulate | aiProcess_SortByPType);
-  if (!sc) {
-    std::string e = aiGetErrorString();
-    for (char& c : e)
-      if (c == '\n' || c == '\r') c = ' ';
-    throw fileError(file, "cannot read the PLY mesh: " + e);
-  }
+  if (!sc) throw fileError(file, "cannot read the PLY mesh: " + oneLine(aiGetErrorString()));
   for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
     const aiMesh* m = sc->mMeshes[mi];
     uint32_t base = uint32_t(s.positions.size());
@@ -655,16 +649,16 @@ void readShape(Reader& r, const pugi::xml_node& n) {
       mat.ke = r.colorOr(c, "radiance", rgb(1.f));
     }
   }
-  int index = -1;
-  if (!key.empty() && isBlack(mat.ke)) {
-    // Shapes that share a named bsdf share one material.
-    for (size_t i = 0; i < s.materialNames.size(); ++i)
-      if (s.materialNames[i] == key) index = int(i);
-  }
-  if (index < 0) {
+  bool shared = !key.empty() && isBlack(mat.ke);  // shapes that share a named bsdf share one material
+  auto known = shared ? r.materialOfId.find(key) : r.materialOfId.end();
+  int index;
+  if (known != r.materialOfId.end()) {
+    index = known->second;
+  } else {
     index = int(s.materials.size());
     s.materials.push_back(mat);
-    s.materialNames.push_back(key.empty() || !isBlack(mat.ke) ? "(shape " + std::to_string(firstTri) + ")" : key);
+    s.materialNames.push_back(shared ? key : "(shape " + std::to_string(firstTri) + ")");
+    if (shared) r.materialOfId[key] = index;
   }
   for (size_t tr = firstTri; tr < s.triangleCount(); ++tr) s.triMaterial[tr] = index;
 }
@@ -678,14 +672,11 @@ void readEmitter(Reader& r, const pugi::xml_node& n) {
     PointLight pl{p ? r.vec(p) : m.point(Vec3f{}), r.colorOr(n, "intensity", rgb(1.f))};
     s.pointLights.push_back(pl);
   } else if (t == "spot") {
-    PointLight pl{m.point(Vec3f{}), r.colorOr(n, "intensity", rgb(1.f))};
     float cutoff = float(r.num(n, "cutoffAngle", 20.0)), beam = float(r.num(n, "beamWidth", 0.75 * cutoff));
     if (!(cutoff > 0.f && cutoff <= 180.f) || !(beam >= 0.f && beam <= cutoff))
       throw r.err(n, "needs 0 < cutoffAngle <= 180 and 0 <= beamWidth <= cutoffAngle");
-    pl.spotAxis = normalize(m.vector(Vec3f{0, 0, 1}));
-    pl.cutoff = quantizeSpotAngle(cutoff * kPi / 180.f);
-    pl.beam = quantizeSpotAngle(beam * kPi / 180.f);
-    s.pointLights.push_back(pl);
+    s.pointLights.push_back(PointLight::spot(m.point(Vec3f{}), r.colorOr(n, "intensity", rgb(1.f)), m.vector(Vec3f{0, 0, 1}),
+                                             cutoff * kPi / 180.f, beam * kPi / 180.f));
   } else if (t == "directional") {
     pugi::xml_node d = r.prop(n, "direction");
     Vec3f dir = d ? r.vec(d) : m.vector(Vec3f{0, 0, 1});

@@ -227,6 +227,15 @@ void loadTexture(const std::string& mtlPath, const std::string& texPath, Texture
   stbi_image_free(data);
 }
 
+int addTexture(Scene& scene, const std::string& referrer, const std::string& file, std::vector<std::string>* files,
+               bool srgb) {
+  Texture tex;
+  loadTexture(referrer, file, tex, srgb);
+  if (files) files->push_back(file);
+  scene.textures.push_back(std::move(tex));
+  return int(scene.textures.size()) - 1;
+}
+
 void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string>* filesRead) {
   std::string text = readTextFile(objPath);
   if (filesRead) filesRead->push_back(objPath);
@@ -245,11 +254,7 @@ void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string
       auto load = [&](const std::string& file, int& index) {
         if (file.empty()) return;
         if (!fs::exists(file)) throw fileError(mtlPath, "texture '" + file + "' not found");
-        Texture tex;
-        loadTexture(mtlPath, file, tex);
-        if (filesRead) filesRead->push_back(file);
-        index = int(scene.textures.size());
-        scene.textures.push_back(std::move(tex));
+        index = addTexture(scene, mtlPath, file, filesRead);
       };
       load(e.texturePath, e.material.kdTexture);
       load(e.emissionPath, e.material.keTexture);
@@ -268,10 +273,7 @@ void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string
   config.mtl_search_path = dir.string();
   tinyobj::ObjReader reader;
   if (!reader.ParseFromString(text, mtlText, config) && !reader.Error().empty()) {
-    std::string err = reader.Error();
-    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
-    for (char& c : err) if (c == '\n') c = ' ';
-    throw fileError(objPath, err);
+    throw fileError(objPath, oneLine(reader.Error()));
   }
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const std::vector<tinyobj::material_t>& tinyMaterials = reader.GetMaterials();

@@ -24,6 +24,14 @@ struct PointLight {
   Vec3f spotAxis{};
   float cutoff = 0.f, beam = 0.f;
   bool isSpot() const { return spotAxis.x != 0.f || spotAxis.y != 0.f || spotAxis.z != 0.f; }
+  // A spot along axis (any length but 0), its angles in radians put on packSpot's grid.
+  static PointLight spot(Vec3f position, RGB intensity, Vec3f axis, float cutoff, float beam) {
+    PointLight pl{position, intensity};
+    pl.spotAxis = normalize(axis);
+    pl.cutoff = quantizeSpotAngle(cutoff);
+    pl.beam = quantizeSpotAngle(beam);
+    return pl;
+  }
   float falloff(Vec3f w) const { return isSpot() ? spotFalloff(spotAxis, cutoff, beam, w) : 1.f; }
 };
 

@@ -113,20 +113,17 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, 
     // Mitsuba's spot: full intensity within beam_width of the axis, linear in angle to 0 at
     // cutoff_angle (degrees; defaults 20 and 3/4 of the cutoff).
     r.onlyKeys(j, where, {"type", "position", "direction", "target", "intensity", "cutoff_angle", "beam_width"});
-    PointLight pl{r.vec3(r.need(j, where, "position"), where + ".position"),
-                  r.color(r.need(j, where, "intensity"), where + ".intensity")};
+    Vec3f position = r.vec3(r.need(j, where, "position"), where + ".position");
+    RGB intensity = r.color(r.need(j, where, "intensity"), where + ".intensity");
     if (j.contains("direction") == j.contains("target")) throw r.err(where, "give a direction or a target (one of them)");
     Vec3f axis = j.contains("direction") ? r.vec3(j["direction"], where + ".direction")
-                                         : r.vec3(j["target"], where + ".target") - pl.position;
+                                         : r.vec3(j["target"], where + ".target") - position;
     if (!(length(axis) > 0.f)) throw r.err(where, "the spot's direction is zero (or its target is its position)");
     float cutoff = j.contains("cutoff_angle") ? r.number(j["cutoff_angle"], where + ".cutoff_angle") : 20.f;
     if (!(cutoff > 0.f && cutoff <= 180.f)) throw r.err(where + ".cutoff_angle", "must be in (0, 180] degrees");
     float beam = j.contains("beam_width") ? r.number(j["beam_width"], where + ".beam_width") : 0.75f * cutoff;
     if (!(beam >= 0.f && beam <= cutoff)) throw r.err(where + ".beam_width", "must be between 0 and the cutoff angle");
-    pl.spotAxis = normalize(axis);
-    pl.cutoff = quantizeSpotAngle(cutoff * kPi / 180.f);
-    pl.beam = quantizeSpotAngle(beam * kPi / 180.f);
-    scene.pointLights.push_back(pl);
+    scene.pointLights.push_back(PointLight::spot(position, intensity, axis, cutoff * kPi / 180.f, beam * kPi / 180.f));
   } else if (t == "directional") {
     r.onlyKeys(j, where, {"type", "direction", "irradiance", "angular_radius"});
     Vec3f d = r.vec3(r.need(j, where, "direction"), where + ".direction");
@@ -460,11 +457,7 @@ LoadedScene loadScene(const std::string& path, bool strict) {
     auto texture = [&](const std::string& file, const std::string& where) {
       std::string texPath = (base / file).string();
       if (!fs::exists(texPath)) throw r.err(where, "texture '" + texPath + "' not found");
-      Texture tex;
-      loadTexture(path, texPath, tex);
-      out.files.push_back(texPath);
-      scene.textures.push_back(std::move(tex));
-      return int(scene.textures.size()) - 1;
+      return addTexture(scene, path, texPath, &out.files);
     };
     for (auto it = mats.begin(); it != mats.end(); ++it) named[it.key()] = parseMaterial(r, it.value(), it.key(), texture);
   }

@@ -27,6 +27,12 @@ void checkResolution(const std::string& path, int width, int height);
 // srgb false: 8-bit values are linear (Mitsuba's gamma 1).
 void loadTexture(const std::string& referrer, const std::string& texPath, Texture& tex, bool srgb = true);
 
+// loadTexture into a new texture of the scene, the file recorded in files (if given): its
+// index in scene.textures. The caller has checked that the file exists (its error names
+// where the file was asked for).
+int addTexture(Scene& scene, const std::string& referrer, const std::string& file, std::vector<std::string>* files,
+               bool srgb = true);
+
 // A glTF 2.0 file (.gltf, .glb; scene/gltf_loader.cpp) as a whole scene, or its meshes and
 // materials appended to a scene (a JSON scene's mesh); what is not supported is a warning
 // (an error with strict).

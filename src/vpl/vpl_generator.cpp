@@ -46,6 +46,32 @@ const Portal* pickPortal(const Scene& scene, float x, const Weight& weight) {
   return &scene.portals.back();
 }
 
+// Where a light path from an infinitely distant light starts: light travelling along dir,
+// of irradiance e on a surface facing it, enters through a portal chosen by cross-section
+// (uPick) at a point (u3, u4), counted only if one occlusion ray shows it reaching that point
+// from outside; without portals it starts on a disk facing the light that covers the scene's
+// bounding sphere (u3, u4). w: the path's share. False: no path.
+bool startFromInfinity(const Scene& scene, const Tracer& tracer, Vec3f dir, RGB e, float uPick, float u3, float u4,
+                       float w, Ray& ray, RGB& flux) {
+  if (!scene.portals.empty()) {
+    float section = scene.portalCrossSection(dir);
+    if (!(section > 0.f)) return false;
+    const Portal* p = pickPortal(scene, uPick * section, [&](const Portal& q) { return q.crossSection(dir); });
+    Vec3f y = p->pointAt(u3, u4);
+    if (tracer.occluded(spawnRay(y, -p->n, -dir))) return false;
+    ray = spawnRay(y, p->n, dir);
+    flux = e * (section * w);
+    return true;
+  }
+  Vec3f c = scene.bounds.center();
+  float r = std::max(scene.sceneRadius(), 1e-3f);
+  Frame f = Frame::fromNormal(dir);
+  Vec2f disk = sampleConcentricDisk(u3, u4);
+  ray = Ray{c - dir * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r, dir, kInfinity};
+  flux = e * (kPi * r * r * w);
+  return true;
+}
+
 // One light path. `weight` is 1/(number of paths): each path's VPLs carry that share.
 void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float weight, PathOutput& out) {
   if (scene.lights.empty()) return;
@@ -97,24 +123,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       // A sun with a disk: each path its own direction from the cone.
       RGB e;
       Vec3f dir = dl.sampleDirection(rng, e);
-      if (!scene.portals.empty()) {
-        // A point on a portal, by cross-section; the path counts only if the light reaches
-        // that point from outside.
-        float section = scene.portalCrossSection(dir);
-        if (!(section > 0.f)) return;
-        const Portal* p = pickPortal(scene, u1 * section, [&](const Portal& q) { return q.crossSection(dir); });
-        Vec3f y = p->pointAt(u3, u4);
-        if (tracer.occluded(spawnRay(y, -p->n, -dir))) return;
-        ray = spawnRay(y, p->n, dir);
-        flux = e * (section * w);
-        break;
-      }
-      // Paths start on a disk perpendicular to the light, covering the scene's bounding sphere.
-      Frame f = Frame::fromNormal(dir);
-      Vec2f disk = sampleConcentricDisk(u3, u4);
-      Vec3f o = c - dir * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r;
-      ray = Ray{o, dir, kInfinity};
-      flux = e * (kPi * r * r * w);
+      if (!startFromInfinity(scene, tracer, dir, e, u1, u3, u4, w, ray, flux)) return;
       break;
     }
     case LightRef::Environment: {
@@ -126,22 +135,8 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
         float pdf;
         if (!env.sample(u1, u2, toSky, pdf)) return;
         RGB le = env.eval(toSky) / pdf;  // the irradiance this direction stands for
-        Vec3f dir = -toSky;
-        if (!scene.portals.empty()) {
-          float section = scene.portalCrossSection(dir);
-          if (!(section > 0.f)) return;
-          float u5 = rng.next();
-          const Portal* p = pickPortal(scene, u5 * section, [&](const Portal& q) { return q.crossSection(dir); });
-          Vec3f y = p->pointAt(u3, u4);
-          if (tracer.occluded(spawnRay(y, -p->n, toSky))) return;
-          ray = spawnRay(y, p->n, dir);
-          flux = le * (section * w);
-          break;
-        }
-        Frame f = Frame::fromNormal(dir);
-        Vec2f disk = sampleConcentricDisk(u3, u4);
-        ray = Ray{c - dir * (1.01f * r) + (f.s * disk.x + f.t * disk.y) * r, dir, kInfinity};
-        flux = le * (kPi * r * r * w);
+        float uPick = scene.portals.empty() ? 0.f : rng.next();  // u1 chose the direction
+        if (!startFromInfinity(scene, tracer, -toSky, le, uPick, u3, u4, w, ray, flux)) return;
         break;
       }
       RGB le = env.radiance;

@@ -149,9 +149,7 @@ double skyIrradiance(const SkySettings& s) {
     for (int x = 0; x < env.width; ++x) {
       Vec3f w = env.toWorld(
           EnvironmentLight::uvToDirection(Vec2f{(x + 0.5f) / float(env.width), (y + 0.5f) / float(env.height)}));
-      double t0 = M_PI * y / env.height, t1 = M_PI * (y + 1) / env.height;
-      if (w.z > 0.f)
-        e += luminance(env.texels[size_t(y * env.width + x)]) * w.z * 2 * M_PI / env.width * (std::cos(t0) - std::cos(t1));
+      if (w.z > 0.f) e += luminance(env.texels[size_t(y * env.width + x)]) * w.z * env.texelSolidAngle(y);
     }
   return e;
 }
