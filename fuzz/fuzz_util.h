@@ -8,6 +8,9 @@
 #include <filesystem>
 #include <string>
 
+#include "core/error.h"
+#include "scene/scene_loader.h"
+
 namespace plc::fuzz {
 
 inline const std::filesystem::path& scratch() {
@@ -27,6 +30,16 @@ inline std::string put(const std::string& name, const std::string& bytes) {
     std::fclose(f);
   }
   return path;
+}
+
+// Loads a scene file; plc::Error is the expected answer to bad input. Anything else (another
+// exception, a crash, a sanitizer report) escapes to libFuzzer as the bug it is.
+inline void loadOrError(const std::string& path, bool strict = false) {
+  try {
+    LoadedScene s = loadScene(path, strict);
+    (void)s;
+  } catch (const Error&) {
+  }
 }
 
 }  // namespace plc::fuzz

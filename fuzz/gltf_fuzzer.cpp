@@ -10,10 +10,6 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace plc;
   std::string path = fuzz::put("scene.gltf", std::string(reinterpret_cast<const char*>(data), size));
-  try {
-    LoadedScene s = loadScene(path);
-    (void)s;
-  } catch (const Error&) {
-  }
+  fuzz::loadOrError(path);
   return 0;
 }

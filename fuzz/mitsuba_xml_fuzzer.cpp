@@ -16,12 +16,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }();
   (void)init;
   std::string path = fuzz::put("scene.xml", std::string(reinterpret_cast<const char*>(data), size));
-  for (bool strict : {false, true}) {
-    try {
-      LoadedScene s = loadScene(path, strict);
-      (void)s;
-    } catch (const Error&) {
-    }
-  }
+  for (bool strict : {false, true}) fuzz::loadOrError(path, strict);
   return 0;
 }

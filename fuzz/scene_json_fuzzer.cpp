@@ -16,10 +16,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }();
   (void)init;
   std::string path = fuzz::put("scene.json", std::string(reinterpret_cast<const char*>(data), size));
-  try {
-    LoadedScene s = loadScene(path);
-    (void)s;
-  } catch (const Error&) {
-  }
+  fuzz::loadOrError(path);
   return 0;
 }

@@ -26,6 +26,16 @@ PLC_HOST_DEVICE PLC_INLINE float fresnelDielectric(float cosI, float eta) {
   return fresnelDielectric(cosI, eta, cosT);
 }
 
+// The real index whose normal-incidence reflectance is f0 = ((eta - 1) / (eta + 1))^2, per
+// channel (glTF's metals: a conductor with k = 0 reflecting the base colour head-on).
+PLC_HOST_DEVICE PLC_INLINE float etaForReflectance(float f0) {
+  float s = sqrtf(clampf(f0, 0.f, 0.999f));
+  return (1.f + s) / (1.f - s);
+}
+PLC_HOST_DEVICE PLC_INLINE RGB etaForReflectance(RGB f0) {
+  return RGB{etaForReflectance(f0.r), etaForReflectance(f0.g), etaForReflectance(f0.b)};
+}
+
 // Unpolarized reflectance of a conductor with complex index eta + i k (relative to the
 // outside medium), exact (pbrt-v3 FrConductor, Mitsuba fresnelConductorExact).
 PLC_HOST_DEVICE PLC_INLINE float fresnelConductor(float cosI, float eta, float k) {

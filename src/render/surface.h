@@ -19,6 +19,27 @@ struct SurfacePoint {
   RGB emitted(const Scene& scene) const { return frontFace ? scene.emission(prim, b1, b2) : RGB{}; }
 };
 
+// The triangle's tangents dp/du and dp/dv from its texture coordinates; false where it has
+// no (u, v) parametrization.
+inline bool uvTangents(const Scene& scene, size_t t, Vec3f& dpdu, Vec3f& dpdv) {
+  const Vec2f* uv = &scene.cornerUVs[3 * t];
+  Vec3f p0 = scene.vertex(t, 0), p1 = scene.vertex(t, 1), p2 = scene.vertex(t, 2);
+  float du02 = uv[0].x - uv[2].x, dv02 = uv[0].y - uv[2].y, du12 = uv[1].x - uv[2].x, dv12 = uv[1].y - uv[2].y;
+  float det = du02 * dv12 - dv02 * du12;
+  if (!(fabsf(det) > 1e-12f)) return false;
+  Vec3f dp02 = p0 - p2, dp12 = p1 - p2;
+  dpdu = (dp02 * dv12 - dp12 * dv02) * (1.f / det);
+  dpdv = (dp12 * du02 - dp02 * du12) * (1.f / det);
+  return true;
+}
+
+// Takes nb as the shading normal if it is finite and in front of the surface.
+inline void setShadingNormal(SurfacePoint& sp, Vec3f nb) {
+  if (!isFinite(nb) || !(dot(nb, sp.ng) > 1e-4f)) return;
+  sp.ns = nb;
+  sp.smooth = true;
+}
+
 // A bump map (Mitsuba's bumpmap): the surface displaced along its shading normal n by the
 // height h(u, v) gets the tangents dp/du + n (dh/du - n.dp/du) and the same in v, and the
 // shading normal their cross product, on n's side. The height's derivatives are central
@@ -27,16 +48,9 @@ struct SurfacePoint {
 inline void applyBump(const Scene& scene, const Hit& hit, SurfacePoint& sp) {
   const Material& m = *sp.material;
   const Texture& tex = scene.textures[size_t(m.bumpTexture)];
-  size_t t = hit.prim;
-  const Vec2f* uv = &scene.cornerUVs[3 * t];
-  Vec3f p0 = scene.vertex(t, 0), p1 = scene.vertex(t, 1), p2 = scene.vertex(t, 2);
-  float du02 = uv[0].x - uv[2].x, dv02 = uv[0].y - uv[2].y, du12 = uv[1].x - uv[2].x, dv12 = uv[1].y - uv[2].y;
-  float det = du02 * dv12 - dv02 * du12;
-  if (!(fabsf(det) > 1e-12f)) return;
-  Vec3f dp02 = p0 - p2, dp12 = p1 - p2;
-  Vec3f dpdu = (dp02 * dv12 - dp12 * dv02) * (1.f / det);
-  Vec3f dpdv = (dp12 * du02 - dp02 * du12) * (1.f / det);
-  Vec2f st = scene.uvAt(t, hit.b1, hit.b2);
+  Vec3f dpdu, dpdv;
+  if (!uvTangents(scene, hit.prim, dpdu, dpdv)) return;
+  Vec2f st = scene.uvAt(hit.prim, hit.b1, hit.b2);
   float eu = 0.5f / float(tex.width), ev = 0.5f / float(tex.height);
   auto h = [&](float u, float v) { return m.bumpScale * luminance(tex.lookup(u, v)); };
   float dhdu = (h(st.x + eu, st.y) - h(st.x - eu, st.y)) / (2.f * eu);
@@ -45,9 +59,25 @@ inline void applyBump(const Scene& scene, const Hit& hit, SurfacePoint& sp) {
   Vec3f a = dpdu + n * (dhdu - dot(n, dpdu)), b = dpdv + n * (dhdv - dot(n, dpdv));
   Vec3f nb = normalize(cross(a, b));
   if (dot(nb, n) < 0.f) nb = -nb;
-  if (!isFinite(nb) || !(dot(nb, sp.ng) > 1e-4f)) return;
-  sp.ns = nb;
-  sp.smooth = true;
+  setShadingNormal(sp, nb);
+}
+
+// A normal map: the texel's tangent-space normal (2t - 1; +x along dp/du, +y along dp/dv, both
+// made orthogonal to the interpolated normal n, +z along n) becomes the shading normal. dp/dv
+// is flipped where the parametrization is mirrored, so +y stays on the side of dp/dv. glTF's
+// tangent convention when a mesh gives no tangents; unchanged where there are no (u, v).
+inline void applyNormalMap(const Scene& scene, const Hit& hit, SurfacePoint& sp) {
+  const Material& m = *sp.material;
+  Vec3f dpdu, dpdv;
+  if (!uvTangents(scene, hit.prim, dpdu, dpdv)) return;
+  Vec3f n = sp.ns;
+  Vec3f t = normalize(dpdu - n * dot(n, dpdu));
+  Vec3f b = cross(n, t);
+  if (dot(b, dpdv) < 0.f) b = -b;
+  Vec2f st = scene.uvAt(hit.prim, hit.b1, hit.b2);
+  RGB c = scene.textures[size_t(m.normalTexture)].lookup(st.x, st.y);
+  float x = (2.f * c.r - 1.f) * m.normalScale, y = (2.f * c.g - 1.f) * m.normalScale, z = 2.f * c.b - 1.f;
+  setShadingNormal(sp, normalize(t * x + b * y + n * z));
 }
 
 inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& hit) {
@@ -72,6 +102,7 @@ inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& 
   sp.prim = hit.prim;
   sp.b1 = hit.b1;
   sp.b2 = hit.b2;
+  if (sp.material->normalTexture >= 0) applyNormalMap(scene, hit, sp);
   if (sp.material->bumpTexture >= 0) applyBump(scene, hit, sp);
   return sp;
 }
@@ -83,6 +114,28 @@ inline RGB diffuseAlbedo(const Scene& scene, const SurfacePoint& sp, const Hit& 
   return m.kd * scene.textures[m.kdTexture].lookup(uv.x, uv.y);
 }
 
+// glTF's metallic-roughness textures at the point (Material::metallicRoughness): the BSDF
+// parameters there, and the diffuse albedo of a non-metal.
+inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp, const Hit& hit, RGB& kd) {
+  const Material& m = *sp.material;
+  BsdfParams p = m;
+  Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
+  RGB base = rgbMin(diffuseAlbedo(scene, sp, hit), 1.f);
+  float metallic = m.metallic, rough = m.roughness;
+  if (m.metallicTexture >= 0) metallic *= scene.textures[size_t(m.metallicTexture)].lookup(uv.x, uv.y).b;
+  if (m.roughnessTexture >= 0) rough *= scene.textures[size_t(m.roughnessTexture)].lookup(uv.x, uv.y).g;
+  p.alpha = rough > 0.f ? maxf(rough * rough, 1e-4f) : 0.f;
+  kd = base;
+  if (metallic >= 0.5f) {
+    p.type = BsdfType::Conductor;
+    p.etaC = etaForReflectance(base);
+    p.kC = RGB{};
+    p.ks = rgb(1.f);
+    kd = RGB{};
+  }
+  return p;
+}
+
 // BSDF at the hit, with normals flipped toward wo (two-sided reflection, unless the material
 // is one-sided: then black from behind, except glass, which has two sides by nature).
 inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& hit, Vec3f wo) {
@@ -91,6 +144,11 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
   const Material& m = *sp.material;
   if (!front && !m.twoSided && m.type != BsdfType::Dielectric && m.type != BsdfType::ThinDielectric)
     return Bsdf::make(ns, RGB{}, RGB{}, 1.f);
+  if (m.metallicRoughness) {
+    RGB kd;
+    BsdfParams p = metallicRoughnessAt(scene, sp, hit, kd);
+    return Bsdf::make(ns, p, kd, front);
+  }
   if (m.type == BsdfType::Phong) return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), m.ks, m.ns);
   bool diffuse = m.type == BsdfType::Plastic || m.type == BsdfType::RoughDiffuse;
   return Bsdf::make(ns, m, diffuse ? diffuseAlbedo(scene, sp, hit) : RGB{}, front);

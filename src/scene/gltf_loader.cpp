@@ -54,12 +54,21 @@ struct GltfReader {
   Scene* scene = nullptr;
   std::vector<std::string>* warnings = nullptr;
   std::map<int, int> materials;             // glTF material -> plc material
+  bool tangentWarned = false;
   std::map<std::pair<int, int>, int> textures;  // (image, kind) -> plc texture
   bool cameraSet = false;
 
   void warn(const std::string& what) const {
     if (strict) throw fileError(path, what + " (--strict)");
     if (warnings) warnings->push_back(path + ": " + what);
+  }
+
+  // Element i of one of the model's arrays, or the one-line error that says the file refers
+  // to a `what` it does not have.
+  template <class T>
+  const T& at(const std::vector<T>& v, int i, const char* what) const {
+    if (i < 0 || size_t(i) >= v.size()) throw fileError(path, "refers to " + std::string(what) + " " + std::to_string(i) + ", which does not exist");
+    return v[size_t(i)];
   }
 
   // Element `i` of a float accessor of `n` components (normalized integers too).
@@ -71,8 +80,8 @@ struct GltfReader {
     if (comps != N) throw fileError(path, std::string(what) + ": expected " + std::to_string(N) + " components");
     std::vector<std::array<float, N>> out(a.count);
     if (a.bufferView < 0) return out;  // all zeros (sparse accessors are not supported)
-    const tinygltf::BufferView& bv = model.bufferViews.at(size_t(a.bufferView));
-    const tinygltf::Buffer& buf = model.buffers.at(size_t(bv.buffer));
+    const tinygltf::BufferView& bv = at(model.bufferViews, a.bufferView, "buffer view");
+    const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
     int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
     if (csize <= 0) throw fileError(path, std::string(what) + ": bad component type");
     size_t stride = bv.byteStride ? bv.byteStride : size_t(csize * N);
@@ -100,9 +109,9 @@ struct GltfReader {
     return out;
   }
   std::vector<uint32_t> indices(int accessor) const {
-    const tinygltf::Accessor& a = model.accessors.at(size_t(accessor));
-    const tinygltf::BufferView& bv = model.bufferViews.at(size_t(a.bufferView));
-    const tinygltf::Buffer& buf = model.buffers.at(size_t(bv.buffer));
+    const tinygltf::Accessor& a = at(model.accessors, accessor, "accessor");
+    const tinygltf::BufferView& bv = at(model.bufferViews, a.bufferView, "buffer view");
+    const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
     int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
     size_t stride = bv.byteStride ? bv.byteStride : size_t(csize);
     size_t base = bv.byteOffset + a.byteOffset;
@@ -122,7 +131,7 @@ struct GltfReader {
     return out;
   }
 
-  // kind 0: colour (sRGB), 1: data (linear), 2: the alpha channel (linear), 3: blue (metallic), 4: green (roughness)
+  // kind 0: colour (sRGB), 1: data (linear), 2: the alpha channel (linear)
   int texture(int gltfTexture, int kind) {
     if (gltfTexture < 0 || size_t(gltfTexture) >= model.textures.size()) return -1;
     int src = model.textures[size_t(gltfTexture)].source;
@@ -156,8 +165,6 @@ struct GltfReader {
       RGB v{ch(px, 0), ch(px, 1), ch(px, 2)};
       if (kind == 0) v = RGB{srgbDecode(v.r), srgbDecode(v.g), srgbDecode(v.b)};
       if (kind == 2) v = rgb(ch(px, 3));
-      if (kind == 3) v = rgb(v.b);
-      if (kind == 4) v = rgb(v.g);
       t.texels.push_back(v);
     }
     scene->textures.push_back(std::move(t));
@@ -167,7 +174,9 @@ struct GltfReader {
   // glTF's metallic-roughness material on plc's BSDFs: metallic >= 0.5 a rough conductor
   // whose normal-incidence reflectance is the base colour (a real index giving that F0),
   // otherwise rough plastic (index 1.5: glTF's F0 of 0.04) over the base colour, its coat
-  // scaled by KHR_materials_specular (0: Lambertian); alpha = roughness^2 (GGX).
+  // scaled by KHR_materials_specular (0: Lambertian); alpha = roughness^2 (GGX). With a
+  // metallic-roughness texture, or a metal's base colour texture, the choice and the roughness
+  // are made per point (Material::metallicRoughness). Normal maps; MASK is a cutoff.
   int material(int index) {
     auto it = materials.find(index);
     if (it != materials.end()) return it->second;
@@ -183,38 +192,52 @@ struct GltfReader {
       const tinygltf::Material& g = model.materials[size_t(index)];
       name = g.name.empty() ? "(glTF material " + std::to_string(index) + ")" : g.name;
       const auto& pbr = g.pbrMetallicRoughness;
+      if (pbr.baseColorFactor.size() != 4) throw fileError(path, "material '" + name + "': baseColorFactor needs 4 numbers");
+      if (g.emissiveFactor.size() != 3) throw fileError(path, "material '" + name + "': emissiveFactor needs 3 numbers");
       RGB base{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])};
       base = rgbMin(base, 1.f);
       int baseTex = texture(pbr.baseColorTexture.index, 0);
       float metallic = float(pbr.metallicFactor), rough = float(pbr.roughnessFactor);
-      if (pbr.metallicRoughnessTexture.index >= 0)
-        warn("material '" + name + "': a metallic-roughness texture is not supported: its factors are used");
-      if (metallic > 0.f && metallic < 1.f)
-        warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metallic >= 0.5f ? "1" : "0"));
+      int mrTex = pbr.metallicRoughnessTexture.index;
       m.alpha = rough > 0.f ? std::max(rough * rough, 1e-4f) : 0.f;  // 0: smooth (a mirror, a clear coat)
-      if (metallic >= 0.5f) {
-        m.type = BsdfType::Conductor;
-        if (baseTex >= 0) warn("material '" + name + "': a metal's base colour texture is not supported: its factor is used");
-        // F0 = ((eta - 1) / (eta + 1))^2 with k = 0.
-        auto eta = [](float f0) {
-          float s = std::sqrt(std::clamp(f0, 0.f, 0.999f));
-          return (1.f + s) / (1.f - s);
-        };
-        m.etaC = RGB{eta(base.r), eta(base.g), eta(base.b)};
-        m.kC = RGB{};
-        m.ks = rgb(1.f);
+      // The non-metal: rough plastic over the base colour; KHR_materials_specular's factor
+      // scales the coat, and 0 leaves a Lambertian base.
+      m.kd = base;
+      m.kdTexture = baseTex;
+      auto spec = g.extensions.find("KHR_materials_specular");
+      if (spec != g.extensions.end() && spec->second.Has("specularFactor")) {
+        float k = std::clamp(float(spec->second.Get("specularFactor").GetNumberAsDouble()), 0.f, 1.f);
+        m.ks = rgb(k);
+        if (k == 0.f) {
+          m.type = BsdfType::Phong;
+          m.ks = RGB{};
+        }
+      }
+      bool metal = metallic >= 0.5f;
+      if (mrTex >= 0 || (metal && baseTex >= 0)) {
+        // Textures: metal or not, and the roughness, are read per point.
+        m.metallicRoughness = true;
+        m.metallic = metallic;
+        m.roughness = rough;
+        if (mrTex >= 0) {
+          m.metallicTexture = metallic > 0.f ? texture(mrTex, 1) : -1;
+          m.roughnessTexture = rough > 0.f ? texture(mrTex, 1) : -1;
+        }
+        // A textured metallic is rounded per point too (docs/scene-format.md); textures hold
+        // 0 or 1 almost always, so only a constant fraction is worth a warning.
+        if (metallic > 0.f && metallic < 1.f && mrTex < 0)
+          warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metal ? "1" : "0"));
       } else {
-        m.kd = base;
-        m.kdTexture = baseTex;
-        // KHR_materials_specular's factor scales the coat; 0 leaves a Lambertian base.
-        auto spec = g.extensions.find("KHR_materials_specular");
-        if (spec != g.extensions.end() && spec->second.Has("specularFactor")) {
-          float k = std::clamp(float(spec->second.Get("specularFactor").GetNumberAsDouble()), 0.f, 1.f);
-          m.ks = rgb(k);
-          if (k == 0.f) {
-            m.type = BsdfType::Phong;
-            m.ks = RGB{};
-          }
+        if (metallic > 0.f && metallic < 1.f)
+          warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metal ? "1" : "0"));
+        if (metal) {
+          // A conductor whose normal-incidence reflectance is the base colour: a real index
+          // giving that F0, k = 0.
+          m.type = BsdfType::Conductor;
+          m.etaC = etaForReflectance(base);
+          m.kC = RGB{};
+          m.ks = rgb(1.f);
+          m.kdTexture = -1;
         }
       }
       RGB e{float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
@@ -223,11 +246,15 @@ struct GltfReader {
         e = e * float(ext->second.Get("emissiveStrength").GetNumberAsDouble());
       m.ke = e;
       m.keTexture = isBlack(e) ? -1 : texture(g.emissiveTexture.index, 0);
-      if (g.normalTexture.index >= 0) warn("material '" + name + "': normal maps are not supported: ignored");
+      if (g.occlusionTexture.index >= 0) warn("material '" + name + "': occlusionTexture is ignored (plc computes the occlusion)");
+      if (g.normalTexture.index >= 0) {
+        m.normalTexture = texture(g.normalTexture.index, 1);
+        m.normalScale = float(g.normalTexture.scale);
+      }
       if (g.alphaMode == "MASK" || g.alphaMode == "BLEND") {
         m.opacity = float(pbr.baseColorFactor[3]);
         m.opacityTexture = texture(pbr.baseColorTexture.index, 2);
-        if (g.alphaMode == "MASK") warn("material '" + name + "': alphaMode MASK is read as a fractional opacity");
+        if (g.alphaMode == "MASK") m.opacityCutoff = float(g.alphaCutoff);
       }
       m.twoSided = true;  // glTF's doubleSided is about culling; plc reflects on both sides
       for (const auto& [k, v] : g.extensions)
@@ -261,6 +288,10 @@ struct GltfReader {
         for (size_t i = 0; i < idx.size(); ++i) idx[i] = uint32_t(i);
       }
       int mat = material(p.material);
+      if (p.attributes.count("TANGENT") && scene->materials[size_t(mat)].normalTexture >= 0 && !tangentWarned) {
+        warn("mesh '" + mesh.name + "': TANGENT is not read: normal maps use tangents from the texture coordinates");
+        tangentWarned = true;
+      }
       bool flip = w.det3() < 0;  // a mirroring transform keeps counter-clockwise fronts
       uint32_t base = uint32_t(scene->positions.size());
       for (const auto& v : P) scene->positions.push_back(w.point(Vec3f{v[0], v[1], v[2]}));
@@ -285,11 +316,11 @@ struct GltfReader {
 
   void node(int index, const Mat4d& parent, bool all, int depth) {
     if (depth > 256) throw fileError(path, "the node hierarchy is too deep (a cycle?)");
-    const tinygltf::Node& n = model.nodes.at(size_t(index));
+    const tinygltf::Node& n = at(model.nodes, index, "node");
     Mat4d w = parent * localMatrix(n);
-    if (n.mesh >= 0) mesh(model.meshes.at(size_t(n.mesh)), w);
+    if (n.mesh >= 0) mesh(at(model.meshes, n.mesh, "mesh"), w);
     if (all && n.camera >= 0 && !cameraSet) {
-      const tinygltf::Camera& c = model.cameras.at(size_t(n.camera));
+      const tinygltf::Camera& c = at(model.cameras, n.camera, "camera");
       if (c.type == "perspective" && c.perspective.yfov > 0) {
         double aspect = c.perspective.aspectRatio > 0 ? c.perspective.aspectRatio : 16.0 / 9.0;
         int width = 960, height = std::max(1, int(std::lround(width / aspect)));
@@ -341,7 +372,7 @@ void readGltf(GltfReader& r, bool all) {
   if (r.model.scenes.empty()) {
     for (size_t i = 0; i < r.model.nodes.size(); ++i) r.node(int(i), Mat4d{}, all, 0);
   } else {
-    for (int n : r.model.scenes.at(size_t(sceneIndex)).nodes) r.node(n, Mat4d{}, all, 0);
+    for (int n : r.at(r.model.scenes, sceneIndex, "scene").nodes) r.node(n, Mat4d{}, all, 0);
   }
 }
 

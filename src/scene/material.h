@@ -1,7 +1,7 @@
 #pragma once
 // Materials: the BSDF parameters (material/bsdf.h: Phong, conductor, plastic, dielectric,
 // thin dielectric), emission, and textures: diffuse reflectance, emission, opacity (a mask)
-// and height (a bump map). Emission is front-side only.
+// height (a bump map), normal maps and glTF's metallic-roughness maps. Emission is front-side only.
 #include "core/rgb.h"
 #include "material/bsdf.h"
 
@@ -19,7 +19,26 @@ struct Material : BsdfParams {
   // its normal for shading (Mitsuba's bumpmap), in units of the (u, v) parametrization.
   int bumpTexture = -1;
   float bumpScale = 1.f;
-  bool masked() const { return opacity < 1.f || opacityTexture >= 0; }
+  // A normal map (glTF's normalTexture, Mitsuba 3's normalmap): linear texels t give the
+  // tangent-space normal 2t - 1, x and y times normalScale, in the frame of dp/du, dp/dv and
+  // the interpolated normal.
+  int normalTexture = -1;
+  float normalScale = 1.f;
+  // glTF's metallic-roughness textures, resolved per point (render/surface.h). Set only when a
+  // texture needs them; otherwise the loader maps the factors onto the material once.
+  // metallic x the texture's blue channel >= 0.5 makes the point a conductor whose
+  // normal-incidence reflectance is the base colour (kd x kdTexture); below, it is the
+  // material as given (plastic or Lambertian over the base colour). roughness x the green
+  // channel, squared, is alpha.
+  bool metallicRoughness = false;
+  float metallic = 0.f, roughness = 1.f;
+  int metallicTexture = -1, roughnessTexture = -1;
+  // glTF's alphaMode MASK: opacity below the cutoff is 0, else 1 (negative: no cutoff).
+  float opacityCutoff = -1.f;
+  bool masked() const {
+    if (opacityTexture >= 0) return true;
+    return opacityCutoff >= 0.f ? opacity < opacityCutoff : opacity < 1.f;
+  }
 };
 
 }  // namespace plc

@@ -39,6 +39,24 @@ std::string norm(const std::string& s) {
 }
 
 
+// Reads and parses a scene file (the main one or an include): the <scene> element, or the
+// usual one-line error naming the file and the line.
+pugi::xml_node parseXml(const std::string& path, pugi::xml_document& doc, std::string& text) {
+  if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a scene file");
+  text = readWholeFile(path);
+  pugi::xml_parse_result res = doc.load_buffer(text.data(), text.size());
+  if (!res) {
+    int line = 1 + int(std::count(text.begin(), text.begin() + std::min<ptrdiff_t>(res.offset, ptrdiff_t(text.size())), '\n'));
+    throw fileError(path, "invalid XML at line " + std::to_string(line) + ": " + res.description());
+  }
+  pugi::xml_node root = doc.child("scene");
+  if (!root) throw fileError(path, "expected a Mitsuba <scene> element");
+  return root;
+}
+
+// Includes are followed up to this many in all, so that a file that includes itself ends.
+constexpr size_t kMaxIncludes = 64;
+
 struct Reader {
   std::string path;  // the scene file
   bool strict = false;
@@ -49,6 +67,15 @@ struct Reader {
   std::map<std::string, Material> bsdfCache;  // a referenced bsdf, read once (its textures loaded once)
   std::map<std::string, int> materialOfId;    // its scene material, shared by the shapes without emission
   std::vector<std::unique_ptr<pugi::xml_document>> docs;  // includes, kept alive
+  // Where relative file names are looked up, as Mitsuba's file resolver does: the scene's
+  // folder first, then the folders of the includes being read.
+  std::vector<fs::path> dirs;
+
+  std::string resolve(const std::string& file) const {
+    for (const fs::path& d : dirs)
+      if (fs::exists(d / file)) return (d / file).string();
+    return (dirs.front() / file).string();
+  }
 
   std::string where(const pugi::xml_node& n) const {
     std::string s = "<" + std::string(n.name());
@@ -197,12 +224,12 @@ struct Reader {
 
   // A texture: bitmap (filename, gamma, uvscale / uscale, vscale) or scale (of a nested
   // texture): its index, and the scale factor, in `scale`.
-  int texture(const pugi::xml_node& t, float& scale) {
+  int texture(const pugi::xml_node& t, float& scale, bool linear = false) {
     std::string ty = type(t);
     if (ty == "scale") {
       float s = float(num(t, "scale", 1.0));
       for (pugi::xml_node c : t.children("texture")) {
-        int i = texture(c, scale);
+        int i = texture(c, scale, linear);
         scale *= s;
         return i;
       }
@@ -214,11 +241,12 @@ struct Reader {
     }
     std::string file = str(t, "filename", "");
     if (file.empty()) throw err(t, "a bitmap needs a filename");
-    std::string full = (fs::path(path).parent_path() / file).string();
+    std::string full = resolve(file);
     if (!fs::exists(full)) throw err(t, "texture '" + full + "' not found");
     float gamma = float(num(t, "gamma", -1.0));
     if (gamma != -1.f && gamma != 1.f) warn(t, "gamma other than 1 or sRGB (-1) is read as sRGB");
-    int index = addTexture(out->scene, path, full, &out->files, !(gamma == 1.f));
+    bool srgb = !linear && gamma != 1.f && !flag(t, "raw", false);  // Mitsuba 3: raw = linear
+    int index = addTexture(out->scene, path, full, &out->files, srgb);
     Texture& tex = out->scene.textures[size_t(index)];
     float uv = float(num(t, "uvscale", 1.0));
     tex.uScale = float(num(t, "uscale", 1.0)) * uv;
@@ -291,6 +319,14 @@ struct Reader {
         inner.bumpScale = s;
         break;
       }
+      return inner;
+    }
+    if (t == "normalmap") {  // Mitsuba 3: tangent-space normals, always linear
+      Material inner = bsdf(child(), twoSided);
+      pugi::xml_node p = prop(n, "normalmap");
+      if (!p || std::string(p.name()) != "texture") throw err(n, "a normalmap needs a texture named 'normalmap'");
+      float s = 1.f;
+      inner.normalTexture = texture(p, s, true);
       return inner;
     }
     if (t == "mask") {
@@ -575,7 +611,7 @@ void readShape(Reader& r, const pugi::xml_node& n) {
   if (t == "obj") {
     std::string file = r.str(n, "filename", "");
     if (file.empty()) throw r.err(n, "an obj shape needs a filename");
-    std::string full = (fs::path(r.path).parent_path() / file).string();
+    std::string full = r.resolve(file);
     if (!fs::exists(full)) throw r.err(n, "mesh '" + full + "' not found");
     appendObj(s, full, &r.out->files);
     // Mitsuba flips an OBJ's v to its own v-down convention (flipTexCoords); plc keeps OBJ's.
@@ -584,7 +620,7 @@ void readShape(Reader& r, const pugi::xml_node& n) {
   } else if (t == "ply") {
     std::string file = r.str(n, "filename", "");
     if (file.empty()) throw r.err(n, "a ply shape needs a filename");
-    std::string full = (fs::path(r.path).parent_path() / file).string();
+    std::string full = r.resolve(file);
     if (!fs::exists(full)) throw r.err(n, "mesh '" + full + "' not found");
     appendPly(s, full);
     r.out->files.push_back(full);
@@ -692,7 +728,7 @@ void readEmitter(Reader& r, const pugi::xml_node& n) {
     } else if (t == "envmap") {
       std::string file = r.str(n, "filename", "");
       if (file.empty()) throw r.err(n, "an envmap needs a filename");
-      std::string full = (fs::path(r.path).parent_path() / file).string();
+      std::string full = r.resolve(file);
       if (!fs::exists(full)) throw r.err(n, "image '" + full + "' not found");
       loadEnvironmentMap(r.path, full, s.environment);
       r.out->files.push_back(full);
@@ -790,16 +826,22 @@ void readChildren(Reader& r, const pugi::xml_node& scene) {
     } else if (tag == "sensor") {
       readSensor(r, n);
     } else if (tag == "include") {
-      std::string file = (fs::path(r.path).parent_path() / r.attr(n, "filename")).string();
+      std::string file = r.resolve(r.attr(n, "filename"));
       if (!fs::exists(file)) throw r.err(n, "included file '" + file + "' not found");
+      if (r.docs.size() >= kMaxIncludes) throw r.err(n, "more than " + std::to_string(kMaxIncludes) + " includes (does a file include itself?)");
       auto doc = std::make_unique<pugi::xml_document>();
-      pugi::xml_parse_result res = doc->load_file(file.c_str());
-      if (!res) throw fileError(file, std::string("invalid XML: ") + res.description());
+      std::string text;
+      pugi::xml_node root = parseXml(file, *doc, text);
       r.out->files.push_back(file);
-      pugi::xml_node root = doc->child("scene");
-      if (!root) throw fileError(file, "an included file needs a <scene> element");
       r.docs.push_back(std::move(doc));
+      // Messages from the included file name it and its lines.
+      std::swap(r.path, file);
+      std::swap(r.text, text);
+      r.dirs.push_back(fs::path(r.path).parent_path());
       readChildren(r, root);
+      r.dirs.pop_back();
+      std::swap(r.path, file);
+      std::swap(r.text, text);
     } else if (tag == "integrator" || tag == "sampler" || tag == "film" || tag == "rfilter") {
       // plc's own integrators and sampling: the command line chooses.
     } else if (tag == "texture") {
@@ -813,22 +855,16 @@ void readChildren(Reader& r, const pugi::xml_node& scene) {
 }  // namespace
 
 LoadedScene loadMitsubaScene(const std::string& path, bool strict) {
-  if (fs::is_directory(path)) throw fileError(path, "is a directory, expected a scene file");
-  std::string text = readWholeFile(path);
   pugi::xml_document doc;
-  pugi::xml_parse_result res = doc.load_buffer(text.data(), text.size());
-  if (!res) {
-    int line = 1 + int(std::count(text.begin(), text.begin() + std::min<ptrdiff_t>(res.offset, ptrdiff_t(text.size())), '\n'));
-    throw fileError(path, "invalid XML at line " + std::to_string(line) + ": " + res.description());
-  }
-  pugi::xml_node root = doc.child("scene");
-  if (!root) throw fileError(path, "expected a Mitsuba <scene> element");
+  std::string text;
+  pugi::xml_node root = parseXml(path, doc, text);
   LoadedScene out;
   out.files.push_back(path);
   out.scene.sourcePath = path;
   out.scene.camera = Camera::lookAt(Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, Vec3f{0, 1, 0}, 30.f, 768, 576);
   Reader r;
   r.path = path;
+  r.dirs.push_back(fs::path(path).parent_path());
   r.strict = strict;
   r.out = &out;
   r.text = text;

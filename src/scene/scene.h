@@ -164,9 +164,13 @@ struct Scene {
   // Opacity at barycentrics (b1, b2), in [0, 1].
   float opacity(size_t tri, float b1, float b2) const {
     const Material& m = material(tri);
-    if (m.opacityTexture < 0) return m.opacity;
-    Vec2f uv = uvAt(tri, b1, b2);
-    return clampf(m.opacity * average(textures[size_t(m.opacityTexture)].lookup(uv.x, uv.y)), 0.f, 1.f);
+    float a = m.opacity;
+    if (m.opacityTexture >= 0) {
+      Vec2f uv = uvAt(tri, b1, b2);
+      a = clampf(a * average(textures[size_t(m.opacityTexture)].lookup(uv.x, uv.y)), 0.f, 1.f);
+    }
+    if (m.opacityCutoff >= 0.f) return a >= m.opacityCutoff ? 1.f : 0.f;
+    return a;
   }
   bool hasMasks() const;
   // Radius of the bounding sphere, for the power of infinite lights.

@@ -216,5 +216,30 @@ TEST(MaterialBox, BumpMap) {
   expectTexturedConsistent("bump map", s);
 }
 
+// glTF's textured materials: a normal map on the white walls (the same bumps, as tangent-space
+// normals), and on the left sphere a metallic-roughness texture, a checker of gold-coloured
+// rough metal (alpha 0.09) and rougher plastic (alpha 0.36) over that colour.
+TEST(MaterialBox, NormalMapAndMetallicRoughnessTextures) {
+  Scene s = box(diffuse(rgb(0.6f)), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.2f));
+  planarUvs(s, "white");
+  planarUvs(s, "sphere_left");
+  Material& white = named(s, "white");
+  white.normalTexture = addTexture(s, 16, 16, [](int x, int y) {
+    float a = 0.3f * std::cos(kPi * float(x) / 4.f), b = 0.3f * std::cos(kPi * float(y) / 4.f);
+    Vec3f n = normalize(Vec3f{a, b, 1.f});
+    return RGB{0.5f * (n.x + 1.f), 0.5f * (n.y + 1.f), 0.5f * (n.z + 1.f)};
+  });
+  Material& ball = named(s, "sphere_left");
+  static_cast<BsdfParams&>(ball) = plastic(RGB{0.9f, 0.7f, 0.3f}, 0.36f);
+  ball.metallicRoughness = true;
+  ball.metallic = 1.f;
+  ball.roughness = 0.6f;
+  ball.metallicTexture = ball.roughnessTexture = addTexture(s, 4, 4, [](int x, int y) {
+    bool metal = (x + y) % 2 == 0;
+    return RGB{0.f, metal ? 0.5f : 1.f, metal ? 1.f : 0.f};
+  });
+  expectTexturedConsistent("normal map and metallic-roughness", s);
+}
+
 }  // namespace
 }  // namespace plc

@@ -3,12 +3,14 @@
 // (one triangle in an embedded base64 buffer); tests/stat/mitsuba_test.cpp renders the
 // exported Cornell box.
 #include <gtest/gtest.h>
+#include <stb_image_write.h>
 
 #include <cmath>
 #include <algorithm>
 #include <cstring>
 
 #include "core/error.h"
+#include "image/image_io.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
 
@@ -101,6 +103,46 @@ TEST(Gltf, MetalsAndAJsonSceneThatUsesAGltfMesh) {
   float eta = m.etaC.g, f0 = (eta - 1.f) * (eta - 1.f) / ((eta + 1.f) * (eta + 1.f));
   EXPECT_NEAR(f0, 0.8f, 1e-4f);
   EXPECT_NE(std::find(ls.files.begin(), ls.files.end(), dir.file("m.gltf")), ls.files.end());
+}
+
+// Textures: a metallic-roughness image makes the metal-or-not choice and the roughness per
+// point (linear, read from its blue and green channels); a metal's base colour texture is
+// kept; the normal texture is linear with its scale; MASK is a cutoff on the base alpha.
+TEST(Gltf, MetallicRoughnessNormalAndMaskTextures) {
+  test::TempDir dir;
+  unsigned char px[8] = {10, 128, 255, 200, 20, 64, 0, 100};  // 2x1 RGBA
+  ASSERT_NE(stbi_write_png(dir.file("t.png").c_str(), 2, 1, 4, px, 8), 0);
+  std::string f = writeGltf(dir, "s.gltf", R"([{"mesh": 0, "children": [1]},
+      {"translation": [0, 0, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}])", R"(, "images": [{"uri": "t.png"}],
+      "textures": [{"source": 0}], "materials": [
+    {"name": "mr", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "baseColorTexture": {"index": 0},
+     "metallicFactor": 1, "roughnessFactor": 0.5, "metallicRoughnessTexture": {"index": 0}},
+     "normalTexture": {"index": 0, "scale": 0.5}, "alphaMode": "MASK", "alphaCutoff": 0.6}],
+      "extensionsUsed": ["KHR_lights_punctual"], "extensions": {"KHR_lights_punctual": {"lights":
+      [{"type": "point", "intensity": 683}]}})");
+  LoadedScene ls = loadScene(f);
+  const Scene& s = ls.scene;
+  const Material& m = s.material(0);
+  EXPECT_TRUE(m.metallicRoughness);
+  EXPECT_FLOAT_EQ(m.metallic, 1.f);
+  EXPECT_FLOAT_EQ(m.roughness, 0.5f);
+  ASSERT_GE(m.metallicTexture, 0);
+  ASSERT_GE(m.kdTexture, 0);
+  ASSERT_GE(m.normalTexture, 0);
+  EXPECT_EQ(m.metallicTexture, m.roughnessTexture);
+  EXPECT_EQ(m.metallicTexture, m.normalTexture);  // one linear copy of the image
+  EXPECT_NE(m.kdTexture, m.metallicTexture);       // and one sRGB-decoded
+  const Texture& lin = s.textures[size_t(m.metallicTexture)];
+  EXPECT_NEAR(lin.texels[0].b, 1.f, 1e-6f);
+  EXPECT_NEAR(lin.texels[0].g, 128 / 255.f, 1e-6f);
+  EXPECT_NEAR(s.textures[size_t(m.kdTexture)].texels[0].g, srgbDecode(128 / 255.f), 1e-6f);
+  EXPECT_FLOAT_EQ(m.normalScale, 0.5f);
+  EXPECT_FLOAT_EQ(m.opacityCutoff, 0.6f);
+  ASSERT_GE(m.opacityTexture, 0);
+  EXPECT_NEAR(s.textures[size_t(m.opacityTexture)].texels[1].r, 100 / 255.f, 1e-6f);
+  EXPECT_TRUE(m.masked());
+  // No warnings about these textures any more.
+  for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("texture"), std::string::npos) << w;
 }
 
 TEST(Gltf, BrokenFilesAreOneLineErrors) {

@@ -2,9 +2,11 @@
 // $name, <include>, BSDF nesting and names, emitters, and warnings against --strict. Files
 // are written here; tests/stat/mitsuba_test.cpp renders an exported scene both ways.
 #include <gtest/gtest.h>
+#include <stb_image_write.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "core/error.h"
 #include "image/image_io.h"
@@ -86,10 +88,32 @@ TEST(Mitsuba, DefaultsParametersAndIncludes) {
   EXPECT_NE(std::find(s.files.begin(), s.files.end(), dir.file("part.xml")), s.files.end());
 }
 
+// An included file's relative names are found beside it when the scene's folder lacks them
+// (Mitsuba's file resolver), and its errors name it and its own line.
+TEST(Mitsuba, IncludesResolveBesideThemselvesAndNameThemselvesInErrors) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir.file("sub"));
+  test::writeFile(dir.file("sub/m.obj"), kTriangle);
+  test::writeFile(dir.file("sub/part.xml"), "<scene version=\"0.6.0\">\n<shape type=\"obj\"><string name=\"filename\" value=\"m.obj\"/></shape>\n</scene>");
+  LoadedScene s = load(dir, sceneXml(R"(<shape type="cube"/><include filename="sub/part.xml"/>)"));
+  EXPECT_EQ(s.scene.triangleCount(), 12u + 1u);
+  EXPECT_NE(std::find(s.files.begin(), s.files.end(), dir.file("sub/m.obj")), s.files.end());
+  test::writeFile(dir.file("sub/part.xml"), "<scene version=\"0.6.0\">\n\n<shape type=\"obj\"/>\n</scene>");
+  try {
+    load(dir, sceneXml(R"(<shape type="cube"/><include filename="sub/part.xml"/>)"));
+    FAIL() << "an obj without a filename must be an error";
+  } catch (const Error& e) {
+    std::string m = e.what();
+    EXPECT_EQ(m.rfind(dir.file("sub/part.xml") + ": line 3: <shape type=\"obj\">", 0), 0u) << m;
+  }
+}
+
 TEST(Mitsuba, BsdfsNestAndReferByIdWithMitsubasDefaults) {
   test::TempDir dir;
   Image h(4, 4);
   writeImage(dir.file("h.pfm"), h);
+  unsigned char n[3] = {128, 128, 255};
+  ASSERT_NE(stbi_write_png(dir.file("n.png").c_str(), 1, 1, 3, n, 3), 0);
   LoadedScene ls = load(dir, sceneXml(R"(
       <bsdf type="twosided" id="gold"><bsdf type="roughconductor"><string name="material" value="Au"/>
         <float name="alpha" value="0.2"/><string name="distribution" value="ggx"/></bsdf></bsdf>
@@ -103,9 +127,16 @@ TEST(Mitsuba, BsdfsNestAndReferByIdWithMitsubasDefaults) {
           <string name="filename" value="h.pfm"/></texture></texture>
         <bsdf type="dielectric"/></bsdf></shape>
       <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse"/>
-        <emitter type="area"><rgb name="radiance" value="2, 2, 2"/></emitter></shape>)"));
+        <emitter type="area"><rgb name="radiance" value="2, 2, 2"/></emitter></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="normalmap">
+        <texture name="normalmap" type="bitmap"><string name="filename" value="n.png"/></texture>
+        <bsdf type="diffuse"/></bsdf></shape>)"));
   const Scene& s = ls.scene;
-  ASSERT_EQ(s.triangleCount(), 5u);
+  ASSERT_EQ(s.triangleCount(), 6u);
+  // The normal map is linear whatever its file (Mitsuba 3 reads it raw).
+  const Material& bumpy = s.material(5);
+  ASSERT_GE(bumpy.normalTexture, 0);
+  EXPECT_NEAR(s.textures[size_t(bumpy.normalTexture)].texels[0].r, 128 / 255.f, 1e-6f);
   const Material& gold = s.material(0);
   EXPECT_EQ(gold.type, BsdfType::Conductor);
   EXPECT_EQ(gold.distribution, Microfacet::GGX);

@@ -157,6 +157,109 @@ TEST(Texture, BumpMapTiltsTheNormalByTheHeightsSlope) {
   EXPECT_EQ(sp.ng.z, 1.f);  // the geometry is unchanged
 }
 
+// A normal map: a texel (sin t, 0, cos t) mapped to [0, 1] tilts the shading normal by t
+// toward +x (dp/du) on a quad whose (u, v) are (x, y); with normalScale 2 the tangent part
+// doubles. The same texel on the quad mirrored in v tilts toward dp/du still, and the y part
+// follows dp/dv.
+TEST(Texture, NormalMapGivesTheTangentSpaceNormal) {
+  float t = 0.3f;
+  Material m;
+  Scene s = quad(m);
+  RGB texel{0.5f * (std::sin(t) + 1.f), 0.5f * (0.2f + 1.f), 0.5f * (std::cos(t) + 1.f)};
+  s.textures.push_back(Texture{1, 1, {texel}});
+  s.materials[0].normalTexture = 0;
+  s.finalize();
+  Tracer tracer(s);
+  Ray r{Vec3f{0.6f, 0.3f, 1.f}, Vec3f{0, 0, -1}, kInfinity};
+  Hit hit;
+  ASSERT_TRUE(tracer.intersect(r, hit));
+  SurfacePoint sp = surfacePoint(s, r, hit);
+  Vec3f expect = normalize(Vec3f{std::sin(t), 0.2f, std::cos(t)});
+  EXPECT_NEAR(sp.ns.x, expect.x, 1e-5f);
+  EXPECT_NEAR(sp.ns.y, expect.y, 1e-5f);
+  EXPECT_NEAR(sp.ns.z, expect.z, 1e-5f);
+  EXPECT_TRUE(sp.smooth);
+  s.materials[0].normalScale = 2.f;
+  sp = surfacePoint(s, r, hit);
+  expect = normalize(Vec3f{2.f * std::sin(t), 0.4f, std::cos(t)});
+  EXPECT_NEAR(sp.ns.x, expect.x, 1e-5f);
+  EXPECT_NEAR(sp.ns.y, expect.y, 1e-5f);
+  // v mirrored: dp/dv is -y, so the texel's +y goes to -y.
+  s.materials[0].normalScale = 1.f;
+  for (Vec2f& uv : s.cornerUVs) uv.y = 1.f - uv.y;
+  sp = surfacePoint(s, r, hit);
+  EXPECT_NEAR(sp.ns.x, std::sin(t) / length(Vec3f{std::sin(t), 0.2f, std::cos(t)}), 1e-5f);
+  EXPECT_NEAR(sp.ns.y, -0.2f / length(Vec3f{std::sin(t), 0.2f, std::cos(t)}), 1e-5f);
+  // A texel pointing below the surface leaves the normal as it was.
+  s.textures[0].texels[0] = RGB{1.f, 0.5f, 0.f};
+  sp = surfacePoint(s, r, hit);
+  EXPECT_EQ(sp.ns.z, 1.f);
+}
+
+// glTF's metallic-roughness textures, per point: the left half of the quad is metal (blue 1),
+// the right half is not; the green channel scales the roughness factor (alpha = r^2).
+TEST(Texture, MetallicRoughnessTexturesChooseTheBsdfPerPoint) {
+  Material m;
+  m.type = BsdfType::Plastic;
+  m.eta = 1.5f;
+  m.ks = rgb(1.f);
+  m.kd = RGB{0.9f, 0.6f, 0.3f};
+  m.metallicRoughness = true;
+  m.metallic = 1.f;
+  m.roughness = 0.8f;
+  m.metallicTexture = 0;
+  m.roughnessTexture = 0;
+  Scene s = quad(m);
+  s.textures.push_back(Texture{2, 1, {RGB{0.f, 0.5f, 1.f}, RGB{0.f, 0.25f, 0.f}}});
+  s.finalize();
+  Tracer tracer(s);
+  for (float x : {0.25f, 0.75f}) {  // texel centres
+    Ray r{Vec3f{x, 0.5f, 1.f}, Vec3f{0, 0, -1}, kInfinity};
+    Hit hit;
+    ASSERT_TRUE(tracer.intersect(r, hit));
+    SurfacePoint sp = surfacePoint(s, r, hit);
+    Bsdf b = surfaceBsdf(s, sp, hit, Vec3f{0, 0, 1});
+    if (x < 0.5f) {
+      EXPECT_EQ(b.type, BsdfType::Conductor);
+      EXPECT_NEAR(b.alpha, 0.16f, 1e-6f);  // (0.8 x 0.5)^2
+      // Its normal-incidence reflectance is the base colour.
+      EXPECT_NEAR(fresnelConductor(1.f, b.etaC.g, b.kC.g), 0.6f, 1e-4f);
+    } else {
+      EXPECT_EQ(b.type, BsdfType::Plastic);
+      EXPECT_NEAR(b.alpha, 0.04f, 1e-6f);  // (0.8 x 0.25)^2
+      EXPECT_FLOAT_EQ(b.kd.r, 0.9f);
+    }
+  }
+}
+
+// glTF's alphaMode MASK: opacity at or above the cutoff is opaque, below it clear.
+TEST(Texture, OpacityCutoffMakesAMaskBinary) {
+  Material m;
+  Scene s = quad(m);
+  s.textures.push_back(Texture{4, 1, {rgb(0.9f), rgb(0.6f), rgb(0.4f), rgb(0.1f)}});
+  s.materials[0].opacityTexture = 0;
+  s.materials[0].opacityCutoff = 0.5f;
+  s.finalize();
+  Tracer tracer(s);
+  for (float x : {0.125f, 0.375f, 0.625f, 0.875f}) {
+    Ray r{Vec3f{x, 0.5f, 1.f}, Vec3f{0, 0, -1}, kInfinity};
+    Hit h;
+    bool stop = x < 0.5f;
+    for (int k = 0; k < 16; ++k) {  // every ray alike: no fraction stops
+      r.o.y = 0.1f + 0.05f * float(k);
+      EXPECT_EQ(tracer.intersect(r, h), stop) << x;
+      EXPECT_EQ(tracer.occluded(r), stop) << x;
+    }
+  }
+  // A constant opacity at the cutoff is no mask at all.
+  Material c;
+  c.opacity = 0.5f;
+  c.opacityCutoff = 0.5f;
+  EXPECT_FALSE(c.masked());
+  c.opacity = 0.4f;
+  EXPECT_TRUE(c.masked());
+}
+
 // An emission image: Ke times the texel, from JSON ("emission": file, "emission_scale").
 TEST(Texture, EmissionImageTimesItsScale) {
   test::TempDir dir;

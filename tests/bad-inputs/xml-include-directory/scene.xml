@@ -1,0 +1,3 @@
+<scene version="0.6.0">
+  <include filename="."/>
+</scene>
