@@ -55,9 +55,21 @@ endif()
 target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloader::tinyobjloader
                       nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB pugixml::pugixml assimp::assimp)
 
-file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp ${CMAKE_SOURCE_DIR}/src/dist/*.cpp)
 add_executable(plc ${PLC_CLI_SOURCES})
 target_link_libraries(plc PRIVATE plc_lib CLI11::CLI11)
+# MPI is optional: with it, `mpirun -n P plc render ...` spreads iterations over ranks
+# (src/dist); without it plc is the same single-process renderer. PLC_MPI=OFF leaves it out.
+option(PLC_MPI "Build MPI distribution when an MPI library is found" ON)
+if(PLC_MPI AND NOT PLC_FUZZ)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(MPI_CXX_FOUND)
+  target_compile_definitions(plc PRIVATE PLC_HAVE_MPI=1)
+  target_link_libraries(plc PRIVATE MPI::MPI_CXX)
+  message(STATUS "plc: MPI found: mpirun -n P plc render spreads iterations over ranks")
+endif()
 target_compile_definitions(plc PRIVATE PLC_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 
 # Kept honest for the GPU: with nvcc present, one CUDA TU instantiates the kernel headers.
@@ -106,7 +118,7 @@ if(TARGET plc_cuda_check)
   add_dependencies(plc_test_deps plc_cuda_check)
 endif()
 if(PLC_BUILD_TESTS)
-  foreach(t plc_unit_tests plc_stat_tests plc_golden_tests plc_slow_tests)
+  foreach(t plc_unit_tests plc_stat_tests plc_golden_tests plc_slow_tests plc_mpi_tests)
     if(TARGET ${t})
       add_dependencies(plc_test_deps ${t})
     endif()

@@ -7,3 +7,9 @@ target_compile_definitions(plc_bench PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}
 add_executable(plc_e2e ${CMAKE_CURRENT_SOURCE_DIR}/e2e.cpp)
 target_link_libraries(plc_e2e PRIVATE plc_lib)
 target_compile_definitions(plc_e2e PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# With MPI: the communication of a distributed render (mpirun -n 2 build/bench/plc_mpi_comm).
+if(MPI_CXX_FOUND)
+  add_executable(plc_mpi_comm ${CMAKE_CURRENT_SOURCE_DIR}/mpi_comm.cpp)
+  target_link_libraries(plc_mpi_comm PRIVATE MPI::MPI_CXX)
+endif()

@@ -33,6 +33,11 @@ plc_test_binary(plc_unit_tests unit)
 plc_test_binary(plc_stat_tests stat)
 plc_test_binary(plc_golden_tests golden)
 plc_test_binary(plc_slow_tests slow)
+# 2-rank runs of plc under mpirun, when plc is built with MPI and mpiexec is there.
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  plc_test_binary(plc_mpi_tests mpi)
+  target_compile_definitions(plc_mpi_tests PRIVATE PLC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 
 # The equal-time suite (tools/equal_time.sh, `make experiment-equal-time`) in its smoke
 # version: a tiny reference, both methods for seconds, the table and the ratio rows.

@@ -18,6 +18,7 @@
 #include "accel/tracer.h"
 #include "cli/cli_util.h"
 #include "core/error.h"
+#include "dist/distributed.h"
 #include "image/image_io.h"
 #include "image/metrics.h"
 #include "render/checkpoint.h"
@@ -138,11 +139,15 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     std::string stem = fs::path(opt.scene).stem().string();
     outputs = {"out/" + stem + ".exr", "out/" + stem + ".png"};
   }
-  for (const std::string& o : outputs) prepareOutput(o);
+  // Under mpirun every rank renders; rank 0 alone writes images, logs and checkpoints.
+  const dist::World& world = dist::world();
+  const bool root = world.rank == 0;
+  if (root)
+    for (const std::string& o : outputs) prepareOutput(o);
   if (!opt.aov.empty() && opt.integrator == "path")
     throw Error("--aov " + opt.aov + " needs --integrator lightcuts or vpl");
   Image reference;
-  if (!opt.reference.empty()) {
+  if (!opt.reference.empty() && root) {
     reference = readImage(opt.reference);
     if (reference.width != scene.camera.width || reference.height != scene.camera.height)
       throw fileError(opt.reference, fmt::format("reference is {}x{}, the render {}x{}", reference.width,
@@ -197,8 +202,8 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     writeCheckpoint(checkpointPath, c);
   };
   std::string aovPath = opt.aov.empty() ? std::string() : aovOutput(outputs.front(), opt.aov);
-  ProgressReporter progress(opt.quiet);
-  IterationLog log(opt.log, !reference.pixels.empty(), resume != nullptr);
+  ProgressReporter progress(opt.quiet || !root);
+  IterationLog log(root ? opt.log : std::string(), !reference.pixels.empty(), resume != nullptr);
   IterationStats total;
   auto writeAll = [&]() {
     Image img = film.average();
@@ -210,13 +215,14 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
   std::signal(SIGINT, onInterrupt);
   std::signal(SIGTERM, onInterrupt);
   stop.interrupted = [] { return g_interrupts.load() > 0; };
-  ProgressiveResult res = renderProgressive(renderer, film, stop, [&](const PassEvent& ev, const Film& f) {
+  // After each pass, in index order: statistics, the AOV, the log row, outputs and checkpoints.
+  auto handlePass = [&](const PassEvent& ev, const Film& f, const IterationStats* itp, const Image* cut) {
     IterationStats it;
-    if (lightcuts) {
-      it = lightcuts->lastStats();
+    if (itp) {
+      it = *itp;
       accumulate(total, it, ev.pass);
-      if (cutFilm) cutFilm->addPass(lightcuts->cutSizeImage());
     }
+    if (cutFilm && cut) cutFilm->addPass(*cut);
     if (!opt.log.empty()) {
       ImageComparison cmp;
       if (!reference.pixels.empty()) cmp = compareImages(f.average(), reference);
@@ -232,7 +238,36 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     }
     if (!opt.checkpoint.empty() && ev.pass % std::max(1, opt.checkpointEvery) == 0) saveCheckpoint();
     progress.update(ev);
-  });
+  };
+  ProgressiveResult res;
+  std::vector<int> passesPerRank;
+  if (world.size > 1) {
+    if (opt.mpiBatch > 1 && cutFilm) throw Error("--aov " + opt.aov + " is not sent in --mpi-batch blocks: use --mpi-batch 1");
+    auto extras = [&]() {
+      dist::PassExtras e;
+      if (lightcuts) {
+        e.stats = lightcuts->lastStats();
+        if (cutFilm) e.cutSize = lightcuts->cutSizeImage();
+      }
+      return e;
+    };
+    dist::DistributedResult d = dist::renderDistributed(
+        renderer, film, stop, extras, [&](const PassEvent& ev, const Film& f, const dist::PassExtras& e) {
+          handlePass(ev, f, lightcuts ? &e.stats : nullptr, cutFilm ? &e.cutSize : nullptr);
+        },
+        opt.mpiBatch);
+    res = d.progressive;
+    passesPerRank = d.passesPerRank;
+    if (!root) {
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      return 0;
+    }
+  } else {
+    res = renderProgressive(renderer, film, stop, [&](const PassEvent& ev, const Film& f) {
+      handlePass(ev, f, lightcuts ? &lightcuts->lastStats() : nullptr, cutFilm ? &lightcuts->cutSizeImage() : nullptr);
+    });
+  }
   progress.finish();
   writeAll();
   if (!opt.checkpoint.empty() || res.interrupted) saveCheckpoint();
@@ -243,15 +278,22 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     fmt::print(stderr, "plc: interrupted after {} iterations; resume with: plc render --resume {}\n", res.passes,
                checkpointPath);
 
+  std::string perRank;  // "2, 3": passes rendered by each rank this run (MPI)
+  for (size_t r = 0; r < passesPerRank.size(); ++r) perRank += (r ? ", " : "") + std::to_string(passesPerRank[r]);
   if (opt.stats) {
-    if (lightcuts)
-      fmt::print("{}\n", statsJson(renderer.name(), total, res, lightcuts->clamp(), opt.compensate));
-    else
-      fmt::print("{{\"integrator\": \"{}\", \"passes\": {}, \"render_seconds\": {:.4f}, \"rays\": {}, "
-                 "\"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}\n",
-                 renderer.name(), res.passes, res.seconds, res.rays, res.nonFinite, peakRssBytes());
+    std::string json = lightcuts ? statsJson(renderer.name(), total, res, lightcuts->clamp(), opt.compensate)
+                                 : fmt::format("{{\"integrator\": \"{}\", \"passes\": {}, \"render_seconds\": {:.4f}, \"rays\": {}, "
+                                               "\"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}",
+                                               renderer.name(), res.passes, res.seconds, res.rays, res.nonFinite, peakRssBytes());
+    if (world.size > 1) {
+      json.pop_back();
+      json += fmt::format(", \"ranks\": {}, \"passes_per_rank\": [{}], \"threads_per_rank\": {}}}", world.size, perRank, threadCount);
+    }
+    fmt::print("{}\n", json);
     std::fflush(stdout);
   }
+  if (world.size > 1 && !opt.quiet)
+    fmt::print(stderr, "plc: {} ranks of {} threads; passes rendered by each rank: {}\n", world.size, threadCount, perRank);
   if (!opt.quiet) {
     fmt::print(stderr, "{}: {} {} x {} spp in {:.2f}s, {:.2f} Mrays/s; wrote", renderer.name(), res.passes,
                lightcuts ? "iterations" : "passes", opt.spp, res.seconds,

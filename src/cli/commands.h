@@ -49,6 +49,8 @@ struct RenderOptions {
   // Interrupt and resume.
   std::string checkpoint;  // write checkpoints here (and on an interrupt); empty: out/<scene>.ckpt on interrupt only
   int checkpointEvery = 1;
+  // Under mpirun: passes per message from each rank other than 0 (src/dist/distributed.h).
+  int mpiBatch = 1;
   std::string resume;  // continue from this checkpoint
 };
 

@@ -10,6 +10,7 @@
 
 #include "cli/cli_util.h"
 #include "cli/commands.h"
+#include "dist/distributed.h"
 #include "core/error.h"
 #include "render/checkpoint.h"
 #include "scene/scene_loader.h"
@@ -150,7 +151,7 @@ int resumeRender(CLI::App& render, RenderOptions& ro) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
 #if defined(__GLIBC__)
   // Large blocks (VPL sets, trees, images) always come from mmap and go back on free: glibc's
   // adaptive threshold would otherwise move them into arenas that fragment over iterations.
@@ -184,6 +185,10 @@ int main(int argc, char** argv) {
   render->add_option("--checkpoint-every", ro.checkpointEvery, "Iterations between checkpoints")
       ->check(CLI::Range(1, 1 << 30));
   render->add_option("--resume", ro.resume, "Continue the render saved in this checkpoint");
+  render->add_option("--mpi-batch", ro.mpiBatch,
+                     "Under mpirun: each rank sends the sum of K consecutive passes (less traffic to rank 0; "
+                     "the image then equals a single process's within double rounding, not bit for bit)")
+      ->check(CLI::Range(1, 1 << 20));
 
   RenderOptions refo;
   refo.spp = 4;
@@ -230,6 +235,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (plc::dist::world().size > 1 && !*render) throw plc::Error("only `plc render` runs over MPI ranks");
     if (*render && !ro.resume.empty()) return resumeRender(*render, ro);
     if (*render && ro.scene.empty()) throw plc::Error("render: a scene file is required (or --resume CHECKPOINT)");
     if (*render || *reference) {
@@ -257,8 +263,25 @@ int main(int argc, char** argv) {
     if (*info) return plc::cli::runInfo(infoScene);
     if (*compare) return plc::cli::runCompare(cmpA, cmpB, cmpDiff, cmpBlock);
   } catch (const std::exception& e) {
+    const plc::dist::World& w = plc::dist::world();
+    if (w.size > 1) {
+      // One rank's error ends the job (the others would wait for it forever). Rank 0 says it;
+      // another rank says it with its number.
+      if (w.rank == 0) fmt::print(stderr, "plc: error: {}\n", e.what());
+      else fmt::print(stderr, "plc (rank {}): error: {}\n", w.rank, e.what());
+      std::fflush(stderr);
+      plc::dist::abortJob(2);
+    }
     fmt::print(stderr, "plc: error: {}\n", e.what());
     return 2;
   }
   return 2;
+}
+
+int main(int argc, char** argv) {
+  // Under mpirun (and built with MPI) this process is one rank of a job; otherwise a job of one.
+  plc::dist::init(argc, argv);
+  int code = run(argc, argv);
+  plc::dist::finalize();
+  return code;
 }

@@ -21,6 +21,12 @@ class Film {
     ++m_passes;
   }
 
+  // Adds the sums of `passes` passes (a block rendered elsewhere, summed in double).
+  void addSums(const std::vector<double>& sums, int passes) {
+    for (size_t i = 0; i < m_sum.size() && i < sums.size(); ++i) m_sum[i] += sums[i];
+    m_passes += passes;
+  }
+
   // The raw state, for checkpoints: per-pixel channel sums and the pass count.
   const std::vector<double>& sums() const { return m_sum; }
   void restore(std::vector<double> sums, int passes) {
