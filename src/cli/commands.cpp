@@ -31,24 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Running totals over iterations for --stats.
-void accumulate(IterationStats& total, const IterationStats& it, int passesDone) {
-  for (int k = 0; k < kLightKinds; ++k) total.vplsByKind[k] = it.vplsByKind[k];
-  total.indirectVpls = it.indirectVpls;
-  total.vplSeconds += it.vplSeconds;
-  total.buildSeconds += it.buildSeconds;
-  total.renderSeconds += it.renderSeconds;
-  total.treeBytes = it.treeBytes;  // the last iteration's, matching its VPL count
-  total.meanCut += (it.meanCut - total.meanCut) / passesDone;
-  total.maxCut = std::max(total.maxCut, it.maxCut);
-  total.shadowRays += it.shadowRays;
-  total.compensationRays += it.compensationRays;
-  total.compensationHits += it.compensationHits;
-  total.compensationShadowRays += it.compensationShadowRays;
-  total.directRays += it.directRays;
-  total.clamp = it.clamp;
-}
-
 std::string statsJson(const std::string& name, const IterationStats& t, const ProgressiveResult& res, float b1,
                       bool compensate) {
   size_t vpls = t.vpls();
@@ -220,7 +202,7 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     IterationStats it;
     if (itp) {
       it = *itp;
-      accumulate(total, it, ev.pass);
+      total.add(it, ev.pass);
     }
     if (cutFilm && cut) cutFilm->addPass(*cut);
     if (!opt.log.empty()) {

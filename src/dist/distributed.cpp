@@ -90,25 +90,6 @@ struct Received {
   int rank = 0;
 };
 
-// The statistics of a block of passes: sums of the counts and times, the largest cut, the
-// mean of the mean cuts, the last pass's VPL counts, tree size and clamp.
-void addStats(IterationStats& total, const IterationStats& it, int n) {
-  for (int k = 0; k < kLightKinds; ++k) total.vplsByKind[k] = it.vplsByKind[k];
-  total.indirectVpls = it.indirectVpls;
-  total.vplSeconds += it.vplSeconds;
-  total.buildSeconds += it.buildSeconds;
-  total.renderSeconds += it.renderSeconds;
-  total.treeBytes = it.treeBytes;
-  total.meanCut += (it.meanCut - total.meanCut) / n;
-  total.maxCut = std::max(total.maxCut, it.maxCut);
-  total.shadowRays += it.shadowRays;
-  total.clamp = it.clamp;
-  total.compensationRays += it.compensationRays;
-  total.compensationHits += it.compensationHits;
-  total.compensationShadowRays += it.compensationShadowRays;
-  total.directRays += it.directRays;
-}
-
 std::vector<char> packHeader(const PassHeader& h, size_t payload) {
   if (sizeof h + payload > size_t(INT_MAX)) throw Error("a pass image is too large to send in one MPI message");
   std::vector<char> buf(sizeof h + payload);
@@ -306,7 +287,7 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
             for (int c = 0; c < 3; ++c) sums[3 * i + size_t(c)] += double(r.image.pixels[i][c]);
           h.rays += r.rays;
           h.nonFinite += r.nonFinite;
-          if (extras) addStats(h.stats, extras().stats, k + 1);
+          if (extras) h.stats.add(extras().stats, k + 1);
         }
         res.passes += count;
         res.rays += h.rays;
@@ -391,15 +372,7 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
       res.nonFinite += r.pass.nonFinite;
       res.seconds = seconds();
       if (onPass) {
-        PassEvent ev;
-        ev.pass = res.passes;
-        ev.totalPasses = stop.passes > 0 ? stop.passes : 0;
-        ev.elapsed = res.seconds;
-        double perPass = res.seconds / std::max(1, res.passes - first);
-        if (stop.passes > 0) ev.eta = perPass * (stop.passes - res.passes);
-        if (stop.seconds > 0) ev.eta = std::max(0.0, stop.seconds - res.seconds);
-        ev.mraysPerSecond = res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0;
-        ev.rays = res.rays;
+        PassEvent ev = passEvent(res, first, stop);
         auto t1 = Clock::now();
         onPass(ev, film, r.extras);
         paused += std::chrono::duration<double>(Clock::now() - t1).count();

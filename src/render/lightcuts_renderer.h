@@ -65,6 +65,26 @@ struct IterationStats {
   // (included in shadowRays).
   uint64_t compensationRays = 0, compensationHits = 0, compensationShadowRays = 0;
   uint64_t directRays = 0;  // sampled direct light: light and BSDF rays
+
+  // Running totals over iterations (--stats, and a block of passes under MPI): counts and
+  // times add up, the cut's mean is averaged over the n iterations so far (it the n-th), its
+  // maximum kept; VPL counts, tree bytes and the clamp are the latest iteration's.
+  void add(const IterationStats& it, int n) {
+    for (int k = 0; k < kLightKinds; ++k) vplsByKind[k] = it.vplsByKind[k];
+    indirectVpls = it.indirectVpls;
+    vplSeconds += it.vplSeconds;
+    buildSeconds += it.buildSeconds;
+    renderSeconds += it.renderSeconds;
+    treeBytes = it.treeBytes;
+    meanCut += (it.meanCut - meanCut) / n;
+    maxCut = maxCut > it.maxCut ? maxCut : it.maxCut;
+    shadowRays += it.shadowRays;
+    compensationRays += it.compensationRays;
+    compensationHits += it.compensationHits;
+    compensationShadowRays += it.compensationShadowRays;
+    directRays += it.directRays;
+    clamp = it.clamp;
+  }
 };
 
 // The scene-scale default clamp: b = 1 / (0.01 D)^2, D the diagonal of the (2%-98%

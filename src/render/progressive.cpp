@@ -8,6 +8,21 @@
 
 namespace plc {
 
+PassEvent passEvent(const ProgressiveResult& res, int first, const StopCondition& stop) {
+  PassEvent ev;
+  ev.pass = res.passes;
+  ev.totalPasses = stop.passes > 0 ? stop.passes : 0;
+  ev.elapsed = res.seconds;
+  double perPass = res.seconds / std::max(1, res.passes - first);
+  if (stop.passes > 0) ev.eta = perPass * (stop.passes - res.passes);
+  if (stop.seconds > 0) ev.eta = std::max(0.0, stop.seconds - res.seconds);
+  if (stop.passes > 0 && stop.seconds > 0)
+    ev.eta = std::min(perPass * (stop.passes - res.passes), std::max(0.0, stop.seconds - res.seconds));
+  ev.mraysPerSecond = res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0;
+  ev.rays = res.rays;
+  return ev;
+}
+
 ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const StopCondition& stop,
                                     const std::function<void(const PassEvent&, const Film&)>& onPass) {
   using Clock = std::chrono::steady_clock;
@@ -41,16 +56,7 @@ ProgressiveResult renderProgressive(PassRenderer& renderer, Film& film, const St
 #endif
     res.seconds = seconds();
     if (onPass) {
-      PassEvent ev;
-      ev.pass = res.passes;
-      ev.totalPasses = stop.passes > 0 ? stop.passes : 0;
-      ev.elapsed = res.seconds;
-      double perPass = res.seconds / (res.passes - first);
-      if (stop.passes > 0) ev.eta = perPass * (stop.passes - res.passes);
-      if (stop.seconds > 0) ev.eta = std::max(0.0, stop.seconds - res.seconds);
-      if (stop.passes > 0 && stop.seconds > 0) ev.eta = std::min(perPass * (stop.passes - res.passes), std::max(0.0, stop.seconds - res.seconds));
-      ev.mraysPerSecond = res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0;
-      ev.rays = res.rays;
+      PassEvent ev = passEvent(res, first, stop);
       auto t1 = Clock::now();
       onPass(ev, film);
       paused += std::chrono::duration<double>(Clock::now() - t1).count();

@@ -32,6 +32,10 @@ struct ProgressiveResult {
   uint64_t nonFinite = 0;  // NaN/infinite samples dropped
 };
 
+// The event after a pass: res as it stands (res.passes done, first of them already in the
+// film at the start), the ETA from the mean pass time and the stop condition.
+PassEvent passEvent(const ProgressiveResult& res, int first, const StopCondition& stop);
+
 // onPass runs after every pass with the film as it stands; its own time is not counted
 // as render time (elapsed, --time). A film that already holds passes (a resumed render)
 // continues with the next pass index, so the result is the same as an uninterrupted run.

@@ -93,6 +93,18 @@ Scene quad(const Material& m) {
   return s;
 }
 
+// The quad with an opacity texture of one row of texels along x, and a cutoff if given.
+Scene maskedQuad(std::vector<RGB> texels, float cutoff = -1.f) {
+  Material m;
+  Scene s = quad(m);
+  int w = int(texels.size());
+  s.textures.push_back(Texture{w, 1, std::move(texels)});
+  s.materials[0].opacityTexture = 0;
+  s.materials[0].opacityCutoff = cutoff;
+  s.finalize();
+  return s;
+}
+
 // Opacity: the fraction of rays that stop at a masked surface is its opacity, for
 // closest-hit and occlusion rays; the same ray always gets the same answer.
 TEST(Texture, OpacityIsTheFractionOfRaysThatStop) {
@@ -116,11 +128,7 @@ TEST(Texture, OpacityIsTheFractionOfRaysThatStop) {
   EXPECT_NEAR(hits / double(n), 0.3, 4 * se);
   EXPECT_NEAR(blocked / double(n), 0.3, 4 * se);
   // A texture: opaque where x < 0.5, clear beyond (texel average, times the constant).
-  Material t;
-  Scene s2 = quad(t);
-  s2.textures.push_back(Texture{4, 1, {rgb(1.f), rgb(1.f), rgb(0.f), rgb(0.f)}});
-  s2.materials[0].opacityTexture = 0;
-  s2.finalize();
+  Scene s2 = maskedQuad({rgb(1.f), rgb(1.f), rgb(0.f), rgb(0.f)});
   Tracer tracer2(s2);
   for (float x : {0.1f, 0.2f, 0.8f, 0.9f}) {
     Ray r{Vec3f{x, 0.5f, 1.f}, Vec3f{0, 0, -1}, kInfinity};
@@ -234,12 +242,7 @@ TEST(Texture, MetallicRoughnessTexturesChooseTheBsdfPerPoint) {
 
 // glTF's alphaMode MASK: opacity at or above the cutoff is opaque, below it clear.
 TEST(Texture, OpacityCutoffMakesAMaskBinary) {
-  Material m;
-  Scene s = quad(m);
-  s.textures.push_back(Texture{4, 1, {rgb(0.9f), rgb(0.6f), rgb(0.4f), rgb(0.1f)}});
-  s.materials[0].opacityTexture = 0;
-  s.materials[0].opacityCutoff = 0.5f;
-  s.finalize();
+  Scene s = maskedQuad({rgb(0.9f), rgb(0.6f), rgb(0.4f), rgb(0.1f)}, 0.5f);
   Tracer tracer(s);
   for (float x : {0.125f, 0.375f, 0.625f, 0.875f}) {
     Ray r{Vec3f{x, 0.5f, 1.f}, Vec3f{0, 0, -1}, kInfinity};
