@@ -198,11 +198,18 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
   std::signal(SIGTERM, onInterrupt);
   stop.interrupted = [] { return g_interrupts.load() > 0; };
   // After each pass, in index order: statistics, the AOV, the log row, outputs and checkpoints.
+  // Passes in this run's statistics, and the film's pass count at the last event: an event
+  // under mpirun --mpi-batch may stand for a block of passes.
+  int statsPasses = 0, lastEventPass = film.passes();
   auto handlePass = [&](const PassEvent& ev, const Film& f, const IterationStats* itp, const Image* cut) {
+    int count = ev.pass - lastEventPass;
+    // A multiple of K passed since the last event (every event, for single passes).
+    auto due = [&](int k) { return k > 0 && ev.pass / k > lastEventPass / k; };
     IterationStats it;
     if (itp) {
       it = *itp;
-      total.add(it, ev.pass);
+      statsPasses += count;
+      total.add(it, count, statsPasses);
     }
     if (cutFilm && cut) cutFilm->addPass(*cut);
     if (!opt.log.empty()) {
@@ -212,13 +219,14 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
               reference.pixels.empty() ? nullptr : &cmp);
     }
     // Rewrite the outputs as the image converges: every K passes, or about every 10 s.
-    bool due = opt.writeEvery > 0 ? ev.pass % opt.writeEvery == 0
-                                  : std::chrono::steady_clock::now() - lastWrite > std::chrono::seconds(10);
-    if (due && !(ev.totalPasses > 0 && ev.pass == ev.totalPasses)) {
+    bool write = opt.writeEvery > 0 ? due(opt.writeEvery)
+                                    : std::chrono::steady_clock::now() - lastWrite > std::chrono::seconds(10);
+    if (write && !(ev.totalPasses > 0 && ev.pass == ev.totalPasses)) {
       writeAll();
       lastWrite = std::chrono::steady_clock::now();
     }
-    if (!opt.checkpoint.empty() && ev.pass % std::max(1, opt.checkpointEvery) == 0) saveCheckpoint();
+    if (!opt.checkpoint.empty() && due(std::max(1, opt.checkpointEvery))) saveCheckpoint();
+    lastEventPass = ev.pass;
     progress.update(ev);
   };
   ProgressiveResult res;
@@ -237,7 +245,14 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
         renderer, film, stop, extras, [&](const PassEvent& ev, const Film& f, const dist::PassExtras& e) {
           handlePass(ev, f, lightcuts ? &e.stats : nullptr, cutFilm ? &e.cutSize : nullptr);
         },
-        opt.mpiBatch);
+        opt.mpiBatch,
+        [&](const Film& f) {
+          // Save at once: mpirun kills the ranks about a second after an interrupt.
+          writeAll();
+          saveCheckpoint();
+          fmt::print(stderr, "plc: interrupted: saved {} passes to {} and the image (passes in flight are added if mpirun lets them finish)\n",
+                     f.passes(), checkpointPath);
+        });
     res = d.progressive;
     passesPerRank = d.passesPerRank;
     if (!root) {

@@ -1,6 +1,8 @@
 #include "dist/distributed.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <chrono>
 #include <climits>
 #include <cstdio>
@@ -53,7 +55,8 @@ void init(int&, char**&) {
 void finalize() {}
 void abortJob(int) {}
 
-DistributedResult renderDistributed(PassRenderer&, Film&, const StopCondition&, const ExtrasFn&, const PassFn&, int) {
+DistributedResult renderDistributed(PassRenderer&, Film&, const StopCondition&, const ExtrasFn&, const PassFn&, int,
+                                    const std::function<void(const Film&)>&) {
   throw Error("this plc was built without MPI");
 }
 
@@ -226,7 +229,8 @@ void abortJob(int code) {
 }
 
 DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const StopCondition& stop,
-                                    const ExtrasFn& extras, const PassFn& onPass, int batch) {
+                                    const ExtrasFn& extras, const PassFn& onPass, int batch,
+                                    const std::function<void(const Film&)>& onInterrupt) {
   const World& w = g_world;
   batch = std::max(1, batch);
   DistributedResult out;
@@ -253,9 +257,12 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
     for (;;) {
       if (interrupted() || outOfTime()) break;
       // As many passes as fit in the time left (by the longest so far), at most batch.
+      // (One pass until a pass has been timed.)
       int want = batch;
-      if (stop.seconds > 0 && own > 0 && longest > 0)
-        want = std::min(want, std::max(1, int((stop.seconds - seconds()) / longest)));
+      if (stop.seconds > 0) {
+        double fit = longest > 0 ? (stop.seconds - seconds()) / longest : 1.0;
+        want = own == 0 ? 1 : int(std::clamp(fit, 1.0, double(batch)));
+      }
       int reply[2] = {-1, 0};
       MPI_Send(&want, 1, MPI_INT, 0, kRequest, MPI_COMM_WORLD);
       MPI_Request req;
@@ -287,7 +294,7 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
             for (int c = 0; c < 3; ++c) sums[3 * i + size_t(c)] += double(r.image.pixels[i][c]);
           h.rays += r.rays;
           h.nonFinite += r.nonFinite;
-          if (extras) h.stats.add(extras().stats, k + 1);
+          if (extras) h.stats.add(extras().stats, 1, k + 1);
         }
         res.passes += count;
         res.rays += h.rays;
@@ -314,39 +321,60 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
   std::vector<int> perRank(size_t(w.size), 0);
   // The communication thread: answers requests for indices and receives passes, until every
   // other rank has said it is done. It polls with a Backoff.
+  // Passes go into the film under filmMutex: the main thread adds them, and on an interrupt
+  // the communication thread saves the film at once (see below).
+  std::mutex filmMutex;
+  std::atomic<bool> quit{false};       // the main thread failed: the communication thread stops
+  std::atomic<bool> commFailed{false};  // the communication thread failed (commError says why)
+  std::exception_ptr commError;
+  bool saved = false;
   std::thread comm([&] {
-    int done = 0;
-    Backoff backoff;
-    while (done < w.size - 1) {
-      int flag = 0;
-      MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-      if (!flag) {
-        backoff.wait();
-        continue;
+    try {
+      int done = 0;
+      Backoff backoff;
+      while (done < w.size - 1 && !quit) {
+        // mpirun turns an interrupt into SIGTERM to every rank and SIGKILL a second later
+        // (its odls_base_sigkill_timeout): save what rank 0 has now, while the passes in
+        // flight finish if they are given the time.
+        if (!saved && interrupted()) {
+          saved = true;
+          co.close();
+          std::lock_guard<std::mutex> lock(filmMutex);
+          if (onInterrupt) onInterrupt(film);
+        }
+        int flag = 0;
+        MPI_Status st;
+        MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+        if (!flag) {
+          backoff.wait();
+          continue;
+        }
+        backoff.reset();
+        if (st.MPI_TAG == kRequest) {
+          int want = 0, reply[2];
+          MPI_Recv(&want, 1, MPI_INT, st.MPI_SOURCE, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+          reply[0] = co.take(want, reply[1]);
+          MPI_Send(reply, 2, MPI_INT, st.MPI_SOURCE, kIndex, MPI_COMM_WORLD);
+        } else if (st.MPI_TAG == kPass) {
+          int bytes = 0;
+          MPI_Get_count(&st, MPI_BYTE, &bytes);
+          std::vector<char> buf(size_t(std::max(bytes, 0)));
+          MPI_Recv(buf.data(), bytes, MPI_BYTE, st.MPI_SOURCE, kPass, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+          int index = -1;
+          Received r = unpack(buf, st.MPI_SOURCE, index);
+          co.deliver(index, std::move(r));
+        } else if (st.MPI_TAG == kDone) {
+          int n = 0;
+          MPI_Recv(&n, 1, MPI_INT, st.MPI_SOURCE, kDone, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+          ++done;
+        } else {
+          int dummy;
+          MPI_Recv(&dummy, 0, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        }
       }
-      backoff.reset();
-      if (st.MPI_TAG == kRequest) {
-        int want = 0, reply[2];
-        MPI_Recv(&want, 1, MPI_INT, st.MPI_SOURCE, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        reply[0] = co.take(want, reply[1]);
-        MPI_Send(reply, 2, MPI_INT, st.MPI_SOURCE, kIndex, MPI_COMM_WORLD);
-      } else if (st.MPI_TAG == kPass) {
-        int bytes = 0;
-        MPI_Get_count(&st, MPI_BYTE, &bytes);
-        std::vector<char> buf(size_t(std::max(bytes, 0)));
-        MPI_Recv(buf.data(), bytes, MPI_BYTE, st.MPI_SOURCE, kPass, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        int index = -1;
-        Received r = unpack(buf, st.MPI_SOURCE, index);
-        co.deliver(index, std::move(r));
-      } else if (st.MPI_TAG == kDone) {
-        int n = 0;
-        MPI_Recv(&n, 1, MPI_INT, st.MPI_SOURCE, kDone, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        ++done;
-      } else {
-        int dummy;
-        MPI_Recv(&dummy, 0, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      }
+    } catch (...) {
+      commError = std::current_exception();
+      commFailed = true;
     }
   });
 
@@ -355,6 +383,8 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
   res.passes = first;
   // Adds the passes that are next in index order to the film, each with its event.
   auto drain = [&] {
+    if (commFailed) std::rethrow_exception(commError);
+    std::lock_guard<std::mutex> filmLock(filmMutex);
     for (;;) {
       Received r;
       {
@@ -379,42 +409,49 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
       }
     }
   };
-  for (;;) {
+  try {
+    for (;;) {
+      drain();
+      if (interrupted()) {
+        res.interrupted = true;
+        co.close();
+        break;
+      }
+      if (outOfTime()) break;
+      int count = 0;
+      int index = co.take(1, count);  // rank 0's own passes go straight to the film
+      if (count < 1) break;
+      PassResult r = renderOne(index);
+      Received rec;
+      rec.pass = std::move(r);
+      rec.extras = extras ? extras() : PassExtras{};
+      rec.rank = 0;
+      co.deliver(index, std::move(rec));
+    }
+    // Wait for the passes still being rendered elsewhere: every index handed out comes back
+    // (a rank that dies ends the whole job), so the film ends with a whole prefix of indices.
+    // Then wait for every rank to say it is done (with --time a rank may still take an index
+    // that fits in its own time; its pass is added once it is here).
+    for (;;) {
+      drain();
+      if (interrupted() && !res.interrupted) {
+        res.interrupted = true;
+        co.close();
+      }
+      {
+        std::lock_guard<std::mutex> lock(co.mutex);
+        if (film.passes() - first == co.handed) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    comm.join();
     drain();
-    if (interrupted()) {
-      res.interrupted = true;
-      co.close();
-      break;
-    }
-    if (outOfTime()) break;
-    int count = 0;
-    int index = co.take(1, count);  // rank 0's own passes go straight to the film
-    if (count < 1) break;
-    PassResult r = renderOne(index);
-    Received rec;
-    rec.pass = std::move(r);
-    rec.extras = extras ? extras() : PassExtras{};
-    rec.rank = 0;
-    co.deliver(index, std::move(rec));
+  } catch (...) {
+    // Stop the communication thread before anyone calls MPI again (MPI_Abort, in main).
+    quit = true;
+    if (comm.joinable()) comm.join();
+    throw;
   }
-  // Wait for the passes still being rendered elsewhere: every index handed out comes back
-  // (a rank that dies ends the whole job), so the film ends with a whole prefix of indices.
-  // Then wait for every rank to say it is done (with --time a rank may still take an index
-  // that fits in its own time; its pass is added once it is here).
-  for (;;) {
-    drain();
-    if (interrupted() && !res.interrupted) {
-      res.interrupted = true;
-      co.close();
-    }
-    {
-      std::lock_guard<std::mutex> lock(co.mutex);
-      if (film.passes() - first == co.handed) break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  comm.join();
-  drain();
   out.passesPerRank = perRank;
   out.seconds = seconds();
   res.seconds = out.seconds;

@@ -59,7 +59,12 @@ struct DistributedResult {
 // and of rank 0's adds, but the film is then associated differently from a single process's
 // (equal within double rounding, not bit for bit), a block's extras carry its summed
 // statistics and no cut-size image, and onPass runs once per block.
+// onInterrupt runs on rank 0 as soon as an interrupt is seen (from its communication thread,
+// with the film locked against the render loop): mpirun kills the ranks a second after it
+// forwards an interrupt, before the passes in flight may end, so the film as it stands is
+// saved then. A whole batch is rendered before a rank looks at an interrupt.
 DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const StopCondition& stop,
-                                    const ExtrasFn& extras, const PassFn& onPass, int batch = 1);
+                                    const ExtrasFn& extras, const PassFn& onPass, int batch = 1,
+                                    const std::function<void(const Film&)>& onInterrupt = {});
 
 }  // namespace plc::dist

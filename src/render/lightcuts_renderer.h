@@ -67,16 +67,17 @@ struct IterationStats {
   uint64_t directRays = 0;  // sampled direct light: light and BSDF rays
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
-  // times add up, the cut's mean is averaged over the n iterations so far (it the n-th), its
-  // maximum kept; VPL counts, tree bytes and the clamp are the latest iteration's.
-  void add(const IterationStats& it, int n) {
+  // times add up, the cut's mean is averaged over iterations (`it` stands for `count` of them,
+  // `total` counting those and all added before), its maximum kept; VPL counts, tree bytes and
+  // the clamp are the latest iteration's.
+  void add(const IterationStats& it, int count, int total) {
     for (int k = 0; k < kLightKinds; ++k) vplsByKind[k] = it.vplsByKind[k];
     indirectVpls = it.indirectVpls;
     vplSeconds += it.vplSeconds;
     buildSeconds += it.buildSeconds;
     renderSeconds += it.renderSeconds;
     treeBytes = it.treeBytes;
-    meanCut += (it.meanCut - meanCut) / n;
+    meanCut += (it.meanCut - meanCut) * count / total;
     maxCut = maxCut > it.maxCut ? maxCut : it.maxCut;
     shadowRays += it.shadowRays;
     compensationRays += it.compensationRays;

@@ -1,7 +1,7 @@
 // plc render over MPI ranks (src/dist): `mpirun -n 2 plc render` gives the image, log and
 // checkpoint of a single process, bit for bit (with --mpi-batch, within double rounding); a killed rank ends the job with the last
 // checkpoint and image intact, and --resume continues it with any number of ranks; an
-// interrupt to mpirun finishes, checkpoints and exits. Built when plc is built with MPI.
+// interrupt to mpirun saves the image and a checkpoint at once. Built when plc has MPI.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -91,9 +91,7 @@ TEST(Mpi, TwoRanksGiveTheSingleProcessImageBitForBit) {
   ASSERT_NE(at, std::string::npos) << stats;
   int a = 0, b = 0;
   ASSERT_EQ(std::sscanf(stats.c_str() + at, "\"passes_per_rank\": [%d, %d]", &a, &b), 2) << stats;
-  EXPECT_EQ(a + b, 8);
-  EXPECT_GT(a, 0);
-  EXPECT_GT(b, 0);
+  EXPECT_EQ(a + b, 8);  // (how they split depends on timing)
   EXPECT_NE(stats.find("\"iterations\": 8"), std::string::npos) << stats;
   // --mpi-batch 3: rank 1 sends sums of up to 3 passes; the film is associated differently,
   // equal within double rounding (then the image's float rounding).
@@ -122,6 +120,45 @@ pid_t findRank(const std::string& marker, int rank) {
   return -1;
 }
 
+// A job started in the background, in its own process group (the shell execs mpirun, so
+// the pid is mpirun's); whatever happens in the test, the group is killed and reaped.
+class BackgroundJob {
+ public:
+  explicit BackgroundJob(const std::string& cmd) {
+    m_pid = fork();
+    if (m_pid == 0) {
+      setpgid(0, 0);
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), (char*)nullptr);
+      _exit(127);
+    }
+    if (m_pid > 0) setpgid(m_pid, m_pid);
+  }
+  ~BackgroundJob() {
+    if (m_pid > 0 && !m_reaped) {
+      kill(-m_pid, SIGKILL);
+      waitpid(m_pid, nullptr, 0);
+    }
+  }
+  pid_t pid() const { return m_pid; }
+  // Waits up to `seconds` for the job to end; its wait status, or -1 on a timeout.
+  int wait(double seconds) {
+    auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < seconds) {
+      int status = 0;
+      if (waitpid(m_pid, &status, WNOHANG) == m_pid) {
+        m_reaped = true;
+        return status;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+
+ private:
+  pid_t m_pid = -1;
+  bool m_reaped = false;
+};
+
 // Waits until the checkpoint holds at least `passes` passes (it is written atomically).
 bool waitForCheckpoint(const std::string& path, int passes, double seconds) {
   auto t0 = std::chrono::steady_clock::now();
@@ -145,18 +182,14 @@ TEST(Mpi, AKilledRankEndsTheJobAndItsCheckpointResumesOnAnyRankCount) {
   std::string ck = dir.file("k.ckpt");
   std::string cmd = mpirun(2) + " render " + scene() + kArgs + " --threads 1 --iterations 100000 --write-every 1 --checkpoint " +
                     ck + " -o " + dir.file("k.exr") + " > " + dir.file("k.log") + " 2>&1";
-  pid_t job = fork();
-  ASSERT_GE(job, 0);
-  if (job == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), (char*)nullptr);
-    _exit(127);
-  }
+  BackgroundJob job(cmd);
+  ASSERT_GT(job.pid(), 0);
   ASSERT_TRUE(waitForCheckpoint(ck, 3, 60)) << test::readFile(dir.file("k.log"));
   pid_t victim = findRank(dir.file("k.ckpt"), 1);
   ASSERT_GT(victim, 0);
   ASSERT_EQ(kill(victim, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(job, &status, 0), job);
+  int status = job.wait(60);
+  ASSERT_NE(status, -1) << "the job must end when a rank dies";
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the job must end with an error";
   Checkpoint c = readCheckpoint(ck);
   Image partial = readImage(dir.file("k.exr"));
@@ -173,33 +206,32 @@ TEST(Mpi, AKilledRankEndsTheJobAndItsCheckpointResumesOnAnyRankCount) {
   EXPECT_EQ(maxRelativeDifference(readImage(dir.file("r2.exr")), u), 0.0);
 }
 
-// An interrupt to mpirun reaches every rank: the passes in flight finish, rank 0 writes the
-// image and a checkpoint of a whole prefix of passes, and says how to resume.
+// An interrupt to mpirun reaches every rank (as SIGTERM, with SIGKILL a second later): rank 0
+// saves the image and a checkpoint of a whole prefix of passes at once, and the passes in
+// flight are added if there is time. Whatever mpirun allowed, the checkpoint resumes to the
+// single-process image.
 TEST(Mpi, AnInterruptToMpirunFinishesAndCheckpoints) {
   test::TempDir dir;
   std::string ck = dir.file("i.ckpt");
   std::string cmd = mpirun(2) + " render " + scene() + kArgs + " --threads 1 --iterations 100000 --checkpoint " + ck +
-                    " --checkpoint-every 2 -o " + dir.file("i.exr") + " > " + dir.file("i.log") + " 2>&1";
-  pid_t job = fork();
-  ASSERT_GE(job, 0);
-  if (job == 0) {
-    setpgid(0, 0);
-    execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), (char*)nullptr);
-    _exit(127);
-  }
-  ASSERT_TRUE(waitForCheckpoint(ck, 2, 60)) << test::readFile(dir.file("i.log"));
-  ASSERT_EQ(kill(job, SIGINT), 0);  // the shell exec'd mpirun: this is mpirun
-  int status = 0;
-  ASSERT_EQ(waitpid(job, &status, 0), job);
+                    " --checkpoint-every 1000 -o " + dir.file("i.exr") + " > " + dir.file("i.log") + " 2>&1";
+  BackgroundJob job(cmd);
+  ASSERT_GT(job.pid(), 0);
+  // --checkpoint-every 1000: the first checkpoint is the interrupt's (or the 1000th pass's).
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(job.pid(), SIGINT), 0);
+  ASSERT_NE(job.wait(60), -1) << "the job must end after an interrupt";
   std::string log = test::readFile(dir.file("i.log"));
-  EXPECT_NE(log.find("resume with: plc render --resume " + ck), std::string::npos) << log;
+  EXPECT_NE(log.find("plc: interrupted: saved "), std::string::npos) << log;
   Checkpoint c = readCheckpoint(ck);
-  EXPECT_GE(c.passes, 2);
+  EXPECT_GE(c.passes, 1);
   RecordProperty("passes_at_interrupt", c.passes);
-  // The checkpoint is the single-process render of its first c.passes passes.
-  std::string n = " --iterations " + std::to_string(c.passes);
+  Image partial = readImage(dir.file("i.exr"));
+  EXPECT_EQ(partial.width, 48);
+  std::string n = " --iterations " + std::to_string(c.passes + 2) + " --quiet";
+  ASSERT_EQ(shell(std::string(PLC_BINARY) + " render --resume " + ck + n + " -o " + dir.file("r.exr")), 0);
   ASSERT_EQ(shell(std::string(PLC_BINARY) + " render " + scene() + kArgs + n + " -o " + dir.file("u.exr")), 0);
-  EXPECT_EQ(maxRelativeDifference(readImage(dir.file("i.exr")), readImage(dir.file("u.exr"))), 0.0);
+  EXPECT_EQ(maxRelativeDifference(readImage(dir.file("r.exr")), readImage(dir.file("u.exr"))), 0.0);
 }
 
 }  // namespace
