@@ -40,6 +40,17 @@ int shell(const std::string& cmd) {
 std::string scene() { return test::sourcePath("scenes/cornell-box/cornell-box.json"); }
 const char* kArgs = " --integrator lightcuts --vpls 1500 --width 48 --height 48 --max-cut 60 --quiet";
 
+// Whether mpirun can start two processes here at all (a container without the shared memory
+// or network Open MPI needs, say); the tests skip, saying so, when it cannot.
+bool mpirunWorks() {
+  static int ok = -1;
+  if (ok < 0) ok = shell(mpirun(2) + " --version > /dev/null 2>&1") == 0 ? 1 : 0;
+  return ok == 1;
+}
+
+#define REQUIRE_MPIRUN() \
+  if (!mpirunWorks()) GTEST_SKIP() << "mpirun cannot start 2 ranks of plc here: " << mpirun(2) << " --version failed"
+
 double maxRelativeDifference(const Image& a, const Image& b) {
   EXPECT_EQ(a.pixels.size(), b.pixels.size());
   double worst = 0;
@@ -70,6 +81,7 @@ std::string logWithoutSeconds(const std::string& path) {
 }
 
 TEST(Mpi, TwoRanksGiveTheSingleProcessImageBitForBit) {
+  REQUIRE_MPIRUN();
   test::TempDir dir;
   std::string common = scene() + kArgs + " --iterations 8 --aov cutsize --stats";
   ASSERT_EQ(shell(std::string(PLC_BINARY) + " render " + common + " --threads 2 -o " + dir.file("one.exr") +
@@ -178,6 +190,7 @@ bool waitForCheckpoint(const std::string& path, int passes, double seconds) {
 // whole; --resume continues on one process and on two ranks to the image of an
 // uninterrupted single-process render.
 TEST(Mpi, AKilledRankEndsTheJobAndItsCheckpointResumesOnAnyRankCount) {
+  REQUIRE_MPIRUN();
   test::TempDir dir;
   std::string ck = dir.file("k.ckpt");
   std::string cmd = mpirun(2) + " render " + scene() + kArgs + " --threads 1 --iterations 100000 --write-every 1 --checkpoint " +
@@ -211,6 +224,7 @@ TEST(Mpi, AKilledRankEndsTheJobAndItsCheckpointResumesOnAnyRankCount) {
 // flight are added if there is time. Whatever mpirun allowed, the checkpoint resumes to the
 // single-process image.
 TEST(Mpi, AnInterruptToMpirunFinishesAndCheckpoints) {
+  REQUIRE_MPIRUN();
   test::TempDir dir;
   std::string ck = dir.file("i.ckpt");
   std::string cmd = mpirun(2) + " render " + scene() + kArgs + " --threads 1 --iterations 100000 --checkpoint " + ck +
