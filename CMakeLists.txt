@@ -58,6 +58,12 @@ target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloa
 file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp ${CMAKE_SOURCE_DIR}/src/dist/*.cpp)
 add_executable(plc ${PLC_CLI_SOURCES})
 target_link_libraries(plc PRIVATE plc_lib CLI11::CLI11)
+# The command line, its JSON options and checkpoints are glue around the renderers (CLI11 and
+# nlohmann::json templates): -O1 takes a third off their build, on `make test`'s critical path.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set_source_files_properties(${PLC_CLI_SOURCES} ${CMAKE_SOURCE_DIR}/src/render/checkpoint.cpp
+                              PROPERTIES COMPILE_OPTIONS -O1)
+endif()
 # MPI is optional: with it, `mpirun -n P plc render ...` spreads iterations over ranks
 # (src/dist); without it plc is the same single-process renderer. PLC_MPI=OFF leaves it out.
 option(PLC_MPI "Build MPI distribution when an MPI library is found" ON)

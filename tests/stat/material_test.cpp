@@ -204,33 +204,26 @@ TEST(MaterialBox, OpacityMasks) {
 }
 
 // A bump map on the white walls, floor and ceiling: a bumpy height field (2 by 2 bumps per
-// texture repeat) that tilts shading normals by up to about 20 degrees.
-TEST(MaterialBox, BumpMap) {
+// texture repeat) that tilts shading normals by up to about 20 degrees. On the left sphere,
+// glTF's textured materials: a normal map (the same bumps as tangent-space normals) and a
+// metallic-roughness checker of gold-coloured rough metal (alpha 0.09) and rougher plastic
+// (alpha 0.36) over that colour.
+TEST(MaterialBox, BumpNormalAndMetallicRoughnessMaps) {
   Scene s = box(diffuse(rgb(0.6f)), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.2f));
   planarUvs(s, "white");
+  planarUvs(s, "sphere_left");
   Material& white = named(s, "white");
   white.bumpTexture = addTexture(s, 16, 16, [](int x, int y) {
     return rgb(0.5f + 0.5f * std::sin(kPi * float(x) / 4.f) * std::sin(kPi * float(y) / 4.f));
   });
   white.bumpScale = 0.15f;
-  expectTexturedConsistent("bump map", s);
-}
-
-// glTF's textured materials: a normal map on the white walls (the same bumps, as tangent-space
-// normals), and on the left sphere a metallic-roughness texture, a checker of gold-coloured
-// rough metal (alpha 0.09) and rougher plastic (alpha 0.36) over that colour.
-TEST(MaterialBox, NormalMapAndMetallicRoughnessTextures) {
-  Scene s = box(diffuse(rgb(0.6f)), plastic(RGB{0.1f, 0.2f, 0.6f}, 0.2f));
-  planarUvs(s, "white");
-  planarUvs(s, "sphere_left");
-  Material& white = named(s, "white");
-  white.normalTexture = addTexture(s, 16, 16, [](int x, int y) {
+  Material& ball = named(s, "sphere_left");
+  static_cast<BsdfParams&>(ball) = plastic(RGB{0.9f, 0.7f, 0.3f}, 0.36f);
+  ball.normalTexture = addTexture(s, 16, 16, [](int x, int y) {
     float a = 0.3f * std::cos(kPi * float(x) / 4.f), b = 0.3f * std::cos(kPi * float(y) / 4.f);
     Vec3f n = normalize(Vec3f{a, b, 1.f});
     return RGB{0.5f * (n.x + 1.f), 0.5f * (n.y + 1.f), 0.5f * (n.z + 1.f)};
   });
-  Material& ball = named(s, "sphere_left");
-  static_cast<BsdfParams&>(ball) = plastic(RGB{0.9f, 0.7f, 0.3f}, 0.36f);
   ball.metallicRoughness = true;
   ball.metallic = 1.f;
   ball.roughness = 0.6f;
@@ -238,7 +231,7 @@ TEST(MaterialBox, NormalMapAndMetallicRoughnessTextures) {
     bool metal = (x + y) % 2 == 0;
     return RGB{0.f, metal ? 0.5f : 1.f, metal ? 1.f : 0.f};
   });
-  expectTexturedConsistent("normal map and metallic-roughness", s);
+  expectTexturedConsistent("bump, normal and metallic-roughness maps", s);
 }
 
 }  // namespace
