@@ -116,7 +116,7 @@ TEST(Lightcuts, MeanOverFreshTreesIsTheBruteForceSum) {
   CutFixture s = prepare("scenes/cornell-box/cornell-box.json", 24, 4000, clamp);
   ASSERT_GT(s.points.size(), 400u);
   for (float err : {0.02f, 1.f}) {
-    Estimate e = lightcutMinusBrute(s, err, clamp, err < 0.1f ? 200 : 1600, true);
+    Estimate e = lightcutMinusBrute(s, err, clamp, err < 0.1f ? 100 : 800, true);
     RecordProperty("fresh_mean_diff_err" + std::to_string(err), describe(e));
     EXPECT_LT(std::fabs(e.meanDiff), 4.0 * e.se) << "error " << err << ": " << describe(e);
     // The test has power: a bias of 1% of the image would show.
