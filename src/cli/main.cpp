@@ -263,16 +263,15 @@ int run(int argc, char** argv) {
     if (*info) return plc::cli::runInfo(infoScene);
     if (*compare) return plc::cli::runCompare(cmpA, cmpB, cmpDiff, cmpBlock);
   } catch (const std::exception& e) {
+    // Under mpirun a rank other than 0 says its number, and one rank's error ends the job
+    // (the others would wait for it forever).
     const plc::dist::World& w = plc::dist::world();
+    if (w.rank == 0) fmt::print(stderr, "plc: error: {}\n", e.what());
+    else fmt::print(stderr, "plc (rank {}): error: {}\n", w.rank, e.what());
     if (w.size > 1) {
-      // One rank's error ends the job (the others would wait for it forever). Rank 0 says it;
-      // another rank says it with its number.
-      if (w.rank == 0) fmt::print(stderr, "plc: error: {}\n", e.what());
-      else fmt::print(stderr, "plc (rank {}): error: {}\n", w.rank, e.what());
       std::fflush(stderr);
       plc::dist::abortJob(2);
     }
-    fmt::print(stderr, "plc: error: {}\n", e.what());
     return 2;
   }
   return 2;

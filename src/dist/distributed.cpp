@@ -29,14 +29,6 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
-bool builtWithMpi() {
-#if defined(PLC_HAVE_MPI)
-  return true;
-#else
-  return false;
-#endif
-}
-
 const World& world() { return g_world; }
 
 #if !defined(PLC_HAVE_MPI)
@@ -278,20 +270,16 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
         res.nonFinite += r.nonFinite;
         buf = packPass(first, r, extras ? extras() : PassExtras{});
       } else {
-        // A block: the double sums of its images, summed in index order.
+        // A block: its images summed in index order in a film of its own, sent as its sums.
         PassHeader h;
         h.first = first;
         h.count = count;
-        std::vector<double> sums;
+        h.width = film.width();
+        h.height = film.height();
+        Film block(film.width(), film.height());
         for (int k = 0; k < count; ++k) {
           PassResult r = renderOne(first + k);
-          if (sums.empty()) {
-            h.width = r.image.width;
-            h.height = r.image.height;
-            sums.assign(r.image.pixels.size() * 3, 0.0);
-          }
-          for (size_t i = 0; i < r.image.pixels.size(); ++i)
-            for (int c = 0; c < 3; ++c) sums[3 * i + size_t(c)] += double(r.image.pixels[i][c]);
+          block.addPass(r.image);
           h.rays += r.rays;
           h.nonFinite += r.nonFinite;
           if (extras) h.stats.add(extras().stats, 1, k + 1);
@@ -299,6 +287,7 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
         res.passes += count;
         res.rays += h.rays;
         res.nonFinite += h.nonFinite;
+        const std::vector<double>& sums = block.sums();
         buf = packHeader(h, sums.size() * sizeof(double));
         std::memcpy(buf.data() + sizeof h, sums.data(), sums.size() * sizeof(double));
       }
@@ -318,7 +307,6 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
   co.next = film.passes();
   co.limit = stop.passes;
   out.passesPerRank.assign(size_t(w.size), 0);
-  std::vector<int> perRank(size_t(w.size), 0);
   // The communication thread: answers requests for indices and receives passes, until every
   // other rank has said it is done. It polls with a Backoff.
   // Passes go into the film under filmMutex: the main thread adds them, and on an interrupt
@@ -367,9 +355,6 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
           int n = 0;
           MPI_Recv(&n, 1, MPI_INT, st.MPI_SOURCE, kDone, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
           ++done;
-        } else {
-          int dummy;
-          MPI_Recv(&dummy, 0, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         }
       }
     } catch (...) {
@@ -396,7 +381,7 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
       }
       if (r.count == 1) film.addPass(r.pass.image);
       else film.addSums(r.sums, r.count);
-      perRank[size_t(r.rank)] += r.count;
+      out.passesPerRank[size_t(r.rank)] += r.count;
       res.passes = film.passes();
       res.rays += r.pass.rays;
       res.nonFinite += r.pass.nonFinite;
@@ -452,7 +437,6 @@ DistributedResult renderDistributed(PassRenderer& renderer, Film& film, const St
     if (comm.joinable()) comm.join();
     throw;
   }
-  out.passesPerRank = perRank;
   out.seconds = seconds();
   res.seconds = out.seconds;
   return out;

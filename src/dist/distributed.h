@@ -32,7 +32,6 @@ void finalize();
 // Ends the whole job at once (an error on one rank): MPI_Abort under MPI, else nothing.
 void abortJob(int code);
 const World& world();
-bool builtWithMpi();
 
 // What one pass left besides its image: the lightcuts statistics and the cut-size AOV.
 struct PassExtras {

@@ -121,9 +121,11 @@ inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp
   BsdfParams p = m;
   Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
   RGB base = rgbMin(diffuseAlbedo(scene, sp, hit), 1.f);
-  float metallic = m.metallic, rough = m.roughness;
-  if (m.metallicTexture >= 0) metallic *= scene.textures[size_t(m.metallicTexture)].lookup(uv.x, uv.y).b;
-  if (m.roughnessTexture >= 0) rough *= scene.textures[size_t(m.roughnessTexture)].lookup(uv.x, uv.y).g;
+  // glTF packs both in one image: look it up once.
+  auto texel = [&](int t) { return t >= 0 ? scene.textures[size_t(t)].lookup(uv.x, uv.y) : rgb(1.f); };
+  RGB mt = texel(m.metallicTexture);
+  RGB rt = m.roughnessTexture == m.metallicTexture ? mt : texel(m.roughnessTexture);
+  float metallic = m.metallic * mt.b, rough = m.roughness * rt.g;
   p.alpha = rough > 0.f ? maxf(rough * rough, 1e-4f) : 0.f;
   kd = base;
   if (metallic >= 0.5f) {

@@ -214,31 +214,26 @@ struct GltfReader {
         }
       }
       bool metal = metallic >= 0.5f;
+      // A textured metallic is rounded per point too (docs/scene-format.md); textures hold 0
+      // or 1 almost always, so only a constant fraction is worth a warning.
+      if (metallic > 0.f && metallic < 1.f && mrTex < 0)
+        warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metal ? "1" : "0"));
       if (mrTex >= 0 || (metal && baseTex >= 0)) {
         // Textures: metal or not, and the roughness, are read per point.
         m.metallicRoughness = true;
         m.metallic = metallic;
         m.roughness = rough;
-        if (mrTex >= 0) {
-          m.metallicTexture = metallic > 0.f ? texture(mrTex, 1) : -1;
-          m.roughnessTexture = rough > 0.f ? texture(mrTex, 1) : -1;
-        }
-        // A textured metallic is rounded per point too (docs/scene-format.md); textures hold
-        // 0 or 1 almost always, so only a constant fraction is worth a warning.
-        if (metallic > 0.f && metallic < 1.f && mrTex < 0)
-          warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metal ? "1" : "0"));
-      } else {
-        if (metallic > 0.f && metallic < 1.f)
-          warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metal ? "1" : "0"));
-        if (metal) {
-          // A conductor whose normal-incidence reflectance is the base colour: a real index
-          // giving that F0, k = 0.
-          m.type = BsdfType::Conductor;
-          m.etaC = etaForReflectance(base);
-          m.kC = RGB{};
-          m.ks = rgb(1.f);
-          m.kdTexture = -1;
-        }
+        int mr = texture(mrTex, 1);  // -1 without one
+        m.metallicTexture = metallic > 0.f ? mr : -1;
+        m.roughnessTexture = rough > 0.f ? mr : -1;
+      } else if (metal) {
+        // A conductor whose normal-incidence reflectance is the base colour: a real index
+        // giving that F0, k = 0.
+        m.type = BsdfType::Conductor;
+        m.etaC = etaForReflectance(base);
+        m.kC = RGB{};
+        m.ks = rgb(1.f);
+        m.kdTexture = -1;
       }
       RGB e{float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
       auto ext = g.extensions.find("KHR_materials_emissive_strength");
