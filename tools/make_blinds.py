@@ -31,8 +31,8 @@ SUN_E, SKY_L = [9.0, 8.5, 7.5], [0.6, 0.75, 1.0]
 CAM = dict(eye=[1.0, 0.4, 1.5], target=[2.5, 4.0, 0.6], up=[0.0, 0.0, 1.0], fov_y=60.0,
            width=512, height=512)
 
-RENDER = {"integrator": "lightcuts", "vpls": 20000, "max-cut": 50, "spp": 64, "cut-samples": 1,
-          "direct": "sample", "compensate": True, "compensation-cut": 0, "clamp": 0.3}
+RENDER = {"integrator": "lightcuts", "vpls": 20000, "max-cut": 50, "spp": 32, "cut-samples": 1,
+          "direct": "sample", "compensate": True, "compensation-cut": 0, "compensation-samples": 3, "clamp": 0.3}
 MATERIALS = [  # name, Kd, extra lines.  Only keys the loader accepts; no Ke anywhere.
     ("wall", (0.70, 0.68, 0.62), []), ("floor", (0.45, 0.30, 0.20), []),
     ("ceiling", (0.80, 0.80, 0.80), []),

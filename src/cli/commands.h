@@ -41,6 +41,7 @@ struct RenderOptions {
   std::string direct = "vpl";  // direct light of area lights and the environment: "vpl" or "sample"
   int directSamples = 1;
   int compensationCut = 1000;  // largest cut at a compensation vertex
+  int compensationSamples = 1;  // compensation rays per camera sample
   int cutSamples = 0;  // lightcuts per pixel per iteration, of the spp camera samples; 0: all
   std::string memoryBudget;  // e.g. "1.5G"; empty: none
   int writeEvery = 0;        // rewrite outputs every K passes; 0: about every 10 s

@@ -73,6 +73,10 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_option("--compensation-cut", ro.compensationCut,
                   "With --compensate: largest cut at a compensation vertex (0: path-trace the light leaving it)")
       ->check(CLI::Range(0, 1 << 20));
+  app->add_option("--compensation-samples", ro.compensationSamples,
+                  "With --compensate: compensation rays per camera sample at its first shading point (the first "
+                  "shares the direct light's BSDF ray)")
+      ->check(CLI::Range(1, 1 << 16));
   app->add_option("--cut-samples", ro.cutSamples,
                   "Lightcuts per pixel per iteration: of the --spp camera samples, this many (at random among the "
                   "surface hits) get a lightcut; every sample gets its emission and sampled direct light (0: all)")

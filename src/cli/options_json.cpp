@@ -18,6 +18,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["direct-samples"] = o.directSamples;
     j["cut-samples"] = o.cutSamples;
     j["compensation-cut"] = o.compensationCut;
+    j["compensation-samples"] = o.compensationSamples;
     j["aov"] = o.aov;
   }
   return j;
@@ -51,6 +52,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("direct-samples", o.directSamples);
   set("cut-samples", o.cutSamples);
   set("compensation-cut", o.compensationCut);
+  set("compensation-samples", o.compensationSamples);
   set("aov", o.aov);
   set("output", o.outputs);
   set("iterations", o.iterations);

@@ -97,14 +97,82 @@ PLC_HOST_DEVICE PLC_INLINE float samplePiecewiseConstant(const float* func, cons
 }
 
 // A rectangle as seen from a point, sampled uniformly by solid angle (Urena, Fajardo and
-// King 2013, "An Area-Preserving Parametrization for Spherical Rectangles"). The setup and
-// the mapping run in double: the solid angle is a small difference of angles near pi/2.
+// King 2013, "An Area-Preserving Parametrization for Spherical Rectangles"). The solid angle
+// is a difference of angles near pi/2: in float its absolute error is about 1e-6, so the setup
+// and the mapping run in float (as pbrt-v4's do) where the solid angle is at least
+// kRectFloatSolidAngle, a relative error under 1e-4, and in double below it (distant or
+// grazing rectangles).
+constexpr float kRectFloatSolidAngle = 0.02f;
+
 struct SphericalRect {
   Vec3f o, x, y, z;  // the viewpoint; the frame of the rectangle's edges, z away from it
   double x0, x1, y0, y1, z0;  // the rectangle in that frame: [x0, x1] x [y0, y1] at z = z0 < 0
   double b0, b1, k;
   float solidAngle;
+  bool single;  // set up, and sampled, in float
 };
+
+namespace detail {
+PLC_HOST_DEVICE PLC_FORCEINLINE float rectSqrt(float v) { return sqrtf(v); }
+PLC_HOST_DEVICE PLC_FORCEINLINE double rectSqrt(double v) { return sqrt(v); }
+PLC_HOST_DEVICE PLC_FORCEINLINE float rectCos(float v) { return cosf(v); }
+PLC_HOST_DEVICE PLC_FORCEINLINE double rectCos(double v) { return cos(v); }
+PLC_HOST_DEVICE PLC_FORCEINLINE float rectSin(float v) { return sinf(v); }
+PLC_HOST_DEVICE PLC_FORCEINLINE double rectSin(double v) { return sin(v); }
+
+// acos in float without a libm call: Abramowitz and Stegun 4.4.46 (error 2e-8 before float
+// rounding), for the four angles of a spherical rectangle.
+PLC_HOST_DEVICE PLC_FORCEINLINE float rectAcos(float v) {
+  float a = fabsf(v);
+  float p = -0.0012624911f;
+  p = p * a + 0.0066700901f;
+  p = p * a - 0.0170881256f;
+  p = p * a + 0.0308918810f;
+  p = p * a - 0.0501743046f;
+  p = p * a + 0.0889789874f;
+  p = p * a - 0.2145988016f;
+  p = p * a + 1.5707963050f;
+  float r = sqrtf(maxf(0.f, 1.f - a)) * p;
+  return v < 0.f ? 3.14159265358979f - r : r;
+}
+PLC_HOST_DEVICE PLC_FORCEINLINE double rectAcos(double v) { return acos(v < -1.0 ? -1.0 : (v > 1.0 ? 1.0 : v)); }
+
+// The angles of the spherical rectangle [x0, x1] x [y0, y1] at z0 < 0, in precision T:
+// b0, b1, k and the solid angle. The planes through o and each edge have the unit normals
+// n0 = (0, z0, -y0) / l0, n1 = (-z0, 0, x1) / l1, n2 = (0, -z0, y1) / l2, n3 = (z0, 0, -x0) / l3
+// (Urena et al.), so that each angle between neighbours, acos(-n_i . n_j), is one product.
+template <typename T>
+PLC_HOST_DEVICE PLC_INLINE T rectAngles(T x0, T x1, T y0, T y1, T z0, T& b0, T& b1, T& k) {
+  const T zz = z0 * z0;
+  const T i0 = T(1) / rectSqrt(zz + y0 * y0), i1 = T(1) / rectSqrt(zz + x1 * x1);
+  const T i2 = T(1) / rectSqrt(zz + y1 * y1), i3 = T(1) / rectSqrt(zz + x0 * x0);
+  const T g0 = rectAcos(y0 * x1 * (i0 * i1)), g1 = rectAcos(-x1 * y1 * (i1 * i2));
+  const T g2 = rectAcos(x0 * y1 * (i2 * i3)), g3 = rectAcos(-x0 * y0 * (i3 * i0));
+  b0 = -y0 * i0;
+  b1 = y1 * i2;
+  k = T(2.0 * 3.14159265358979323846) - g2 - g3;
+  return g0 + g1 - k;
+}
+
+template <typename T>
+PLC_HOST_DEVICE PLC_INLINE Vec3f sampleRect(const SphericalRect& r, float u, float v) {
+  const T x0 = T(r.x0), x1 = T(r.x1), y0 = T(r.y0), y1 = T(r.y1), z0 = T(r.z0), b0 = T(r.b0), b1 = T(r.b1);
+  T au = T(u) * T(r.solidAngle) + T(r.k);
+  T fu = (rectCos(au) * b0 - b1) / rectSin(au);
+  T cu = (fu > T(0) ? T(1) : T(-1)) / rectSqrt(fu * fu + b0 * b0);
+  cu = cu < T(-1) ? T(-1) : (cu > T(1) ? T(1) : cu);
+  T su = rectSqrt(T(1) - cu * cu);
+  T xu = su > T(1e-12) ? -(cu * z0) / su : (cu > T(0) ? x1 : x0);
+  xu = xu < x0 ? x0 : (xu > x1 ? x1 : xu);
+  T dd2 = xu * xu + z0 * z0, dd = rectSqrt(dd2);
+  T h0 = y0 / rectSqrt(dd2 + y0 * y0), h1 = y1 / rectSqrt(dd2 + y1 * y1);
+  T hv = h0 + T(v) * (h1 - h0), hv2 = hv * hv;
+  const T eps = sizeof(T) == sizeof(float) ? T(1e-6) : T(1e-12);
+  T yv = hv2 < T(1) - eps ? (hv * dd) / rectSqrt(T(1) - hv2) : y1;
+  yv = yv < y0 ? y0 : (yv > y1 ? y1 : yv);
+  return r.o + r.x * float(xu) + r.y * float(yv) + r.z * float(z0);
+}
+}  // namespace detail
 
 // false if the rectangle (corner s, orthogonal edges ex, ey) has no solid angle from o.
 PLC_HOST_DEVICE PLC_INLINE bool makeSphericalRect(Vec3f s, Vec3f ex, Vec3f ey, Vec3f o, SphericalRect& r) {
@@ -115,57 +183,37 @@ PLC_HOST_DEVICE PLC_INLINE bool makeSphericalRect(Vec3f s, Vec3f ex, Vec3f ey, V
   r.y = ey * (1.f / eyl);
   r.z = cross(r.x, r.y);
   Vec3f d = s - o;
-  r.z0 = double(dot(d, r.z));
-  if (r.z0 > 0.0) {
+  float z0 = dot(d, r.z);
+  if (z0 > 0.f) {
     r.z = -r.z;
-    r.z0 = -r.z0;
+    z0 = -z0;
   }
-  if (!(r.z0 < 0.0)) return false;  // o in the rectangle's plane
-  r.x0 = double(dot(d, r.x));
-  r.y0 = double(dot(d, r.y));
-  r.x1 = r.x0 + double(exl);
-  r.y1 = r.y0 + double(eyl);
-  // Unit normals of the planes through o and each edge.
-  auto planeNormal = [](double ax, double ay, double bx, double by, double z0, double n[3]) {
-    double cx = ay * z0 - z0 * by, cy = z0 * bx - ax * z0, cz = ax * by - ay * bx;
-    double l = sqrt(cx * cx + cy * cy + cz * cz);
-    n[0] = cx / l;
-    n[1] = cy / l;
-    n[2] = cz / l;
-  };
-  double n0[3], n1[3], n2[3], n3[3];
-  planeNormal(r.x0, r.y0, r.x1, r.y0, r.z0, n0);
-  planeNormal(r.x1, r.y0, r.x1, r.y1, r.z0, n1);
-  planeNormal(r.x1, r.y1, r.x0, r.y1, r.z0, n2);
-  planeNormal(r.x0, r.y1, r.x0, r.y0, r.z0, n3);
-  auto angle = [](const double a[3], const double b[3]) {
-    double c = -(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-    return acos(c < -1.0 ? -1.0 : (c > 1.0 ? 1.0 : c));
-  };
-  double g0 = angle(n0, n1), g1 = angle(n1, n2), g2 = angle(n2, n3), g3 = angle(n3, n0);
-  r.b0 = n0[2];
-  r.b1 = n2[2];
-  r.k = 2.0 * 3.14159265358979323846 - g2 - g3;
-  double sa = g0 + g1 - r.k;
+  if (!(z0 < 0.f)) return false;  // o in the rectangle's plane
+  float x0 = dot(d, r.x), y0 = dot(d, r.y), x1 = x0 + exl, y1 = y0 + eyl;
+  r.x0 = double(x0);
+  r.y0 = double(y0);
+  r.x1 = double(x1);
+  r.y1 = double(y1);
+  r.z0 = double(z0);
+  float b0f, b1f, kf;
+  float saf = detail::rectAngles<float>(x0, x1, y0, y1, z0, b0f, b1f, kf);
+  r.single = saf >= kRectFloatSolidAngle;
+  double sa;
+  if (r.single) {
+    r.b0 = double(b0f);
+    r.b1 = double(b1f);
+    r.k = double(kf);
+    sa = double(saf);
+  } else {
+    sa = detail::rectAngles<double>(r.x0, r.x1, r.y0, r.y1, r.z0, r.b0, r.b1, r.k);
+  }
   r.solidAngle = float(sa);
   return sa > 0.0 && r.solidAngle > 0.f && r.solidAngle < 4.f * kPi;
 }
 
 // The point of the rectangle in the direction (u, v) maps to; pdf 1 / solidAngle.
 PLC_HOST_DEVICE PLC_INLINE Vec3f sampleSphericalRect(const SphericalRect& r, float u, float v) {
-  double au = double(u) * double(r.solidAngle) + r.k;
-  double fu = (cos(au) * r.b0 - r.b1) / sin(au);
-  double cu = (fu > 0.0 ? 1.0 : -1.0) / sqrt(fu * fu + r.b0 * r.b0);
-  cu = cu < -1.0 ? -1.0 : (cu > 1.0 ? 1.0 : cu);
-  double su = sqrt(1.0 - cu * cu);
-  double xu = su > 1e-12 ? -(cu * r.z0) / su : (cu > 0.0 ? r.x1 : r.x0);
-  xu = xu < r.x0 ? r.x0 : (xu > r.x1 ? r.x1 : xu);
-  double dd = sqrt(xu * xu + r.z0 * r.z0);
-  double h0 = r.y0 / sqrt(dd * dd + r.y0 * r.y0), h1 = r.y1 / sqrt(dd * dd + r.y1 * r.y1);
-  double hv = h0 + double(v) * (h1 - h0), hv2 = hv * hv;
-  double yv = hv2 < 1.0 - 1e-12 ? (hv * dd) / sqrt(1.0 - hv2) : r.y1;
-  yv = yv < r.y0 ? r.y0 : (yv > r.y1 ? r.y1 : yv);
-  return r.o + r.x * float(xu) + r.y * float(yv) + r.z * float(r.z0);
+  return r.single ? detail::sampleRect<float>(r, u, v) : detail::sampleRect<double>(r, u, v);
 }
 
 }  // namespace plc

@@ -16,7 +16,7 @@ bool isRectangle(const Portal& q) { return fabsf(dot(q.e1, q.e2)) <= 1e-4f * len
 struct PortalView {  // trivial: arrays of it are not zeroed (viewPortal sets every field it reads)
   float weight;
   bool rect;
-  SphericalRect sr{};
+  SphericalRect sr;
 };
 
 PortalView viewPortal(const Portal& q, Vec3f p) {
@@ -89,11 +89,38 @@ DirectLighting::DirectLighting(const Scene& scene) : m_scene(scene), m_pmf(scene
     if (scene.lights[size_t(i)].kind == LightRef::Environment) m_environmentPmf = m_pmf[size_t(i)];
   }
   if (!m_lights.empty()) m_cdf.back() = 1.f;
+  m_skyOnlyPortals = m_lights.size() == 1 && m_environmentPmf > 0.f && !scene.portals.empty();
 }
 
+bool DirectLighting::skyByBsdf(Vec3f p) const {
+  if (!m_skyOnlyPortals) return false;
+  float total = 0.f;
+  for (const Portal& q : m_scene.portals) {
+    Vec3f r = p - q.corner;
+    float h = dot(r, q.n);  // the portal's normal faces the interior
+    if (!(h > 0.f)) continue;
+    float l1 = lengthSquared(q.e1), l2 = lengthSquared(q.e2);
+    float u = dot(r, q.e1) / l1, v = dot(r, q.e2) / l2;
+    float omega;
+    if (isRectangle(q) && u > 0.f && u < 1.f && v > 0.f && v < 1.f) {
+      // Above the rectangle: at least the solid angle of the disk about p's foot that fits in it.
+      float m = minf(minf(u, 1.f - u) * sqrtf(l1), minf(v, 1.f - v) * sqrtf(l2));
+      omega = 2.f * kPi * (1.f - h / sqrtf(h * h + m * m));
+    } else {
+      // Beside it: the estimate from its centre.
+      Vec3f d = q.pointAt(0.5f, 0.5f) - p;
+      float d2 = lengthSquared(d);
+      omega = minf(2.f * kPi, q.area * -dot(d, q.n) / (d2 * sqrtf(d2)));
+    }
+    total += omega;
+    if (total >= kSkyByBsdfSolidAngle) return true;
+  }
+  return false;
+}
 
 RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays,
-                             const Vec2f* strata) const {
+                             const Vec2f* strata, TracedBsdfSample* traced) const {
+  if (traced) *traced = TracedBsdfSample{};
   const Bsdf& bsdf = sp.bsdf;
   const Scene& scene = m_scene;
   RGB exact{};
@@ -189,15 +216,30 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
     // BSDF sample: what it finds of the same lights, weighted against the light sample.
     // A delta lobe's sample is left out: the camera path follows delta lobes (the renderer).
     BsdfSample bs;
-    if (!bsdf.sample(sp.wo, uLobe, v1, v2, bs) || bs.delta || dot(bs.wi, sp.ng) <= 0.f) continue;
+    const bool last = traced && s + 1 == samples;
+    if (last) traced->sampled = true;
+    bool ok = bsdf.sample(sp.wo, uLobe, v1, v2, bs) && !isBlack(bs.weight);
+    // For the light: non-delta directions above the geometric surface. For the caller: any
+    // direction on the shading normal's side (what a path follows).
+    bool forLight = ok && !bs.delta && dot(bs.wi, sp.ng) > 0.f;
+    bool forCaller = last && ok && sameSide(bs.wi, sp.ng, bsdf.frame.n);
+    if (!forLight && !forCaller) continue;
     float pdfB = bs.pdf;
     RGB beta = bs.weight;
     wi = bs.wi;
-    if (isBlack(beta)) continue;
     Ray ray = spawnRay(sp.p, sp.ng, wi);
     Hit hit;
     ++rays;
-    if (tracer.intersect(ray, hit)) {
+    bool found = tracer.intersect(ray, hit);
+    if (forCaller) {
+      traced->valid = true;
+      traced->bs = bs;
+      traced->ray = ray;
+      traced->found = found;
+      traced->hit = hit;
+    }
+    if (!forLight) continue;
+    if (found) {
       int l = scene.triLightIndex[hit.prim];
       if (l < 0 || !(m_pmf[size_t(l)] > 0.f)) continue;
       Vec3f ny = scene.geometricNormal(hit.prim);

@@ -34,6 +34,7 @@ struct ShadeContext {
   int nestedMaxCut;  // the largest cut at a compensation vertex; 0: path-traced instead
   bool specular;     // the scene has delta or very glossy lobes: paths follow them
   const DirectLighting* nee;  // direct light at very glossy vertices that paths pass through
+  int compensationSamples;    // compensation rays at a camera sample's shading point
 };
 
 // The longest run of delta and very glossy bounces a camera or gather path follows.
@@ -77,26 +78,43 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     SurfacePoint y = surfacePoint(c.scene, ray, hit);
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
+    // The light sample's BSDF direction (estimate()'s, for MIS) is also where the path goes on.
+    TracedBsdfSample next;
+    // Where the sky, the only light sampled, fills much of the view, BSDF samples alone find
+    // it: the continuation counts it on escape, and estimate() gives the directional lights.
+    const bool skyByBsdf = c.direct->skyByBsdf(sp.p);
     if (!sp.bsdf.isDelta()) {
       uint64_t rays = 0;
-      L += beta * c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays);
+      L += beta * c.direct->estimate(c.tracer, sp, rng, skyByBsdf ? 0 : c.directSamples, rays, nullptr, &next);
       n.rays += rays;
       n.compShadowRays += rays;
     }
-    float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
-    BsdfSample bs;
-    if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) break;
+    float uRR = rng.next();
+    if (!next.sampled) {
+      float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
+      BsdfSample bs;
+      next.valid = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) && sameSide(bs.wi, sp.ng, sp.bsdf.frame.n);
+      next.bs = bs;
+      if (next.valid && !(depth == 0 && bs.delta) && !isBlack(bs.weight)) {
+        next.ray = spawnRay(sp.p, sp.ng, bs.wi);
+        ++n.rays;
+        ++n.compShadowRays;
+        next.found = c.tracer.intersect(next.ray, next.hit);
+      }
+    }
+    if (!next.valid) break;
+    const BsdfSample& bs = next.bs;
     if (depth == 0 && bs.delta) break;  // the first vertex's delta lobes carry no VPL light: not clamped
     beta *= bs.weight;
     float q = minf(1.f, maxComponent(beta));
     if (!(q > 0.f) || !isFinite(beta) || uRR >= q) break;
     beta = beta / q;
-    ray = spawnRay(sp.p, sp.ng, bs.wi);
-    ++n.rays;
-    ++n.compShadowRays;
-    // estimate() leaves delta lobes out: what a delta sample finds counts here.
-    if (!c.tracer.intersect(ray, hit)) {
-      if (bs.delta && c.scene.hasEnvironment) L += beta * c.scene.environment.eval(ray.d);
+    ray = next.ray;
+    hit = next.hit;
+    // estimate() leaves delta lobes out: what a delta sample finds counts here, and so does
+    // every sample's sky where estimate() left the sky to them.
+    if (!next.found) {
+      if ((bs.delta || skyByBsdf) && c.scene.hasEnvironment) L += beta * c.scene.environment.eval(ray.d);
       break;
     }
     if (bs.delta && dot(ray.d, c.scene.geometricNormal(hit.prim)) < 0.f) L += beta * c.scene.emission(hit.prim, hit.b1, hit.b2);
@@ -114,18 +132,29 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 // portals, so a ray that leaves through a portal sees the sky's radiance there. With sampled
 // direct light, no VPL stands for emission (area lights or the sky): only the light
 // reflected at y, its sampled direct light included.
+//
+// `traced`: the BSDF direction that the sampled direct light drew at sp and traced (its
+// closest hit, unbounded), used here instead of a new one: the same distribution, one ray less.
 [[gnu::noinline]] RGB compensation(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
-                                   int depth, ShadeCounts& n, const Vec2f* strata = nullptr) {
-  float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
-  if (strata) {
-    u1 = strata->x;
-    u2 = strata->y;
-  }
+                                   int depth, ShadeCounts& n, const Vec2f* strata = nullptr,
+                                   const TracedBsdfSample* traced = nullptr) {
   const float b = c.cut.clamp;
+  if (!(b < kInfinity)) return RGB{};
+  float uRR = rng.next();
   // Delta lobes are the camera path's to follow: the clamp concerns the VPLs' lobes only.
   BsdfSample bs;
-  if (!(b < kInfinity) || !sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) || bs.delta || dot(bs.wi, sp.ng) <= 0.f)
-    return RGB{};
+  if (traced) {
+    if (!traced->valid) return RGB{};
+    bs = traced->bs;
+  } else {
+    float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
+    if (strata) {
+      u1 = strata->x;
+      u2 = strata->y;
+    }
+    if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs)) return RGB{};
+  }
+  if (bs.delta || dot(bs.wi, sp.ng) <= 0.f) return RGB{};
   Vec3f wi = bs.wi;
   float cosX = dot(wi, sp.bsdf.frame.n);
   if (!(cosX > 0.f)) return RGB{};
@@ -145,9 +174,16 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     if (p.exitAt(ray.o, wi, tPortal, tPortal)) portal = &p;
   ray.tmax = tPortal;
   ++n.compRays;
-  ++n.rays;
   Hit hit;
-  if (!c.tracer.intersect(ray, hit)) {
+  bool found;
+  if (traced) {
+    found = traced->found && traced->hit.t < tPortal;
+    hit = traced->hit;
+  } else {
+    ++n.rays;
+    found = c.tracer.intersect(ray, hit);
+  }
+  if (!found) {
     if (!portal || c.direct || !c.scene.skyOnPortals()) return RGB{};
     float g = cosX * -dot(wi, portal->n) / (tPortal * tPortal);
     if (!(g > b)) return RGB{};
@@ -316,13 +352,25 @@ RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                 ShadeCounts& n, const Vec2f* strata) {
   RGB L{};
+  // The direct light's BSDF ray doubles as the first compensation ray.
+  TracedBsdfSample traced;
   if (c.direct) {
     uint64_t rays = 0;
-    L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays, strata);
+    L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays, strata, c.compensate ? &traced : nullptr);
     n.directRays += rays;
     n.rays += rays;
   }
-  if (c.compensate) L += compensation(c, sp, ws, rng, depth, n, strata ? strata + 2 : nullptr);
+  if (c.compensate) {
+    const int k = depth == 0 ? c.compensationSamples : 1;
+    RGB sum{};
+    for (int i = 0; i < k; ++i) {
+      const bool shared = i == 0 && traced.sampled;
+      // The pixel's stratified gather direction goes to the first ray of its own.
+      const Vec2f* st = strata && i == (traced.sampled ? 1 : 0) ? strata + 2 : nullptr;
+      sum += compensation(c, sp, ws, rng, depth, n, st, shared ? &traced : nullptr);
+    }
+    L += sum / float(k);
+  }
   return L;
 }
 
@@ -440,7 +488,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   if (m_settings.cutSizeAov) m_cutSize = Image(cam.width, cam.height);
   ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
                    m_settings.compensationDepth, sampleDirect ? &m_direct : nullptr, m_settings.directSamples,
-                   m_settings.nestedMaxCut, m_specular, &m_direct};
+                   m_settings.nestedMaxCut, m_specular, &m_direct, std::max(1, m_settings.compensationSamples)};
   ctx.cut.errorRatio = m_settings.errorRatio;
   ctx.cut.maxCut = m_settings.maxCut;
   ctx.cut.clamp = clamp;

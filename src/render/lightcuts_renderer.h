@@ -37,6 +37,10 @@ struct LightcutsSettings {
   bool compensate = false;
   int compensationDepth = 16;  // nested compensation vertices at most (Russian roulette ends most sooner)
   int nestedMaxCut = 1000;     // the largest cut at a compensation vertex; 0: path-trace the light there
+  // Compensation rays per camera sample (at the camera's shading point; deeper vertices one):
+  // the near field's light, which the clamp leaves to them, is most of the noise where
+  // surfaces face each other closely, and a ray costs less than a camera sample.
+  int compensationSamples = 1;
   // The direct light of area lights and the environment: VPLs in the lightcut (Walter 2005),
   // or sampled at every shading point (next-event estimation with MIS, render/direct_light.h),
   // the VPLs then carrying indirect light only. Point and directional lights are exact VPLs

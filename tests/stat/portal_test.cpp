@@ -7,7 +7,10 @@
 #include <vector>
 
 #include "accel/tracer.h"
+#include "core/sampling.h"
+#include "core/rng.h"
 #include "image/metrics.h"
+#include "render/direct_light.h"
 #include "render/lightcuts_renderer.h"
 #include "test_util.h"
 #include "vpl/vpl_generator.h"
@@ -169,6 +172,51 @@ TEST(Portal, SampledSkyMatchesTheFormFactor) {
   }
 }
 
+// Where compensation paths leave the sky to BSDF samples (DirectLighting::skyByBsdf): only
+// where the portal's solid angle is at least the threshold (checked against the exact solid
+// angle above the hole), never from behind it, and only when the sky is the only light sampled.
+TEST(Portal, SkyIsLeftToBsdfSamplesOnlyWhereThePortalLooksLarge) {
+  Scene s = boxWithSkylight(0.5f, 0.5f, true);
+  s.hasEnvironment = true;
+  s.environment.radiance = rgb(1.f);
+  s.finalize();
+  DirectLighting direct(s);
+  const Portal& q = s.portals[0];
+  Pcg32 rng = makeRng(5, 1);
+  int wide = 0, narrow = 0;
+  for (int i = 0; i < 4000; ++i) {
+    Vec3f p{(2.f * rng.next() - 1.f) * kHalf, (2.f * rng.next() - 1.f) * kHalf, rng.next() * kHeight};
+    SphericalRect sr{};
+    float omega = makeSphericalRect(q.corner, q.e1, q.e2, p, sr) ? sr.solidAngle : 0.f;
+    bool byBsdf = direct.skyByBsdf(p);
+    (byBsdf ? wide : narrow) += 1;
+    bool above = std::fabs(p.x) < kHole / 2 && std::fabs(p.y) < kHole / 2;
+    if (byBsdf && above) {
+      EXPECT_GE(omega, DirectLighting::kSkyByBsdfSolidAngle) << p.x << " " << p.y << " " << p.z;
+    }
+    // Well below the threshold, the light sample stays.
+    if (omega < 0.5f * DirectLighting::kSkyByBsdfSolidAngle) {
+      EXPECT_FALSE(byBsdf) << p.x << " " << p.y << " " << p.z;
+    }
+  }
+  EXPECT_GT(wide, 0);
+  EXPECT_GT(narrow, 0);
+  EXPECT_FALSE(direct.skyByBsdf(Vec3f{0, 0, kHeight + 0.5f}));  // outside, behind the portal
+  // With a second light to sample (an area light), the sky keeps its light sample everywhere.
+  Scene lit = boxWithSkylight(0.5f, 0.5f, true);
+  lit.hasEnvironment = true;
+  lit.environment.radiance = rgb(1.f);
+  Material e;
+  e.ke = rgb(1.f);
+  lit.materials.push_back(e);
+  lit.materialNames.push_back("lamp");
+  addQuad(lit, {-0.1f, -0.1f, 0.5f}, {-0.1f, 0.1f, 0.5f}, {0.1f, 0.1f, 0.5f}, {0.1f, -0.1f, 0.5f},
+          int(lit.materials.size()) - 1);
+  lit.finalize();
+  EXPECT_FALSE(DirectLighting(lit).skyByBsdf(Vec3f{0, 0, kHeight - 0.05f}));
+  EXPECT_TRUE(direct.skyByBsdf(Vec3f{0, 0, kHeight - 0.05f}));
+}
+
 TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   // Grey walls: indirect light from portal paths. The path tracer is the reference; the
   // same scene without the portal is a second VPL estimate of the same image.
@@ -215,6 +263,18 @@ TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   double z = (c.mean - ref.mean) / std::sqrt(c.se * c.se + ref.se * ref.se);
   EXPECT_LT(std::fabs(z), 4.0) << "mean " << c.mean << " se " << c.se << " path " << ref.mean << " se " << ref.se;
   EXPECT_LT(c.se, a.se);  // and with less noise than all-VPL
+
+  // The blinds' settings: the compensation's light path-traced (its BSDF directions are also
+  // where the path goes on, and the first shares the direct light's BSDF ray), two
+  // compensation rays per camera sample: the same mean again.
+  ls.nestedMaxCut = 0;
+  ls.compensationSamples = 2;
+  ls.seed = 25;
+  MeanSe d = meanAndStandardError(test::lightcutsPassMeans(withPortal, ls, 24));
+  RecordProperty("path_traced_compensation", std::to_string(d.mean) + " se " + std::to_string(d.se));
+  z = (d.mean - ref.mean) / std::sqrt(d.se * d.se + ref.se * ref.se);
+  EXPECT_LT(std::fabs(z), 4.0) << "mean " << d.mean << " se " << d.se << " path " << ref.mean << " se " << ref.se;
+  EXPECT_LT(d.se, 0.02 * ref.mean);
 }
 
 }  // namespace

@@ -158,12 +158,24 @@ double numericSolidAngle(const RectCase& r, int n) {
 }
 
 TEST(Sampling, SphericalRectangleSolidAngleMatchesTheIntegral) {
+  int single = 0, dbl = 0;
   for (const RectCase& r : rectCases()) {
     SphericalRect sr{};
     ASSERT_TRUE(makeSphericalRect(r.corner, r.ex, r.ey, r.o, sr));
     double expected = numericSolidAngle(r, 1200);
     EXPECT_NEAR(sr.solidAngle, expected, 2e-3 * expected + 1e-7) << "viewpoint " << r.o.x << " " << r.o.y << " " << r.o.z;
+    (sr.single ? single : dbl) += 1;
+    if (sr.single) {
+      // The float setup agrees with the double one to 1e-4 of the solid angle.
+      double b0, b1, k;
+      double sa = detail::rectAngles<double>(sr.x0, sr.x1, sr.y0, sr.y1, sr.z0, b0, b1, k);
+      EXPECT_NEAR(sr.solidAngle, sa, 1e-4 * sa);
+      EXPECT_NEAR(sr.k, k, 1e-5);
+    }
   }
+  // The cases cover both precisions (kRectFloatSolidAngle).
+  EXPECT_GT(single, 0);
+  EXPECT_GT(dbl, 0);
 }
 
 // Samples land on the rectangle, uniformly in solid angle: each of 4 x 4 cells of the

@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""Per-pass variance times seconds per pass: a renderer's inverse efficiency, no reference needed.
+
+Renders one pass (one iteration) of SCENE with K seeds, takes every pixel's sample variance
+over the seeds (per channel), averages it over pixels and channels (the expected squared
+error of one pass, as RMS counts it, less any bias) and multiplies it by the mean seconds a
+pass took (the --stats line's render_seconds, or the wall time). Lower is better; for two
+unbiased methods, RMS(a) / RMS(b) at equal time tends to sqrt(cost(a) / cost(b)).
+
+Usage: tools/seed_variance.py [--plc build/plc] [--seeds K] [--label NAME] SCENE -- PLC_RENDER_ARGS...
+Prints one JSON line: label, args, variance, seconds, cost (= variance * seconds) and its
+standard error over the pixels (a rough one: pixels are not independent).
+"""
+import argparse
+import json
+import math
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def read_pfm(path):
+    with open(path, "rb") as f:
+        kind = f.readline().strip()
+        w, h = (int(x) for x in f.readline().split())
+        scale = float(f.readline())
+        ch = 3 if kind == b"PF" else 1
+        data = f.read()
+    fmt = ("<" if scale < 0 else ">") + "%df" % (w * h * ch)
+    return w, h, ch, struct.unpack(fmt, data)
+
+
+def write_pfm(path, w, h, values):
+    with open(path, "wb") as f:
+        f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
+        f.write(struct.pack("<%df" % len(values), *values))
+
+
+def main():
+    argv = sys.argv[1:]
+    extra = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, extra = argv[:i], argv[i + 1:]
+    ap = argparse.ArgumentParser()
+    ap.add_argument("scene")
+    ap.add_argument("--plc", default="build/plc")
+    ap.add_argument("--seeds", type=int, default=6)
+    ap.add_argument("--first-seed", type=int, default=1000)
+    ap.add_argument("--label", default="")
+    ap.add_argument("--var-out", default="", help="also write the per-pixel variance (channel mean) as a PFM")
+    ap.add_argument("--mean-out", default="", help="also write the mean of the seeds' images as a PFM")
+    a = ap.parse_args(argv)
+    images, secs = [], []
+    read_pfm_size = (0, 0)
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in range(a.seeds):
+            out = os.path.join(tmp, "s%d.pfm" % k)
+            cmd = [a.plc, "render", a.scene, "--iterations", "1", "--seed", str(a.first_seed + k), "-q", "--stats",
+                   "-o", out] + extra
+            t0 = time.time()
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            wall = time.time() - t0
+            if r.returncode != 0:
+                sys.exit("seed_variance: %s failed: %s" % (" ".join(cmd), r.stderr.strip()))
+            sec = wall
+            for line in r.stdout.splitlines():
+                try:
+                    st = json.loads(line)
+                except ValueError:
+                    continue
+                for key in ("total_seconds", "render_seconds"):
+                    if key in st:
+                        sec = float(st[key])
+                        break
+            secs.append(sec)
+            pw, ph, _, data = read_pfm(out)
+            read_pfm_size = (pw, ph)
+            images.append(data)
+    n = len(images)
+    npx = len(images[0])
+    w, h = read_pfm_size
+    pixvar = [0.0] * (npx // 3)
+    total = 0.0
+    total2 = 0.0
+    for i in range(npx):
+        s = 0.0
+        s2 = 0.0
+        for img in images:
+            v = img[i]
+            s += v
+            s2 += v * v
+        var = (s2 - s * s / n) / (n - 1)
+        total += var
+        total2 += var * var
+        pixvar[i // 3] += var / 3
+    if a.var_out:
+        write_pfm(a.var_out, w, h, [v for v in pixvar for _ in range(3)])
+    if a.mean_out:
+        write_pfm(a.mean_out, w, h, [sum(img[i] for img in images) / n for i in range(npx)])
+    order = sorted(pixvar, reverse=True)
+    tot = sum(order) or 1.0
+    share = {str(f): sum(order[:max(1, int(len(order) * f))]) / tot for f in (0.01, 0.1)}
+    mean = total / npx
+    sd = math.sqrt(max(0.0, total2 / npx - mean * mean) / npx)
+    sec = sum(secs) / n
+    print(json.dumps({"label": a.label, "args": " ".join(extra), "variance": mean, "seconds": round(sec, 3), "seconds_each": [round(x, 3) for x in secs],
+                      "cost": mean * sec, "cost_se": sd * sec,
+                      "variance_share_of_top_pixels": share}))
+
+
+if __name__ == "__main__":
+    main()
