@@ -19,9 +19,10 @@ STAGES = [  # (stage, pattern on "dso symbol"), first match wins
     ("rays (Embree, tracer)", r"libembree|Tracer::|rtc"),
     ("VPL generation (light paths)", r"traceLightPath|generateVpls"),
     ("light-tree build", r"Builder|buildLightTrees|LightTree::build|light_tree_build|parallel_sort|sort"),
-    ("VPL shading (representatives)", r"perIntensity|vplContribution|bruteForceVpls|cutRadiance"),
+    # The cut's loop first: its symbol, plc::lightcut<...cutRadiance...>, names the caller too.
     # shadePoint: where the lightcut loop is inlined in builds before sampled direct light.
     ("cut selection (bounds, heap)", r"clusterErrorBound|boxCosineBound|lightcut<|Bound|heap|CutEntry|shadePoint"),
+    ("VPL shading (representatives)", r"perIntensity|vplContribution|bruteForceVpls|cutRadiance"),
     ("sampled direct light", r"DirectLighting|viewPortal|SphericalRect|PortalViews"),
     ("compensation and its paths", r"compensation|reflectedByPath|pathRadiance"),
     ("camera, surfaces, film", r"renderPass|surfacePoint|shadingPoint|Camera::|shadeSample|Bsdf::|spawn|Film|Image"),
