@@ -11,6 +11,14 @@ namespace {
 // A portal counts as a rectangle, sampled by solid angle, when its edges are orthogonal.
 bool isRectangle(const Portal& q) { return fabsf(dot(q.e1, q.e2)) <= 1e-4f * length(q.e1) * length(q.e2); }
 
+// A portal's solid angle from p, estimated from its centre: area |cos| / d^2, at most 2 pi.
+float centreSolidAngle(const Portal& q, Vec3f p) {
+  Vec3f d = q.pointAt(0.5f, 0.5f) - p;
+  float d2 = lengthSquared(d);
+  float cosQ = fabsf(dot(d, q.n)) / sqrtf(d2);
+  return minf(2.f * kPi, q.area * cosQ / d2);
+}
+
 // How a portal looks from a point: its weight for the portal choice (the solid angle, exact
 // for a rectangle, estimated from the centre otherwise) and, for a rectangle, its sampler.
 struct PortalView {  // trivial: arrays of it are not zeroed (viewPortal sets every field it reads)
@@ -29,10 +37,7 @@ PortalView viewPortal(const Portal& q, Vec3f p) {
     v.weight = v.sr.solidAngle;
     return v;
   }
-  Vec3f d = q.pointAt(0.5f, 0.5f) - p;
-  float d2 = lengthSquared(d);
-  float cosQ = fabsf(dot(d, q.n)) / sqrtf(d2);
-  v.weight = minf(2.f * kPi, q.area * cosQ / d2);
+  v.weight = centreSolidAngle(q, p);
   if (!(v.weight > 0.f)) v.weight = 0.f;
   return v;
 }
@@ -107,10 +112,7 @@ bool DirectLighting::skyByBsdf(Vec3f p) const {
       float m = minf(minf(u, 1.f - u) * sqrtf(l1), minf(v, 1.f - v) * sqrtf(l2));
       omega = 2.f * kPi * (1.f - h / sqrtf(h * h + m * m));
     } else {
-      // Beside it: the estimate from its centre.
-      Vec3f d = q.pointAt(0.5f, 0.5f) - p;
-      float d2 = lengthSquared(d);
-      omega = minf(2.f * kPi, q.area * -dot(d, q.n) / (d2 * sqrtf(d2)));
+      omega = centreSolidAngle(q, p);  // beside it
     }
     total += omega;
     if (total >= kSkyByBsdfSolidAngle) return true;
