@@ -13,3 +13,8 @@ if(MPI_CXX_FOUND)
   add_executable(plc_mpi_comm ${CMAKE_CURRENT_SOURCE_DIR}/mpi_comm.cpp)
   target_link_libraries(plc_mpi_comm PRIVATE MPI::MPI_CXX)
 endif()
+
+# The share of a lightcuts iteration's time that its rays take (build/bench/plc_ray_replay SCENE).
+add_executable(plc_ray_replay ${CMAKE_CURRENT_SOURCE_DIR}/ray_replay.cpp ${CMAKE_SOURCE_DIR}/src/cli/options_json.cpp
+                              ${CMAKE_SOURCE_DIR}/src/cli/cli_util.cpp)
+target_link_libraries(plc_ray_replay PRIVATE plc_lib)

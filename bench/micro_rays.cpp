@@ -8,9 +8,8 @@
 #include <vector>
 
 #include "accel/tracer.h"
-#include "core/rng.h"
-#include "core/sampling.h"
 #include "scene/scene_loader.h"
+#include "scene_rays.h"
 
 namespace plc {
 namespace {
@@ -26,19 +25,7 @@ RayScene& blinds() {
     auto* r = new RayScene;
     r->scene = loadScene(std::string(PLC_SOURCE_DIR) + "/scenes/blinds/blinds.json").scene;
     r->tracer = std::make_unique<Tracer>(r->scene);
-    Pcg32 rng = makeRng(1, 2);
-    const Camera& cam = r->scene.camera;
-    for (int i = 0; i < (1 << 19); ++i) {
-      Ray ray{cam.eye, cam.direction(rng.next() * cam.width, rng.next() * cam.height), kInfinity};
-      r->rays.push_back(ray);
-      Hit hit;
-      if (r->tracer->intersect(ray, hit)) {
-        Vec3f ng = r->scene.geometricNormal(hit.prim);
-        Vec3f n = dot(ng, ray.d) < 0 ? ng : -ng;
-        Vec3f p = ray.o + ray.d * hit.t;
-        r->rays.push_back(spawnRay(p, n, Frame::fromNormal(n).toWorld(sampleCosineHemisphere(rng.next(), rng.next()))));
-      }
-    }
+    r->rays = cameraAndBounceRays(r->scene, *r->tracer, 1 << 19);
     return r;
   }();
   return *rs;

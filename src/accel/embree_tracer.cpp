@@ -5,6 +5,7 @@
 #include <string>
 
 #include "accel/tracer.h"
+#include "accel/ray_recorder.h"
 #include "core/error.h"
 #include "scene/scene.h"
 
@@ -91,6 +92,7 @@ Tracer::~Tracer() {
 }
 
 bool Tracer::intersect(const Ray& ray, Hit& hit) const {
+  if (m_recorder) m_recorder->add(ray, false);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
@@ -117,6 +119,7 @@ bool Tracer::intersect(const Ray& ray, Hit& hit) const {
 }
 
 bool Tracer::occluded(const Ray& ray) const {
+  if (m_recorder) m_recorder->add(ray, true);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r;

@@ -8,6 +8,7 @@
 namespace plc {
 
 struct Scene;
+class RayRecorder;
 
 class Tracer {
  public:
@@ -22,10 +23,14 @@ class Tracer {
   bool intersect(const Ray& ray, Hit& hit) const;
   // True when anything blocks the ray within (0, ray.tmax).
   bool occluded(const Ray& ray) const;
+  // Every ray traced from now on also goes to `recorder` (null: none), for measurements
+  // (bench/ray_replay.cpp). Not while rays are being traced.
+  void setRecorder(RayRecorder* recorder) { m_recorder = recorder; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> m_impl;
+  RayRecorder* m_recorder = nullptr;
 };
 
 }  // namespace plc
