@@ -21,18 +21,19 @@ float centreSolidAngle(const Portal& q, Vec3f p) {
 
 // How a portal looks from a point: its weight for the portal choice (the solid angle, exact
 // for a rectangle, estimated from the centre otherwise) and, for a rectangle, its sampler.
-struct PortalView {  // trivial: arrays of it are not zeroed (viewPortal sets every field it reads)
+struct PortalView {  // viewPortal sets every field that is read
   float weight;
   bool rect;
   SphericalRect sr;
 };
 
-PortalView viewPortal(const Portal& q, Vec3f p) {
+// rect: isRectangle(q), which the caller knows.
+PortalView viewPortal(const Portal& q, bool rect, Vec3f p) {
   PortalView v;
   v.weight = 0.f;
   v.rect = false;
   if (!(dot(p - q.corner, q.n) > 0.f)) return v;  // outside: the portal lets nothing in toward p
-  if (isRectangle(q) && makeSphericalRect(q.corner, q.e1, q.e2, p, v.sr) && v.sr.solidAngle > 1e-7f) {
+  if (rect && makeSphericalRect(q.corner, q.e1, q.e2, p, v.sr) && v.sr.solidAngle > 1e-7f) {
     v.rect = true;
     v.weight = v.sr.solidAngle;
     return v;
@@ -47,17 +48,25 @@ PortalView viewPortal(const Portal& q, Vec3f p) {
 constexpr int kCachedPortals = 8;
 struct PortalViews {
   const std::vector<Portal>& portals;
+  const char* rect;  // isRectangle per portal
   Vec3f p;
-  PortalView cached[kCachedPortals];
+  // Left unset until viewPortal fills them: SphericalRect zeroes itself, and zeroing 8 of them
+  // took 4% of estimate().
+  union Slot {
+    PortalView v;
+    Slot() {}
+  } cached[kCachedPortals];
   float total = 0.f;
-  PortalViews(const std::vector<Portal>& q, Vec3f at) : portals(q), p(at) {
+  PortalViews(const std::vector<Portal>& q, const char* isRect, Vec3f at) : portals(q), rect(isRect), p(at) {
     for (size_t i = 0; i < portals.size(); ++i) {
-      PortalView v = viewPortal(portals[i], p);
-      if (i < size_t(kCachedPortals)) cached[i] = v;
+      PortalView v = viewPortal(portals[i], rect[i] != 0, p);
+      if (i < size_t(kCachedPortals)) cached[i].v = v;
       total += v.weight;
     }
   }
-  PortalView operator[](size_t i) const { return i < size_t(kCachedPortals) ? cached[i] : viewPortal(portals[i], p); }
+  PortalView operator[](size_t i) const {
+    return i < size_t(kCachedPortals) ? cached[i].v : viewPortal(portals[i], rect[i] != 0, p);
+  }
   // The solid-angle pdf of direction wi as the portal choice and the portal's sampler give it.
   float pdf(Vec3f wi) const {
     if (!(total > 0.f)) return 0.f;
@@ -95,19 +104,21 @@ DirectLighting::DirectLighting(const Scene& scene) : m_scene(scene), m_pmf(scene
   }
   if (!m_lights.empty()) m_cdf.back() = 1.f;
   m_skyOnlyPortals = m_lights.size() == 1 && m_environmentPmf > 0.f && !scene.portals.empty();
+  for (const Portal& q : scene.portals) m_portalRect.push_back(isRectangle(q) ? 1 : 0);
 }
 
 bool DirectLighting::skyByBsdf(Vec3f p) const {
   if (!m_skyOnlyPortals) return false;
   float total = 0.f;
-  for (const Portal& q : m_scene.portals) {
+  for (size_t i = 0; i < m_scene.portals.size(); ++i) {
+    const Portal& q = m_scene.portals[i];
     Vec3f r = p - q.corner;
     float h = dot(r, q.n);  // the portal's normal faces the interior
     if (!(h > 0.f)) continue;
     float l1 = lengthSquared(q.e1), l2 = lengthSquared(q.e2);
     float u = dot(r, q.e1) / l1, v = dot(r, q.e2) / l2;
     float omega;
-    if (isRectangle(q) && u > 0.f && u < 1.f && v > 0.f && v < 1.f) {
+    if (m_portalRect[i] && u > 0.f && u < 1.f && v > 0.f && v < 1.f) {
       // Above the rectangle: at least the solid angle of the disk about p's foot that fits in it.
       float m = minf(minf(u, 1.f - u) * sqrtf(l1), minf(v, 1.f - v) * sqrtf(l2));
       omega = 2.f * kPi * (1.f - h / sqrtf(h * h + m * m));
@@ -139,7 +150,7 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
   if (m_lights.empty() || samples <= 0) return exact;
   const bool portals = m_environmentPmf > 0.f && !scene.portals.empty();
   std::optional<PortalViews> views;
-  if (portals) views.emplace(scene.portals, sp.p);
+  if (portals) views.emplace(scene.portals, m_portalRect.data(), sp.p);
   const EnvironmentLight& env = scene.environment;
   auto envPdf = [&](Vec3f wi) { return portals ? views->pdf(wi) : env.pdfFor(bsdf.frame.n, wi); };
   RGB sum{};

@@ -62,6 +62,7 @@ class DirectLighting {
   std::vector<float> m_pmf;   // by scene light index (0 for point and directional lights)
   float m_environmentPmf = 0.f;
   bool m_skyOnlyPortals = false;  // the environment is the only sampled light, through portals
+  std::vector<char> m_portalRect;  // per portal: a rectangle (sampled by solid angle)
 };
 
 }  // namespace plc

@@ -72,10 +72,12 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 // continuation ray that finds an emitter or the sky adds nothing: estimate() counted it,
 // with its own BSDF sample. Not for scenes with point lights (estimate() leaves them out).
 // Not inlined, so that profiles (tools/profile_iteration.py) see it as a stage.
-[[gnu::noinline]] RGB reflectedByPath(const ShadeContext& c, Ray ray, Hit hit, Pcg32& rng, ShadeCounts& n) {
+// `first`: the surface point of `hit` (the caller has it).
+[[gnu::noinline]] RGB reflectedByPath(const ShadeContext& c, Ray ray, Hit hit, const SurfacePoint& first, Pcg32& rng,
+                                      ShadeCounts& n) {
   RGB L{}, beta = rgb(1.f);
   for (int depth = 0; depth < 256; ++depth) {
-    SurfacePoint y = surfacePoint(c.scene, ray, hit);
+    SurfacePoint y = depth == 0 ? first : surfacePoint(c.scene, ray, hit);
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
     // The light sample's BSDF direction (estimate()'s, for MIS) is also where the path goes on.
@@ -190,9 +192,10 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     ++n.compHits;
     return beta * c.scene.environment.eval(wi) * (1.f - b / g);
   }
-  SurfacePoint y = surfacePoint(c.scene, ray, hit);
-  float g = cosX * fabsf(dot(wi, y.ng)) / (hit.t * hit.t);
+  // The clamp's test needs only the triangle's normal: the rest of y only where it passes.
+  float g = cosX * fabsf(dot(wi, c.scene.geometricNormal(hit.prim))) / (hit.t * hit.t);
   if (!(g > b)) return RGB{};
+  SurfacePoint y = surfacePoint(c.scene, ray, hit);
   // No VPL is left on a pass-through surface, so none there was clamped.
   if (c.specular && surfaceBsdf(c.scene, y, hit, -wi).passThrough()) return RGB{};
   ++n.compHits;
@@ -201,7 +204,7 @@ constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
     // Path-traced: the light leaving y, never clamped (its emission too when the VPLs carry
     // the direct light).
     if (c.direct && c.scene.pointLights.empty()) {
-      L = reflectedByPath(c, ray, hit, rng, n);
+      L = reflectedByPath(c, ray, hit, y, rng, n);
     } else {
       uint64_t rays = 0;
       PathSettings ps;
