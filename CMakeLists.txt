@@ -19,6 +19,17 @@ if(PLC_FUZZ)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# For the CPU that builds it: 3 to 9% faster lightcuts iterations (docs/results.md), but the
+# binaries may not run on another CPU (a package, nodes of a cluster sharing one build), so
+# it is off unless asked for: cmake -DPLC_NATIVE=ON, or `make PLC_NATIVE=ON`.
+option(PLC_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+if(PLC_NATIVE AND NOT PLC_SANITIZE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native PLC_HAS_MARCH_NATIVE)
+  if(PLC_HAS_MARCH_NATIVE)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+  endif()
+endif()
 if(PLC_SANITIZE)
   # Any UBSan finding fails the test that hit it (by default UBSan only prints).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -6,6 +6,8 @@ RENDER_TIME ?= 60
 RENDER_ARGS ?= --time $(RENDER_TIME) --log out/$(basename $(notdir $(SCENE))).csv
 REF_TIME ?= 3600
 CONVERGE_TIME ?= 120
+# ON: compile for this machine's CPU (-march=native; see CMakeLists.txt).
+PLC_NATIVE ?= OFF
 
 .PHONY: all deps plot-deps configure build render test test-slow test-asan fuzz fuzz-run bench experiment \
 	experiment-compensation experiment-equal-time clean
@@ -23,7 +25,7 @@ plot-deps:
 # tests while the library's last objects build, which Make's per-target order does not.
 GENERATOR = $(if $(wildcard $(BUILD)/CMakeCache.txt),,$(if $(shell command -v ninja),-G Ninja))
 configure: deps
-	@cmake -S . -B $(BUILD) $(GENERATOR) -DCMAKE_BUILD_TYPE=Release > /dev/null
+	@cmake -S . -B $(BUILD) $(GENERATOR) -DCMAKE_BUILD_TYPE=Release -DPLC_NATIVE=$(PLC_NATIVE) > /dev/null
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
