@@ -1,5 +1,6 @@
-// How much of a lightcuts iteration's time its rays take: renders one iteration of a scene
-// (its render block's settings, at the given resolution), records every ray it traces, and
+// How much of a lightcuts iteration's time its rays take: renders one lightcuts iteration of
+// a scene (its render block's settings, as `plc render SCENE --integrator lightcuts` would,
+// at the given resolution), records every ray it traces, and
 // traces them again bare, each thread's rays in its own order, on all cores. Prints JSON:
 //   iteration_rays_per_second  rays / render seconds inside the iteration (plc --stats)
 //   replay_rays_per_second     the same rays, bare: the rate the iteration could reach at best
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
     opt.width = argc > 3 ? std::atoi(argv[2]) : 256;
     opt.height = argc > 3 ? std::atoi(argv[3]) : 256;
     const int reps = argc > 4 ? std::max(1, std::atoi(argv[4])) : 3;
-    if (opt.integrator != "lightcuts") throw Error(std::string(argv[1]) + ": the scene's integrator is not lightcuts");
+    opt.integrator = "lightcuts";  // whatever the render block says (the Cornell boxes': path)
     cli::applyResolution(opt, loaded.scene);
     Scene& scene = loaded.scene;
     Tracer tracer(scene);
