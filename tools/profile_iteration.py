@@ -22,7 +22,7 @@ STAGES = [  # (stage, pattern on "dso symbol"), first match wins
     # The cut's loop first: its symbol, plc::lightcut<...cutRadiance...>, names the caller too.
     # shadePoint: where the lightcut loop is inlined in builds before sampled direct light.
     ("cut selection (bounds, heap)", r"clusterErrorBound|boxCosineBound|lightcut<|Bound|heap|CutEntry|shadePoint"),
-    ("VPL shading (representatives)", r"perIntensity|vplContribution|bruteForceVpls|cutRadiance"),
+    ("VPL shading (representatives)", r"perIntensity|ShadowBatch|vplContribution|bruteForceVpls|cutRadiance"),
     ("sampled direct light", r"DirectLighting|viewPortal|SphericalRect|PortalViews"),
     ("compensation and its paths", r"compensation|reflectedByPath|pathRadiance"),
     ("camera, surfaces, film", r"renderPass|surfacePoint|shadingPoint|Camera::|shadeSample|Bsdf::|spawn|Film|Image"),

@@ -138,4 +138,34 @@ bool Tracer::occluded(const Ray& ray) const {
   return r.tfar < 0.f;  // Embree sets tfar to -inf on a hit
 }
 
+void Tracer::occluded(const Ray* rays, int count, bool* blocked) const {
+  if (count <= 2) {  // a packet's traversal costs about what 8 single rays do: not for one or two
+    for (int i = 0; i < count; ++i) blocked[i] = occluded(rays[i]);
+    return;
+  }
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  alignas(32) RTCRay8 p;
+  alignas(32) int valid[kPacketSize];
+  for (int i = 0; i < kPacketSize; ++i) {
+    const Ray& r = rays[i < count ? i : 0];
+    if (i < count && m_recorder) m_recorder->add(r, true);
+    valid[i] = i < count ? -1 : 0;
+    p.org_x[i] = r.o.x;
+    p.org_y[i] = r.o.y;
+    p.org_z[i] = r.o.z;
+    p.dir_x[i] = r.d.x;
+    p.dir_y[i] = r.d.y;
+    p.dir_z[i] = r.d.z;
+    p.tnear[i] = 0.f;
+    p.tfar[i] = r.tmax;
+    p.time[i] = 0.f;
+    p.mask[i] = 0xffffffffu;
+    p.id[i] = unsigned(i);
+    p.flags[i] = 0u;
+  }
+  rtcOccluded8(valid, m_impl->scene, &ctx, &p);
+  for (int i = 0; i < count; ++i) blocked[i] = p.tfar[i] < 0.f;
+}
+
 }  // namespace plc

@@ -17,6 +17,13 @@ struct SeesEverything {
   __device__ bool operator()(const plc::Ray& ray) const { return ray.tmax > 0.f; }
 };
 
+// The batch form, which lightcut() uses where a backend has one.
+struct SeesEverythingInBatches {
+  __device__ void operator()(const plc::Ray* rays, int count, bool* visible) const {
+    for (int i = 0; i < count; ++i) visible[i] = rays[i].tmax > 0.f;
+  }
+};
+
 }  // namespace
 
 __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::ShadingPoint* points,
@@ -27,6 +34,7 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   plc::CutSettings settings;
   plc::CutWorkspace ws{heaps + size_t(i) * size_t(capacity), capacity};
   plc::CutResult cut = plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, SeesEverything{});
+  plc::CutResult batched = plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, SeesEverythingInBatches{});
   plc::CutResult brute = plc::bruteForceVpls(trees, plc::kLightKinds, points[i], settings.clamp, SeesEverything{});
   plc::Cluster c = plc::clusterOf(trees[0], trees[0].root);
   float bound = plc::clusterErrorBound(c, trees[0].kind, points[i], settings.clamp);
@@ -58,5 +66,5 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   plc::Vec3f q{};
   if (plc::makeSphericalRect(plc::Vec3f{-1, -1, 2}, plc::Vec3f{2, 0, 0}, plc::Vec3f{0, 2, 0}, points[i].p, sr))
     q = plc::sampleSphericalRect(sr, rng.next(), rng.next());
-  out[i] = cut.radiance + brute.radiance + f + plc::rgb(bound + d.x + b.x + q.z);
+  out[i] = cut.radiance + batched.radiance + brute.radiance + f + plc::rgb(bound + d.x + b.x + q.z);
 }

@@ -16,9 +16,15 @@
 //
 // Kernel code: no allocation, the heap lives in caller-provided memory; visibility is a
 // callable so that each backend brings its own ray tracer.
+#include <type_traits>
+
 #include "lightcuts/bounds.h"
 
 namespace plc {
+
+// Shadow rays go to the visibility callable in batches of up to this many (one Embree packet).
+constexpr int kShadowBatch = 8;
+static_assert(kLightKinds <= kShadowBatch, "the roots' rays are one batch");
 
 struct CutSettings {
   float errorRatio = 0.02f;
@@ -79,16 +85,52 @@ PLC_HOST_DEVICE PLC_INLINE CutEntry heapPop(CutEntry* h, int& n) {
   return top;
 }
 
-// f G V power / I for light j, tracing its shadow ray only when it could contribute.
+// The visibility of `count` rays: the callable's batch form, operator()(const Ray*, int,
+// bool* visible), where it has one (an Embree packet on the CPU), else one ray at a time.
 template <typename Visibility>
-PLC_HOST_DEVICE PLC_INLINE RGB perIntensity(const LightTreeView& t, int32_t j, const ShadingPoint& sp, float clamp,
-                                            const Visibility& visible, int& shadowRays) {
-  RGB c = vplContribution(sp, t, j, clamp);
-  if (isBlack(c)) return RGB{};
-  ++shadowRays;
-  if (!visible(vplShadowRay(sp, t, j))) return RGB{};
-  return c * (1.f / lightIntensity(t, j));
+PLC_HOST_DEVICE PLC_INLINE void visibleBatch(const Visibility& visible, const Ray* rays, int count, bool* out) {
+  if constexpr (std::is_invocable_v<const Visibility&, const Ray*, int, bool*>)
+    visible(rays, count, out);
+  else
+    for (int i = 0; i < count; ++i) out[i] = visible(rays[i]);
 }
+
+// Up to kShadowBatch shadow rays toward lights, with what each light gives if it is visible.
+struct ShadowBatch {
+  Ray rays[kShadowBatch];
+  RGB value[kShadowBatch];  // f G power, unoccluded
+  bool visible[kShadowBatch];
+  int count = 0;
+  // Queues light j's shadow ray where it could contribute: its slot, or -1 (it gives nothing).
+  PLC_HOST_DEVICE PLC_INLINE int add(const LightTreeView& t, int32_t j, const ShadingPoint& sp, float clamp,
+                                     int& shadowRays) {
+    RGB c = vplContribution(sp, t, j, clamp);
+    if (isBlack(c)) return -1;
+    ++shadowRays;
+    rays[count] = vplShadowRay(sp, t, j);
+    value[count] = c;
+    return count++;
+  }
+  template <typename Visibility>
+  PLC_HOST_DEVICE PLC_INLINE void trace(const Visibility& v) {
+    if (count > 0) visibleBatch(v, rays, count, visible);
+  }
+  // f G V power / I of light j, queued in `slot` (or -1), once traced.
+  PLC_HOST_DEVICE PLC_INLINE RGB result(const LightTreeView& t, int32_t j, int slot) const {
+    if (slot < 0 || !visible[slot]) return RGB{};
+    return value[slot] * (1.f / lightIntensity(t, j));
+  }
+};
+
+// A cluster of the cut being formed: what a heap entry needs, and its representative's value
+// u = f G V power / I (pending: its slot in the batch being traced).
+struct Child {
+  NodeRef ref;
+  int32_t tree, rep;
+  float bound, intensity;
+  RGB u;
+  int pending;
+};
 
 PLC_HOST_DEVICE PLC_INLINE void recordCluster(const CutWorkspace& ws, int32_t tree, NodeRef ref) {
   if (!ws.cutCount) return;
@@ -107,6 +149,10 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
   int n = 0;
   if (ws.cutCount) *ws.cutCount = 0;
   Receiver rc = Receiver::make(sp);
+  detail::ShadowBatch batch;
+  // The roots (at most kLightKinds <= kShadowBatch of them): their representatives' rays at once.
+  detail::Child roots[kLightKinds];
+  int rootCount = 0;
   for (int t = 0; t < treeCount; ++t) {
     if (trees[t].lightCount == 0) continue;
     Cluster c = clusterOf(trees[t], trees[t].root);
@@ -116,34 +162,64 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       detail::recordCluster(ws, t, trees[t].root);
       continue;
     }
-    RGB u = detail::perIntensity(trees[t], c.rep, sp, s.clamp, visible, res.shadowRays);
-    total += u * c.intensity;
-    if (!isLeaf(trees[t].root))
-      detail::heapPush(ws.heap, n, CutEntry{bound, trees[t].root, t, c.rep, u});
-    else
-      detail::recordCluster(ws, t, trees[t].root);
+    detail::Child& r = roots[rootCount++];
+    r = detail::Child{trees[t].root, t, c.rep, bound, c.intensity, RGB{}, -1};
+    r.pending = batch.add(trees[t], c.rep, sp, s.clamp, res.shadowRays);
   }
+  batch.trace(visible);
+  for (int i = 0; i < rootCount; ++i) {
+    detail::Child& r = roots[i];
+    r.u = batch.result(trees[r.tree], r.rep, r.pending);
+    total += r.u * r.intensity;
+    if (!isLeaf(r.ref))
+      detail::heapPush(ws.heap, n, CutEntry{r.bound, r.ref, r.tree, r.rep, r.u});
+    else
+      detail::recordCluster(ws, r.tree, r.ref);
+  }
+  // Refinement, kShadowBatch clusters at a time: the largest bounds, each refined into its two
+  // children, whose new representatives' shadow rays then go out together. Which clusters the
+  // cut refines may differ from refining one at a time (a child waits for the next batch, the
+  // stopping test sees the estimate of the batch's start); the shading below is independent of
+  // the cut either way.
   while (n > 0 && res.cutSize < s.maxCut && n + 2 <= ws.capacity) {
     if (ws.heap[0].bound <= s.errorRatio * maxComponent(total)) break;
-    CutEntry e = detail::heapPop(ws.heap, n);
-    const LightTreeView& tree = trees[e.tree];
-    const LightTreeNode& node = tree.nodes[e.ref];
-    total = total - e.perIntensity * node.intensity;
-    for (int k = 0; k < 2; ++k) {
-      NodeRef r = node.child[k];
-      Cluster c = clusterOf(tree, r);
-      float bound = clusterErrorBound(c, tree.kind, rc, s.clamp);
-      RGB u{};
-      if (c.rep == e.rep)
-        u = e.perIntensity;  // the inherited representative: no new shadow ray
-      else if (bound > 0.f)
-        u = detail::perIntensity(tree, c.rep, sp, s.clamp, visible, res.shadowRays);
-      total += u * c.intensity;
-      if (!isLeaf(r) && bound > 0.f) {
-        detail::heapPush(ws.heap, n, CutEntry{bound, r, e.tree, c.rep, u});
+    const float threshold = s.errorRatio * maxComponent(total);
+    detail::Child children[2 * kShadowBatch];
+    CutEntry popped[kShadowBatch];
+    int m = 0;
+    const int n0 = n;
+    batch.count = 0;
+    while (m < kShadowBatch && n > 0 && res.cutSize + m < s.maxCut && n0 + m + 2 <= ws.capacity &&
+           (m == 0 || ws.heap[0].bound > threshold)) {
+      CutEntry e = detail::heapPop(ws.heap, n);
+      popped[m] = e;
+      const LightTreeView& tree = trees[e.tree];
+      const LightTreeNode& node = tree.nodes[e.ref];
+      total = total - e.perIntensity * node.intensity;
+      for (int k = 0; k < 2; ++k) {
+        NodeRef r = node.child[k];
+        Cluster c = clusterOf(tree, r);
+        float bound = clusterErrorBound(c, tree.kind, rc, s.clamp);
+        detail::Child& ch = children[2 * m + k];
+        ch = detail::Child{r, e.tree, c.rep, bound, c.intensity, RGB{}, -1};
+        if (c.rep == e.rep)
+          ch.u = e.perIntensity;  // the inherited representative: no new shadow ray
+        else if (bound > 0.f)
+          ch.pending = batch.add(tree, c.rep, sp, s.clamp, res.shadowRays);
+      }
+      ++m;
+    }
+    batch.trace(visible);
+    for (int i = 0; i < 2 * m; ++i) {
+      detail::Child& ch = children[i];
+      const LightTreeView& tree = trees[ch.tree];
+      if (ch.pending >= 0) ch.u = batch.result(tree, ch.rep, ch.pending);
+      total += ch.u * ch.intensity;
+      if (!isLeaf(ch.ref) && ch.bound > 0.f) {
+        detail::heapPush(ws.heap, n, CutEntry{ch.bound, ch.ref, ch.tree, ch.rep, ch.u});
         // Refining it will read its children: start fetching them (the tree is far larger
         // than the caches, and the heap order leaves time).
-        const LightTreeNode& rn = tree.nodes[r];
+        const LightTreeNode& rn = tree.nodes[ch.ref];
         for (int g = 0; g < 2; ++g)
           if (isLeaf(rn.child[g]) && tree.glossy)
             PLC_PREFETCH(&tree.glossy[leafLight(rn.child[g])]);
@@ -151,25 +227,39 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
             PLC_PREFETCH(&tree.lights[leafLight(rn.child[g])]);
           else
             PLC_PREFETCH(&tree.nodes[rn.child[g]]);
+      } else {
+        detail::recordCluster(ws, ch.tree, ch.ref);  // settled: exact, or contributing nothing
       }
-      else
-        detail::recordCluster(ws, e.tree, r);  // settled: exact, or contributing nothing
     }
-    ++res.cutSize;
+    res.cutSize += m;
   }
   if (s.independentShadingReps) {
     // The heap holds exactly the cut's clusters that are neither leaves (exact) nor bounded
-    // by zero (contributing nothing): shade each with an independent representative.
+    // by zero (contributing nothing): shade each with an independent representative, their
+    // shadow rays kShadowBatch at a time.
+    constexpr int kWindow = 2 * kShadowBatch;  // heap entries per batch, with or without a ray
+    constexpr int kSameLight = -2;
+    int slots[kWindow];
+    int first = 0, w = 0;
+    batch.count = 0;
     for (int i = 0; i < n; ++i) {
       const CutEntry& e = ws.heap[i];
       detail::recordCluster(ws, e.tree, e.ref);
-      const LightTreeView& tree = trees[e.tree];
-      const LightTreeNode& node = tree.nodes[e.ref];
-      int32_t j = node.shadingRep;
-      if (j == e.rep) continue;  // the same light: its value is known
-      float intensity = node.intensity;
-      total = total - e.perIntensity * intensity +
-              detail::perIntensity(tree, j, sp, s.clamp, visible, res.shadowRays) * intensity;
+      int32_t j = trees[e.tree].nodes[e.ref].shadingRep;
+      // The same light as the cut's: its value is known.
+      slots[w++] = j == e.rep ? kSameLight : batch.add(trees[e.tree], j, sp, s.clamp, res.shadowRays);
+      if (batch.count < kShadowBatch && w < kWindow && i + 1 < n) continue;
+      batch.trace(visible);
+      for (int k = 0; k < w; ++k) {
+        if (slots[k] == kSameLight) continue;
+        const CutEntry& f = ws.heap[first + k];
+        const LightTreeView& tree = trees[f.tree];
+        const LightTreeNode& node = tree.nodes[f.ref];
+        total = total - f.perIntensity * node.intensity + batch.result(tree, node.shadingRep, slots[k]) * node.intensity;
+      }
+      first = i + 1;
+      w = 0;
+      batch.count = 0;
     }
   }
   else

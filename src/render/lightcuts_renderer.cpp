@@ -37,6 +37,19 @@ struct ShadeContext {
   int compensationSamples;    // compensation rays at a camera sample's shading point
 };
 
+// What a cut needs of the tracer: the visibility of one shadow ray, and of a batch (an
+// Embree packet).
+struct TracerVisibility {
+  const Tracer& tracer;
+  bool operator()(const Ray& r) const { return !tracer.occluded(r); }
+  void operator()(const Ray* rays, int count, bool* visible) const {
+    static_assert(kShadowBatch <= Tracer::kPacketSize);
+    bool blocked[kShadowBatch];
+    tracer.occluded(rays, count, blocked);
+    for (int i = 0; i < count; ++i) visible[i] = !blocked[i];
+  }
+};
+
 // The longest run of delta and very glossy bounces a camera or gather path follows.
 constexpr int kMaxSpecularChain = 16;
 
@@ -241,7 +254,7 @@ RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWo
   }
   const LightTreeView& omni = c.views[int(LightKind::Omni)];
   if (omni.lightCount > 0) {
-    auto visible = [&c](const Ray& r) { return !c.tracer.occluded(r); };
+    TracerVisibility visible{c.tracer};
     CutResult r = c.bruteForce ? bruteForceVpls(&omni, 1, sp, c.cut.clamp, visible) : lightcut(&omni, 1, sp, c.cut, ws, visible);
     n.shadowRays += uint64_t(r.shadowRays);
     n.rays += uint64_t(r.shadowRays);
@@ -333,7 +346,7 @@ RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorks
 // VPL) estimates it, clamped. depth 0 is the camera's hit; deeper cuts (at compensation
 // vertices) stop at c.nestedMaxCut clusters.
 RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n) {
-  auto visible = [&c](const Ray& r) { return !c.tracer.occluded(r); };
+  TracerVisibility visible{c.tracer};
   CutSettings cs = c.cut;
   if (depth > 0) cs.maxCut = std::min(cs.maxCut, c.nestedMaxCut);
   CutResult r = c.bruteForce ? bruteForceVpls(c.views, kLightKinds, sp, cs.clamp, visible)

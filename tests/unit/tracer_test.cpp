@@ -51,5 +51,43 @@ TEST(Tracer, SpawnedRaysDoNotSelfIntersect) {
   EXPECT_EQ(selfHits, 0);
 }
 
+// A packet's answers are the single rays' answers: shadow rays between random points of the
+// blinds (slats 3.8 cm apart, many rays grazing them), 8 at a time from one point as a cut
+// sends them, and fewer (the packet's unused lanes), traced both ways.
+TEST(Tracer, ShadowRayPacketsAgreeWithSingleRays) {
+  Scene s = loadScene(test::sourcePath("scenes/blinds/blinds.json")).scene;
+  Tracer tracer(s);
+  Pcg32 rng = makeRng(9, 1);
+  auto randomPoint = [&](Vec3f& p, Vec3f& n) {
+    size_t t = size_t(rng.next() * float(s.triangleCount())) % s.triangleCount();
+    Vec2f b = sampleTriangleBarycentrics(rng.next(), rng.next());
+    p = s.pointAt(t, b.x, b.y);
+    n = s.geometricNormal(t);
+  };
+  int differ = 0, blocked = 0, total = 0;
+  for (int g = 0; g < 4000; ++g) {
+    Vec3f p, n;
+    randomPoint(p, n);
+    const int count = 1 + g % Tracer::kPacketSize;
+    Ray rays[Tracer::kPacketSize];
+    for (int k = 0; k < count; ++k) {
+      Vec3f q, m;
+      randomPoint(q, m);
+      if (dot(q - p, n) < 0.f) n = -n;
+      rays[k] = spawnShadowRay(p, n, q, m);
+    }
+    bool packet[Tracer::kPacketSize];
+    tracer.occluded(rays, count, packet);
+    for (int k = 0; k < count; ++k) {
+      differ += packet[k] != tracer.occluded(rays[k]);
+      blocked += packet[k];
+      ++total;
+    }
+  }
+  EXPECT_EQ(differ, 0) << "of " << total;
+  EXPECT_GT(blocked, total / 100);  // the test sees both answers (most such rays are blocked)
+  EXPECT_GT(total - blocked, total / 100);
+}
+
 }  // namespace
 }  // namespace plc
