@@ -14,6 +14,9 @@
 // cut, hence unbiased, at up to one more shadow ray per cluster. Being fixed per tree, its
 // error is coherent across neighbouring pixels, as in Walter 2005, rather than noise.
 //
+// Shadow rays go to the visibility callable kShadowBatch at a time where it takes batches (an
+// Embree packet on the CPU): refinement takes the kShadowBatch largest bounds at once.
+//
 // Kernel code: no allocation, the heap lives in caller-provided memory; visibility is a
 // callable so that each backend brings its own ray tracer.
 #include <type_traits>
