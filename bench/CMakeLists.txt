@@ -19,7 +19,7 @@ add_executable(plc_ray_replay ${CMAKE_CURRENT_SOURCE_DIR}/ray_replay.cpp ${CMAKE
                               ${CMAKE_SOURCE_DIR}/src/cli/cli_util.cpp)
 target_link_libraries(plc_ray_replay PRIVATE plc_lib)
 
-# Shadow rays one by one, in packets of 8 and as a stream (build/bench/plc_packets [SCENE]).
+# Shadow rays one by one and in packets of 8 (build/bench/plc_packets [SCENE]).
 add_executable(plc_packets ${CMAKE_CURRENT_SOURCE_DIR}/packets.cpp)
 target_link_libraries(plc_packets PRIVATE plc_lib)
 target_compile_definitions(plc_packets PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
