@@ -1,6 +1,7 @@
 // Embree 3 backend of Tracer.
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -139,6 +140,10 @@ bool Tracer::occluded(const Ray& ray) const {
 }
 
 void Tracer::occluded(const Ray* rays, int count, bool* blocked) const {
+  if (count > kPacketSize) {  // more than one packet
+    for (int i = 0; i < count; i += kPacketSize) occluded(rays + i, std::min(kPacketSize, count - i), blocked + i);
+    return;
+  }
   if (count <= 2) {  // a packet's traversal costs about what 8 single rays do: not for one or two
     for (int i = 0; i < count; ++i) blocked[i] = occluded(rays[i]);
     return;

@@ -23,8 +23,8 @@ class Tracer {
   bool intersect(const Ray& ray, Hit& hit) const;
   // True when anything blocks the ray within (0, ray.tmax).
   bool occluded(const Ray& ray) const;
-  // occluded() of `count` rays, at most kPacketSize, into blocked[]: one Embree packet (rays
-  // that start near one another, as a cut's shadow rays do, traverse it together).
+  // occluded() of `count` rays into blocked[], kPacketSize at a time: Embree packets (rays
+  // that start near one another, as a cut's shadow rays do, traverse the tree together).
   static constexpr int kPacketSize = 8;
   void occluded(const Ray* rays, int count, bool* blocked) const;
   // Every ray traced from now on also goes to `recorder` (null: none), for measurements

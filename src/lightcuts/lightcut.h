@@ -144,9 +144,11 @@ PLC_HOST_DEVICE PLC_INLINE void recordCluster(const CutWorkspace& ws, int32_t tr
 
 }  // namespace detail
 
+// trees: one per light kind (treeCount <= kLightKinds; the rest are not read).
 template <typename Visibility>
 PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, const ShadingPoint& sp,
                                    const CutSettings& s, CutWorkspace ws, const Visibility& visible) {
+  if (treeCount > kLightKinds) treeCount = kLightKinds;
   CutResult res;
   RGB total{};
   int n = 0;

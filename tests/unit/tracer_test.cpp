@@ -53,7 +53,7 @@ TEST(Tracer, SpawnedRaysDoNotSelfIntersect) {
 
 // A packet's answers are the single rays' answers: shadow rays between random points of the
 // blinds (slats 3.8 cm apart, many rays grazing them), 8 at a time from one point as a cut
-// sends them, and fewer (the packet's unused lanes), traced both ways.
+// sends them, fewer (the packet's unused lanes) and more (two packets), traced both ways.
 TEST(Tracer, ShadowRayPacketsAgreeWithSingleRays) {
   Scene s = loadScene(test::sourcePath("scenes/blinds/blinds.json")).scene;
   Tracer tracer(s);
@@ -68,15 +68,16 @@ TEST(Tracer, ShadowRayPacketsAgreeWithSingleRays) {
   for (int g = 0; g < 4000; ++g) {
     Vec3f p, n;
     randomPoint(p, n);
-    const int count = 1 + g % Tracer::kPacketSize;
-    Ray rays[Tracer::kPacketSize];
+    constexpr int kMost = Tracer::kPacketSize + 4;
+    const int count = 1 + g % kMost;
+    Ray rays[kMost];
     for (int k = 0; k < count; ++k) {
       Vec3f q, m;
       randomPoint(q, m);
       if (dot(q - p, n) < 0.f) n = -n;
       rays[k] = spawnShadowRay(p, n, q, m);
     }
-    bool packet[Tracer::kPacketSize];
+    bool packet[kMost];
     tracer.occluded(rays, count, packet);
     for (int k = 0; k < count; ++k) {
       differ += packet[k] != tracer.occluded(rays[k]);
