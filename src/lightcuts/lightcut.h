@@ -98,11 +98,15 @@ PLC_HOST_DEVICE PLC_INLINE void visibleBatch(const Visibility& visible, const Ra
     for (int i = 0; i < count; ++i) out[i] = visible(rays[i]);
 }
 
-// Up to kShadowBatch shadow rays toward lights, with what each light gives if it is visible.
+// Shadow rays toward lights, with what each light gives if it is visible, traced
+// kShadowBatch at a time. Room for two per refined cluster: the tree builder gives every
+// node one child with its representative (one new ray per refinement), but a tree without
+// that property must not overflow it.
 struct ShadowBatch {
-  Ray rays[kShadowBatch];
-  RGB value[kShadowBatch];  // f G power, unoccluded
-  bool visible[kShadowBatch];
+  static constexpr int kCapacity = 2 * kShadowBatch;
+  Ray rays[kCapacity];
+  RGB value[kCapacity];  // f G power, unoccluded
+  bool visible[kCapacity];
   int count = 0;
   // Queues light j's shadow ray where it could contribute: its slot, or -1 (it gives nothing).
   PLC_HOST_DEVICE PLC_INLINE int add(const LightTreeView& t, int32_t j, const ShadingPoint& sp, float clamp,
@@ -116,7 +120,8 @@ struct ShadowBatch {
   }
   template <typename Visibility>
   PLC_HOST_DEVICE PLC_INLINE void trace(const Visibility& v) {
-    if (count > 0) visibleBatch(v, rays, count, visible);
+    for (int i = 0; i < count; i += kShadowBatch)
+      visibleBatch(v, rays + i, count - i < kShadowBatch ? count - i : kShadowBatch, visible + i);
   }
   // f G V power / I of light j, queued in `slot` (or -1), once traced.
   PLC_HOST_DEVICE PLC_INLINE RGB result(const LightTreeView& t, int32_t j, int slot) const {
@@ -190,14 +195,12 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     if (ws.heap[0].bound <= s.errorRatio * maxComponent(total)) break;
     const float threshold = s.errorRatio * maxComponent(total);
     detail::Child children[2 * kShadowBatch];
-    CutEntry popped[kShadowBatch];
     int m = 0;
     const int n0 = n;
     batch.count = 0;
     while (m < kShadowBatch && n > 0 && res.cutSize + m < s.maxCut && n0 + m + 2 <= ws.capacity &&
            (m == 0 || ws.heap[0].bound > threshold)) {
       CutEntry e = detail::heapPop(ws.heap, n);
-      popped[m] = e;
       const LightTreeView& tree = trees[e.tree];
       const LightTreeNode& node = tree.nodes[e.ref];
       total = total - e.perIntensity * node.intensity;

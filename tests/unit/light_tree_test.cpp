@@ -2,6 +2,8 @@
 // in proportion to intensity; bounds are never below the truth; a cut is a partition.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <map>
 #include <set>
@@ -391,6 +393,9 @@ TEST(Bounds, GlossyClusterBoundFollowsTheLobe) {
   EXPECT_LT(bAside, 1e-6f * clusterErrorBound(flat, LightKind::Glossy, aside, kInfinity));
 }
 
+// Every light of every tree lies under exactly one cluster of the cut, for cuts shaded by
+// independent representatives and by their own; and the cut, its value and its shadow rays
+// are the same whether visibility comes one ray at a time or in batches (packets).
 TEST(Lightcut, CutIsAPartitionOfTheLights) {
   Scene scene = loadScene(test::sourcePath("scenes/cornell-glossy/cornell-glossy.json")).scene;
   scene.pointLights.push_back({Vec3f{0.3f, 0.2f, 1.f}, rgb(2.f)});
@@ -413,6 +418,18 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
   int cutCount = 0;
   CutWorkspace ws{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
   auto visible = [&](const Ray& r) { return !tracer.occluded(r); };
+  // lightcut() with a visibility callable that takes batches (Embree packets, as the
+  // renderer's does) gives the same cut and the same value.
+  struct Batched {
+    const Tracer& tracer;
+    void operator()(const Ray* rays, int count, bool* vis) const {
+      bool blocked[kShadowBatch];
+      tracer.occluded(rays, count, blocked);
+      for (int k = 0; k < count; ++k) vis[k] = !blocked[k];
+    }
+  } batched{tracer};
+  std::vector<int32_t> singleTrees(cs.maxCut + 8);
+  std::vector<NodeRef> singleRefs(cs.maxCut + 8);
   Pcg32 rng = makeRng(4, 4);
   for (int i = 0; i < 50; ++i) {
     Ray ray{scene.camera.eye, scene.camera.direction(rng.next() * 512, rng.next() * 512), kInfinity};
@@ -423,8 +440,19 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
     if (sp.bsdf.isZero()) continue;
     for (bool independent : {true, false}) {
       cs.independentShadingReps = independent;
-      CutResult r = lightcut(views, kLightKinds, sp, cs, ws, visible);
+      CutResult single = lightcut(views, kLightKinds, sp, cs, ws, visible);
+      std::copy(cutTrees.begin(), cutTrees.begin() + cutCount, singleTrees.begin());
+      std::copy(cutRefs.begin(), cutRefs.begin() + cutCount, singleRefs.begin());
+      const int singleCount = cutCount;
+      CutResult r = lightcut(views, kLightKinds, sp, cs, ws, batched);
       EXPECT_EQ(cutCount, r.cutSize);
+      ASSERT_EQ(cutCount, singleCount);
+      EXPECT_TRUE(std::equal(cutRefs.begin(), cutRefs.begin() + cutCount, singleRefs.begin()));
+      EXPECT_TRUE(std::equal(cutTrees.begin(), cutTrees.begin() + cutCount, singleTrees.begin()));
+      EXPECT_EQ(r.radiance.r, single.radiance.r);
+      EXPECT_EQ(r.radiance.g, single.radiance.g);
+      EXPECT_EQ(r.radiance.b, single.radiance.b);
+      EXPECT_EQ(r.shadowRays, single.shadowRays);
       std::vector<int> seen[kLightKinds];
       for (int k = 0; k < kLightKinds; ++k) seen[k].assign(trees[k].lightCount(), 0);
       for (int c = 0; c < cutCount; ++c) {
