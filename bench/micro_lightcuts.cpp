@@ -76,16 +76,7 @@ void BM_CutSelection(benchmark::State& state) {
   CutSettings cs;
   cs.clamp = 10.f;
   std::vector<CutEntry> heap(size_t(cs.maxCut + 8));
-  // As the renderer traces them: in packets (lightcut.h's batch form).
-  struct Visibility {
-    const Tracer& tracer;
-    bool operator()(const Ray& r) const { return !tracer.occluded(r); }
-    void operator()(const Ray* r, int count, bool* visible) const {
-      bool blocked[kShadowBatch];
-      tracer.occluded(r, count, blocked);
-      for (int i = 0; i < count; ++i) visible[i] = !blocked[i];
-    }
-  } visible{*f.tracer};
+  TracerVisibility visible{*f.tracer};  // as the renderer traces them: in packets
   uint64_t cut = 0, rays = 0, shaded = 0;
   for (auto _ : state) {
     for (const ShadingPoint& sp : points) {

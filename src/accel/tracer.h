@@ -37,4 +37,15 @@ class Tracer {
   RayRecorder* m_recorder = nullptr;
 };
 
+// A lightcut's visibility callable (lightcut.h) that traces with a Tracer: one shadow ray, or
+// a batch of them in packets.
+struct TracerVisibility {
+  const Tracer& tracer;
+  bool operator()(const Ray& r) const { return !tracer.occluded(r); }
+  void operator()(const Ray* rays, int count, bool* visible) const {
+    tracer.occluded(rays, count, visible);  // blocked, then turned into visible
+    for (int i = 0; i < count; ++i) visible[i] = !visible[i];
+  }
+};
+
 }  // namespace plc

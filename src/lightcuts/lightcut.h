@@ -192,8 +192,8 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
   // stopping test sees the estimate of the batch's start); the shading below is independent of
   // the cut either way.
   while (n > 0 && res.cutSize < s.maxCut && n + 2 <= ws.capacity) {
-    if (ws.heap[0].bound <= s.errorRatio * maxComponent(total)) break;
     const float threshold = s.errorRatio * maxComponent(total);
+    if (ws.heap[0].bound <= threshold) break;
     detail::Child children[2 * kShadowBatch];
     int m = 0;
     const int n0 = n;

@@ -37,19 +37,6 @@ struct ShadeContext {
   int compensationSamples;    // compensation rays at a camera sample's shading point
 };
 
-// What a cut needs of the tracer: the visibility of one shadow ray, and of a batch (an
-// Embree packet).
-struct TracerVisibility {
-  const Tracer& tracer;
-  bool operator()(const Ray& r) const { return !tracer.occluded(r); }
-  void operator()(const Ray* rays, int count, bool* visible) const {
-    static_assert(kShadowBatch <= Tracer::kPacketSize);
-    bool blocked[kShadowBatch];
-    tracer.occluded(rays, count, blocked);
-    for (int i = 0; i < count; ++i) visible[i] = !blocked[i];
-  }
-};
-
 // The longest run of delta and very glossy bounces a camera or gather path follows.
 constexpr int kMaxSpecularChain = 16;
 

@@ -418,16 +418,9 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
   int cutCount = 0;
   CutWorkspace ws{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
   auto visible = [&](const Ray& r) { return !tracer.occluded(r); };
-  // lightcut() with a visibility callable that takes batches (Embree packets, as the
-  // renderer's does) gives the same cut and the same value.
-  struct Batched {
-    const Tracer& tracer;
-    void operator()(const Ray* rays, int count, bool* vis) const {
-      bool blocked[kShadowBatch];
-      tracer.occluded(rays, count, blocked);
-      for (int k = 0; k < count; ++k) vis[k] = !blocked[k];
-    }
-  } batched{tracer};
+  // lightcut() with the visibility callable that takes batches (Embree packets), as the
+  // renderer's does, gives the same cut and the same value.
+  TracerVisibility batched{tracer};
   std::vector<int32_t> singleTrees(cs.maxCut + 8);
   std::vector<NodeRef> singleRefs(cs.maxCut + 8);
   Pcg32 rng = makeRng(4, 4);
