@@ -1,6 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The helpers every test binary links, compiled once.
+add_library(plc_test_util STATIC ${CMAKE_CURRENT_SOURCE_DIR}/test_util.cpp)
+target_link_libraries(plc_test_util PUBLIC plc_lib GTest::gtest)
+target_include_directories(plc_test_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(plc_test_util PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                 PLC_BINARY="$<TARGET_FILE:plc>")
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(plc_test_util PRIVATE -O1)
+endif()
+
 # Each folder is one test binary; its tests carry the folder's name as a ctest label.
 # tests/slow holds the long statistical runs: label "slow", run by `make test-slow` only.
 function(plc_test_binary name dir)
@@ -8,9 +18,8 @@ function(plc_test_binary name dir)
   if(NOT srcs)
     return()
   endif()
-  add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/test_util.cpp)
-  target_link_libraries(${name} PRIVATE plc_lib GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE plc_test_util plc_lib GTest::gtest GTest::gtest_main)
   # The tests' own code is light (the renderers they run are in plc_lib, optimized fully):
   # -O1 builds it in much less time, which `make test` on a fresh machine mostly spends.
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -19,6 +28,13 @@ function(plc_test_binary name dir)
   target_compile_definitions(${name} PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              PLC_BINARY="$<TARGET_FILE:plc>")
   add_dependencies(${name} plc)
+  # One precompiled header per binary for what most test files include (GoogleTest and the
+  # scene, tracer and renderer headers): it parses once what every file would parse again.
+  if(name STREQUAL "plc_unit_tests")
+    target_precompile_headers(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_pch.h)
+  else()
+    target_precompile_headers(${name} REUSE_FROM plc_unit_tests)
+  endif()
   # COST: ctest starts the long statistical tests first and fills in with the short unit
   # tests, so that no long test starts last on a fresh build (which has no timing history).
   if(dir STREQUAL "unit")

@@ -57,14 +57,17 @@ TEST(Gltf, NodeTransformsCameraAndLights) {
   test::TempDir dir;
   // Node 0: translated by (0, 0, 2) and scaled by 2, with a child camera 10 up the z axis and a
   // rotated child light (a quaternion turning -z to -y: 90 degrees about x).
+  // Appended rather than built with operator+, which GCC 12 misreads (-Warray-bounds, PR 105651).
+  std::string extra = kMaterials;
+  extra += R"(, "cameras": [{"type": "perspective", "perspective":
+      {"yfov": 0.5, "aspectRatio": 2, "znear": 0.1}}], "extensionsUsed": ["KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "spot", "intensity": 683, "color": [1, 1, 1],
+      "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.4}}]}})";
   std::string f = writeGltf(dir, "s.gltf", R"([
       {"mesh": 0, "translation": [0, 0, 2], "scale": [2, 2, 2], "children": [1, 2]},
       {"camera": 0, "translation": [0, 0, 5]},
       {"rotation": [0.7071068, 0, 0, 0.7071068], "extensions": {"KHR_lights_punctual": {"light": 0}}}])",
-                            std::string(kMaterials) + R"(, "cameras": [{"type": "perspective", "perspective":
-      {"yfov": 0.5, "aspectRatio": 2, "znear": 0.1}}], "extensionsUsed": ["KHR_lights_punctual"],
-      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "spot", "intensity": 683, "color": [1, 1, 1],
-      "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.4}}]}})", 1);
+                            extra, 1);
   LoadedScene ls = loadScene(f);
   const Scene& s = ls.scene;
   ASSERT_EQ(s.triangleCount(), 1u);
