@@ -104,6 +104,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.direct = opt.direct == "sample" ? LightcutsSettings::Direct::Sample : LightcutsSettings::Direct::Vpl;
   ls.directSamples = opt.directSamples;
   ls.cutSamples = opt.cutSamples;
+  ls.cutShare = opt.cutShare;
   ls.nestedMaxCut = opt.compensationCut;
   ls.compensationSamples = opt.compensationSamples;
   ls.bruteForce = opt.integrator == "vpl";

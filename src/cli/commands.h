@@ -43,6 +43,7 @@ struct RenderOptions {
   int compensationCut = 1000;  // largest cut at a compensation vertex
   int compensationSamples = 1;  // compensation rays per camera sample
   int cutSamples = 0;  // lightcuts per pixel per iteration, of the spp camera samples; 0: all
+  int cutShare = 2;    // cut sharing in blocks of this many pixels square; 1: none
   std::string memoryBudget;  // e.g. "1.5G"; empty: none
   int writeEvery = 0;        // rewrite outputs every K passes; 0: about every 10 s
   std::string log;           // CSV, one row per iteration

@@ -81,6 +81,10 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
                   "Lightcuts per pixel per iteration: of the --spp camera samples, this many (at random among the "
                   "surface hits) get a lightcut; every sample gets its emission and sampled direct light (0: all)")
       ->check(CLI::Range(0, 1 << 20));
+  app->add_option("--cut-share", ro.cutShare,
+                  "Cut sharing: in blocks of N x N pixels, the first lightcut chosen is shaded, unbiased, at the "
+                  "block's other cuts whose shading points are alike, instead of being chosen again (1: none)")
+      ->check(CLI::Range(1, 64));
   app->add_option("--memory-budget", ro.memoryBudget,
                   "Memory for one iteration's VPLs, trees and buffers, e.g. 1.5G: sets the VPL count");
 }

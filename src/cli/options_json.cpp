@@ -17,6 +17,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["direct"] = o.direct;
     j["direct-samples"] = o.directSamples;
     j["cut-samples"] = o.cutSamples;
+    j["cut-share"] = o.cutShare;
     j["compensation-cut"] = o.compensationCut;
     j["compensation-samples"] = o.compensationSamples;
     j["aov"] = o.aov;
@@ -51,6 +52,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("direct", o.direct);
   set("direct-samples", o.directSamples);
   set("cut-samples", o.cutSamples);
+  set("cut-share", o.cutShare);
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);
   set("aov", o.aov);

@@ -27,7 +27,8 @@ struct SeesEverythingInBatches {
 }  // namespace
 
 __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::ShadingPoint* points,
-                                 plc::CutEntry* heaps, int capacity, plc::RGB* out, int n) {
+                                 plc::CutEntry* heaps, int capacity, int32_t* cutTrees, plc::NodeRef* cutRefs,
+                                 int* cutCounts, plc::RGB* out, int n) {
   int i = int(blockIdx.x * blockDim.x + threadIdx.x);
   if (i >= n) return;
   plc::Pcg32 rng = plc::makeRng(1, uint64_t(i));
@@ -35,6 +36,15 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
   plc::CutWorkspace ws{heaps + size_t(i) * size_t(capacity), capacity};
   plc::CutResult cut = plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, SeesEverything{});
   plc::CutResult batched = plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, SeesEverythingInBatches{});
+  // Cut sharing: a cut recorded at one point, tested and shaded at the next.
+  plc::CutWorkspace rec{heaps + size_t(i) * size_t(capacity), capacity, cutTrees + size_t(i) * size_t(capacity),
+                        cutRefs + size_t(i) * size_t(capacity), cutCounts + i};
+  plc::CutResult chosen = plc::lightcut(trees, plc::kLightKinds, points[i], settings, rec, SeesEverythingInBatches{});
+  const plc::ShadingPoint& next = points[(i + 1) % n];
+  if (plc::cutFits(trees, rec.cutTrees, rec.cutRefs, *rec.cutCount, next, settings.clamp, 2.f * chosen.maxBound,
+                   int(plc::LightKind::Glossy)))
+    cut.radiance += plc::shadeCut(trees, rec.cutTrees, rec.cutRefs, *rec.cutCount, next, settings.clamp,
+                                  SeesEverythingInBatches{}).radiance;
   plc::CutResult brute = plc::bruteForceVpls(trees, plc::kLightKinds, points[i], settings.clamp, SeesEverything{});
   plc::Cluster c = plc::clusterOf(trees[0], trees[0].root);
   float bound = plc::clusterErrorBound(c, trees[0].kind, points[i], settings.clamp);

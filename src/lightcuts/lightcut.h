@@ -57,6 +57,7 @@ struct CutResult {
   RGB radiance;
   int cutSize = 0;
   int shadowRays = 0;
+  float maxBound = 0.f;  // lightcut(): the largest error bound among the cut's unrefined clusters
 };
 
 namespace detail {
@@ -241,6 +242,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     }
     res.cutSize += m;
   }
+  res.maxBound = n > 0 ? ws.heap[0].bound : 0.f;
   if (s.independentShadingReps) {
     // The heap holds exactly the cut's clusters that are neither leaves (exact) nor bounded
     // by zero (contributing nothing): shade each with an independent representative, their
@@ -274,6 +276,69 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     for (int i = 0; i < n; ++i) detail::recordCluster(ws, ws.heap[i].tree, ws.heap[i].ref);
   // Rounding in the running sum can leave tiny negatives.
   res.radiance = RGB{maxf(total.r, 0.f), maxf(total.g, 0.f), maxf(total.b, 0.f)};
+  return res;
+}
+
+// Whether a cut chosen elsewhere fits sp: none of its clusters of `kind` (every kind:
+// kLightKinds) has an error bound at sp above `limit`. Leaves are exact and always fit.
+PLC_HOST_DEVICE PLC_INLINE bool cutFits(const LightTreeView* trees, const int32_t* cutTrees, const NodeRef* cutRefs,
+                                        int cutCount, const ShadingPoint& sp, float clamp, float limit, int kind) {
+  Receiver rc = Receiver::make(sp);
+  for (int i = 0; i < cutCount; ++i) {
+    const LightTreeView& t = trees[cutTrees[i]];
+    if (isLeaf(cutRefs[i]) || (kind != kLightKinds && int(t.kind) != kind)) continue;
+    if (clusterErrorBound(clusterOf(t, cutRefs[i]), t.kind, rc, clamp) > limit) return false;
+  }
+  return true;
+}
+
+// A cut chosen elsewhere (at a neighbouring shading point, by lightcut() with the workspace's
+// cutTrees/cutRefs), shaded at sp: every cluster by its shadingRep (a leaf by its light,
+// exactly), their shadow rays kShadowBatch at a time. Unbiased at sp whatever point chose the
+// cut, since the cut depends only on the trees and their first representatives, and the
+// shading representatives are drawn independently of both (lightcut.h's top). Walter et al.
+// 2006 (multidimensional lightcuts) and the reconstruction cuts of Walter 2005 sec. 5 reuse
+// cuts across neighbouring points the same way; here without interpolation, so the estimate
+// stays unbiased and only its variance depends on how well the cut fits sp.
+template <typename Visibility>
+PLC_HOST_DEVICE CutResult shadeCut(const LightTreeView* trees, const int32_t* cutTrees, const NodeRef* cutRefs,
+                                   int cutCount, const ShadingPoint& sp, float clamp, const Visibility& visible) {
+  CutResult res;
+  res.cutSize = cutCount;
+  RGB total{};
+  detail::ShadowBatch batch;
+  float weight[kShadowBatch];
+  int32_t light[kShadowBatch];
+  int32_t tree[kShadowBatch];
+  int slot[kShadowBatch];
+  int w = 0;
+  for (int i = 0; i < cutCount; ++i) {
+    const LightTreeView& t = trees[cutTrees[i]];
+    NodeRef r = cutRefs[i];
+    int32_t j;
+    float intensity;
+    if (isLeaf(r)) {
+      j = leafLight(r);
+      intensity = lightIntensity(t, j);
+    } else {
+      j = t.nodes[r].shadingRep;
+      intensity = t.nodes[r].intensity;
+    }
+    int k = batch.add(t, j, sp, clamp, res.shadowRays);
+    if (k >= 0) {
+      weight[w] = intensity;
+      light[w] = j;
+      tree[w] = cutTrees[i];
+      slot[w] = k;
+      ++w;
+    }
+    if (batch.count < kShadowBatch && i + 1 < cutCount) continue;
+    batch.trace(visible);
+    for (int m = 0; m < w; ++m) total += batch.result(trees[tree[m]], light[m], slot[m]) * weight[m];
+    batch.count = 0;
+    w = 0;
+  }
+  res.radiance = total;
   return res;
 }
 

@@ -60,7 +60,8 @@ struct ShadeCounts {
 
 RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                ShadeCounts& n);
-RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n);
+RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n,
+                float* maxBound = nullptr);
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                 ShadeCounts& n, const Vec2f* strata);
 
@@ -332,7 +333,8 @@ RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorks
 // Radiance reflected at sp toward sp.wo by the iteration's VPLs as its lightcut (or every
 // VPL) estimates it, clamped. depth 0 is the camera's hit; deeper cuts (at compensation
 // vertices) stop at c.nestedMaxCut clusters.
-RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n) {
+RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n,
+                float* maxBound) {
   TracerVisibility visible{c.tracer};
   CutSettings cs = c.cut;
   if (depth > 0) cs.maxCut = std::min(cs.maxCut, c.nestedMaxCut);
@@ -346,7 +348,61 @@ RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
     ++n.shaded;
     n.maxCut = std::max(n.maxCut, r.cutSize);
   }
+  if (maxBound) *maxBound = r.maxBound;
   return r.radiance;
+}
+
+// The first lightcut chosen in a block of pixels (LightcutsSettings::cutShare), for the
+// block's other camera cuts to shade.
+struct SharedCut {
+  std::vector<int32_t> trees;
+  std::vector<NodeRef> refs;
+  int count = 0;
+  bool valid = false;
+  Vec3f p, n;
+  float reach2 = 0.f;  // squared distance within which another point may use it
+  float maxBound = 0.f;
+  BsdfType type = BsdfType::Phong;
+  bool glossy = false;
+  bool accepts(const ShadingPoint& sp) const {
+    return valid && sp.bsdf.type == type && sp.bsdf.hasGlossy() == glossy && dot(sp.bsdf.frame.n, n) >= 0.9f &&
+           lengthSquared(sp.p - p) <= reach2;
+  }
+};
+
+// A camera sample's lightcut, or with cut sharing the block's shared cut shaded at sp: the
+// first cut chosen in the block is recorded for the others.
+RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, SharedCut* shared, Vec3f eye,
+              ShadeCounts& n) {
+  if (!shared) return cutRadiance(c, sp, ws, 0, n);
+  // Glossy VPLs' lobes change fast with the receiver's position: a cluster of them that the
+  // cut left whole where it was chosen may light sp through their lobes. Where one's bound at
+  // sp exceeds twice the largest bound the cut left unrefined, sp chooses its own cut (on
+  // cornell-glossy: the variance's rise from sharing 62% -> 14%, docs/lightcuts.md).
+  if (shared->accepts(sp) && cutFits(c.views, shared->trees.data(), shared->refs.data(), shared->count, sp,
+                                     c.cut.clamp, 2.f * shared->maxBound, int(LightKind::Glossy))) {
+    TracerVisibility visible{c.tracer};
+    CutResult r = shadeCut(c.views, shared->trees.data(), shared->refs.data(), shared->count, sp, c.cut.clamp, visible);
+    n.shadowRays += uint64_t(r.shadowRays);
+    n.rays += uint64_t(r.shadowRays);
+    n.cutSum += uint64_t(r.cutSize);
+    ++n.shaded;
+    n.maxCut = std::max(n.maxCut, r.cutSize);
+    return r.radiance;
+  }
+  if (shared->valid) return cutRadiance(c, sp, ws, 0, n);
+  CutWorkspace rec = ws;
+  rec.cutTrees = shared->trees.data();
+  rec.cutRefs = shared->refs.data();
+  rec.cutCount = &shared->count;
+  RGB L = cutRadiance(c, sp, rec, 0, n, &shared->maxBound);
+  shared->valid = true;
+  shared->p = sp.p;
+  shared->n = sp.bsdf.frame.n;
+  shared->reach2 = sqr(0.05f) * lengthSquared(sp.p - eye);
+  shared->type = sp.bsdf.type;
+  shared->glossy = sp.bsdf.hasGlossy();
+  return L;
 }
 
 // What every camera sample gets besides its emission and (at some samples) its lightcut:
@@ -520,7 +576,15 @@ PassResult LightcutsRenderer::renderPass(int index) {
     return StrataBuffers{std::vector<Vec2f>(stratify ? size_t(spp) * PixelStrata::kPairs : 0),
                          std::vector<int>(stratify ? size_t(spp) : 0)};
   });
-  PixelCount count = parallelForPixels(cam.width, cam.height, [&](int x, int y) {
+  // Cut sharing in blocks of `share` x `share` pixels, each block shaded in one task.
+  const int share = !m_settings.bruteForce && m_settings.independentShadingReps ? std::max(1, m_settings.cutShare) : 1;
+  tbb::enumerable_thread_specific<SharedCut> sharedCuts([capacity] {
+    SharedCut sc;
+    sc.trees.resize(size_t(capacity));
+    sc.refs.resize(size_t(capacity));
+    return sc;
+  });
+  auto shadePixel = [&](int x, int y, SharedCut* shared) {
     if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return PixelCount{};
     CutWorkspace ws{heaps.local().data(), capacity};
     ShadeCounts& n = counts.local();
@@ -593,11 +657,28 @@ PassResult LightcutsRenderer::renderPass(int index) {
     }
     int cuts = std::min(hits, cutsPerPixel);
     float weight = cuts > 0 ? float(hits) / float(cuts) : 0.f;
-    for (int j = 0; j < cuts; ++j) add(cutRadiance(ctx, chosen[j], ws, 0, n) * chosenBeta[j] * weight);
+    for (int j = 0; j < cuts; ++j) add(cameraCut(ctx, chosen[j], ws, shared, cam.eye, n) * chosenBeta[j] * weight);
     out.image.at(x, y) = sum / float(m_settings.spp);
     if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     return PixelCount{n.rays - rays0, nonFinite};
-  });
+  };
+  PixelCount count;
+  if (share == 1) {
+    count = parallelForPixels(cam.width, cam.height, [&](int x, int y) { return shadePixel(x, y, nullptr); });
+  } else {
+    count = parallelForPixels((cam.width + share - 1) / share, (cam.height + share - 1) / share, [&](int bx, int by) {
+      SharedCut& shared = sharedCuts.local();
+      shared.valid = false;
+      PixelCount block;
+      for (int y = by * share; y < std::min(cam.height, (by + 1) * share); ++y)
+        for (int x = bx * share; x < std::min(cam.width, (bx + 1) * share); ++x) {
+          PixelCount c = shadePixel(x, y, &shared);
+          block.rays += c.rays;
+          block.nonFinite += c.nonFinite;
+        }
+      return block;
+    });
+  }
   out.rays = count.rays;
   out.nonFinite = count.nonFinite;
   ShadeCounts total;

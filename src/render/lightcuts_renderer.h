@@ -52,6 +52,15 @@ struct LightcutsSettings {
   // emission, its compensation and, with Direct::Sample, its direct light. Unbiased: many
   // samples for the edges, the direct light and the near field, few cuts. 0: every sample.
   int cutSamples = 0;
+  // Cut sharing: the image in blocks of cutShare x cutShare pixels, where the first lightcut
+  // chosen in a block is shaded, not chosen again, at the block's other camera cuts whose
+  // shading point is like its own (the same BSDF type, normals within about 25 degrees, and
+  // within 5% of the camera distance) and where none of its glossy clusters is bounded above
+  // twice the largest bound it left unrefined. Unbiased (shadeCut() in lightcut.h): what
+  // differs is the cost, a cut's shading without its selection (the bounds and the
+  // refinement's rays), and a little variance. 1: every cut chosen where it is shaded. Only
+  // with independentShadingReps (otherwise 1).
+  int cutShare = 2;
 };
 
 struct IterationStats {

@@ -61,7 +61,10 @@ struct Estimate {
   double meanRelError = 0;      // mean over points and trees of |lightcut - brute| / brute
 };
 
-Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, int treeCount, bool independent) {
+// shareOffset > 0: point i is shaded by shadeCut() with the cut chosen at point i + shareOffset
+// (mod the count), as cut sharing does with a neighbour's.
+Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, int treeCount, bool independent,
+                            size_t shareOffset = 0) {
   CutSettings cs;
   cs.errorRatio = errorRatio;
   cs.clamp = clamp;
@@ -72,12 +75,22 @@ Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, 
   // Trees in parallel, each result in its own slot: the same numbers for any thread count.
   tbb::parallel_for(0, treeCount, [&](int t) {
     std::vector<CutEntry> heap(size_t(cs.maxCut + 8));
+    std::vector<int32_t> cutTrees(heap.size());
+    std::vector<NodeRef> cutRefs(heap.size());
+    int cutCount = 0;
     CutWorkspace ws{heap.data(), int(heap.size())};
+    CutWorkspace rec{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
     LightTrees trees = buildLightTrees(VplSet(s.vpls), uint64_t(1000 + t));
     const LightTreeView* views = trees.view;
     double diff = 0;
     for (size_t i = 0; i < s.points.size(); ++i) {
-      double lc = luminance(lightcut(views, kLightKinds, s.points[i], cs, ws, visible).radiance);
+      double lc;
+      if (shareOffset > 0) {
+        lightcut(views, kLightKinds, s.points[(i + shareOffset) % s.points.size()], cs, rec, visible);
+        lc = luminance(shadeCut(views, cutTrees.data(), cutRefs.data(), cutCount, s.points[i], clamp, visible).radiance);
+      } else {
+        lc = luminance(lightcut(views, kLightKinds, s.points[i], cs, ws, visible).radiance);
+      }
       diff += lc - s.brute[i];
       if (s.brute[i] > 1e-3) {
         relSums[size_t(t)] += std::fabs(lc - s.brute[i]) / s.brute[i];
@@ -121,6 +134,23 @@ TEST(Lightcuts, MeanOverFreshTreesIsTheBruteForceSum) {
     EXPECT_LT(std::fabs(e.meanDiff), 4.0 * e.se) << "error " << err << ": " << describe(e);
     // The test has power: a bias of 1% of the image would show.
     EXPECT_LT(e.se, 0.01 / 4 * imageMean(s.brute)) << "error " << err;
+  }
+}
+
+TEST(Lightcuts, ACutChosenAtAnotherPointShadesWithoutBias) {
+  // Cut sharing (LightcutsSettings::cutShare) shades a neighbour's cut; here the cut of a point
+  // beside it in a 24 x 24 grid of the image (about 20 pixels away), on glossy VPLs and
+  // receivers too.
+  const float clamp = 50.f;
+  for (const char* scene : {"scenes/cornell-box/cornell-box.json", "scenes/cornell-glossy/cornell-glossy.json"}) {
+    CutFixture s = prepare(scene, 24, 4000, clamp);
+    ASSERT_GT(s.points.size(), 400u);
+    for (float err : {0.02f, 1.f}) {
+      Estimate e = lightcutMinusBrute(s, err, clamp, err < 0.1f ? 60 : 400, true, 1);
+      RecordProperty(std::string("shared_mean_diff_") + scene + std::to_string(err), describe(e));
+      EXPECT_LT(std::fabs(e.meanDiff), 4.0 * e.se) << scene << " error " << err << ": " << describe(e);
+      EXPECT_LT(e.se, 0.01 / 4 * imageMean(s.brute)) << scene << " error " << err;
+    }
   }
 }
 

@@ -459,5 +459,62 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
   }
 }
 
+// shadeCut() at the point that chose the cut gives what lightcut() gave there (both shade each
+// cluster by its independent representative, a leaf exactly), with single rays and batches;
+// cutFits() accepts a cut at the point that chose it within its own largest bound.
+TEST(Lightcut, ShadingARecordedCutWhereItWasChosenGivesTheCutsValue) {
+  Scene scene = loadScene(test::sourcePath("scenes/cornell-glossy/cornell-glossy.json")).scene;
+  scene.pointLights.push_back({Vec3f{0.3f, 0.2f, 1.f}, rgb(2.f)});
+  scene.finalize();
+  Tracer tracer(scene);
+  VplSettings vs;
+  vs.count = 5000;
+  LightTrees built = buildLightTrees(generateVpls(scene, tracer, vs), 5);
+  const LightTreeView* views = built.view;
+  ASSERT_GT(built.tree[int(LightKind::Glossy)].lightCount(), 0u);
+  CutSettings cs;
+  cs.clamp = 20.f;
+  cs.maxCut = 200;
+  std::vector<CutEntry> heap(cs.maxCut + 8);
+  std::vector<int32_t> cutTrees(cs.maxCut + 8);
+  std::vector<NodeRef> cutRefs(cs.maxCut + 8);
+  int cutCount = 0;
+  CutWorkspace ws{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
+  auto visible = [&](const Ray& r) { return !tracer.occluded(r); };
+  TracerVisibility batched{tracer};
+  Pcg32 rng = makeRng(5, 5);
+  int tested = 0, unrefined = 0;
+  for (int i = 0; i < 60; ++i) {
+    Ray ray{scene.camera.eye, scene.camera.direction(rng.next() * 512, rng.next() * 512), kInfinity};
+    Hit hit;
+    if (!tracer.intersect(ray, hit)) continue;
+    SurfacePoint surf = surfacePoint(scene, ray, hit);
+    ShadingPoint sp = shadingPoint(scene, surf, hit, ray);
+    if (sp.bsdf.isZero()) continue;
+    CutResult cut = lightcut(views, kLightKinds, sp, cs, ws, batched);
+    CutResult shaded = shadeCut(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, visible);
+    CutResult shadedBatched = shadeCut(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, batched);
+    EXPECT_EQ(shaded.cutSize, cut.cutSize);
+    EXPECT_LE(shaded.shadowRays, cut.shadowRays);
+    EXPECT_EQ(shadedBatched.radiance.r, shaded.radiance.r);
+    EXPECT_EQ(shadedBatched.shadowRays, shaded.shadowRays);
+    const float tol = 1e-4f * maxComponent(cut.radiance) + 1e-7f;
+    EXPECT_NEAR(shaded.radiance.r, cut.radiance.r, tol) << i;
+    EXPECT_NEAR(shaded.radiance.g, cut.radiance.g, tol) << i;
+    EXPECT_NEAR(shaded.radiance.b, cut.radiance.b, tol) << i;
+    // Its unrefined clusters' bounds are at most the largest left, and some exceed half of it.
+    for (int k = 0; k <= kLightKinds; ++k)
+      EXPECT_TRUE(cutFits(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, cut.maxBound, k));
+    if (cut.maxBound > 0.f) {
+      ++unrefined;
+      EXPECT_FALSE(cutFits(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, 0.5f * cut.maxBound,
+                           kLightKinds));
+    }
+    ++tested;
+  }
+  EXPECT_GT(tested, 30);
+  EXPECT_GT(unrefined, 10);
+}
+
 }  // namespace
 }  // namespace plc
