@@ -11,7 +11,7 @@
 //   ceiling_against_occlusion  replay rate over that: the most the iteration's ray mix allows
 // Each rate is the median of `reps` interleaved runs (the machines' speed drifts).
 //
-// Usage: plc_ray_replay SCENE [WIDTH HEIGHT [REPS]]   (default 256 256 3)
+// Usage: plc_ray_replay SCENE [WIDTH HEIGHT [REPS [CUT_SHARE]]]   (default 256 256 3, the default sharing)
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -68,7 +68,7 @@ double trace(const Tracer& tracer, const std::vector<std::vector<RecordedRay>>& 
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: plc_ray_replay SCENE [WIDTH HEIGHT [REPS]]\n");
+    std::fprintf(stderr, "usage: plc_ray_replay SCENE [WIDTH HEIGHT [REPS [CUT_SHARE]]]\n");
     return 2;
   }
   try {
@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
     opt.width = argc > 3 ? std::atoi(argv[2]) : 256;
     opt.height = argc > 3 ? std::atoi(argv[3]) : 256;
     const int reps = argc > 4 ? std::max(1, std::atoi(argv[4])) : 3;
+    if (argc > 5) opt.cutShare = std::max(1, std::atoi(argv[5]));  // else the default (or the render block's)
     opt.integrator = "lightcuts";  // whatever the render block says (the Cornell boxes': path)
     cli::applyResolution(opt, loaded.scene);
     Scene& scene = loaded.scene;
