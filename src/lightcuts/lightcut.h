@@ -15,7 +15,8 @@
 // error is coherent across neighbouring pixels, as in Walter 2005, rather than noise.
 //
 // Shadow rays go to the visibility callable kShadowBatch at a time where it takes batches (an
-// Embree packet on the CPU): refinement takes the kShadowBatch largest bounds at once.
+// Embree packet on the CPU): refinement goes on by bounds while its rays wait (a waiting value
+// is needed only by the stopping test), so that it refines the clusters one ray at a time would.
 //
 // Kernel code: no allocation, the heap lives in caller-provided memory; visibility is a
 // callable so that each backend brings its own ray tracer.
@@ -41,7 +42,8 @@ struct CutEntry {
   NodeRef ref;
   int32_t tree;
   int32_t rep;
-  RGB perIntensity;  // f G V power / I of the representative
+  RGB perIntensity;     // f G V power / I of the representative, once its shadow ray is traced
+  int32_t pending = -1;  // >= 0: that ray waits in the shadow batch (its slot); perIntensity unset
 };
 
 struct CutWorkspace {
@@ -131,15 +133,35 @@ struct ShadowBatch {
   }
 };
 
-// A cluster of the cut being formed: what a heap entry needs, and its representative's value
-// u = f G V power / I (pending: its slot in the batch being traced).
-struct Child {
-  NodeRef ref;
-  int32_t tree, rep;
-  float bound, intensity;
-  RGB u;
-  int pending;
+// A cluster the cut settled (a leaf) whose representative's ray waits in the shadow batch.
+struct Settled {
+  int32_t tree, rep, slot;
+  float intensity;
 };
+
+// The refinement's rays wait in `batch` while refinement goes on by bounds alone: a cluster's
+// value is needed only for the running estimate (the stopping test) and by the child that
+// inherits its representative, which inherits the pending slot too. Traces them and fills in
+// every waiting value, adding each to the estimate.
+template <typename Visibility>
+PLC_HOST_DEVICE PLC_INLINE void resolvePending(const LightTreeView* trees, CutEntry* heap, int n, ShadowBatch& batch,
+                                               Settled* settled, int& settledCount, RGB& total,
+                                               const Visibility& visible) {
+  if (batch.count == 0) return;
+  batch.trace(visible);
+  for (int i = 0; i < n; ++i) {
+    CutEntry& h = heap[i];
+    if (h.pending < 0) continue;
+    const LightTreeView& t = trees[h.tree];
+    h.perIntensity = batch.result(t, h.rep, h.pending);
+    h.pending = -1;
+    total += h.perIntensity * t.nodes[h.ref].intensity;
+  }
+  for (int i = 0; i < settledCount; ++i)
+    total += batch.result(trees[settled[i].tree], settled[i].rep, settled[i].slot) * settled[i].intensity;
+  settledCount = 0;
+  batch.count = 0;
+}
 
 PLC_HOST_DEVICE PLC_INLINE void recordCluster(const CutWorkspace& ws, int32_t tree, NodeRef ref) {
   if (!ws.cutCount) return;
@@ -161,9 +183,9 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
   if (ws.cutCount) *ws.cutCount = 0;
   Receiver rc = Receiver::make(sp);
   detail::ShadowBatch batch;
+  detail::Settled settled[detail::ShadowBatch::kCapacity];
+  int settledCount = 0;
   // The roots (at most kLightKinds <= kShadowBatch of them): their representatives' rays at once.
-  detail::Child roots[kLightKinds];
-  int rootCount = 0;
   for (int t = 0; t < treeCount; ++t) {
     if (trees[t].lightCount == 0) continue;
     Cluster c = clusterOf(trees[t], trees[t].root);
@@ -173,62 +195,48 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       detail::recordCluster(ws, t, trees[t].root);
       continue;
     }
-    detail::Child& r = roots[rootCount++];
-    r = detail::Child{trees[t].root, t, c.rep, bound, c.intensity, RGB{}, -1};
-    r.pending = batch.add(trees[t], c.rep, sp, s.clamp, res.shadowRays);
-  }
-  batch.trace(visible);
-  for (int i = 0; i < rootCount; ++i) {
-    detail::Child& r = roots[i];
-    r.u = batch.result(trees[r.tree], r.rep, r.pending);
-    total += r.u * r.intensity;
-    if (!isLeaf(r.ref))
-      detail::heapPush(ws.heap, n, CutEntry{r.bound, r.ref, r.tree, r.rep, r.u});
-    else
-      detail::recordCluster(ws, r.tree, r.ref);
-  }
-  // Refinement, kShadowBatch clusters at a time: the largest bounds, each refined into its two
-  // children, whose new representatives' shadow rays then go out together. Which clusters the
-  // cut refines may differ from refining one at a time (a child waits for the next batch, the
-  // stopping test sees the estimate of the batch's start); the shading below is independent of
-  // the cut either way.
-  while (n > 0 && res.cutSize < s.maxCut && n + 2 <= ws.capacity) {
-    const float threshold = s.errorRatio * maxComponent(total);
-    if (ws.heap[0].bound <= threshold) break;
-    detail::Child children[2 * kShadowBatch];
-    int m = 0;
-    const int n0 = n;
-    batch.count = 0;
-    while (m < kShadowBatch && n > 0 && res.cutSize + m < s.maxCut && n0 + m + 2 <= ws.capacity &&
-           (m == 0 || ws.heap[0].bound > threshold)) {
-      CutEntry e = detail::heapPop(ws.heap, n);
-      const LightTreeView& tree = trees[e.tree];
-      const LightTreeNode& node = tree.nodes[e.ref];
-      total = total - e.perIntensity * node.intensity;
-      for (int k = 0; k < 2; ++k) {
-        NodeRef r = node.child[k];
-        Cluster c = clusterOf(tree, r);
-        float bound = clusterErrorBound(c, tree.kind, rc, s.clamp);
-        detail::Child& ch = children[2 * m + k];
-        ch = detail::Child{r, e.tree, c.rep, bound, c.intensity, RGB{}, -1};
-        if (c.rep == e.rep)
-          ch.u = e.perIntensity;  // the inherited representative: no new shadow ray
-        else if (bound > 0.f)
-          ch.pending = batch.add(tree, c.rep, sp, s.clamp, res.shadowRays);
-      }
-      ++m;
+    int slot = batch.add(trees[t], c.rep, sp, s.clamp, res.shadowRays);
+    if (!isLeaf(trees[t].root)) {
+      detail::heapPush(ws.heap, n, CutEntry{bound, trees[t].root, t, c.rep, RGB{}, slot});
+    } else {
+      detail::recordCluster(ws, t, trees[t].root);
+      if (slot >= 0) settled[settledCount++] = detail::Settled{t, c.rep, slot, c.intensity};
     }
-    batch.trace(visible);
-    for (int i = 0; i < 2 * m; ++i) {
-      detail::Child& ch = children[i];
-      const LightTreeView& tree = trees[ch.tree];
-      if (ch.pending >= 0) ch.u = batch.result(tree, ch.rep, ch.pending);
-      total += ch.u * ch.intensity;
-      if (!isLeaf(ch.ref) && ch.bound > 0.f) {
-        detail::heapPush(ws.heap, n, CutEntry{ch.bound, ch.ref, ch.tree, ch.rep, ch.u});
+  }
+  detail::resolvePending(trees, ws.heap, n, batch, settled, settledCount, total, visible);
+  // Refinement, the largest bound first (Walter 2005). Its shadow rays wait until kShadowBatch
+  // - 1 of them are queued (a refinement queues at most two), or the stopping test would stop
+  // on an estimate that lacks them: the cut is then what one ray at a time would choose where
+  // maxCut stops it, and at most a few clusters larger where the error ratio does (its
+  // estimate lags by the waiting rays). Either way the shading below is independent of it.
+  while (n > 0 && res.cutSize < s.maxCut && n + 2 <= ws.capacity) {
+    if (ws.heap[0].bound <= s.errorRatio * maxComponent(total)) {
+      if (batch.count == 0) break;
+      detail::resolvePending(trees, ws.heap, n, batch, settled, settledCount, total, visible);
+      continue;
+    }
+    CutEntry e = detail::heapPop(ws.heap, n);
+    const LightTreeView& tree = trees[e.tree];
+    const LightTreeNode& node = tree.nodes[e.ref];
+    if (e.pending < 0) total = total - e.perIntensity * node.intensity;  // a pending value is not in it
+    for (int k = 0; k < 2; ++k) {
+      NodeRef r = node.child[k];
+      Cluster c = clusterOf(tree, r);
+      float bound = clusterErrorBound(c, tree.kind, rc, s.clamp);
+      RGB u{};
+      int slot = -1;
+      if (c.rep == e.rep) {  // the inherited representative: no new shadow ray
+        u = e.perIntensity;
+        slot = e.pending;
+      } else if (bound > 0.f) {
+        slot = batch.add(tree, c.rep, sp, s.clamp, res.shadowRays);
+      }
+      if (!isLeaf(r) && bound > 0.f) {
+        if (slot < 0) total += u * c.intensity;
+        detail::heapPush(ws.heap, n, CutEntry{bound, r, e.tree, c.rep, u, slot});
         // Refining it will read its children: start fetching them (the tree is far larger
         // than the caches, and the heap order leaves time).
-        const LightTreeNode& rn = tree.nodes[ch.ref];
+        const LightTreeNode& rn = tree.nodes[r];
         for (int g = 0; g < 2; ++g)
           if (isLeaf(rn.child[g]) && tree.glossy)
             PLC_PREFETCH(&tree.glossy[leafLight(rn.child[g])]);
@@ -237,11 +245,18 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
           else
             PLC_PREFETCH(&tree.nodes[rn.child[g]]);
       } else {
-        detail::recordCluster(ws, ch.tree, ch.ref);  // settled: exact, or contributing nothing
+        detail::recordCluster(ws, e.tree, r);  // settled: exact, or contributing nothing
+        if (slot >= 0)
+          settled[settledCount++] = detail::Settled{e.tree, c.rep, slot, c.intensity};
+        else
+          total += u * c.intensity;
       }
     }
-    res.cutSize += m;
+    ++res.cutSize;
+    if (batch.count >= kShadowBatch - 1 || settledCount + 2 > detail::ShadowBatch::kCapacity)
+      detail::resolvePending(trees, ws.heap, n, batch, settled, settledCount, total, visible);
   }
+  detail::resolvePending(trees, ws.heap, n, batch, settled, settledCount, total, visible);
   res.maxBound = n > 0 ? ws.heap[0].bound : 0.f;
   if (s.independentShadingReps) {
     // The heap holds exactly the cut's clusters that are neither leaves (exact) nor bounded

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -45,6 +46,28 @@ void leavesUnder(const LightTreeView& t, NodeRef r, std::vector<int32_t>& out) {
   }
   leavesUnder(t, t.nodes[r].child[0], out);
   leavesUnder(t, t.nodes[r].child[1], out);
+}
+
+// A workspace whose cut is recorded (cutTrees, cutRefs, cutCount).
+struct RecordingWorkspace {
+  std::vector<CutEntry> heap;
+  std::vector<int32_t> trees;
+  std::vector<NodeRef> refs;
+  int count = 0;
+  CutWorkspace ws;
+  explicit RecordingWorkspace(int capacity)
+      : heap(size_t(capacity)), trees(size_t(capacity)), refs(size_t(capacity)),
+        ws{heap.data(), capacity, trees.data(), refs.data(), &count} {}
+};
+
+// The shading point a random camera ray of a 512 x 512 image finds, if any.
+bool randomShadingPoint(const Scene& scene, const Tracer& tracer, Pcg32& rng, ShadingPoint& sp) {
+  Ray ray{scene.camera.eye, scene.camera.direction(rng.next() * 512, rng.next() * 512), kInfinity};
+  Hit hit;
+  if (!tracer.intersect(ray, hit)) return false;
+  SurfacePoint surf = surfacePoint(scene, ray, hit);
+  sp = shadingPoint(scene, surf, hit, ray);
+  return !sp.bsdf.isZero();
 }
 
 TEST(LightTree, NodesContainTheirChildren) {
@@ -412,11 +435,11 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
   for (int k = 0; k < kLightKinds; ++k) ASSERT_GT(trees[k].lightCount(), 0u) << k;
   CutSettings cs;
   cs.clamp = 20.f;
-  std::vector<CutEntry> heap(cs.maxCut + 8);
-  std::vector<int32_t> cutTrees(cs.maxCut + 8);
-  std::vector<NodeRef> cutRefs(cs.maxCut + 8);
-  int cutCount = 0;
-  CutWorkspace ws{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
+  RecordingWorkspace rec(cs.maxCut + 8);
+  const CutWorkspace& ws = rec.ws;
+  const std::vector<int32_t>& cutTrees = rec.trees;
+  const std::vector<NodeRef>& cutRefs = rec.refs;
+  const int& cutCount = rec.count;
   auto visible = [&](const Ray& r) { return !tracer.occluded(r); };
   // lightcut() with the visibility callable that takes batches (Embree packets), as the
   // renderer's does, gives the same cut and the same value.
@@ -425,12 +448,8 @@ TEST(Lightcut, CutIsAPartitionOfTheLights) {
   std::vector<NodeRef> singleRefs(cs.maxCut + 8);
   Pcg32 rng = makeRng(4, 4);
   for (int i = 0; i < 50; ++i) {
-    Ray ray{scene.camera.eye, scene.camera.direction(rng.next() * 512, rng.next() * 512), kInfinity};
-    Hit hit;
-    if (!tracer.intersect(ray, hit)) continue;
-    SurfacePoint surf = surfacePoint(scene, ray, hit);
-    ShadingPoint sp = shadingPoint(scene, surf, hit, ray);
-    if (sp.bsdf.isZero()) continue;
+    ShadingPoint sp;
+    if (!randomShadingPoint(scene, tracer, rng, sp)) continue;
     for (bool independent : {true, false}) {
       cs.independentShadingReps = independent;
       CutResult single = lightcut(views, kLightKinds, sp, cs, ws, visible);
@@ -475,25 +494,20 @@ TEST(Lightcut, ShadingARecordedCutWhereItWasChosenGivesTheCutsValue) {
   CutSettings cs;
   cs.clamp = 20.f;
   cs.maxCut = 200;
-  std::vector<CutEntry> heap(cs.maxCut + 8);
-  std::vector<int32_t> cutTrees(cs.maxCut + 8);
-  std::vector<NodeRef> cutRefs(cs.maxCut + 8);
-  int cutCount = 0;
-  CutWorkspace ws{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
+  RecordingWorkspace rec(cs.maxCut + 8);
+  const int32_t* cutTrees = rec.trees.data();
+  const NodeRef* cutRefs = rec.refs.data();
+  const int& cutCount = rec.count;
   auto visible = [&](const Ray& r) { return !tracer.occluded(r); };
   TracerVisibility batched{tracer};
   Pcg32 rng = makeRng(5, 5);
   int tested = 0, unrefined = 0;
   for (int i = 0; i < 60; ++i) {
-    Ray ray{scene.camera.eye, scene.camera.direction(rng.next() * 512, rng.next() * 512), kInfinity};
-    Hit hit;
-    if (!tracer.intersect(ray, hit)) continue;
-    SurfacePoint surf = surfacePoint(scene, ray, hit);
-    ShadingPoint sp = shadingPoint(scene, surf, hit, ray);
-    if (sp.bsdf.isZero()) continue;
-    CutResult cut = lightcut(views, kLightKinds, sp, cs, ws, batched);
-    CutResult shaded = shadeCut(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, visible);
-    CutResult shadedBatched = shadeCut(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, batched);
+    ShadingPoint sp;
+    if (!randomShadingPoint(scene, tracer, rng, sp)) continue;
+    CutResult cut = lightcut(views, kLightKinds, sp, cs, rec.ws, batched);
+    CutResult shaded = shadeCut(views, cutTrees, cutRefs, cutCount, sp, cs.clamp, visible);
+    CutResult shadedBatched = shadeCut(views, cutTrees, cutRefs, cutCount, sp, cs.clamp, batched);
     EXPECT_EQ(shaded.cutSize, cut.cutSize);
     EXPECT_LE(shaded.shadowRays, cut.shadowRays);
     EXPECT_EQ(shadedBatched.radiance.r, shaded.radiance.r);
@@ -504,16 +518,73 @@ TEST(Lightcut, ShadingARecordedCutWhereItWasChosenGivesTheCutsValue) {
     EXPECT_NEAR(shaded.radiance.b, cut.radiance.b, tol) << i;
     // Its unrefined clusters' bounds are at most the largest left, and some exceed half of it.
     for (int k = 0; k <= kLightKinds; ++k)
-      EXPECT_TRUE(cutFits(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, cut.maxBound, k));
+      EXPECT_TRUE(cutFits(views, cutTrees, cutRefs, cutCount, sp, cs.clamp, cut.maxBound, k));
     if (cut.maxBound > 0.f) {
       ++unrefined;
-      EXPECT_FALSE(cutFits(views, cutTrees.data(), cutRefs.data(), cutCount, sp, cs.clamp, 0.5f * cut.maxBound,
+      EXPECT_FALSE(cutFits(views, cutTrees, cutRefs, cutCount, sp, cs.clamp, 0.5f * cut.maxBound,
                            kLightKinds));
     }
     ++tested;
   }
   EXPECT_GT(tested, 30);
   EXPECT_GT(unrefined, 10);
+}
+
+// Where maxCut stops it (error ratio 0), a cut is the greedy one of Walter 2005: the cluster
+// with the largest bound refined first, whatever the order its shadow rays are traced in (the
+// refinement's rays wait in batches). A breadth-first order, which batching by whole heap
+// levels gives, spends the budget on far clusters and left sunpatch's per-iteration variance
+// 7x higher while the cut's size and mean error looked unchanged.
+TEST(Lightcut, TheCutRefinesTheLargestBoundFirst) {
+  Scene scene = loadScene(test::sourcePath("scenes/cornell-glossy/cornell-glossy.json")).scene;
+  Tracer tracer(scene);
+  VplSettings vs;
+  vs.count = 5000;
+  LightTrees built = buildLightTrees(generateVpls(scene, tracer, vs), 7);
+  const LightTreeView* views = built.view;
+  CutSettings cs;
+  cs.clamp = 20.f;
+  cs.errorRatio = 0.f;
+  cs.maxCut = 60;
+  RecordingWorkspace rec(cs.maxCut + 8);
+  TracerVisibility batched{tracer};
+  Pcg32 rng = makeRng(7, 7);
+  int tested = 0;
+  for (int i = 0; i < 40; ++i) {
+    ShadingPoint sp;
+    if (!randomShadingPoint(scene, tracer, rng, sp)) continue;
+    lightcut(views, kLightKinds, sp, cs, rec.ws, batched);
+    std::set<std::pair<int32_t, NodeRef>> got;
+    for (int c = 0; c < rec.count; ++c) got.insert({rec.trees[size_t(c)], rec.refs[size_t(c)]});
+    // The greedy cut by bounds alone: refine the largest positive bound until maxCut clusters.
+    Receiver rc = Receiver::make(sp);
+    std::multimap<float, std::pair<int32_t, NodeRef>, std::greater<float>> open;
+    std::set<std::pair<int32_t, NodeRef>> want;
+    int size = 0;
+    auto add = [&](int32_t t, NodeRef r) {
+      float b = clusterErrorBound(clusterOf(views[t], r), views[t].kind, rc, cs.clamp);
+      if (isLeaf(r) || !(b > 0.f))
+        want.insert({t, r});
+      else
+        open.insert({b, {t, r}});
+    };
+    for (int t = 0; t < kLightKinds; ++t)
+      if (views[t].lightCount > 0) {
+        add(t, views[t].root);
+        ++size;
+      }
+    while (!open.empty() && size < cs.maxCut) {
+      auto [t, r] = open.begin()->second;
+      open.erase(open.begin());
+      add(t, views[t].nodes[r].child[0]);
+      add(t, views[t].nodes[r].child[1]);
+      ++size;
+    }
+    for (const auto& [b, c] : open) want.insert(c);
+    EXPECT_EQ(got, want) << "point " << i;
+    ++tested;
+  }
+  EXPECT_GT(tested, 20);
 }
 
 }  // namespace
