@@ -377,8 +377,8 @@ RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace&
   if (!shared) return cutRadiance(c, sp, ws, 0, n);
   // Glossy VPLs' lobes change fast with the receiver's position: a cluster of them that the
   // cut left whole where it was chosen may light sp through their lobes. Where one's bound at
-  // sp exceeds twice the largest bound the cut left unrefined, sp chooses its own cut (on
-  // cornell-glossy: the variance's rise from sharing 62% -> 14%, docs/lightcuts.md).
+  // sp exceeds twice the largest bound the cut left unrefined, sp chooses its own cut: that
+  // removes most of the variance that sharing added on cornell-glossy (docs/lightcuts.md).
   if (shared->accepts(sp) && cutFits(c.views, shared->trees.data(), shared->refs.data(), shared->count, sp,
                                      c.cut.clamp, 2.f * shared->maxBound, int(LightKind::Glossy))) {
     TracerVisibility visible{c.tracer};

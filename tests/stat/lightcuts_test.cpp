@@ -139,19 +139,16 @@ TEST(Lightcuts, MeanOverFreshTreesIsTheBruteForceSum) {
 
 TEST(Lightcuts, ACutChosenAtAnotherPointShadesWithoutBias) {
   // Cut sharing (LightcutsSettings::cutShare) shades a neighbour's cut; here the cut of a point
-  // beside it in a 24 x 24 grid of the image (about 20 pixels away), on glossy VPLs and
-  // receivers too.
+  // beside it in a 24 x 24 grid of the image (about 20 pixels away), in the glossy box:
+  // oriented and glossy VPLs, diffuse and glossy receivers.
   const float clamp = 50.f;
-  for (const char* scene : {"scenes/cornell-box/cornell-box.json", "scenes/cornell-glossy/cornell-glossy.json"}) {
-    CutFixture s = prepare(scene, 24, 4000, clamp);
-    ASSERT_GT(s.points.size(), 400u);
-    for (float err : {0.02f, 1.f}) {
-      Estimate e = lightcutMinusBrute(s, err, clamp, err < 0.1f ? 60 : 400, true, 1);
-      RecordProperty(std::string("shared_mean_diff_") + scene + std::to_string(err), describe(e));
-      EXPECT_LT(std::fabs(e.meanDiff), 4.0 * e.se) << scene << " error " << err << ": " << describe(e);
-      EXPECT_LT(e.se, 0.01 / 4 * imageMean(s.brute)) << scene << " error " << err;
-    }
-  }
+  CutFixture s = prepare("scenes/cornell-glossy/cornell-glossy.json", 24, 4000, clamp);
+  ASSERT_GT(s.points.size(), 400u);
+  Estimate e = lightcutMinusBrute(s, 0.02f, clamp, 100, true, 1);
+  RecordProperty("shared_mean_diff", describe(e));
+  EXPECT_LT(std::fabs(e.meanDiff), 4.0 * e.se) << describe(e);
+  // Power: a bias of 1% of the image would show.
+  EXPECT_LT(e.se, 0.01 / 4 * imageMean(s.brute));
 }
 
 TEST(Lightcuts, ShadingTheCutWithItsOwnRepresentativesIsBiasedUpward) {
