@@ -28,8 +28,8 @@ function(plc_test_binary name dir)
   target_compile_definitions(${name} PRIVATE PLC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              PLC_BINARY="$<TARGET_FILE:plc>")
   add_dependencies(${name} plc)
-  # One precompiled header per binary for what most test files include (GoogleTest and the
-  # scene, tracer and renderer headers): it parses once what every file would parse again.
+  # One precompiled header, built with the unit tests and reused by the other binaries, for
+  # what most test files include (GoogleTest and the scene, tracer and renderer headers).
   if(name STREQUAL "plc_unit_tests")
     target_precompile_headers(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_pch.h)
   else()

@@ -133,9 +133,10 @@ struct ShadowBatch {
   }
 };
 
-// A cluster the cut settled (a leaf) whose representative's ray waits in the shadow batch.
-struct Settled {
-  int32_t tree, rep, slot;
+// A light whose shadow ray waits in the batch (its slot), and the intensity its f G V power / I
+// is scaled by: a settled leaf of lightcut(), a cluster of shadeCut().
+struct Queued {
+  int32_t tree, light, slot;
   float intensity;
 };
 
@@ -145,7 +146,7 @@ struct Settled {
 // every waiting value, adding each to the estimate.
 template <typename Visibility>
 PLC_HOST_DEVICE PLC_INLINE void resolvePending(const LightTreeView* trees, CutEntry* heap, int n, ShadowBatch& batch,
-                                               Settled* settled, int& settledCount, RGB& total,
+                                               Queued* settled, int& settledCount, RGB& total,
                                                const Visibility& visible) {
   if (batch.count == 0) return;
   batch.trace(visible);
@@ -158,7 +159,7 @@ PLC_HOST_DEVICE PLC_INLINE void resolvePending(const LightTreeView* trees, CutEn
     total += h.perIntensity * t.nodes[h.ref].intensity;
   }
   for (int i = 0; i < settledCount; ++i)
-    total += batch.result(trees[settled[i].tree], settled[i].rep, settled[i].slot) * settled[i].intensity;
+    total += batch.result(trees[settled[i].tree], settled[i].light, settled[i].slot) * settled[i].intensity;
   settledCount = 0;
   batch.count = 0;
 }
@@ -183,7 +184,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
   if (ws.cutCount) *ws.cutCount = 0;
   Receiver rc = Receiver::make(sp);
   detail::ShadowBatch batch;
-  detail::Settled settled[detail::ShadowBatch::kCapacity];
+  detail::Queued settled[detail::ShadowBatch::kCapacity];
   int settledCount = 0;
   // The roots (at most kLightKinds <= kShadowBatch of them): their representatives' rays at once.
   for (int t = 0; t < treeCount; ++t) {
@@ -200,7 +201,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       detail::heapPush(ws.heap, n, CutEntry{bound, trees[t].root, t, c.rep, RGB{}, slot});
     } else {
       detail::recordCluster(ws, t, trees[t].root);
-      if (slot >= 0) settled[settledCount++] = detail::Settled{t, c.rep, slot, c.intensity};
+      if (slot >= 0) settled[settledCount++] = detail::Queued{t, c.rep, slot, c.intensity};
     }
   }
   detail::resolvePending(trees, ws.heap, n, batch, settled, settledCount, total, visible);
@@ -247,7 +248,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       } else {
         detail::recordCluster(ws, e.tree, r);  // settled: exact, or contributing nothing
         if (slot >= 0)
-          settled[settledCount++] = detail::Settled{e.tree, c.rep, slot, c.intensity};
+          settled[settledCount++] = detail::Queued{e.tree, c.rep, slot, c.intensity};
         else
           total += u * c.intensity;
       }
@@ -322,10 +323,7 @@ PLC_HOST_DEVICE CutResult shadeCut(const LightTreeView* trees, const int32_t* cu
   res.cutSize = cutCount;
   RGB total{};
   detail::ShadowBatch batch;
-  float weight[kShadowBatch];
-  int32_t light[kShadowBatch];
-  int32_t tree[kShadowBatch];
-  int slot[kShadowBatch];
+  detail::Queued queued[kShadowBatch];
   int w = 0;
   for (int i = 0; i < cutCount; ++i) {
     const LightTreeView& t = trees[cutTrees[i]];
@@ -340,16 +338,11 @@ PLC_HOST_DEVICE CutResult shadeCut(const LightTreeView* trees, const int32_t* cu
       intensity = t.nodes[r].intensity;
     }
     int k = batch.add(t, j, sp, clamp, res.shadowRays);
-    if (k >= 0) {
-      weight[w] = intensity;
-      light[w] = j;
-      tree[w] = cutTrees[i];
-      slot[w] = k;
-      ++w;
-    }
+    if (k >= 0) queued[w++] = detail::Queued{cutTrees[i], j, k, intensity};
     if (batch.count < kShadowBatch && i + 1 < cutCount) continue;
     batch.trace(visible);
-    for (int m = 0; m < w; ++m) total += batch.result(trees[tree[m]], light[m], slot[m]) * weight[m];
+    for (int m = 0; m < w; ++m)
+      total += batch.result(trees[queued[m].tree], queued[m].light, queued[m].slot) * queued[m].intensity;
     batch.count = 0;
     w = 0;
   }

@@ -330,6 +330,18 @@ RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorks
   return bs.weight * followSpecular(c, spawnRay(sp.p, sp.ng, bs.wi), ws, rng, depth, n, true);
 }
 
+// A cut's shadow rays, and at the camera's shading point (depth 0) its size, in the counts.
+void countCut(const CutResult& r, int depth, ShadeCounts& n) {
+  n.shadowRays += uint64_t(r.shadowRays);
+  n.rays += uint64_t(r.shadowRays);
+  if (depth > 0) n.compShadowRays += uint64_t(r.shadowRays);
+  if (depth == 0) {
+    n.cutSum += uint64_t(r.cutSize);
+    ++n.shaded;
+    n.maxCut = std::max(n.maxCut, r.cutSize);
+  }
+}
+
 // Radiance reflected at sp toward sp.wo by the iteration's VPLs as its lightcut (or every
 // VPL) estimates it, clamped. depth 0 is the camera's hit; deeper cuts (at compensation
 // vertices) stop at c.nestedMaxCut clusters.
@@ -340,14 +352,7 @@ RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
   if (depth > 0) cs.maxCut = std::min(cs.maxCut, c.nestedMaxCut);
   CutResult r = c.bruteForce ? bruteForceVpls(c.views, kLightKinds, sp, cs.clamp, visible)
                              : lightcut(c.views, kLightKinds, sp, cs, ws, visible);
-  n.shadowRays += uint64_t(r.shadowRays);
-  n.rays += uint64_t(r.shadowRays);
-  if (depth > 0) n.compShadowRays += uint64_t(r.shadowRays);
-  if (depth == 0) {
-    n.cutSum += uint64_t(r.cutSize);
-    ++n.shaded;
-    n.maxCut = std::max(n.maxCut, r.cutSize);
-  }
+  countCut(r, depth, n);
   if (maxBound) *maxBound = r.maxBound;
   return r.radiance;
 }
@@ -383,11 +388,7 @@ RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace&
                                      c.cut.clamp, 2.f * shared->maxBound, int(LightKind::Glossy))) {
     TracerVisibility visible{c.tracer};
     CutResult r = shadeCut(c.views, shared->trees.data(), shared->refs.data(), shared->count, sp, c.cut.clamp, visible);
-    n.shadowRays += uint64_t(r.shadowRays);
-    n.rays += uint64_t(r.shadowRays);
-    n.cutSum += uint64_t(r.cutSize);
-    ++n.shaded;
-    n.maxCut = std::max(n.maxCut, r.cutSize);
+    countCut(r, 0, n);
     return r.radiance;
   }
   if (shared->valid) return cutRadiance(c, sp, ws, 0, n);
