@@ -25,7 +25,7 @@ struct Bounds3f {
   }
   PLC_HOST_DEVICE bool contains(const Bounds3f& b) const { return b.empty() || (contains(b.lo) && contains(b.hi)); }
   // Squared distance from p to the box (0 inside).
-  PLC_HOST_DEVICE float distanceSquared(Vec3f p) const {
+  PLC_HOST_DEVICE PLC_FORCEINLINE float distanceSquared(Vec3f p) const {
     float dx = maxf(maxf(lo.x - p.x, 0.f), p.x - hi.x);
     float dy = maxf(maxf(lo.y - p.y, 0.f), p.y - hi.y);
     float dz = maxf(maxf(lo.z - p.z, 0.f), p.z - hi.z);

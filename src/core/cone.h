@@ -55,7 +55,8 @@ PLC_HOST_DEVICE PLC_INLINE uint32_t encodeOctahedral(Vec3f v) {
   return q(u) | (q(w) << 16);
 }
 
-PLC_HOST_DEVICE PLC_FORCEINLINE Vec3f decodeOctahedral(uint32_t code) {
+// The direction, not yet normalized (enough for a sign test: dot(w, it) > 0).
+PLC_HOST_DEVICE PLC_FORCEINLINE Vec3f decodeOctahedralUnnormalized(uint32_t code) {
   float u = float(int16_t(uint16_t(code & 0xffffu))) * (1.f / 32767.f);
   float w = float(int16_t(uint16_t(code >> 16))) * (1.f / 32767.f);
   Vec3f v{u, w, 1.f - fabsf(u) - fabsf(w)};
@@ -65,31 +66,9 @@ PLC_HOST_DEVICE PLC_FORCEINLINE Vec3f decodeOctahedral(uint32_t code) {
     v.x = x;
     v.y = y;
   }
-  return normalize(v);
+  return v;
 }
 
-// A cone stored in 8 bytes: its axis octahedral-encoded, its half-angle widened by the
-// encoding's angular error, so the packed cone contains the original one.
-struct PackedCone {
-  uint32_t axis = 0;
-  float cosTheta = -1.f;
-
-  PLC_HOST_DEVICE static PackedCone pack(const DirectionCone& c) {
-    PackedCone p;
-    p.axis = encodeOctahedral(c.axis);
-    if (c.isSphere()) return p;
-    // Widen the half-angle theta by the encoding's error delta, rounded up:
-    // cos(theta + delta) = cos theta cos delta - sin theta sin delta, without trigonometry.
-    Vec3f d = decodeOctahedral(p.axis);
-    float sd = minf(1.f, length(cross(c.axis, d)) * 1.01f + 1e-6f), cd = safeSqrt(1.f - sd * sd);
-    float ct = clampf(c.cosTheta, -1.f, 1.f), st = safeSqrt(1.f - ct * ct);
-    if (ct < 0.f && st <= sd) return p;  // theta + delta reaches pi: the whole sphere
-    p.cosTheta = fmaxf(-1.f, ct * cd - st * sd - 2e-6f);
-    return p;
-  }
-  PLC_HOST_DEVICE DirectionCone unpack() const {
-    return cosTheta <= -1.f ? DirectionCone::sphere() : DirectionCone{decodeOctahedral(axis), cosTheta};
-  }
-};
+PLC_HOST_DEVICE PLC_FORCEINLINE Vec3f decodeOctahedral(uint32_t code) { return normalize(decodeOctahedralUnnormalized(code)); }
 
 }  // namespace plc

@@ -7,7 +7,7 @@ namespace plc {
 struct Frame {
   Vec3f s, t, n;
 
-  PLC_HOST_DEVICE static Frame fromNormal(Vec3f n) {
+  PLC_HOST_DEVICE PLC_FORCEINLINE static Frame fromNormal(Vec3f n) {
     float sign = copysignf(1.f, n.z);
     float a = -1.f / (sign + n.z);
     float b = n.x * n.y * a;

@@ -17,7 +17,7 @@ PLC_HOST_DEVICE PLC_INLINE float minf(float a, float b) { return a < b ? a : b; 
 PLC_HOST_DEVICE PLC_INLINE float maxf(float a, float b) { return a > b ? a : b; }
 PLC_HOST_DEVICE PLC_INLINE float clampf(float v, float lo, float hi) { return minf(maxf(v, lo), hi); }
 PLC_HOST_DEVICE PLC_INLINE float sqr(float v) { return v * v; }
-PLC_HOST_DEVICE PLC_INLINE float safeSqrt(float v) { return sqrtf(maxf(v, 0.f)); }
+PLC_HOST_DEVICE PLC_FORCEINLINE float safeSqrt(float v) { return sqrtf(maxf(v, 0.f)); }
 PLC_HOST_DEVICE PLC_INLINE bool isFiniteF(float v) { return v - v == 0.f; }
 
 struct Vec2f {

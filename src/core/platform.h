@@ -34,3 +34,12 @@
 #else
 #define PLC_PREFETCH(address) __builtin_prefetch(address)
 #endif
+
+// SSE lanes for the CPU's kernels (lightcuts/bounds.h: four box-cosine bounds at once). CUDA
+// and other CPUs take the scalar code, which gives the same values.
+#if !defined(__CUDACC__) && (defined(__SSE2__) || defined(_M_X64))
+#define PLC_SSE 1
+#include <immintrin.h>
+#else
+#define PLC_SSE 0
+#endif

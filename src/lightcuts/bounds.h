@@ -31,6 +31,59 @@ PLC_HOST_DEVICE PLC_FORCEINLINE float boxCosineBound(const Bounds3f& b, const Fr
   return len > 0.f ? hi.z / len : 1.f;
 }
 
+#if PLC_SSE
+// Four boxCosineBound()s at once, lane k = boxCosineBound({lo_k, hi_k}, frame_k), by the same
+// operations in the same order (the same values: tests/unit/light_tree_test.cpp), both of
+// its branches computed and the right one kept.
+// boxes[k], frames[k]: lane k's box and frame.
+PLC_FORCEINLINE __m128 boxCosineBound4(const Bounds3f* const boxes[4], const Frame* const frames[4]) {
+  const Bounds3f &b0 = *boxes[0], &b1 = *boxes[1], &b2 = *boxes[2], &b3 = *boxes[3];
+  const Frame &f0 = *frames[0], &f1 = *frames[1], &f2 = *frames[2], &f3 = *frames[3];
+#define PLC_LANES4(e0, e1, e2, e3) _mm_setr_ps(e0, e1, e2, e3)
+  __m128 lox = PLC_LANES4(b0.lo.x, b1.lo.x, b2.lo.x, b3.lo.x), loy = PLC_LANES4(b0.lo.y, b1.lo.y, b2.lo.y, b3.lo.y),
+         loz = PLC_LANES4(b0.lo.z, b1.lo.z, b2.lo.z, b3.lo.z), hix = PLC_LANES4(b0.hi.x, b1.hi.x, b2.hi.x, b3.hi.x),
+         hiy = PLC_LANES4(b0.hi.y, b1.hi.y, b2.hi.y, b3.hi.y), hiz = PLC_LANES4(b0.hi.z, b1.hi.z, b2.hi.z, b3.hi.z);
+  __m128 sx = PLC_LANES4(f0.s.x, f1.s.x, f2.s.x, f3.s.x), sy = PLC_LANES4(f0.s.y, f1.s.y, f2.s.y, f3.s.y),
+         sz = PLC_LANES4(f0.s.z, f1.s.z, f2.s.z, f3.s.z), tx = PLC_LANES4(f0.t.x, f1.t.x, f2.t.x, f3.t.x),
+         ty = PLC_LANES4(f0.t.y, f1.t.y, f2.t.y, f3.t.y), tz = PLC_LANES4(f0.t.z, f1.t.z, f2.t.z, f3.t.z),
+         nx = PLC_LANES4(f0.n.x, f1.n.x, f2.n.x, f3.n.x), ny = PLC_LANES4(f0.n.y, f1.n.y, f2.n.y, f3.n.y),
+         nz = PLC_LANES4(f0.n.z, f1.n.z, f2.n.z, f3.n.z);
+#undef PLC_LANES4
+  const __m128 zero = _mm_setzero_ps(), half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.f);
+  const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  auto abs4 = [&](__m128 v) { return _mm_and_ps(v, absMask); };
+  auto sel = [](__m128 m, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); };
+  // b.contains(0): 0 >= lo and 0 <= hi on every axis.
+  __m128 inside = _mm_and_ps(_mm_and_ps(_mm_and_ps(_mm_cmpge_ps(zero, lox), _mm_cmple_ps(zero, hix)),
+                                        _mm_and_ps(_mm_cmpge_ps(zero, loy), _mm_cmple_ps(zero, hiy))),
+                             _mm_and_ps(_mm_cmpge_ps(zero, loz), _mm_cmple_ps(zero, hiz)));
+  __m128 cx = _mm_mul_ps(_mm_add_ps(lox, hix), half), cy = _mm_mul_ps(_mm_add_ps(loy, hiy), half),
+         cz = _mm_mul_ps(_mm_add_ps(loz, hiz), half);
+  __m128 hx = _mm_mul_ps(_mm_sub_ps(hix, lox), half), hy = _mm_mul_ps(_mm_sub_ps(hiy, loy), half),
+         hz = _mm_mul_ps(_mm_sub_ps(hiz, loz), half);
+  auto dot4 = [](__m128 ax, __m128 ay, __m128 az, __m128 bx, __m128 by, __m128 bz) {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
+  };
+  __m128 lcx = dot4(cx, cy, cz, sx, sy, sz), lcy = dot4(cx, cy, cz, tx, ty, tz), lcz = dot4(cx, cy, cz, nx, ny, nz);
+  __m128 lhx = dot4(abs4(sx), abs4(sy), abs4(sz), hx, hy, hz), lhy = dot4(abs4(tx), abs4(ty), abs4(tz), hx, hy, hz),
+         lhz = dot4(abs4(nx), abs4(ny), abs4(nz), hx, hy, hz);
+  __m128 lx = _mm_sub_ps(lcx, lhx), ly = _mm_sub_ps(lcy, lhy), hx2 = _mm_add_ps(lcx, lhx), hy2 = _mm_add_ps(lcy, lhy),
+         hz2 = _mm_add_ps(lcz, lhz);
+  // xMin: 0 where the interval spans 0, else the smaller magnitude (minf(a, b): a < b ? a : b,
+  // as _mm_min_ps); xMax the larger (maxf, as _mm_max_ps).
+  __m128 spanX = _mm_and_ps(_mm_cmple_ps(lx, zero), _mm_cmpge_ps(hx2, zero));
+  __m128 spanY = _mm_and_ps(_mm_cmple_ps(ly, zero), _mm_cmpge_ps(hy2, zero));
+  __m128 xMin = sel(spanX, zero, _mm_min_ps(abs4(lx), abs4(hx2))), yMin = sel(spanY, zero, _mm_min_ps(abs4(ly), abs4(hy2)));
+  __m128 xMax = _mm_max_ps(abs4(lx), abs4(hx2)), yMax = _mm_max_ps(abs4(ly), abs4(hy2));
+  __m128 front = _mm_cmpgt_ps(hz2, zero);
+  __m128 x = sel(front, xMin, xMax), y = sel(front, yMin, yMax);
+  __m128 z2 = _mm_mul_ps(hz2, hz2);
+  __m128 len = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), z2));
+  __m128 r = sel(_mm_cmpgt_ps(len, zero), _mm_div_ps(hz2, len), one);
+  return sel(inside, one, r);
+}
+#endif
+
 PLC_HOST_DEVICE PLC_FORCEINLINE float boxCosineBound(const Bounds3f& b, Vec3f axis) {
   return boxCosineBound(b, Frame::fromNormal(axis));
 }
@@ -123,12 +176,19 @@ PLC_HOST_DEVICE PLC_NOINLINE inline float otherMaterialBound(const Cluster& c, L
   return m;
 }
 
-// Upper bound on max over channels of sum_{j in C} f_j G_j power_j (unoccluded), given that
-// every light's power is at most its intensity in every channel.
-PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightKind kind, const Receiver& rc, float clamp) {
+namespace detail {
+
+// clusterErrorBound() given its box-cosine bounds: xBox on the incident directions in the
+// normal's frame (for directional lights the directions' box negated), yBox on the directions
+// from the lights in the frame of the cluster's cone axis (oriented and glossy, where the cone
+// is not the sphere; otherwise unread).
+PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBoundGiven(const Cluster& c, LightKind kind, const Receiver& rc,
+                                                            float clamp, float xBox, float yBox) {
   const ShadingPoint& sp = *rc.sp;
   const Bsdf& b = sp.bsdf;
-  float cosX = incidentCosineBound(c, kind, sp.p, rc.normal);
+  float cosX = kind == LightKind::Directional
+                   ? minf(xBox, widenCosine(clampf(-dot(c.cone.axis, rc.normal.n), -1.f, 1.f), c.cone.cosTheta))
+                   : xBox;
   if (cosX <= 0.f) return 0.f;
   float g;
   if (kind == LightKind::Directional) {
@@ -139,8 +199,7 @@ PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightK
     if ((kind == LightKind::Oriented || kind == LightKind::Glossy) && c.cone.cosTheta > -1.f) {
       // Oriented: the cosine to the VPLs' normals; glossy: to their lobe axes, whose lobe
       // cos^e, with the cluster's smallest exponent e, bounds every light's (cos_y <= 1).
-      Bounds3f fromLights{sp.p - c.box.hi, sp.p - c.box.lo};
-      cosY = widenCosine(boxCosineBound(fromLights, c.cone.axis), c.cone.cosTheta);
+      cosY = widenCosine(yBox, c.cone.cosTheta);
       if (cosY <= 0.f) return 0.f;
       if (kind == LightKind::Glossy) cosY = lobePowerBound(cosY, c.exponent);
     }
@@ -157,6 +216,60 @@ PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightK
     if (cosR > 0.f) m += b.ks * ((b.ns + 2.f) * kInv2Pi * lobePowerBound(cosR, b.ns));
   }
   return c.intensity * maxComponent(m) * g;
+}
+
+PLC_HOST_DEVICE PLC_FORCEINLINE bool usesConeFrame(const Cluster& c, LightKind kind) {
+  return (kind == LightKind::Oriented || kind == LightKind::Glossy) && c.cone.cosTheta > -1.f;
+}
+
+// The boxes of clusterErrorBoundGiven's xBox and yBox.
+PLC_HOST_DEVICE PLC_FORCEINLINE Bounds3f incidentBox(const Cluster& c, LightKind kind, Vec3f x) {
+  return kind == LightKind::Directional ? Bounds3f{-c.box.hi, -c.box.lo} : Bounds3f{c.box.lo - x, c.box.hi - x};
+}
+PLC_HOST_DEVICE PLC_FORCEINLINE Bounds3f fromLightsBox(const Cluster& c, Vec3f x) { return Bounds3f{x - c.box.hi, x - c.box.lo}; }
+
+}  // namespace detail
+
+// Upper bound on max over channels of sum_{j in C} f_j G_j power_j (unoccluded), given that
+// every light's power is at most its intensity in every channel.
+PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightKind kind, const Receiver& rc, float clamp) {
+  Vec3f x = rc.sp->p;
+  float xBox = boxCosineBound(detail::incidentBox(c, kind, x), rc.normal);
+  float yBox = detail::usesConeFrame(c, kind) ? boxCosineBound(detail::fromLightsBox(c, x), c.cone.axis) : 1.f;
+  return detail::clusterErrorBoundGiven(c, kind, rc, clamp, xBox, yBox);
+}
+
+// The bounds of two clusters of one tree (a refined node's children): out[k] =
+// clusterErrorBound(c[k]), the same values; on the CPU their box-cosine bounds four at once.
+PLC_HOST_DEVICE PLC_FORCEINLINE void clusterErrorBound2(const Cluster* c, LightKind kind, const Receiver& rc,
+                                                        float clamp, float* out) {
+#if PLC_SSE
+  Vec3f x = rc.sp->p;
+  Bounds3f box[4];
+  Frame coneFrame[2];
+  const Bounds3f* boxes[4];
+  const Frame* frames[4];
+  for (int k = 0; k < 2; ++k) {
+    box[k] = detail::incidentBox(c[k], kind, x);
+    boxes[k] = &box[k];
+    frames[k] = &rc.normal;
+    if (detail::usesConeFrame(c[k], kind)) {
+      box[2 + k] = detail::fromLightsBox(c[k], x);
+      coneFrame[k] = Frame::fromNormal(c[k].cone.axis);
+      boxes[2 + k] = &box[2 + k];
+      frames[2 + k] = &coneFrame[k];
+    } else {  // an unread lane
+      boxes[2 + k] = &box[k];
+      frames[2 + k] = &rc.normal;
+    }
+  }
+  alignas(16) float cosines[4];
+  _mm_store_ps(cosines, boxCosineBound4(boxes, frames));
+  for (int k = 0; k < 2; ++k)
+    out[k] = detail::clusterErrorBoundGiven(c[k], kind, rc, clamp, cosines[k], cosines[2 + k]);
+#else
+  for (int k = 0; k < 2; ++k) out[k] = clusterErrorBound(c[k], kind, rc, clamp);
+#endif
 }
 
 PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightKind kind, const ShadingPoint& sp, float clamp) {

@@ -20,14 +20,16 @@ PLC_HOST_DEVICE PLC_INLINE bool isLeaf(NodeRef r) { return r < 0; }
 PLC_HOST_DEVICE PLC_INLINE int32_t leafLight(NodeRef r) { return ~r; }
 PLC_HOST_DEVICE PLC_INLINE NodeRef leafRef(int32_t light) { return ~light; }
 
-struct LightTreeNode {  // 52 bytes
+struct alignas(64) LightTreeNode {  // one cache line
   Bounds3f box;         // positions; for directional lights the direction vectors
-  PackedCone cone;      // normals (oriented), directions (directional), lobe axes (glossy), the sphere (omni)
+  DirectionCone cone;   // normals (oriented), directions (directional), lobe axes (glossy), the sphere (omni)
   float intensity;      // sum over the lights of maxComponent(power)
   int32_t rep;          // representative light: chooses the cut
   int32_t shadingRep;   // a second, independent one: shades the cut (lightcut.h)
   NodeRef child[2];
+  float exponent;       // glossy: the smallest lobe exponent under the node; 0 otherwise
 };
+static_assert(sizeof(LightTreeNode) == 64, "a node is one cache line");
 
 // What the kernels read.
 struct LightTreeView {
@@ -35,7 +37,6 @@ struct LightTreeView {
   const Vpl* lights = nullptr;          // omni, oriented, directional
   const GlossyVpl* glossy = nullptr;    // glossy
   const LightTreeNode* nodes = nullptr;
-  const float* nodeExponent = nullptr;  // glossy: the smallest lobe exponent under each node
   const BsdfParams* params = nullptr;   // glossy: the scene's materials (non-Phong lobes read them)
   int32_t lightCount = 0;
   NodeRef root = 0;
@@ -74,11 +75,11 @@ PLC_HOST_DEVICE PLC_FORCEINLINE Cluster clusterOf(const LightTreeView& t, NodeRe
   } else {
     const LightTreeNode& n = t.nodes[r];
     c.box = n.box;
-    c.cone = n.cone.unpack();
+    c.cone = n.cone;
     c.intensity = n.intensity;
     c.rep = n.rep;
     c.shadingRep = n.shadingRep;
-    if (t.nodeExponent) c.exponent = t.nodeExponent[r];
+    c.exponent = n.exponent;
   }
   return c;
 }

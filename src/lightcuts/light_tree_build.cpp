@@ -52,7 +52,6 @@ struct Builder {
   LightKind kind;
   std::vector<V>& lights;
   std::vector<LightTreeNode>& nodes;
-  std::vector<float>* nodeExponent;  // glossy only
   uint64_t seed;
   float orientWeight;  // c^2 of Walter's metric: the root box diagonal squared
 
@@ -222,7 +221,6 @@ struct Builder {
     view.kind = kind;
     if constexpr (std::is_same_v<V, GlossyVpl>) {
       view.glossy = lights.data();
-      view.nodeExponent = nodeExponent->data();
     } else {
       view.lights = lights.data();
     }
@@ -231,7 +229,7 @@ struct Builder {
     LightTreeNode& n = nodes[size_t(k)];
     n.box = cl.box;
     n.box.expand(cr.box);
-    n.cone = PackedCone::pack(kind == LightKind::Omni ? DirectionCone::sphere() : coneUnion(cl.cone, cr.cone));
+    n.cone = kind == LightKind::Omni ? DirectionCone::sphere() : coneUnion(cl.cone, cr.cone);
     n.intensity = cl.intensity + cr.intensity;
     // Walter 2005 sec. 4: keep a child's representative with probability proportional to
     // its intensity, so each light represents the node with probability I_j / I_node.
@@ -242,7 +240,7 @@ struct Builder {
     n.shadingRep = rng.next() * n.intensity < cl.intensity ? cl.shadingRep : cr.shadingRep;
     n.child[0] = l;
     n.child[1] = r;
-    if (nodeExponent) (*nodeExponent)[size_t(k)] = std::min(cl.exponent, cr.exponent);
+    n.exponent = std::min(cl.exponent, cr.exponent);
     return k;
   }
 };
@@ -254,16 +252,15 @@ int depthOf(const std::vector<LightTreeNode>& nodes, NodeRef r) {
 
 template <typename V>
 void buildInto(std::vector<V>& lights, LightKind kind, uint64_t seed, std::vector<LightTreeNode>& nodes,
-               std::vector<float>* nodeExponent, NodeRef& root) {
+               NodeRef& root) {
   lights.erase(std::remove_if(lights.begin(), lights.end(), [](const V& v) { return !(lightIntensity(v) > 0.f); }),
                lights.end());
   uint32_t n = uint32_t(lights.size());
   if (n == 0) return;
   nodes.resize(n - 1);
-  if (nodeExponent) nodeExponent->resize(n - 1);
   Bounds3f all;
   for (const V& v : lights) all.expand(kind == LightKind::Directional ? v.n : v.p);
-  Builder<V> b{kind, lights, nodes, nodeExponent, seed, lengthSquared(all.extent())};
+  Builder<V> b{kind, lights, nodes, seed, lengthSquared(all.extent())};
   root = b.build(0, n, b.scan(0, n));
 }
 
@@ -273,7 +270,7 @@ LightTree LightTree::build(std::vector<Vpl> lights, LightKind kind, uint64_t see
   auto t0 = std::chrono::steady_clock::now();
   LightTree tree;
   tree.m_kind = kind;
-  buildInto(lights, kind, seed, tree.m_nodes, nullptr, tree.m_root);
+  buildInto(lights, kind, seed, tree.m_nodes, tree.m_root);
   tree.m_lights = std::move(lights);
   tree.finishStats(t0);
   return tree;
@@ -283,7 +280,7 @@ LightTree LightTree::build(std::vector<GlossyVpl> lights, uint64_t seed) {
   auto t0 = std::chrono::steady_clock::now();
   LightTree tree;
   tree.m_kind = LightKind::Glossy;
-  buildInto(lights, LightKind::Glossy, seed, tree.m_nodes, &tree.m_nodeExponent, tree.m_root);
+  buildInto(lights, LightKind::Glossy, seed, tree.m_nodes, tree.m_root);
   tree.m_glossy = std::move(lights);
   tree.finishStats(t0);
   return tree;
@@ -295,7 +292,7 @@ void LightTree::finishStats(std::chrono::steady_clock::time_point t0) {
   m_stats.nodes = m_nodes.size();
   m_stats.depth = n > 1 ? depthOf(m_nodes, m_root) : 0;
   m_stats.bytes = m_lights.size() * sizeof(Vpl) + m_glossy.size() * sizeof(GlossyVpl) +
-                  m_nodes.size() * sizeof(LightTreeNode) + m_nodeExponent.size() * sizeof(float);
+                  m_nodes.size() * sizeof(LightTreeNode);
   m_stats.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -326,7 +323,6 @@ LightTreeView LightTree::view() const {
   v.lights = m_lights.empty() ? nullptr : m_lights.data();
   v.glossy = m_glossy.empty() ? nullptr : m_glossy.data();
   v.nodes = m_nodes.data();
-  v.nodeExponent = m_nodeExponent.empty() ? nullptr : m_nodeExponent.data();
   v.lightCount = int32_t(lightCount());
   v.root = m_root;
   return v;

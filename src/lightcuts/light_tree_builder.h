@@ -40,7 +40,6 @@ class LightTree {
   std::vector<Vpl> m_lights;
   std::vector<GlossyVpl> m_glossy;
   std::vector<LightTreeNode> m_nodes;
-  std::vector<float> m_nodeExponent;
   NodeRef m_root = 0;
   LightTreeStats m_stats;
 };

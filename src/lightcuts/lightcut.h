@@ -220,10 +220,19 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     const LightTreeView& tree = trees[e.tree];
     const LightTreeNode& node = tree.nodes[e.ref];
     if (e.pending < 0) total = total - e.perIntensity * node.intensity;  // a pending value is not in it
+    // The children's bounds, both at once; a leaf needs none: its light's own value is exact
+    // (zero where it cannot reach sp).
+    Cluster children[2] = {clusterOf(tree, node.child[0]), clusterOf(tree, node.child[1])};
+    float bounds[2] = {1.f, 1.f};
+    if (!isLeaf(node.child[0]) && !isLeaf(node.child[1]))
+      clusterErrorBound2(children, tree.kind, rc, s.clamp, bounds);
+    else
+      for (int k = 0; k < 2; ++k)
+        if (!isLeaf(node.child[k])) bounds[k] = clusterErrorBound(children[k], tree.kind, rc, s.clamp);
     for (int k = 0; k < 2; ++k) {
       NodeRef r = node.child[k];
-      Cluster c = clusterOf(tree, r);
-      float bound = clusterErrorBound(c, tree.kind, rc, s.clamp);
+      const Cluster& c = children[k];
+      float bound = bounds[k];
       RGB u{};
       int slot = -1;
       if (c.rep == e.rep) {  // the inherited representative: no new shadow ray

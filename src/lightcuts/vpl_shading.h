@@ -24,7 +24,7 @@ struct ShadingPoint {
 
 // Light leaves a surface VPL toward w only above its shading normal too (the BSDF's hemisphere).
 PLC_HOST_DEVICE PLC_FORCEINLINE bool aboveShadingNormal(uint32_t shadingNormal, Vec3f w) {
-  return shadingNormal == kFlatShadingNormal || dot(w, decodeOctahedral(shadingNormal)) > 0.f;
+  return shadingNormal == kFlatShadingNormal || dot(w, decodeOctahedralUnnormalized(shadingNormal)) > 0.f;
 }
 
 PLC_HOST_DEVICE PLC_FORCEINLINE RGB vplContribution(const ShadingPoint& sp, const Vpl& v, LightKind kind, float clamp) {
@@ -37,14 +37,15 @@ PLC_HOST_DEVICE PLC_FORCEINLINE RGB vplContribution(const ShadingPoint& sp, cons
     Vec3f d = v.p - sp.p;
     float d2 = lengthSquared(d);
     if (!(d2 > 0.f)) return RGB{};
-    wi = d * (1.f / sqrtf(d2));
+    float invD = 1.f / sqrtf(d2), invD2 = invD * invD;
+    wi = d * invD;
     float cosX = dot(wi, sp.bsdf.frame.n);
     if (kind == LightKind::Oriented) {
       float cosY = -dot(wi, v.n);
       if (cosY <= 0.f || !aboveShadingNormal(v.shadingNormal, -wi)) return RGB{};
-      g = minf(cosX * cosY / d2, clamp);
+      g = minf(cosX * cosY * invD2, clamp);
     } else {
-      g = cosX / d2 * omniFalloff(v, -wi);  // point lights 1, spots their falloff
+      g = cosX * invD2 * omniFalloff(v, -wi);  // point lights 1, spots their falloff
     }
   }
   if (g <= 0.f || dot(wi, sp.ng) <= 0.f) return RGB{};
@@ -57,10 +58,11 @@ PLC_HOST_DEVICE PLC_FORCEINLINE RGB vplContribution(const ShadingPoint& sp, cons
   Vec3f d = v.p - sp.p;
   float d2 = lengthSquared(d);
   if (!(d2 > 0.f)) return RGB{};
-  Vec3f wi = d * (1.f / sqrtf(d2));
+  float invD = 1.f / sqrtf(d2);
+  Vec3f wi = d * invD;
   float cosY = -dot(wi, v.n);
   if (cosY <= 0.f || !aboveShadingNormal(v.shadingNormal, -wi)) return RGB{};
-  float g = minf(dot(wi, sp.bsdf.frame.n) * cosY / d2, clamp);
+  float g = minf(dot(wi, sp.bsdf.frame.n) * cosY * (invD * invD), clamp);
   if (g <= 0.f || dot(wi, sp.ng) <= 0.f) return RGB{};
   RGB lobe = glossyVplLobe(v, params, -wi);
   if (isBlack(lobe)) return RGB{};

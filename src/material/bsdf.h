@@ -254,7 +254,7 @@ struct Bsdf {
 
   // f(wo, wi) for world directions pointing away from the surface (non-delta lobes). The
   // Phong type inline (the cut's inner loop), the others out of line.
-  PLC_HOST_DEVICE RGB eval(Vec3f wo, Vec3f wi) const {
+  PLC_HOST_DEVICE PLC_FORCEINLINE RGB eval(Vec3f wo, Vec3f wi) const {
     float cosO = dot(wo, frame.n), cosI = dot(wi, frame.n);
     if (cosO <= 0.f || cosI <= 0.f) return RGB{};
     if (type == BsdfType::Phong) {

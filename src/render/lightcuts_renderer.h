@@ -108,9 +108,9 @@ struct IterationStats {
 float defaultClamp(const Scene& scene, const Tracer& tracer);
 
 // Peak bytes one VPL takes during an iteration (generation, then the tree: 40-byte VPL, or
-// 60-byte glossy VPL with its 4-byte node exponent, plus the 52-byte node), with a margin for
-// the generator's overshoot of its target count. Budgeted at the glossy size.
-constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(float) + sizeof(LightTreeNode));
+// 60-byte glossy VPL, plus the 64-byte node), with a margin for the generator's overshoot of
+// its target count. Budgeted at the glossy size.
+constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(LightTreeNode));
 
 // Bytes of the per-iteration and film buffers of a width x height render.
 size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads);

@@ -75,7 +75,7 @@ TEST(Cli, StatsReportRaysAndTheLightcutsIteration) {
                   dir.file("l.exr") + " --aov cutsize");
   ASSERT_EQ(l.exitCode, 0) << l.err;
   for (const char* key : {"\"vpls_oriented\": [1-9]", "\"tree_build_seconds\": ", "\"mean_cut\": [1-9]",
-                          "\"shadow_rays\": [1-9]", "\"bytes_per_vpl\": 9[0-9]", "\"nonfinite_samples\": 0",
+                          "\"shadow_rays\": [1-9]", "\"bytes_per_vpl\": 10[0-9]", "\"nonfinite_samples\": 0",
                           "\"vpls_glossy\": 0", "\"compensate\": false", "\"compensation_rays\": 0"})
     EXPECT_TRUE(std::regex_search(l.out, std::regex(key))) << key << " in " << l.out;
   Image cut = readImage(dir.file("l_cutsize.exr"));

@@ -28,27 +28,5 @@ TEST(Cone, OctahedralRoundTripIsWithin1e4Radians) {
   EXPECT_GT(worst, 0.f);  // it is a quantization
 }
 
-TEST(Cone, PackedConeContainsTheOriginal) {
-  Pcg32 rng = makeRng(6, 6);
-  for (int i = 0; i < 20000; ++i) {
-    Vec3f axis = sampleUniformSphere(rng.next(), rng.next());
-    // Half-angles from exactly zero (a single direction) to nearly the whole sphere.
-    float theta = i % 4 == 0 ? 0.f : rng.next() * rng.next() * 3.1f;
-    DirectionCone c{axis, cosf(theta)};
-    DirectionCone p = PackedCone::pack(c).unpack();
-    EXPECT_FALSE(p.isSphere());
-    Frame f = Frame::fromNormal(axis);
-    for (int k = 0; k < 8; ++k) {
-      // A direction on the cone's boundary.
-      float phi = 2.f * kPi * rng.next();
-      Vec3f w = f.toWorld(Vec3f{sinf(theta) * cosf(phi), sinf(theta) * sinf(phi), cosf(theta)});
-      ASSERT_GE(dot(p.axis, w), p.cosTheta) << "cone " << i << " theta " << theta;
-    }
-    // Not much wider than it must be.
-    EXPECT_LT(acosf(std::max(-1.f, p.cosTheta)) - theta, 3e-3f);
-  }
-  EXPECT_TRUE(PackedCone::pack(DirectionCone::sphere()).unpack().isSphere());
-}
-
 }  // namespace
 }  // namespace plc

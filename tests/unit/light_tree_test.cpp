@@ -83,7 +83,7 @@ TEST(LightTree, NodesContainTheirChildren) {
         Cluster cl = clusterOf(v, c);
         EXPECT_TRUE(n.box.contains(cl.box)) << "node " << i;
         sum += cl.intensity;
-        DirectionCone cone = n.cone.unpack();
+        DirectionCone cone = n.cone;
         if (kind != LightKind::Omni && !cone.isSphere()) {
           // The child's cone lies inside: angle(axes) + child half-angle <= half-angle.
           float a = angleBetween(cone.axis, cl.cone.axis) + acosf(clampf(cl.cone.cosTheta, -1, 1));
@@ -379,6 +379,53 @@ TEST(Bounds, NeverBelowTheTrueContributionForEveryBsdf) {
       }
     }
     EXPECT_GT(nonzero, trials / 8) << "the receivers must actually see light, kind " << int(kind);
+  }
+}
+
+// A refined node's two children are bounded together (clusterErrorBound2: on the CPU their
+// box-cosine bounds in SSE lanes): the same values as one at a time, for every light kind and
+// BSDF, both clamps, receivers near and far.
+TEST(Bounds, ChildrenBoundedTogetherAsOneAtATime) {
+  Pcg32 rng = makeRng(17, 17);
+  std::vector<BsdfParams> params;
+  for (int i = 0; i < 24; ++i) params.push_back(randomMaterial(rng));
+  for (LightKind kind : {LightKind::Oriented, LightKind::Directional, LightKind::Omni, LightKind::Glossy}) {
+    LightTree tree = kind == LightKind::Glossy ? LightTree::build(randomGeneralGlossyLights(3000, params, 4), 2)
+                                               : LightTree::build(randomLights(kind, 2000, 5), kind, 2);
+    LightTreeView v = tree.view();
+    v.params = params.data();
+    int positive = 0, zero = 0;
+    for (float clamp : {kInfinity, 5.f}) {
+      for (int trial = 0; trial < 1500; ++trial) {
+        ShadingPoint sp = randomReceiver(rng);
+        if (trial % 2) sp.p = sp.p * 0.05f;  // among the lights: boxes around the point
+        if (trial % 3) {  // the other BSDF types (else Phong, glossy or not)
+          const BsdfParams& p = params[rng.nextBounded(uint32_t(params.size()))];
+          sp.bsdf = Bsdf::make(sp.ng, p, p.kd, true);
+          sp.wo = sp.bsdf.frame.toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
+        }
+        Receiver rc = Receiver::make(sp);
+        const LightTreeNode& node = tree.nodes()[rng.nextBounded(uint32_t(tree.nodes().size()))];
+        Cluster c[2] = {clusterOf(v, node.child[0]), clusterOf(v, node.child[1])};
+        float together[2];
+        clusterErrorBound2(c, kind, rc, clamp, together);
+        for (int k = 0; k < 2; ++k) {
+          float alone = clusterErrorBound(c[k], kind, rc, clamp);
+          // Bit for bit where the compiler fuses no multiply-adds (the default build); within
+          // rounding where it may (PLC_NATIVE).
+          if (std::isinf(alone))  // a box around the point, unclamped
+            EXPECT_EQ(together[k], alone) << "kind " << int(kind) << " trial " << trial;
+          else
+            EXPECT_NEAR(together[k], alone, 1e-5f * alone) << "kind " << int(kind) << " trial " << trial;
+          positive += alone > 0.f;
+          zero += alone == 0.f;
+        }
+      }
+    }
+    EXPECT_GT(positive, 500) << int(kind);
+    if (kind != LightKind::Omni) {
+      EXPECT_GT(zero, 50) << int(kind);  // facing away
+    }
   }
 }
 
