@@ -27,7 +27,9 @@ if(PLC_NATIVE AND NOT PLC_SANITIZE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native PLC_HAS_MARCH_NATIVE)
   if(PLC_HAS_MARCH_NATIVE)
-    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+    # No fused multiply-adds: the kernels' SSE lanes (lightcuts/bounds.h, lightcut.h) then give
+    # exactly the scalar code's values there too, as the tests check.
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native> $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
   endif()
 endif()
 if(PLC_SANITIZE)

@@ -121,6 +121,111 @@ struct ShadowBatch {
     value[count] = c;
     return count++;
   }
+  // add() for up to four lights (trees[k], lights[k]) at once, their slots in slots[k]: the
+  // same values, on the CPU the oriented VPLs' geometry in SSE lanes.
+  PLC_HOST_DEVICE PLC_FORCEINLINE void add4(const LightTreeView* const* trees, const int32_t* lights, int m,
+                                            const ShadingPoint& sp, float clamp, int& shadowRays, int* slots) {
+#if PLC_SSE
+    bool oriented = m > 1;
+    for (int k = 0; k < m; ++k) oriented = oriented && trees[k]->kind == LightKind::Oriented;
+    if (oriented) {
+      addOriented4(*trees[0], lights, m, sp, clamp, shadowRays, slots);
+      return;
+    }
+#endif
+    for (int k = 0; k < m; ++k) slots[k] = add(*trees[k], lights[k], sp, clamp, shadowRays);
+  }
+#if PLC_SSE
+  // vplContribution() of up to four oriented VPLs of tree t, by the same operations in the
+  // same order; the BSDF and the shadow ray per light, as add() does.
+  PLC_FORCEINLINE void addOriented4(const LightTreeView& t, const int32_t* lights, int m, const ShadingPoint& sp,
+                                    float clamp, int& shadowRays, int* slots) {
+    const Vpl* v[4];
+    for (int k = 0; k < 4; ++k) v[k] = &t.lights[lights[k < m ? k : 0]];
+    auto lanes = [&](auto get) { return _mm_setr_ps(get(*v[0]), get(*v[1]), get(*v[2]), get(*v[3])); };
+    const __m128 zero = _mm_setzero_ps();
+    __m128 dx = _mm_sub_ps(lanes([](const Vpl& l) { return l.p.x; }), _mm_set1_ps(sp.p.x));
+    __m128 dy = _mm_sub_ps(lanes([](const Vpl& l) { return l.p.y; }), _mm_set1_ps(sp.p.y));
+    __m128 dz = _mm_sub_ps(lanes([](const Vpl& l) { return l.p.z; }), _mm_set1_ps(sp.p.z));
+    __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    __m128 ok = _mm_cmpgt_ps(d2, zero);  // !(d2 > 0): nothing
+    __m128 invD = _mm_div_ps(_mm_set1_ps(1.f), _mm_sqrt_ps(d2));
+    __m128 invD2 = _mm_mul_ps(invD, invD);
+    __m128 wx = _mm_mul_ps(dx, invD), wy = _mm_mul_ps(dy, invD), wz = _mm_mul_ps(dz, invD);
+    const Vec3f& n = sp.bsdf.frame.n;
+    __m128 cosX = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, _mm_set1_ps(n.x)), _mm_mul_ps(wy, _mm_set1_ps(n.y))),
+                             _mm_mul_ps(wz, _mm_set1_ps(n.z)));
+    __m128 dotY = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, lanes([](const Vpl& l) { return l.n.x; })),
+                                        _mm_mul_ps(wy, lanes([](const Vpl& l) { return l.n.y; }))),
+                             _mm_mul_ps(wz, lanes([](const Vpl& l) { return l.n.z; })));
+    __m128 cosY = _mm_xor_ps(dotY, _mm_set1_ps(-0.f));
+    ok = _mm_and_ps(ok, _mm_cmpnle_ps(cosY, zero));  // cosY <= 0: nothing
+    __m128 g = _mm_min_ps(_mm_mul_ps(_mm_mul_ps(cosX, cosY), invD2), _mm_set1_ps(clamp));
+    __m128 cosNg = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, _mm_set1_ps(sp.ng.x)), _mm_mul_ps(wy, _mm_set1_ps(sp.ng.y))),
+                              _mm_mul_ps(wz, _mm_set1_ps(sp.ng.z)));
+    ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpnle_ps(g, zero), _mm_cmpnle_ps(cosNg, zero)));
+    int mask = _mm_movemask_ps(ok);
+    if (!mask) {
+      for (int k = 0; k < m; ++k) slots[k] = -1;
+      return;
+    }
+    // The shadow rays, as spawnShadowRay(sp.p, sp.ng, v.p, v.n) makes them: from sp.p moved off
+    // its surface toward the light, to the VPL moved off its own toward sp.p.
+    auto sel = [](__m128 c, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(c, a), _mm_andnot_ps(c, b)); };
+    auto absMax = [](__m128 x, __m128 y, __m128 z) {  // maxComponent(vabs(q))
+      const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+      return _mm_max_ps(_mm_and_ps(x, absMask), _mm_max_ps(_mm_and_ps(y, absMask), _mm_and_ps(z, absMask)));
+    };
+    __m128 dotNg = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, _mm_set1_ps(sp.ng.x)), _mm_mul_ps(dy, _mm_set1_ps(sp.ng.y))),
+                              _mm_mul_ps(dz, _mm_set1_ps(sp.ng.z)));
+    float eps = rayOffsetScale(sp.p);
+    __m128 up = _mm_cmpge_ps(dotNg, zero);
+    __m128 ox = sel(up, _mm_set1_ps(sp.p.x + sp.ng.x * eps), _mm_set1_ps(sp.p.x - sp.ng.x * eps));
+    __m128 oy = sel(up, _mm_set1_ps(sp.p.y + sp.ng.y * eps), _mm_set1_ps(sp.p.y - sp.ng.y * eps));
+    __m128 oz = sel(up, _mm_set1_ps(sp.p.z + sp.ng.z * eps), _mm_set1_ps(sp.p.z - sp.ng.z * eps));
+    __m128 qx = lanes([](const Vpl& l) { return l.p.x; }), qy = lanes([](const Vpl& l) { return l.p.y; }),
+           qz = lanes([](const Vpl& l) { return l.p.z; });
+    __m128 nqx = lanes([](const Vpl& l) { return l.n.x; }), nqy = lanes([](const Vpl& l) { return l.n.y; }),
+           nqz = lanes([](const Vpl& l) { return l.n.z; });
+    __m128 epsQ = _mm_mul_ps(_mm_set1_ps(2e-5f), _mm_add_ps(_mm_set1_ps(1.f), absMax(qx, qy, qz)));
+    __m128 bx = _mm_sub_ps(_mm_set1_ps(sp.p.x), qx), by = _mm_sub_ps(_mm_set1_ps(sp.p.y), qy),
+           bz = _mm_sub_ps(_mm_set1_ps(sp.p.z), qz);
+    __m128 back = _mm_cmpge_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(bx, nqx), _mm_mul_ps(by, nqy)), _mm_mul_ps(bz, nqz)), zero);
+    __m128 ex = _mm_mul_ps(nqx, epsQ), ey = _mm_mul_ps(nqy, epsQ), ez = _mm_mul_ps(nqz, epsQ);
+    __m128 tx = sel(back, _mm_add_ps(qx, ex), _mm_sub_ps(qx, ex)), ty = sel(back, _mm_add_ps(qy, ey), _mm_sub_ps(qy, ey)),
+           tz = sel(back, _mm_add_ps(qz, ez), _mm_sub_ps(qz, ez));
+    __m128 flat = _mm_and_ps(_mm_and_ps(_mm_cmpeq_ps(nqx, zero), _mm_cmpeq_ps(nqy, zero)), _mm_cmpeq_ps(nqz, zero));
+    tx = sel(flat, qx, tx);
+    ty = sel(flat, qy, ty);
+    tz = sel(flat, qz, tz);
+    __m128 ddx = _mm_sub_ps(tx, ox), ddy = _mm_sub_ps(ty, oy), ddz = _mm_sub_ps(tz, oz);
+    __m128 len = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ddx, ddx), _mm_mul_ps(ddy, ddy)), _mm_mul_ps(ddz, ddz)));
+    __m128 inv = _mm_div_ps(_mm_set1_ps(1.f), len);
+    alignas(16) float gs[4], xs[4], ys[4], zs[4], r[7][4];
+    _mm_store_ps(gs, g);
+    _mm_store_ps(xs, wx);
+    _mm_store_ps(ys, wy);
+    _mm_store_ps(zs, wz);
+    _mm_store_ps(r[0], ox);
+    _mm_store_ps(r[1], oy);
+    _mm_store_ps(r[2], oz);
+    _mm_store_ps(r[3], _mm_mul_ps(ddx, inv));
+    _mm_store_ps(r[4], _mm_mul_ps(ddy, inv));
+    _mm_store_ps(r[5], _mm_mul_ps(ddz, inv));
+    _mm_store_ps(r[6], _mm_mul_ps(len, _mm_set1_ps(1.f - 1e-5f)));
+    for (int k = 0; k < m; ++k) {
+      slots[k] = -1;
+      Vec3f wi{xs[k], ys[k], zs[k]};
+      if (!(mask & (1 << k)) || !aboveShadingNormal(v[k]->shadingNormal, -wi)) continue;
+      RGB c = sp.bsdf.eval(sp.wo, wi) * v[k]->power * gs[k];
+      if (isBlack(c)) continue;
+      ++shadowRays;
+      rays[count] = Ray{Vec3f{r[0][k], r[1][k], r[2][k]}, Vec3f{r[3][k], r[4][k], r[5][k]}, r[6][k]};
+      value[count] = c;
+      slots[k] = count++;
+    }
+  }
+#endif
   template <typename Visibility>
   PLC_HOST_DEVICE PLC_INLINE void trace(const Visibility& v) {
     for (int i = 0; i < count; i += kShadowBatch)
@@ -272,18 +377,31 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     // The heap holds exactly the cut's clusters that are neither leaves (exact) nor bounded
     // by zero (contributing nothing): shade each with an independent representative, their
     // shadow rays kShadowBatch at a time.
-    constexpr int kWindow = 2 * kShadowBatch;  // heap entries per batch, with or without a ray
+    // Windows of up to kWindow heap entries, their lights queued four at a time (add4) until
+    // kShadowBatch rays wait (at most kShadowBatch + 3 <= the batch's capacity).
+    constexpr int kWindow = 2 * kShadowBatch;
     constexpr int kSameLight = -2;
     int slots[kWindow];
-    int first = 0, w = 0;
-    batch.count = 0;
-    for (int i = 0; i < n; ++i) {
-      const CutEntry& e = ws.heap[i];
-      detail::recordCluster(ws, e.tree, e.ref);
-      int32_t j = trees[e.tree].nodes[e.ref].shadingRep;
-      // The same light as the cut's: its value is known.
-      slots[w++] = j == e.rep ? kSameLight : batch.add(trees[e.tree], j, sp, s.clamp, res.shadowRays);
-      if (batch.count < kShadowBatch && w < kWindow && i + 1 < n) continue;
+    for (int first = 0; first < n;) {
+      int w = 0;
+      batch.count = 0;
+      while (first + w < n && w < kWindow && batch.count < kShadowBatch) {
+        const LightTreeView* laneTree[4];
+        int32_t laneLight[4];
+        int laneEntry[4], laneSlot[4], m = 0;
+        for (; m < 4 && first + w < n && w < kWindow; ++w) {
+          const CutEntry& e = ws.heap[first + w];
+          detail::recordCluster(ws, e.tree, e.ref);
+          int32_t j = trees[e.tree].nodes[e.ref].shadingRep;
+          slots[w] = kSameLight;  // the same light as the cut's: its value is known
+          if (j == e.rep) continue;
+          laneTree[m] = &trees[e.tree];
+          laneLight[m] = j;
+          laneEntry[m++] = w;
+        }
+        batch.add4(laneTree, laneLight, m, sp, s.clamp, res.shadowRays, laneSlot);
+        for (int k = 0; k < m; ++k) slots[laneEntry[k]] = laneSlot[k];
+      }
       batch.trace(visible);
       for (int k = 0; k < w; ++k) {
         if (slots[k] == kSameLight) continue;
@@ -292,10 +410,9 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
         const LightTreeNode& node = tree.nodes[f.ref];
         total = total - f.perIntensity * node.intensity + batch.result(tree, node.shadingRep, slots[k]) * node.intensity;
       }
-      first = i + 1;
-      w = 0;
-      batch.count = 0;
+      first += w;
     }
+    batch.count = 0;
   }
   else
     for (int i = 0; i < n; ++i) detail::recordCluster(ws, ws.heap[i].tree, ws.heap[i].ref);
@@ -332,26 +449,35 @@ PLC_HOST_DEVICE CutResult shadeCut(const LightTreeView* trees, const int32_t* cu
   res.cutSize = cutCount;
   RGB total{};
   detail::ShadowBatch batch;
-  detail::Queued queued[kShadowBatch];
+  detail::Queued queued[detail::ShadowBatch::kCapacity];
   int w = 0;
-  for (int i = 0; i < cutCount; ++i) {
-    const LightTreeView& t = trees[cutTrees[i]];
-    NodeRef r = cutRefs[i];
-    int32_t j;
-    float intensity;
-    if (isLeaf(r)) {
-      j = leafLight(r);
-      intensity = lightIntensity(t, j);
-    } else {
-      j = t.nodes[r].shadingRep;
-      intensity = t.nodes[r].intensity;
+  // The lights four at a time (add4), traced once kShadowBatch rays wait.
+  for (int i = 0; i < cutCount;) {
+    const LightTreeView* laneTree[4];
+    int32_t laneLight[4];
+    int laneTreeIndex[4], laneSlot[4];
+    float laneIntensity[4];
+    int m = 0;
+    for (; m < 4 && i < cutCount; ++i, ++m) {
+      const LightTreeView& t = trees[cutTrees[i]];
+      NodeRef r = cutRefs[i];
+      if (isLeaf(r)) {
+        laneLight[m] = leafLight(r);
+        laneIntensity[m] = lightIntensity(t, laneLight[m]);
+      } else {
+        laneLight[m] = t.nodes[r].shadingRep;
+        laneIntensity[m] = t.nodes[r].intensity;
+      }
+      laneTree[m] = &t;
+      laneTreeIndex[m] = cutTrees[i];
     }
-    int k = batch.add(t, j, sp, clamp, res.shadowRays);
-    if (k >= 0) queued[w++] = detail::Queued{cutTrees[i], j, k, intensity};
-    if (batch.count < kShadowBatch && i + 1 < cutCount) continue;
+    batch.add4(laneTree, laneLight, m, sp, clamp, res.shadowRays, laneSlot);
+    for (int k = 0; k < m; ++k)
+      if (laneSlot[k] >= 0) queued[w++] = detail::Queued{laneTreeIndex[k], laneLight[k], laneSlot[k], laneIntensity[k]};
+    if (batch.count < kShadowBatch && i < cutCount) continue;
     batch.trace(visible);
-    for (int m = 0; m < w; ++m)
-      total += batch.result(trees[queued[m].tree], queued[m].light, queued[m].slot) * queued[m].intensity;
+    for (int k = 0; k < w; ++k)
+      total += batch.result(trees[queued[k].tree], queued[k].light, queued[k].slot) * queued[k].intensity;
     batch.count = 0;
     w = 0;
   }

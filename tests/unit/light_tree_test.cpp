@@ -411,12 +411,8 @@ TEST(Bounds, ChildrenBoundedTogetherAsOneAtATime) {
         clusterErrorBound2(c, kind, rc, clamp, together);
         for (int k = 0; k < 2; ++k) {
           float alone = clusterErrorBound(c[k], kind, rc, clamp);
-          // Bit for bit where the compiler fuses no multiply-adds (the default build); within
-          // rounding where it may (PLC_NATIVE).
-          if (std::isinf(alone))  // a box around the point, unclamped
-            EXPECT_EQ(together[k], alone) << "kind " << int(kind) << " trial " << trial;
-          else
-            EXPECT_NEAR(together[k], alone, 1e-5f * alone) << "kind " << int(kind) << " trial " << trial;
+          // Bit for bit (no build fuses multiply-adds: CMakeLists.txt).
+          EXPECT_EQ(together[k], alone) << "kind " << int(kind) << " trial " << trial;
           positive += alone > 0.f;
           zero += alone == 0.f;
         }
@@ -426,6 +422,54 @@ TEST(Bounds, ChildrenBoundedTogetherAsOneAtATime) {
     if (kind != LightKind::Omni) {
       EXPECT_GT(zero, 50) << int(kind);  // facing away
     }
+  }
+}
+
+// Lights queued four at a time (ShadowBatch::add4: on the CPU oriented VPLs' geometry and
+// shadow rays in SSE lanes) get what one at a time gives: the same slots, values and rays.
+TEST(Lightcut, FourLightsQueuedTogetherAsOneAtATime) {
+  Pcg32 rng = makeRng(19, 19);
+  std::vector<BsdfParams> params;
+  for (int i = 0; i < 24; ++i) params.push_back(randomMaterial(rng));
+  for (LightKind kind : {LightKind::Oriented, LightKind::Omni}) {
+    LightTree tree = LightTree::build(randomLights(kind, 2000, 7), kind, 3);
+    LightTreeView v = tree.view();
+    const LightTreeView* lanes[4] = {&v, &v, &v, &v};
+    int queued = 0, dropped = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+      ShadingPoint sp = randomReceiver(rng);
+      if (trial % 2) sp.p = sp.p * 0.05f;  // among the lights
+      if (trial % 3 == 0) {
+        const BsdfParams& p = params[rng.nextBounded(uint32_t(params.size()))];
+        sp.bsdf = Bsdf::make(sp.ng, p, p.kd, true);
+        sp.wo = sp.bsdf.frame.toWorld(sampleCosineHemisphere(rng.next(), rng.next()));
+      }
+      float clamp = trial % 4 == 0 ? kInfinity : 2.f;
+      int m = 1 + int(rng.nextBounded(4));
+      int32_t lights[4];
+      for (int k = 0; k < m; ++k) lights[k] = int32_t(rng.nextBounded(uint32_t(v.lightCount)));
+      detail::ShadowBatch together, alone;
+      int raysTogether = 0, raysAlone = 0, slots[4];
+      together.add4(lanes, lights, m, sp, clamp, raysTogether, slots);
+      for (int k = 0; k < m; ++k) {
+        int slot = alone.add(v, lights[k], sp, clamp, raysAlone);
+        ASSERT_EQ(slots[k], slot) << "trial " << trial << " lane " << k;
+        if (slot < 0) {
+          ++dropped;
+          continue;
+        }
+        ++queued;
+        EXPECT_EQ(together.value[slot].r, alone.value[slot].r);
+        EXPECT_EQ(together.value[slot].b, alone.value[slot].b);
+        const Ray &a = together.rays[slot], &b = alone.rays[slot];
+        EXPECT_TRUE(a.o.x == b.o.x && a.o.y == b.o.y && a.o.z == b.o.z && a.d.x == b.d.x && a.d.y == b.d.y &&
+                    a.d.z == b.d.z && a.tmax == b.tmax)
+            << "trial " << trial << " lane " << k;
+      }
+      EXPECT_EQ(raysTogether, raysAlone);
+    }
+    EXPECT_GT(queued, 1000) << int(kind);
+    EXPECT_GT(dropped, 1000) << int(kind);
   }
 }
 
