@@ -21,8 +21,10 @@ STAGES = [  # (stage, pattern on "dso symbol"), first match wins
     ("light-tree build", r"Builder|buildLightTrees|LightTree::build|light_tree_build|parallel_sort|sort"),
     # The cut's loop first: its symbol, plc::lightcut<...cutRadiance...>, names the caller too.
     # shadePoint: where the lightcut loop is inlined in builds before sampled direct light.
-    ("cut selection (bounds, heap)", r"clusterErrorBound|boxCosineBound|lightcut<|Bound|heap|CutEntry|shadePoint"),
-    ("VPL shading (representatives)", r"perIntensity|ShadowBatch|vplContribution|bruteForceVpls|cutRadiance"),
+    ("cut selection (bounds, heap)",
+     r"clusterErrorBound|boxCosineBound|lightcut<|Bound|heap|CutEntry|shadePoint|PackedCone|cutFits"),
+    # shadeCut: a shared cut shaded (cut sharing, fifth session).
+    ("VPL shading (representatives)", r"perIntensity|ShadowBatch|vplContribution|bruteForceVpls|cutRadiance|shadeCut|resolvePending"),
     ("sampled direct light", r"DirectLighting|viewPortal|SphericalRect|PortalViews"),
     ("compensation and its paths", r"compensation|reflectedByPath|pathRadiance"),
     ("camera, surfaces, film", r"renderPass|surfacePoint|shadingPoint|Camera::|shadeSample|Bsdf::|spawn|Film|Image"),
@@ -47,6 +49,7 @@ def main():
                               "--percent-limit", "0"], capture_output=True, text=True, check=True).stdout
     shares = {name: 0.0 for name, _ in STAGES}
     shares["other"] = 0.0
+    others = []
     for line in rep.splitlines():
         m = re.match(r"\s*([0-9.]+)%\s+(\S+)\s+\[.\]\s+(.*)", line)
         if not m:
@@ -60,10 +63,15 @@ def main():
                 break
         else:
             shares["other"] += pct
+            if pct >= 0.5:
+                name = re.sub(r"(\s+-)+\s*$", "", key)[:70]
+                others.append(f"{name} {pct:.1f}%")
     print("| stage | share of samples |")
     print("| --- | --- |")
     for name, v in shares.items():
         print(f"| {name} | {v:.1f}% |")
+    if others:
+        print("\nother, 0.5% or more: " + ", ".join(others))
 
 
 if __name__ == "__main__":
