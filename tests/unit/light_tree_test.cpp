@@ -342,13 +342,23 @@ std::vector<GlossyVpl> randomGeneralGlossyLights(int n, const std::vector<BsdfPa
   return out;
 }
 
-TEST(Bounds, NeverBelowTheTrueContributionForEveryBsdf) {
-  Pcg32 rng = makeRng(13, 13);
+std::vector<BsdfParams> randomMaterials(Pcg32& rng) {
   std::vector<BsdfParams> params;
   for (int i = 0; i < 24; ++i) params.push_back(randomMaterial(rng));
+  return params;
+}
+
+// 2000 random lights of `kind`, or 3000 glossy ones of the materials `params`.
+LightTree randomTreeOf(LightKind kind, const std::vector<BsdfParams>& params) {
+  return kind == LightKind::Glossy ? LightTree::build(randomGeneralGlossyLights(3000, params, 4), 2)
+                                   : LightTree::build(randomLights(kind, 2000, 5), kind, 2);
+}
+
+TEST(Bounds, NeverBelowTheTrueContributionForEveryBsdf) {
+  Pcg32 rng = makeRng(13, 13);
+  std::vector<BsdfParams> params = randomMaterials(rng);
   for (LightKind kind : {LightKind::Oriented, LightKind::Directional, LightKind::Omni, LightKind::Glossy}) {
-    LightTree tree = kind == LightKind::Glossy ? LightTree::build(randomGeneralGlossyLights(3000, params, 4), 2)
-                                               : LightTree::build(randomLights(kind, 2000, 5), kind, 2);
+    LightTree tree = randomTreeOf(kind, params);
     LightTreeView v = tree.view();
     v.params = params.data();
     int nonzero = 0, trials = 0;
@@ -387,11 +397,9 @@ TEST(Bounds, NeverBelowTheTrueContributionForEveryBsdf) {
 // BSDF, both clamps, receivers near and far.
 TEST(Bounds, ChildrenBoundedTogetherAsOneAtATime) {
   Pcg32 rng = makeRng(17, 17);
-  std::vector<BsdfParams> params;
-  for (int i = 0; i < 24; ++i) params.push_back(randomMaterial(rng));
+  std::vector<BsdfParams> params = randomMaterials(rng);
   for (LightKind kind : {LightKind::Oriented, LightKind::Directional, LightKind::Omni, LightKind::Glossy}) {
-    LightTree tree = kind == LightKind::Glossy ? LightTree::build(randomGeneralGlossyLights(3000, params, 4), 2)
-                                               : LightTree::build(randomLights(kind, 2000, 5), kind, 2);
+    LightTree tree = randomTreeOf(kind, params);
     LightTreeView v = tree.view();
     v.params = params.data();
     int positive = 0, zero = 0;
@@ -429,8 +437,7 @@ TEST(Bounds, ChildrenBoundedTogetherAsOneAtATime) {
 // shadow rays in SSE lanes) get what one at a time gives: the same slots, values and rays.
 TEST(Lightcut, FourLightsQueuedTogetherAsOneAtATime) {
   Pcg32 rng = makeRng(19, 19);
-  std::vector<BsdfParams> params;
-  for (int i = 0; i < 24; ++i) params.push_back(randomMaterial(rng));
+  std::vector<BsdfParams> params = randomMaterials(rng);
   for (LightKind kind : {LightKind::Oriented, LightKind::Omni}) {
     LightTree tree = LightTree::build(randomLights(kind, 2000, 7), kind, 3);
     LightTreeView v = tree.view();
