@@ -55,6 +55,12 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(plc_mpi_tests PRIVATE PLC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 
+# tools/bias_check.py over independent renders (--seeds) on the furnace, against its exact
+# answer (tests/tools/bias_check_test.py).
+add_test(NAME suite.BiasCheckIndependentRenders
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/tools/bias_check_test.py $<TARGET_FILE:plc> ${CMAKE_SOURCE_DIR})
+set_tests_properties(suite.BiasCheckIndependentRenders PROPERTIES LABELS suite COST 10 TIMEOUT 120)
+
 # The equal-time suite (tools/equal_time.sh, `make experiment-equal-time`) in its smoke
 # version: a tiny reference, both methods for seconds, the table and the ratio rows.
 add_test(NAME suite.EqualTimeSmoke

@@ -11,6 +11,16 @@ so bias^2 + (reference noise)^2 = mean d_b^2 - noise^2, printed as `excess`: at 
 noise^2 the bias is below the render's noise. The same for the image mean, and for EARLY
 (whose noise is FINAL's times sqrt(N/M)), so that the trend with iterations shows.
 Images are read through `plc compare` (|X - 0| written as PFM), so only plc is needed.
+
+Independent renders: bias_check.py [--plc PATH] [--block N] [--reference-noise X]
+                                   --seeds S1,S2[,...] REFERENCE.exr -- SCENE [plc render options]
+renders SCENE once per seed (`plc render SCENE OPTIONS --seed S`), then over the blocks: each
+render's own noise from the renders' spread about their average, the average's rms deviation
+from REFERENCE, and what the noise alone predicts for it (noise^2 / K, plus X^2: the
+reference's own relative block noise, if known). What the renders share beyond that is the
+bias (with the reference's noise, where X is not given): printed as `excess`. Unlike the
+early image of one render, K renders catch heavy-tailed noise (fireflies of single
+iterations) in their spread.
 """
 import os
 import struct
@@ -60,16 +70,58 @@ def blocks(w, h, px, n):
     return out
 
 
+def independent(plc, n, seeds, ref, refNoise, renderArgs):
+    if len(seeds) < 2:
+        sys.exit("bias_check: --seeds needs two or more seeds")
+    with tempfile.TemporaryDirectory() as tmp:
+        images = []
+        for seed in seeds:
+            out = os.path.join(tmp, f"render-{seed}.exr")
+            r = subprocess.run([plc, "render"] + renderArgs + ["--seed", str(seed), "-q", "-o", out],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                sys.exit("bias_check: " + r.stderr.strip())
+            images.append(load(plc, out, tmp))
+        w, h, R = load(plc, ref, tmp)
+    if any((iw, ih) != (w, h) for iw, ih, _ in images):
+        sys.exit(f"bias_check: the renders and {ref} differ in size")
+    k = len(images)
+    bs = [blocks(w, h, px, n) for _, _, px in images]
+    rb = blocks(w, h, R, n)
+    keep = [i for i in range(len(rb)) if rb[i] > 1e-4 * max(rb)]
+    avg = {i: sum(b[i] for b in bs) / k for i in keep}
+    noise2 = sum(sum(((b[i] - avg[i]) / rb[i]) ** 2 for b in bs) / (k - 1) for i in keep) / len(keep)
+    dev2 = sum(((avg[i] - rb[i]) / rb[i]) ** 2 for i in keep) / len(keep)
+    predicted2 = noise2 / k + refNoise ** 2
+    mr = sum(R) / len(R)
+    means = [sum(px) / len(px) / mr - 1 for _, _, px in images]
+    mavg = sum(means) / k
+    msd = (sum((m - mavg) ** 2 for m in means) / (k - 1)) ** 0.5
+    print(f"blocks {n}x{n}: {len(keep)}; {k} renders: noise of one {noise2 ** 0.5:.4f}; their average: rms deviation "
+          f"{dev2 ** 0.5:.4f}, predicted {predicted2 ** 0.5:.4f}, excess {max(0.0, dev2 - predicted2) ** 0.5:.4f}")
+    print("image means: " + " ".join(f"{m:+.5f}" for m in means) +
+          f"; their mean {mavg:+.5f} (noise about {msd / k ** 0.5:.5f})")
+
+
 def main():
     args = sys.argv[1:]
-    plc, n = "build/plc", 8
-    while args and args[0].startswith("--"):
+    plc, n, seeds, refNoise = "build/plc", 8, None, 0.0
+    while args and args[0].startswith("--") and args[0] != "--":
         if args[0] == "--plc":
             plc, args = args[1], args[2:]
         elif args[0] == "--block":
             n, args = int(args[1]), args[2:]
+        elif args[0] == "--seeds":
+            seeds, args = [int(x) for x in args[1].split(",")], args[2:]
+        elif args[0] == "--reference-noise":
+            refNoise, args = float(args[1]), args[2:]
         else:
             sys.exit(__doc__)
+    if seeds is not None:
+        if len(args) < 3 or args[1] != "--":
+            sys.exit(__doc__)
+        independent(plc, n, seeds, args[0], refNoise, args[2:])
+        return
     if len(args) != 5:
         sys.exit(__doc__)
     final, N, early, M, ref = args[0], int(args[1]), args[2], int(args[3]), args[4]
