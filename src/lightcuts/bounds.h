@@ -235,6 +235,7 @@ PLC_HOST_DEVICE PLC_FORCEINLINE Bounds3f fromLightsBox(const Cluster& c, Vec3f x
 PLC_HOST_DEVICE PLC_FORCEINLINE float clusterErrorBound(const Cluster& c, LightKind kind, const Receiver& rc, float clamp) {
   Vec3f x = rc.sp->p;
   float xBox = boxCosineBound(detail::incidentBox(c, kind, x), rc.normal);
+  if (xBox <= 0.f) return 0.f;  // the cluster is behind the receiver (cos_x <= xBox)
   float yBox = detail::usesConeFrame(c, kind) ? boxCosineBound(detail::fromLightsBox(c, x), c.cone.axis) : 1.f;
   return detail::clusterErrorBoundGiven(c, kind, rc, clamp, xBox, yBox);
 }
