@@ -4,6 +4,7 @@
 // their lobes (the cosine to the cone of lobe axes raised to the smallest exponent).
 #include "core/bbox.h"
 #include "core/cone.h"
+#include "core/sse.h"
 #include "lightcuts/light_tree.h"
 #include "lightcuts/vpl_shading.h"
 
@@ -37,22 +38,19 @@ PLC_HOST_DEVICE PLC_FORCEINLINE float boxCosineBound(const Bounds3f& b, const Fr
 // its branches computed and the right one kept.
 // boxes[k], frames[k]: lane k's box and frame.
 PLC_FORCEINLINE __m128 boxCosineBound4(const Bounds3f* const boxes[4], const Frame* const frames[4]) {
-  const Bounds3f &b0 = *boxes[0], &b1 = *boxes[1], &b2 = *boxes[2], &b3 = *boxes[3];
-  const Frame &f0 = *frames[0], &f1 = *frames[1], &f2 = *frames[2], &f3 = *frames[3];
-#define PLC_LANES4(e0, e1, e2, e3) _mm_setr_ps(e0, e1, e2, e3)
-  __m128 lox = PLC_LANES4(b0.lo.x, b1.lo.x, b2.lo.x, b3.lo.x), loy = PLC_LANES4(b0.lo.y, b1.lo.y, b2.lo.y, b3.lo.y),
-         loz = PLC_LANES4(b0.lo.z, b1.lo.z, b2.lo.z, b3.lo.z), hix = PLC_LANES4(b0.hi.x, b1.hi.x, b2.hi.x, b3.hi.x),
-         hiy = PLC_LANES4(b0.hi.y, b1.hi.y, b2.hi.y, b3.hi.y), hiz = PLC_LANES4(b0.hi.z, b1.hi.z, b2.hi.z, b3.hi.z);
-  __m128 sx = PLC_LANES4(f0.s.x, f1.s.x, f2.s.x, f3.s.x), sy = PLC_LANES4(f0.s.y, f1.s.y, f2.s.y, f3.s.y),
-         sz = PLC_LANES4(f0.s.z, f1.s.z, f2.s.z, f3.s.z), tx = PLC_LANES4(f0.t.x, f1.t.x, f2.t.x, f3.t.x),
-         ty = PLC_LANES4(f0.t.y, f1.t.y, f2.t.y, f3.t.y), tz = PLC_LANES4(f0.t.z, f1.t.z, f2.t.z, f3.t.z),
-         nx = PLC_LANES4(f0.n.x, f1.n.x, f2.n.x, f3.n.x), ny = PLC_LANES4(f0.n.y, f1.n.y, f2.n.y, f3.n.y),
-         nz = PLC_LANES4(f0.n.z, f1.n.z, f2.n.z, f3.n.z);
-#undef PLC_LANES4
+  using sse::abs;
+  using sse::dot3;
+  using sse::lanes;
+  using sse::select;
+  __m128 lox = lanes(boxes, [](const Bounds3f& b) { return b.lo.x; }), loy = lanes(boxes, [](const Bounds3f& b) { return b.lo.y; }),
+         loz = lanes(boxes, [](const Bounds3f& b) { return b.lo.z; }), hix = lanes(boxes, [](const Bounds3f& b) { return b.hi.x; }),
+         hiy = lanes(boxes, [](const Bounds3f& b) { return b.hi.y; }), hiz = lanes(boxes, [](const Bounds3f& b) { return b.hi.z; });
+  __m128 sx = lanes(frames, [](const Frame& f) { return f.s.x; }), sy = lanes(frames, [](const Frame& f) { return f.s.y; }),
+         sz = lanes(frames, [](const Frame& f) { return f.s.z; }), tx = lanes(frames, [](const Frame& f) { return f.t.x; }),
+         ty = lanes(frames, [](const Frame& f) { return f.t.y; }), tz = lanes(frames, [](const Frame& f) { return f.t.z; }),
+         nx = lanes(frames, [](const Frame& f) { return f.n.x; }), ny = lanes(frames, [](const Frame& f) { return f.n.y; }),
+         nz = lanes(frames, [](const Frame& f) { return f.n.z; });
   const __m128 zero = _mm_setzero_ps(), half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.f);
-  const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-  auto abs4 = [&](__m128 v) { return _mm_and_ps(v, absMask); };
-  auto sel = [](__m128 m, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); };
   // b.contains(0): 0 >= lo and 0 <= hi on every axis.
   __m128 inside = _mm_and_ps(_mm_and_ps(_mm_and_ps(_mm_cmpge_ps(zero, lox), _mm_cmple_ps(zero, hix)),
                                         _mm_and_ps(_mm_cmpge_ps(zero, loy), _mm_cmple_ps(zero, hiy))),
@@ -61,26 +59,22 @@ PLC_FORCEINLINE __m128 boxCosineBound4(const Bounds3f* const boxes[4], const Fra
          cz = _mm_mul_ps(_mm_add_ps(loz, hiz), half);
   __m128 hx = _mm_mul_ps(_mm_sub_ps(hix, lox), half), hy = _mm_mul_ps(_mm_sub_ps(hiy, loy), half),
          hz = _mm_mul_ps(_mm_sub_ps(hiz, loz), half);
-  auto dot4 = [](__m128 ax, __m128 ay, __m128 az, __m128 bx, __m128 by, __m128 bz) {
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
-  };
-  __m128 lcx = dot4(cx, cy, cz, sx, sy, sz), lcy = dot4(cx, cy, cz, tx, ty, tz), lcz = dot4(cx, cy, cz, nx, ny, nz);
-  __m128 lhx = dot4(abs4(sx), abs4(sy), abs4(sz), hx, hy, hz), lhy = dot4(abs4(tx), abs4(ty), abs4(tz), hx, hy, hz),
-         lhz = dot4(abs4(nx), abs4(ny), abs4(nz), hx, hy, hz);
+  __m128 lcx = dot3(cx, cy, cz, sx, sy, sz), lcy = dot3(cx, cy, cz, tx, ty, tz), lcz = dot3(cx, cy, cz, nx, ny, nz);
+  __m128 lhx = dot3(abs(sx), abs(sy), abs(sz), hx, hy, hz), lhy = dot3(abs(tx), abs(ty), abs(tz), hx, hy, hz),
+         lhz = dot3(abs(nx), abs(ny), abs(nz), hx, hy, hz);
   __m128 lx = _mm_sub_ps(lcx, lhx), ly = _mm_sub_ps(lcy, lhy), hx2 = _mm_add_ps(lcx, lhx), hy2 = _mm_add_ps(lcy, lhy),
          hz2 = _mm_add_ps(lcz, lhz);
   // xMin: 0 where the interval spans 0, else the smaller magnitude (minf(a, b): a < b ? a : b,
   // as _mm_min_ps); xMax the larger (maxf, as _mm_max_ps).
   __m128 spanX = _mm_and_ps(_mm_cmple_ps(lx, zero), _mm_cmpge_ps(hx2, zero));
   __m128 spanY = _mm_and_ps(_mm_cmple_ps(ly, zero), _mm_cmpge_ps(hy2, zero));
-  __m128 xMin = sel(spanX, zero, _mm_min_ps(abs4(lx), abs4(hx2))), yMin = sel(spanY, zero, _mm_min_ps(abs4(ly), abs4(hy2)));
-  __m128 xMax = _mm_max_ps(abs4(lx), abs4(hx2)), yMax = _mm_max_ps(abs4(ly), abs4(hy2));
+  __m128 xMin = select(spanX, zero, _mm_min_ps(abs(lx), abs(hx2))), yMin = select(spanY, zero, _mm_min_ps(abs(ly), abs(hy2)));
+  __m128 xMax = _mm_max_ps(abs(lx), abs(hx2)), yMax = _mm_max_ps(abs(ly), abs(hy2));
   __m128 front = _mm_cmpgt_ps(hz2, zero);
-  __m128 x = sel(front, xMin, xMax), y = sel(front, yMin, yMax);
-  __m128 z2 = _mm_mul_ps(hz2, hz2);
-  __m128 len = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), z2));
-  __m128 r = sel(_mm_cmpgt_ps(len, zero), _mm_div_ps(hz2, len), one);
-  return sel(inside, one, r);
+  __m128 x = select(front, xMin, xMax), y = select(front, yMin, yMax);
+  __m128 len = _mm_sqrt_ps(dot3(x, y, hz2, x, y, hz2));
+  __m128 r = select(_mm_cmpgt_ps(len, zero), _mm_div_ps(hz2, len), one);
+  return select(inside, one, r);
 }
 #endif
 

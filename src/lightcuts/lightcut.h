@@ -140,29 +140,29 @@ struct ShadowBatch {
   // same order; the BSDF and the shadow ray per light, as add() does.
   PLC_FORCEINLINE void addOriented4(const LightTreeView& t, const int32_t* lights, int m, const ShadingPoint& sp,
                                     float clamp, int& shadowRays, int* slots) {
+    using sse::dot3;
+    using sse::select;
     const Vpl* v[4];
     for (int k = 0; k < 4; ++k) v[k] = &t.lights[lights[k < m ? k : 0]];
-    auto lanes = [&](auto get) { return _mm_setr_ps(get(*v[0]), get(*v[1]), get(*v[2]), get(*v[3])); };
-    const __m128 zero = _mm_setzero_ps();
-    __m128 dx = _mm_sub_ps(lanes([](const Vpl& l) { return l.p.x; }), _mm_set1_ps(sp.p.x));
-    __m128 dy = _mm_sub_ps(lanes([](const Vpl& l) { return l.p.y; }), _mm_set1_ps(sp.p.y));
-    __m128 dz = _mm_sub_ps(lanes([](const Vpl& l) { return l.p.z; }), _mm_set1_ps(sp.p.z));
-    __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+    __m128 qx = sse::lanes(v, [](const Vpl& l) { return l.p.x; }), qy = sse::lanes(v, [](const Vpl& l) { return l.p.y; }),
+           qz = sse::lanes(v, [](const Vpl& l) { return l.p.z; });
+    __m128 nqx = sse::lanes(v, [](const Vpl& l) { return l.n.x; }), nqy = sse::lanes(v, [](const Vpl& l) { return l.n.y; }),
+           nqz = sse::lanes(v, [](const Vpl& l) { return l.n.z; });
+    __m128 px = _mm_set1_ps(sp.p.x), py = _mm_set1_ps(sp.p.y), pz = _mm_set1_ps(sp.p.z);
+    __m128 ngx = _mm_set1_ps(sp.ng.x), ngy = _mm_set1_ps(sp.ng.y), ngz = _mm_set1_ps(sp.ng.z);
+    const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.f);
+    __m128 dx = _mm_sub_ps(qx, px), dy = _mm_sub_ps(qy, py), dz = _mm_sub_ps(qz, pz);
+    __m128 d2 = dot3(dx, dy, dz, dx, dy, dz);
     __m128 ok = _mm_cmpgt_ps(d2, zero);  // !(d2 > 0): nothing
-    __m128 invD = _mm_div_ps(_mm_set1_ps(1.f), _mm_sqrt_ps(d2));
+    __m128 invD = _mm_div_ps(one, _mm_sqrt_ps(d2));
     __m128 invD2 = _mm_mul_ps(invD, invD);
     __m128 wx = _mm_mul_ps(dx, invD), wy = _mm_mul_ps(dy, invD), wz = _mm_mul_ps(dz, invD);
     const Vec3f& n = sp.bsdf.frame.n;
-    __m128 cosX = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, _mm_set1_ps(n.x)), _mm_mul_ps(wy, _mm_set1_ps(n.y))),
-                             _mm_mul_ps(wz, _mm_set1_ps(n.z)));
-    __m128 dotY = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, lanes([](const Vpl& l) { return l.n.x; })),
-                                        _mm_mul_ps(wy, lanes([](const Vpl& l) { return l.n.y; }))),
-                             _mm_mul_ps(wz, lanes([](const Vpl& l) { return l.n.z; })));
-    __m128 cosY = _mm_xor_ps(dotY, _mm_set1_ps(-0.f));
+    __m128 cosX = dot3(wx, wy, wz, _mm_set1_ps(n.x), _mm_set1_ps(n.y), _mm_set1_ps(n.z));
+    __m128 cosY = _mm_xor_ps(dot3(wx, wy, wz, nqx, nqy, nqz), _mm_set1_ps(-0.f));
     ok = _mm_and_ps(ok, _mm_cmpnle_ps(cosY, zero));  // cosY <= 0: nothing
     __m128 g = _mm_min_ps(_mm_mul_ps(_mm_mul_ps(cosX, cosY), invD2), _mm_set1_ps(clamp));
-    __m128 cosNg = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, _mm_set1_ps(sp.ng.x)), _mm_mul_ps(wy, _mm_set1_ps(sp.ng.y))),
-                              _mm_mul_ps(wz, _mm_set1_ps(sp.ng.z)));
+    __m128 cosNg = dot3(wx, wy, wz, ngx, ngy, ngz);
     ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpnle_ps(g, zero), _mm_cmpnle_ps(cosNg, zero)));
     int mask = _mm_movemask_ps(ok);
     if (!mask) {
@@ -171,36 +171,23 @@ struct ShadowBatch {
     }
     // The shadow rays, as spawnShadowRay(sp.p, sp.ng, v.p, v.n) makes them: from sp.p moved off
     // its surface toward the light, to the VPL moved off its own toward sp.p.
-    auto sel = [](__m128 c, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(c, a), _mm_andnot_ps(c, b)); };
-    auto absMax = [](__m128 x, __m128 y, __m128 z) {  // maxComponent(vabs(q))
-      const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-      return _mm_max_ps(_mm_and_ps(x, absMask), _mm_max_ps(_mm_and_ps(y, absMask), _mm_and_ps(z, absMask)));
-    };
-    __m128 dotNg = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, _mm_set1_ps(sp.ng.x)), _mm_mul_ps(dy, _mm_set1_ps(sp.ng.y))),
-                              _mm_mul_ps(dz, _mm_set1_ps(sp.ng.z)));
     float eps = rayOffsetScale(sp.p);
-    __m128 up = _mm_cmpge_ps(dotNg, zero);
-    __m128 ox = sel(up, _mm_set1_ps(sp.p.x + sp.ng.x * eps), _mm_set1_ps(sp.p.x - sp.ng.x * eps));
-    __m128 oy = sel(up, _mm_set1_ps(sp.p.y + sp.ng.y * eps), _mm_set1_ps(sp.p.y - sp.ng.y * eps));
-    __m128 oz = sel(up, _mm_set1_ps(sp.p.z + sp.ng.z * eps), _mm_set1_ps(sp.p.z - sp.ng.z * eps));
-    __m128 qx = lanes([](const Vpl& l) { return l.p.x; }), qy = lanes([](const Vpl& l) { return l.p.y; }),
-           qz = lanes([](const Vpl& l) { return l.p.z; });
-    __m128 nqx = lanes([](const Vpl& l) { return l.n.x; }), nqy = lanes([](const Vpl& l) { return l.n.y; }),
-           nqz = lanes([](const Vpl& l) { return l.n.z; });
-    __m128 epsQ = _mm_mul_ps(_mm_set1_ps(2e-5f), _mm_add_ps(_mm_set1_ps(1.f), absMax(qx, qy, qz)));
-    __m128 bx = _mm_sub_ps(_mm_set1_ps(sp.p.x), qx), by = _mm_sub_ps(_mm_set1_ps(sp.p.y), qy),
-           bz = _mm_sub_ps(_mm_set1_ps(sp.p.z), qz);
-    __m128 back = _mm_cmpge_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(bx, nqx), _mm_mul_ps(by, nqy)), _mm_mul_ps(bz, nqz)), zero);
+    __m128 up = _mm_cmpge_ps(dot3(dx, dy, dz, ngx, ngy, ngz), zero);
+    __m128 ox = select(up, _mm_set1_ps(sp.p.x + sp.ng.x * eps), _mm_set1_ps(sp.p.x - sp.ng.x * eps));
+    __m128 oy = select(up, _mm_set1_ps(sp.p.y + sp.ng.y * eps), _mm_set1_ps(sp.p.y - sp.ng.y * eps));
+    __m128 oz = select(up, _mm_set1_ps(sp.p.z + sp.ng.z * eps), _mm_set1_ps(sp.p.z - sp.ng.z * eps));
+    // rayOffsetScale(q) = 2e-5 (1 + maxComponent(vabs(q)))
+    __m128 epsQ = _mm_mul_ps(_mm_set1_ps(2e-5f),
+                             _mm_add_ps(one, _mm_max_ps(sse::abs(qx), _mm_max_ps(sse::abs(qy), sse::abs(qz)))));
+    __m128 back = _mm_cmpge_ps(dot3(_mm_sub_ps(px, qx), _mm_sub_ps(py, qy), _mm_sub_ps(pz, qz), nqx, nqy, nqz), zero);
     __m128 ex = _mm_mul_ps(nqx, epsQ), ey = _mm_mul_ps(nqy, epsQ), ez = _mm_mul_ps(nqz, epsQ);
-    __m128 tx = sel(back, _mm_add_ps(qx, ex), _mm_sub_ps(qx, ex)), ty = sel(back, _mm_add_ps(qy, ey), _mm_sub_ps(qy, ey)),
-           tz = sel(back, _mm_add_ps(qz, ez), _mm_sub_ps(qz, ez));
     __m128 flat = _mm_and_ps(_mm_and_ps(_mm_cmpeq_ps(nqx, zero), _mm_cmpeq_ps(nqy, zero)), _mm_cmpeq_ps(nqz, zero));
-    tx = sel(flat, qx, tx);
-    ty = sel(flat, qy, ty);
-    tz = sel(flat, qz, tz);
+    __m128 tx = select(flat, qx, select(back, _mm_add_ps(qx, ex), _mm_sub_ps(qx, ex)));
+    __m128 ty = select(flat, qy, select(back, _mm_add_ps(qy, ey), _mm_sub_ps(qy, ey)));
+    __m128 tz = select(flat, qz, select(back, _mm_add_ps(qz, ez), _mm_sub_ps(qz, ez)));
     __m128 ddx = _mm_sub_ps(tx, ox), ddy = _mm_sub_ps(ty, oy), ddz = _mm_sub_ps(tz, oz);
-    __m128 len = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(ddx, ddx), _mm_mul_ps(ddy, ddy)), _mm_mul_ps(ddz, ddz)));
-    __m128 inv = _mm_div_ps(_mm_set1_ps(1.f), len);
+    __m128 len = _mm_sqrt_ps(dot3(ddx, ddy, ddz, ddx, ddy, ddz));
+    __m128 inv = _mm_div_ps(one, len);
     alignas(16) float gs[4], xs[4], ys[4], zs[4], r[7][4];
     _mm_store_ps(gs, g);
     _mm_store_ps(xs, wx);
