@@ -70,6 +70,11 @@ def blocks(w, h, px, n):
     return out
 
 
+def lit_blocks(rb):
+    """The blocks the reference lights (relative deviations are meaningless where it is black)."""
+    return [i for i in range(len(rb)) if rb[i] > 1e-4 * max(rb)]
+
+
 def independent(plc, n, seeds, ref, refNoise, renderArgs):
     if len(seeds) < 2:
         sys.exit("bias_check: --seeds needs two or more seeds")
@@ -88,7 +93,7 @@ def independent(plc, n, seeds, ref, refNoise, renderArgs):
     k = len(images)
     bs = [blocks(w, h, px, n) for _, _, px in images]
     rb = blocks(w, h, R, n)
-    keep = [i for i in range(len(rb)) if rb[i] > 1e-4 * max(rb)]
+    keep = lit_blocks(rb)
     avg = {i: sum(b[i] for b in bs) / k for i in keep}
     noise2 = sum(sum(((b[i] - avg[i]) / rb[i]) ** 2 for b in bs) / (k - 1) for i in keep) / len(keep)
     dev2 = sum(((avg[i] - rb[i]) / rb[i]) ** 2 for i in keep) / len(keep)
@@ -132,7 +137,7 @@ def main():
         _, _, A = load(plc, early, tmp)
         _, _, R = load(plc, ref, tmp)
     fb, ab, rb = blocks(w, h, F, n), blocks(w, h, A, n), blocks(w, h, R, n)
-    keep = [i for i in range(len(rb)) if rb[i] > 1e-4 * max(rb)]
+    keep = lit_blocks(rb)
     k = M / (N - M)
     noise2 = sum(((fb[i] - ab[i]) / rb[i]) ** 2 for i in keep) / len(keep) * k
     dev2 = sum(((fb[i] - rb[i]) / rb[i]) ** 2 for i in keep) / len(keep)
