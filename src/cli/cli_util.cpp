@@ -105,6 +105,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.directSamples = opt.directSamples;
   ls.cutSamples = opt.cutSamples;
   ls.cutShare = opt.cutShare;
+  ls.emissionSamples = opt.emissionSamples;
   ls.nestedMaxCut = opt.compensationCut;
   ls.compensationSamples = opt.compensationSamples;
   ls.bruteForce = opt.integrator == "vpl";

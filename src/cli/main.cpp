@@ -85,6 +85,11 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
                   "Cut sharing: in blocks of N x N pixels, the first lightcut chosen is shaded, unbiased, at the "
                   "block's other cuts whose shading points are alike, instead of being chosen again (1: none)")
       ->check(CLI::Range(1, 64));
+  app->add_option("--emission-samples", ro.emissionSamples,
+                  "Camera rays per pixel per iteration, in the pixels that see an emitter or the sky directly, "
+                  "that count only what they see there: anti-aliasing of visible lights at the cost of camera rays "
+                  "(default -1: automatic, at most 64 and about one per camera sample over the image; 0: none)")
+      ->check(CLI::Range(-1, 1 << 16));
   app->add_option("--memory-budget", ro.memoryBudget,
                   "Memory for one iteration's VPLs, trees and buffers, e.g. 1.5G: sets the VPL count");
 }

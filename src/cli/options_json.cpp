@@ -18,6 +18,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["direct-samples"] = o.directSamples;
     j["cut-samples"] = o.cutSamples;
     j["cut-share"] = o.cutShare;
+    j["emission-samples"] = o.emissionSamples;
     j["compensation-cut"] = o.compensationCut;
     j["compensation-samples"] = o.compensationSamples;
     j["aov"] = o.aov;
@@ -53,6 +54,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("direct-samples", o.directSamples);
   set("cut-samples", o.cutSamples);
   set("cut-share", o.cutShare);
+  set("emission-samples", o.emissionSamples);
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);
   set("aov", o.aov);

@@ -42,7 +42,7 @@ constexpr int kMaxSpecularChain = 16;
 
 struct ShadeCounts {
   uint64_t cutSum = 0, shadowRays = 0, shaded = 0, rays = 0, compRays = 0, compHits = 0, compShadowRays = 0;
-  uint64_t directRays = 0;
+  uint64_t directRays = 0, emissionRays = 0;
   int maxCut = 0;
   ShadeCounts& operator+=(const ShadeCounts& o) {
     cutSum += o.cutSum;
@@ -53,6 +53,7 @@ struct ShadeCounts {
     compHits += o.compHits;
     compShadowRays += o.compShadowRays;
     directRays += o.directRays;
+    emissionRays += o.emissionRays;
     maxCut = std::max(maxCut, o.maxCut);
     return *this;
   }
@@ -66,6 +67,15 @@ RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
                 ShadeCounts& n, const Vec2f* strata);
 
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
+constexpr uint64_t kEmissionStream = 0x456d697373696f6eull;  // "Emission"
+
+// What a camera ray sees directly: an emitter's front face, or the sky where it leaves.
+RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit) {
+  if (!found) return scene.hasEnvironment ? scene.environment.eval(ray.d) : RGB{};
+  const Material& m = scene.material(hit.prim);
+  if (isBlack(m.ke) || !(dot(ray.d, scene.geometricNormal(hit.prim)) < 0.f)) return RGB{};
+  return scene.emission(hit.prim, hit.b1, hit.b2);
+}
 
 // The light reflected at the hit of `ray` back along it, path-traced with the renderer's
 // sampled direct light at every vertex (every directional light exactly, the sky through the
@@ -516,6 +526,42 @@ LightcutsRenderer::LightcutsRenderer(const Scene& scene, const Tracer& tracer, L
   m_schedule.b1 = settings.clamp > 0.f ? settings.clamp : defaultClamp(scene, tracer);
   m_schedule.alpha = settings.alpha;
   for (const BsdfParams& p : scene.bsdfParams) m_specular |= hasSpecularLobe(p);
+  if (settings.emissionSamples != 0) findEmissionPixels();
+}
+
+// One ray through every pixel corner; a pixel with a corner that sees an emitter or the sky is
+// marked, with its eight neighbours (an emitter's tip or sliver that enters a pixel between
+// its corners covers a neighbour's corner). Emitters thinner than a pixel between corners
+// can be missed: their pixels keep their spp samples, unbiased as before.
+void LightcutsRenderer::findEmissionPixels() {
+  const Camera& cam = m_scene.camera;
+  const int w = cam.width, h = cam.height;
+  const size_t cw = size_t(w) + 1;
+  std::vector<uint8_t> corner(cw * (size_t(h) + 1), 0);
+  tbb::parallel_for(0, h + 1, [&](int j) {
+    for (int i = 0; i <= w; ++i) {
+      Ray ray{cam.eye, cam.direction(float(i), float(j)), kInfinity};
+      Hit hit;
+      bool found = m_tracer.intersect(ray, hit);
+      corner[size_t(j) * cw + size_t(i)] = isBlack(seenDirectly(m_scene, ray, found, hit)) ? 0 : 1;
+    }
+  });
+  m_seesEmission.assign(size_t(w) * size_t(h), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      size_t c = size_t(y) * cw + size_t(x);
+      if (!(corner[c] | corner[c + 1] | corner[c + cw] | corner[c + cw + 1])) continue;
+      for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy)
+        for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) m_seesEmission[size_t(yy) * size_t(w) + size_t(xx)] = 1;
+    }
+  m_emissionPixels = 0;
+  for (uint8_t v : m_seesEmission) m_emissionPixels += v;
+  const uint64_t samples = uint64_t(w) * uint64_t(h) * uint64_t(std::max(1, m_settings.spp));
+  m_emissionSamples = m_emissionPixels == 0 ? 0
+                      : m_settings.emissionSamples > 0
+                          ? m_settings.emissionSamples
+                          : int(std::min<uint64_t>(LightcutsSettings::kAutoEmissionSamples, samples / m_emissionPixels));
+  if (m_emissionSamples == 0) m_seesEmission.clear();
 }
 
 PassResult LightcutsRenderer::renderPass(int index) {
@@ -569,6 +615,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
   const bool stratify = spp > 1;
   PixelStrata strata;
   strata.setup(spp);
+  const int emissionSamples = m_seesEmission.empty() ? 0 : m_emissionSamples;
+  PixelStrata emissionStrata;
+  emissionStrata.setup(std::max(1, emissionSamples));
   struct StrataBuffers {
     std::vector<Vec2f> values;
     std::vector<int> order;
@@ -594,6 +643,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
     uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
+    // With emission samples here, the camera samples' directly seen light goes to `seen`.
+    const bool split = emissionSamples > 0 && m_seesEmission[pixel];
+    RGB seen{};
     Pcg32 pick = makeRng(m_settings.seed, uint64_t(index), pixel, kCutPickStream);
     Vec2f* strataValues = nullptr;
     if (stratify) {
@@ -621,11 +673,11 @@ PassResult LightcutsRenderer::renderPass(int index) {
         Hit hit;
         ++n.rays;
         if (!m_tracer.intersect(ray, hit)) {
-          if (m_scene.hasEnvironment && emission) sum += beta * m_scene.environment.eval(ray.d);
+          if (m_scene.hasEnvironment && emission) (split && k == 0 ? seen : sum) += beta * m_scene.environment.eval(ray.d);
           break;
         }
         SurfacePoint surf = surfacePoint(m_scene, ray, hit);
-        if (emission) sum += beta * surf.emitted(m_scene);
+        if (emission) (split && k == 0 ? seen : sum) += beta * surf.emitted(m_scene);
         sp = shadingPoint(m_scene, surf, hit, ray);
         if (sp.bsdf.isZero()) break;
         if (!ctx.specular) {
@@ -659,7 +711,23 @@ PassResult LightcutsRenderer::renderPass(int index) {
     int cuts = std::min(hits, cutsPerPixel);
     float weight = cuts > 0 ? float(hits) / float(cuts) : 0.f;
     for (int j = 0; j < cuts; ++j) add(cameraCut(ctx, chosen[j], ws, shared, cam.eye, n) * chosenBeta[j] * weight);
-    out.image.at(x, y) = sum / float(m_settings.spp);
+    if (split) {
+      Pcg32 er = makeRng(m_settings.seed, uint64_t(index), pixel, kEmissionStream);
+      for (int e = 0; e < emissionSamples; ++e) {
+        float jx = er.next(), jy = er.next();
+        Vec2f u{minf((float(e % emissionStrata.gx) + jx) / float(emissionStrata.gx), kBelowOne),
+                minf((float(e / emissionStrata.gx) + jy) / float(emissionStrata.gy), kBelowOne)};
+        Ray ray = cam.pixelRay(x, y, u);
+        Hit hit;
+        ++n.rays;
+        ++n.emissionRays;
+        bool found = m_tracer.intersect(ray, hit);
+        seen += seenDirectly(m_scene, ray, found, hit);
+      }
+      out.image.at(x, y) = sum / float(m_settings.spp) + seen / float(m_settings.spp + emissionSamples);
+    } else {
+      out.image.at(x, y) = sum / float(m_settings.spp);
+    }
     if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     return PixelCount{n.rays - rays0, nonFinite};
   };
@@ -691,6 +759,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
   st.compensationHits = total.compHits;
   st.compensationShadowRays = total.compShadowRays;
   st.directRays = total.directRays;
+  st.emissionRays = total.emissionRays;
+  st.emissionPixels = emissionSamples > 0 ? m_emissionPixels : 0;
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
   st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;
   m_last = st;

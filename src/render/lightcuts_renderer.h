@@ -3,6 +3,7 @@
 // used, freed whole), every pixel shaded by its lightcut. With bruteForce, every VPL of the
 // same set is evaluated instead (the `vpl` integrator, the cut's ground truth).
 #include <cstdint>
+#include <vector>
 
 #include "accel/tracer.h"
 #include "lightcuts/clamp_schedule.h"
@@ -61,6 +62,17 @@ struct LightcutsSettings {
   // refinement's rays), and a little variance. 1: every cut chosen where it is shaded. Only
   // with independentShadingReps (otherwise 1).
   int cutShare = 2;
+  // Emission samples: in the pixels where the camera sees an emitter or the sky directly (and
+  // their neighbours; found once per render by a ray through every pixel corner), this many
+  // more camera rays per pixel per iteration, stratified over the pixel, that count only what
+  // they see directly: its emission, or the sky. A visible light's edges then get many
+  // samples for the price of camera rays, not of shaded samples. The pixel's directly seen
+  // light is the mean over these and its spp camera samples, what those reflect the mean
+  // over the spp: unbiased (docs/lightcuts.md). 0: none. -1 (the default): as many as the
+  // image's camera samples over the marked pixels, at most kAutoEmissionSamples, so that
+  // they cost at most about one camera ray per camera sample where much of the view is sky.
+  static constexpr int kAutoEmissionSamples = 64;
+  int emissionSamples = -1;
 };
 
 struct IterationStats {
@@ -78,6 +90,8 @@ struct IterationStats {
   // (included in shadowRays).
   uint64_t compensationRays = 0, compensationHits = 0, compensationShadowRays = 0;
   uint64_t directRays = 0;  // sampled direct light: light and BSDF rays
+  uint64_t emissionRays = 0;    // emission samples' camera rays
+  uint64_t emissionPixels = 0;  // pixels that take emission samples
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
   // times add up, the cut's mean is averaged over iterations (`it` stands for `count` of them,
@@ -97,6 +111,8 @@ struct IterationStats {
     compensationHits += it.compensationHits;
     compensationShadowRays += it.compensationShadowRays;
     directRays += it.directRays;
+    emissionRays += it.emissionRays;
+    emissionPixels = it.emissionPixels;
     clamp = it.clamp;
   }
 };
@@ -125,6 +141,8 @@ class LightcutsRenderer : public PassRenderer {
   const LightcutsSettings& settings() const { return m_settings; }
   // Per-pixel mean cut size of the last pass (with cutSizeAov).
   const Image& cutSizeImage() const { return m_cutSize; }
+  // Per pixel (row-major), whether it takes emission samples; empty where none does.
+  const std::vector<uint8_t>& emissionPixelMask() const { return m_seesEmission; }
   // b_1 and the schedule in use.
   float clamp() const { return m_schedule.b1; }
   const ClampSchedule& schedule() const { return m_schedule; }
@@ -138,6 +156,11 @@ class LightcutsRenderer : public PassRenderer {
   bool m_specular = false;  // some material has a delta or very glossy lobe
   IterationStats m_last;
   Image m_cutSize;
+  // Per pixel: the camera sees an emitter or the sky in it or beside it (emissionSamples).
+  std::vector<uint8_t> m_seesEmission;
+  uint64_t m_emissionPixels = 0;
+  int m_emissionSamples = 0;  // per marked pixel per iteration
+  void findEmissionPixels();
 };
 
 }  // namespace plc
