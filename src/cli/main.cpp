@@ -86,7 +86,7 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
                   "block's other cuts whose shading points are alike, instead of being chosen again (1: none)")
       ->check(CLI::Range(1, 64));
   app->add_option("--emission-samples", ro.emissionSamples,
-                  "Camera rays per pixel per iteration, in the pixels that see an emitter or the sky directly, "
+                  "Camera rays per pixel per iteration, in the pixels where an emitter or the sky seen directly has an edge, "
                   "that count only what they see there: anti-aliasing of visible lights at the cost of camera rays "
                   "(default -1: automatic, at most 64 and about one per camera sample over the image; 0: none)")
       ->check(CLI::Range(-1, 1 << 16));

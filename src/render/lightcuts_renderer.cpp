@@ -529,28 +529,34 @@ LightcutsRenderer::LightcutsRenderer(const Scene& scene, const Tracer& tracer, L
   if (settings.emissionSamples != 0) findEmissionPixels();
 }
 
-// One ray through every pixel corner; a pixel with a corner that sees an emitter or the sky is
-// marked, with its eight neighbours (an emitter's tip or sliver that enters a pixel between
-// its corners covers a neighbour's corner). Emitters thinner than a pixel between corners
-// can be missed: their pixels keep their spp samples, unbiased as before.
+// One ray through every pixel corner; a pixel whose corners see different light directly (an
+// emitter or the sky; by more than kEmissionContrast of the brightest) is marked, with its
+// eight neighbours (an emitter's tip or sliver that enters a pixel between its corners crosses
+// a neighbour's). The inside of a uniform emitter or of a smooth sky has nothing to resolve and
+// is left out. Emitters thinner than a pixel between corners can be missed: their pixels keep
+// their spp samples, unbiased as before.
 void LightcutsRenderer::findEmissionPixels() {
+  constexpr float kEmissionContrast = 0.1f;
   const Camera& cam = m_scene.camera;
   const int w = cam.width, h = cam.height;
   const size_t cw = size_t(w) + 1;
-  std::vector<uint8_t> corner(cw * (size_t(h) + 1), 0);
+  std::vector<float> corner(cw * (size_t(h) + 1), 0.f);  // luminance seen directly
   tbb::parallel_for(0, h + 1, [&](int j) {
     for (int i = 0; i <= w; ++i) {
       Ray ray{cam.eye, cam.direction(float(i), float(j)), kInfinity};
       Hit hit;
       bool found = m_tracer.intersect(ray, hit);
-      corner[size_t(j) * cw + size_t(i)] = isBlack(seenDirectly(m_scene, ray, found, hit)) ? 0 : 1;
+      RGB L = seenDirectly(m_scene, ray, found, hit);
+      corner[size_t(j) * cw + size_t(i)] = luminance(L);
     }
   });
   m_seesEmission.assign(size_t(w) * size_t(h), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       size_t c = size_t(y) * cw + size_t(x);
-      if (!(corner[c] | corner[c + 1] | corner[c + cw] | corner[c + cw + 1])) continue;
+      float lo = std::min(std::min(corner[c], corner[c + 1]), std::min(corner[c + cw], corner[c + cw + 1]));
+      float hi = std::max(std::max(corner[c], corner[c + 1]), std::max(corner[c + cw], corner[c + cw + 1]));
+      if (!(hi > 0.f) || hi - lo <= kEmissionContrast * hi) continue;
       for (int yy = std::max(0, y - 1); yy <= std::min(h - 1, y + 1); ++yy)
         for (int xx = std::max(0, x - 1); xx <= std::min(w - 1, x + 1); ++xx) m_seesEmission[size_t(yy) * size_t(w) + size_t(xx)] = 1;
     }

@@ -62,8 +62,9 @@ struct LightcutsSettings {
   // refinement's rays), and a little variance. 1: every cut chosen where it is shaded. Only
   // with independentShadingReps (otherwise 1).
   int cutShare = 2;
-  // Emission samples: in the pixels where the camera sees an emitter or the sky directly (and
-  // their neighbours; found once per render by a ray through every pixel corner), this many
+  // Emission samples: in the pixels where what the camera sees directly of emitters and the
+  // sky changes, its edges (and their neighbours; found once per render by a ray through every
+  // pixel corner), this many
   // more camera rays per pixel per iteration, stratified over the pixel, that count only what
   // they see directly: its emission, or the sky. A visible light's edges then get many
   // samples for the price of camera rays, not of shaded samples. The pixel's directly seen

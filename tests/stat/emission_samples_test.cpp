@@ -77,29 +77,32 @@ PixelStats iterate(const Scene& scene, int emissionSamples, int iterations, uint
   return p;
 }
 
-TEST(EmissionSamples, ThePixelsThatSeeAnEmitterAreMarked) {
+TEST(EmissionSamples, TheEmittersEdgesAreMarkedNotItsInside) {
   test::TempDir dir;
   Scene scene = loadScene(emitterScene(dir)).scene;
   std::vector<uint8_t> marked;
   iterate(scene, 16, 0, 1, &marked);
   ASSERT_EQ(marked.size(), size_t(kSize * kSize));
-  int covered = 0;
+  int edges = 0, inside = 0;
+  auto partial = [](int x, int y) { return coverage(x, y) > 0.0 && coverage(x, y) < 1.0; };
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
-      // Every pixel the square touches; none two pixels or more away from it.
+      // Every pixel the square's edge crosses; none farther than one pixel from such a pixel,
+      // inside the square (uniform light: nothing to resolve) or outside.
       bool near = false;
       for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) near |= coverage(x + dx, y + dy) > 0.0;
-      if (coverage(x, y) > 0.0) {
-        ++covered;
+        for (int dx = -1; dx <= 1; ++dx) near |= partial(x + dx, y + dy);
+      if (partial(x, y)) {
+        ++edges;
         EXPECT_TRUE(marked[size_t(y * kSize + x)]) << x << " " << y;
       }
       if (!near) {
         EXPECT_FALSE(marked[size_t(y * kSize + x)]) << x << " " << y;
+        inside += coverage(x, y) == 1.0;
       }
     }
-  EXPECT_GT(covered, 20);
-  EXPECT_LT(covered, kSize * kSize / 2);
+  EXPECT_GT(edges, 20);
+  EXPECT_GT(inside, 10);
 }
 
 TEST(EmissionSamples, EdgesConvergeToTheCoverageWithLessNoise) {
@@ -142,7 +145,8 @@ TEST(EmissionSamples, EdgesConvergeToTheCoverageWithLessNoise) {
 
 TEST(EmissionSamples, AutomaticCountFollowsTheMarkedShare) {
   // The default: as many samples as camera samples over marked pixels, at most 64. Here the
-  // square and its ring cover about a fifth of the 576 pixels at 1 spp: 576 / marked per pixel.
+  // square's edges and their neighbours are about a sixth of the 576 pixels at 1 spp: 576 /
+  // marked per pixel.
   test::TempDir dir;
   Scene scene = loadScene(emitterScene(dir)).scene;
   Tracer tracer(scene);
