@@ -1,8 +1,9 @@
 // Emission samples (LightcutsSettings::emissionSamples): in pixels where the camera sees an
-// emitter or the sky, extra camera rays that count only what they see directly. The scene: one
-// emissive square facing a pinhole camera, parallel to the film and nothing else, so that a
-// pixel's exact value is Le times the share of the pixel that the square covers (its image is
-// a rectangle in raster space), and nothing reflects light.
+// emitter's or the sky's edge, extra camera rays that count only what they see directly. The
+// scene: one emissive square facing a pinhole camera, parallel to the film and nothing else, so
+// that a pixel's exact value is Le times the share of the pixel that the square covers (its
+// image is a rectangle in raster space), and nothing reflects light. Its sky variant: a black
+// square before a uniform sky of radiance Le, the pixel Le times the share it leaves uncovered.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,16 +23,17 @@ constexpr float kLe = 10.f;
 // The square [-h, h]^2 at z = 0, facing the camera at z = d (fov 40 degrees).
 constexpr double kHalf = 0.37, kDistance = 3.0, kFovY = 40.0;
 
-std::string emitterScene(const test::TempDir& dir) {
+std::string emitterScene(const test::TempDir& dir, bool sky = false) {
   test::writeFile(dir.file("sq.obj"), fmt::format("mtllib sq.mtl\nv {0} {0} 0\nv {1} {0} 0\nv {1} {1} 0\nv {0} {1} 0\n"
                                                   "usemtl light\nf 1 2 3\nf 1 3 4\n",
                                                   -kHalf, kHalf));
-  test::writeFile(dir.file("sq.mtl"), fmt::format("newmtl light\nKd 0 0 0\nKe {0} {0} {0}\n", kLe));
+  test::writeFile(dir.file("sq.mtl"), sky ? "newmtl light\nKd 0 0 0\n" : fmt::format("newmtl light\nKd 0 0 0\nKe {0} {0} {0}\n", kLe));
   test::writeFile(dir.file("sq.json"), fmt::format(R"({{
     "camera": {{"eye": [0.05, 0.02, {}], "target": [0.05, 0.02, 0], "up": [0, 1, 0], "fov_y": {}, "width": {}, "height": {}}},
-    "meshes": [{{"obj": "sq.obj"}}]
+    "meshes": [{{"obj": "sq.obj"}}]{}
   }})",
-                                                   kDistance, kFovY, kSize, kSize));
+                                                   kDistance, kFovY, kSize, kSize,
+                                                   sky ? fmt::format(R"(, "lights": [{{"type": "environment", "radiance": [{0}, {0}, {0}]}}])", kLe) : ""));
   return dir.file("sq.json");
 }
 
@@ -105,9 +107,12 @@ TEST(EmissionSamples, TheEmittersEdgesAreMarkedNotItsInside) {
   EXPECT_GT(inside, 10);
 }
 
-TEST(EmissionSamples, EdgesConvergeToTheCoverageWithLessNoise) {
+// Over 512 iterations with and without 32 emission samples, the edge pixels' means against
+// their exact value, and their variances. `sky`: the black square before the sky.
+void checkEdges(bool sky) {
   test::TempDir dir;
-  Scene scene = loadScene(emitterScene(dir)).scene;
+  Scene scene = loadScene(emitterScene(dir, sky)).scene;
+  auto exact = [sky](double c) { return kLe * (sky ? 1.0 - c : c); };
   const int iterations = 512;
   PixelStats off = iterate(scene, 0, iterations, 5), on = iterate(scene, 32, iterations, 12);
   double varOff = 0, varOn = 0, chi2 = 0;
@@ -119,15 +124,15 @@ TEST(EmissionSamples, EdgesConvergeToTheCoverageWithLessNoise) {
     auto var = [&](const PixelStats& p) { return (p.sum2[size_t(i)] - p.sum[size_t(i)] * p.sum[size_t(i)] / p.n) / (p.n - 1); };
     varOff += var(off);
     varOn += var(on);
-    // Unbiased: the mean against Le times the coverage, in standard errors.
+    // Unbiased: the mean against the exact value, in standard errors.
     double meanOn = on.sum[size_t(i)] / on.n, se = std::sqrt(std::max(var(on), 1e-12) / on.n);
-    double z = (meanOn - kLe * c) / se;
+    double z = (meanOn - exact(c)) / se;
     chi2 += z * z;
     EXPECT_LT(std::fabs(z), 5.0) << "pixel " << i % kSize << " " << i / kSize << ": " << meanOn << " against "
-                                 << kLe * c << " +- " << se;
+                                 << exact(c) << " +- " << se;
   }
   ASSERT_GT(edges, 10);
-  RecordProperty("edge_variance", fmt::format("off {:.4g}, on {:.4g}, chi2/edges {:.3f}", varOff, varOn, chi2 / edges));
+  testing::Test::RecordProperty(sky ? "sky_edge_variance" : "edge_variance", fmt::format("off {:.4g}, on {:.4g}, chi2/edges {:.3f}", varOff, varOn, chi2 / edges));
   // One camera sample per pixel against 33 (1 + 32, stratified): well over 10 times less.
   EXPECT_LT(varOn * 10.0, varOff);
   // The z-scores' mean square is about one: 0.6 to 1.3 over seeds at this size (and 0.83,
@@ -139,9 +144,13 @@ TEST(EmissionSamples, EdgesConvergeToTheCoverageWithLessNoise) {
     if (!(c > 0.02 && c < 0.98)) continue;
     double m = off.sum[size_t(i)] / off.n;
     double se = std::sqrt(kLe * kLe * c * (1 - c) / off.n);  // a Bernoulli of coverage c per iteration
-    EXPECT_LT(std::fabs(m - kLe * c), 5.0 * se) << i % kSize << " " << i / kSize;
+    EXPECT_LT(std::fabs(m - exact(c)), 5.0 * se) << i % kSize << " " << i / kSize;
   }
 }
+
+TEST(EmissionSamples, EdgesConvergeToTheCoverageWithLessNoise) { checkEdges(false); }
+
+TEST(EmissionSamples, TheSkysEdgesConvergeToTheUncoveredShareWithLessNoise) { checkEdges(true); }
 
 TEST(EmissionSamples, AutomaticCountFollowsTheMarkedShare) {
   // The default: as many samples as camera samples over marked pixels, at most 64. Here the
