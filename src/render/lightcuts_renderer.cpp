@@ -518,6 +518,9 @@ size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int
   size_t pixels = size_t(width) * size_t(height);
   size_t perPixel = 3 * sizeof(double) + 3 * sizeof(float);  // film sum + pass image
   if (cutSizeAov) perPixel *= 2;
+  // The emission samples' mask, one byte per pixel (the corner rays' luminance before it, 4
+  // bytes per corner, is freed before the first iteration's VPLs exist).
+  perPixel += sizeof(uint8_t);
   return pixels * perPixel + size_t(threads) * size_t(maxCut + 8) * sizeof(CutEntry);
 }
 
