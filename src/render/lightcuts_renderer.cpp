@@ -459,6 +459,10 @@ struct PixelStrata {
       if (k % d == 0) gx = d;
     gy = k / gx;
   }
+  // The point (jx, jy) in [0, 1)^2 of stratum `cell`.
+  Vec2f point(int cell, float jx, float jy) const {
+    return Vec2f{minf((float(cell % gx) + jx) / float(gx), kBelowOne), minf((float(cell / gx) + jy) / float(gy), kBelowOne)};
+  }
   // values[s * kPairs + pair] for s < K.
   void fill(Pcg32& rng, int k, Vec2f* values, int* order) const {
     for (int pair = 0; pair < kPairs; ++pair) {
@@ -466,10 +470,8 @@ struct PixelStrata {
       if (pair > 0)
         for (int s = k - 1; s > 0; --s) std::swap(order[s], order[int(rng.next() * float(s + 1)) % (s + 1)]);
       for (int s = 0; s < k; ++s) {
-        int cell = order[s];
         float jx = rng.next(), jy = rng.next();
-        values[s * kPairs + pair] = Vec2f{minf((float(cell % gx) + jx) / float(gx), kBelowOne),
-                                          minf((float(cell / gx) + jy) / float(gy), kBelowOne)};
+        values[s * kPairs + pair] = point(order[s], jx, jy);
       }
     }
   }
@@ -570,7 +572,10 @@ void LightcutsRenderer::findEmissionPixels() {
                       : m_settings.emissionSamples > 0
                           ? m_settings.emissionSamples
                           : int(std::min<uint64_t>(LightcutsSettings::kAutoEmissionSamples, samples / m_emissionPixels));
-  if (m_emissionSamples == 0) m_seesEmission.clear();
+  if (m_emissionSamples == 0) {
+    m_seesEmission.clear();
+    m_emissionPixels = 0;
+  }
 }
 
 PassResult LightcutsRenderer::renderPass(int index) {
@@ -624,7 +629,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   const bool stratify = spp > 1;
   PixelStrata strata;
   strata.setup(spp);
-  const int emissionSamples = m_seesEmission.empty() ? 0 : m_emissionSamples;
+  const int emissionSamples = m_emissionSamples;  // 0 where the mask is empty
   PixelStrata emissionStrata;
   emissionStrata.setup(std::max(1, emissionSamples));
   struct StrataBuffers {
@@ -724,9 +729,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       Pcg32 er = makeRng(m_settings.seed, uint64_t(index), pixel, kEmissionStream);
       for (int e = 0; e < emissionSamples; ++e) {
         float jx = er.next(), jy = er.next();
-        Vec2f u{minf((float(e % emissionStrata.gx) + jx) / float(emissionStrata.gx), kBelowOne),
-                minf((float(e / emissionStrata.gx) + jy) / float(emissionStrata.gy), kBelowOne)};
-        Ray ray = cam.pixelRay(x, y, u);
+        Ray ray = cam.pixelRay(x, y, emissionStrata.point(e, jx, jy));
         Hit hit;
         ++n.rays;
         ++n.emissionRays;
@@ -769,7 +772,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   st.compensationShadowRays = total.compShadowRays;
   st.directRays = total.directRays;
   st.emissionRays = total.emissionRays;
-  st.emissionPixels = emissionSamples > 0 ? m_emissionPixels : 0;
+  st.emissionPixels = m_emissionPixels;
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
   st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;
   m_last = st;

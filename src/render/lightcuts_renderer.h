@@ -64,9 +64,8 @@ struct LightcutsSettings {
   int cutShare = 2;
   // Emission samples: in the pixels where what the camera sees directly of emitters and the
   // sky changes, its edges (and their neighbours; found once per render by a ray through every
-  // pixel corner), this many
-  // more camera rays per pixel per iteration, stratified over the pixel, that count only what
-  // they see directly: its emission, or the sky. A visible light's edges then get many
+  // pixel corner), this many more camera rays per pixel per iteration, stratified over the
+  // pixel, that count only what they see directly: its emission, or the sky. A visible light's edges then get many
   // samples for the price of camera rays, not of shaded samples. The pixel's directly seen
   // light is the mean over these and its spp camera samples, what those reflect the mean
   // over the spp: unbiased (docs/lightcuts.md). 0: none. -1 (the default): as many as the
@@ -157,7 +156,8 @@ class LightcutsRenderer : public PassRenderer {
   bool m_specular = false;  // some material has a delta or very glossy lobe
   IterationStats m_last;
   Image m_cutSize;
-  // Per pixel: the camera sees an emitter or the sky in it or beside it (emissionSamples).
+  // Per pixel: an edge of what the camera sees directly of emitters and the sky is in it or
+  // beside it (emissionSamples). Empty, with the two counts 0, where no pixel takes them.
   std::vector<uint8_t> m_seesEmission;
   uint64_t m_emissionPixels = 0;
   int m_emissionSamples = 0;  // per marked pixel per iteration
