@@ -44,11 +44,16 @@ namespace plc {
 // SmallVCM cuts the Phong lobe at a cosine of 1e-3 to avoid denormal powers.
 constexpr float kPhongCutoff = 1e-3f;
 
-// Below this roughness a microfacet lobe is "very glossy": the VPL integrators treat it as
-// they treat a delta (camera and light paths pass through it by sampling; no VPL is left and
-// no cut is evaluated there). Both ways are unbiased, so the image does not jump at it
+// Below this roughness a microfacet lobe (a rough conductor, a rough plastic's coat) is "very
+// glossy": the VPL integrators treat the surface as they treat a delta (camera and light
+// paths pass through it by sampling, with next-event estimation at it; no VPL is left and no
+// cut is evaluated there). A glossy VPL's lobe peaks at about 1 / (pi alpha^2) times a diffuse
+// one's, outside the clamp, so on such surfaces VPLs are rare spikes: in the classroom
+// (../shared/scenes/bitterli; chairs of plastic at alpha 0.05 and metal at 0.1) a single
+// glossy VPL lit a pixel at 10^4 times its value, and such spikes were most of the image's
+// error (docs/results.md, "Real interiors at equal time"). Both ways are unbiased, so the image does not jump at the threshold
 // (tests/stat/material_test.cpp checks both sides).
-constexpr float kVeryGlossyAlpha = 0.08f;
+constexpr float kVeryGlossyAlpha = 0.15f;
 
 // The glossy lobe's shape without its weight: (e+2)/(2 pi) cos^e(axis, w), 0 below the cutoff.
 PLC_HOST_DEVICE PLC_INLINE float glossyLobe(Vec3f axis, float exponent, Vec3f w) {
@@ -196,7 +201,8 @@ struct Bsdf {
   // What the VPL integrators pass through by sampling: deltas and very glossy microfacets.
   PLC_HOST_DEVICE bool passThrough() const {
     if (isDelta()) return true;
-    return type == BsdfType::Conductor && alpha < kVeryGlossyAlpha;
+    // A smooth plastic's coat is a delta (deltaProb) over a base that a cut shades.
+    return (type == BsdfType::Conductor || (type == BsdfType::Plastic && !smooth())) && alpha < kVeryGlossyAlpha;
   }
   // The probability that sample() returns a delta lobe from wo.
   PLC_HOST_DEVICE float deltaProb(Vec3f wo) const {
@@ -431,7 +437,7 @@ PLC_HOST_DEVICE PLC_INLINE bool hasSpecularLobe(const BsdfParams& p) {
     case BsdfType::Phong:
     case BsdfType::RoughDiffuse: return false;
     case BsdfType::Conductor: return p.alpha < kVeryGlossyAlpha;
-    case BsdfType::Plastic: return p.alpha == 0.f;
+    case BsdfType::Plastic: return p.alpha < kVeryGlossyAlpha;  // a delta coat, or very glossy
     default: return true;
   }
 }

@@ -1,7 +1,7 @@
 // Progressive lightcuts converges to the path tracer's image on every BSDF type (issue 11):
 // the Cornell box with two spheres (scenes/cornell-materials), whose materials each test sets.
 // Mirrors and glass are delta surfaces: camera, gather and light paths pass through them;
-// very glossy metal is passed through the same way, below kVeryGlossyAlpha. Image mean and
+// very glossy metal and plastic are passed through the same way, below kVeryGlossyAlpha. Image mean and
 // 8x8 block means of per-iteration images against the path tracer's, within their standard
 // errors (stat/consistency.h).
 #include <gtest/gtest.h>
@@ -114,15 +114,21 @@ TEST(MaterialBox, ThinGlassAndVeryGlossyMetal) {
   expectConsistent("thin glass, very glossy metal", glass(BsdfType::ThinDielectric), conductor("Al", 0.04f));
 }
 
-// Just below the very-glossy threshold the metal is passed through (sampled, with next-event
-// estimation at it); just above it, shaded with glossy VPLs. The two images agree within
-// their noise: the image does not jump at the threshold. (Each side against the path tracer:
-// ThinGlassAndVeryGlossyMetal below it, RoughConductors above it.)
+// The classroom's chairs (../shared/scenes/bitterli): plastic at alpha 0.05 and metal at 0.1,
+// both passed through, sampled with next-event estimation at them, no VPL on them.
+TEST(MaterialBox, VeryGlossyPlasticAndMetal) {
+  expectConsistent("very glossy plastic and metal", plastic(RGB{0.6f, 0.3f, 0.1f}, 0.05f), conductor("Cu", 0.1f));
+}
+
+// Just below the very-glossy threshold the plastic and the metal are passed through (sampled,
+// with next-event estimation at them); just above it, shaded with glossy VPLs. The two images
+// agree within their noise: the image does not jump at the threshold. (Each side against the
+// path tracer: VeryGlossyPlasticAndMetal below it, RoughConductors and PlasticAndRoughPlastic
+// above it.)
 TEST(MaterialBox, NoJumpAtTheVeryGlossyThreshold) {
-  BsdfParams diffuse;
-  diffuse.kd = rgb(0.5f);
-  Scene below = box(diffuse, conductor("Au", kVeryGlossyAlpha * 0.95f));
-  Scene above = box(diffuse, conductor("Au", kVeryGlossyAlpha * 1.05f));
+  const RGB kd{0.2f, 0.5f, 0.3f};
+  Scene below = box(plastic(kd, kVeryGlossyAlpha * 0.95f), conductor("Au", kVeryGlossyAlpha * 0.95f));
+  Scene above = box(plastic(kd, kVeryGlossyAlpha * 1.05f), conductor("Au", kVeryGlossyAlpha * 1.05f));
   expectAgreement("below against above", lightcutsStats(below, settings(false), 200),
                   lightcutsStats(above, settings(false), 200), 0.015);
 }
