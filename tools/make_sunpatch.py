@@ -128,7 +128,8 @@ def write(out, m, sun, total, counts, fr, seen, lit):
 
 
 # The scene's default settings for progressive lightcuts (docs/results.md, issue 10).
-RENDER = {"integrator": "lightcuts", "vpls": 20000, "max-cut": 50, "spp": 1, "compensate": True, "compensation-cut": 10}
+RENDER = {"integrator": "lightcuts", "vpls": 20000, "max-cut": 50, "spp": 1, "direct": "vpl", "compensate": True,
+          "compensation-cut": 10}
 
 README = """# sunpatch: a room lit by bounced sunlight
 

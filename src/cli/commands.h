@@ -12,11 +12,17 @@ struct Checkpoint;
 
 namespace plc::cli {
 
+// Camera samples per pixel per iteration of the VPL integrators where neither the command
+// line nor the scene says (--spp): one of them gets a lightcut (--cut-samples 1), each its
+// own emission, sampled direct light and compensation.
+constexpr int kLightcutsSpp = 4;
+
 struct RenderOptions {
   std::string scene;
   std::vector<std::string> outputs;  // default: out/<scene>.exr and out/<scene>.png
   std::string integrator = "path";
   int spp = 1;
+  bool sppGiven = false;  // --spp was set (on the command line or in the scene); else kLightcutsSpp for VPLs
   int iterations = 0;  // 0: 16 passes unless --time is given
   double time = 0.0;
   uint64_t seed = 0;
@@ -27,22 +33,25 @@ struct RenderOptions {
   float exposure = 0.f;
   bool quiet = false;
   bool strict = false;  // Mitsuba scenes: what plc does not support is an error, not a warning
-  // Lightcuts and brute-force VPL integrators.
-  size_t vpls = 100000;
+  // Lightcuts and brute-force VPL integrators. The defaults are the settings that won at equal
+  // time against the path tracer on every bundled scene and on the real interiors that no
+  // setting was tuned on (docs/lightcuts.md, "Default settings"); a scene's render block and
+  // the command line override each.
+  size_t vpls = 20000;
   bool vplsGiven = false;  // --vpls was set (on the command line or in the scene)
   float error = 0.02f;
-  int maxCut = 1000;
+  int maxCut = 100;
   float clamp = 0.f;  // 0: scene-scale default
   bool stats = false;
   std::string aov;  // "cutsize"
   // Progressive lightcuts.
   float alpha = 2.f / 3.f;
-  bool compensate = false;   // clamping compensation (Kollig & Keller 2004)
-  std::string direct = "vpl";  // direct light of area lights and the environment: "vpl" or "sample"
+  bool compensate = true;    // clamping compensation (Kollig & Keller 2004)
+  std::string direct = "sample";  // direct light of area lights and the environment: "vpl" or "sample"
   int directSamples = 1;
-  int compensationCut = 1000;  // largest cut at a compensation vertex
+  int compensationCut = 0;  // largest cut at a compensation vertex; 0: path-traced
   int compensationSamples = 1;  // compensation rays per camera sample
-  int cutSamples = 0;  // lightcuts per pixel per iteration, of the spp camera samples; 0: all
+  int cutSamples = 1;  // lightcuts per pixel per iteration, of the spp camera samples; 0: all
   int cutShare = 2;    // cut sharing in blocks of this many pixels square; 1: none
   int emissionSamples = -1;  // camera rays per pixel that see emitters and the sky only, where they are seen
   std::string memoryBudget;  // e.g. "1.5G"; empty: none

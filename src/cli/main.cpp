@@ -38,7 +38,7 @@ std::vector<bool> parseCompensation(const std::string& text, bool compensate) {
 void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sceneRequired = true) {
   CLI::Option* scene = app->add_option("scene", ro.scene, "Scene file (.json)");
   if (sceneRequired) scene->required();
-  app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration")->check(CLI::Range(1, 1 << 20));
+  app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration (default 1; lightcuts and vpl: 4)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--seed", ro.seed, "Random seed");
   app->add_option("--threads", ro.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
   app->add_option("--width", ro.width, "Image width (overrides the camera)")->check(CLI::Range(1, 16384));
@@ -52,7 +52,7 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_flag("--strict", ro.strict, "Mitsuba scenes: an unsupported feature is an error, not a warning");
   app->add_flag("-q,--quiet", ro.quiet, "No progress output");
   if (!lightcuts) return;
-  app->add_option("--vpls", ro.vpls, "VPLs per iteration, direct lights included (default 100000)")
+  app->add_option("--vpls", ro.vpls, "VPLs per iteration, direct lights included (default 20000)")
       ->check(CLI::Range(1, 1 << 30))
       ->each([&ro](const std::string&) { ro.vplsGiven = true; });
   app->add_option("--error", ro.error, "Lightcut error ratio")->check(CLI::Range(0.0, 1.0));
@@ -114,6 +114,14 @@ void applySceneDefaults(CLI::App& app, const CLI::App& render, const nlohmann::j
       throw plc::fileError(scenePath, "render." + key + ": " + e.what());
     }
   }
+}
+
+// The VPL integrators' camera samples per pixel per iteration where neither the command line
+// nor the scene's render block gives --spp (applySceneDefaults counts as given).
+void applyIntegratorDefaults(const CLI::App& app, RenderOptions& o) {
+  const CLI::Option* spp = app.get_option_no_throw("--spp");
+  o.sppGiven = spp && spp->count() > 0;
+  if (o.integrator != "path" && !o.sppGiven) o.spp = plc::cli::kLightcutsSpp;
 }
 
 std::vector<float> parseAlphas(const std::string& text) {
@@ -260,6 +268,7 @@ int run(int argc, char** argv) {
       bool compensateOnCommandLine = compensateOption && compensateOption->count() > 0;
       applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
       if (*reference) o.integrator = "path";  // whatever the scene's render block says
+      applyIntegratorDefaults(*sub, o);
       // A render block's compensation is for the VPL integrators; the path tracer ignores it
       // (on the command line, --compensate with the path tracer is an error).
       if (o.integrator == "path" && !compensateOnCommandLine) o.compensate = false;
@@ -269,6 +278,7 @@ int run(int argc, char** argv) {
       co.alphas = parseAlphas(alphas);
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene, co.render.strict);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
+      applyIntegratorDefaults(*converge, co.render);
       // After the scene's defaults: its render block may turn compensation on.
       co.compensation = parseCompensation(compensation, co.render.compensate);
       return plc::cli::runConverge(co, loaded);

@@ -71,7 +71,7 @@ TEST(Cli, StatsReportRaysAndTheLightcutsIteration) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(p.out, m, std::regex("\"rays\": ([0-9]+)"))) << p.out;
   EXPECT_GE(std::stoull(m[1]), 2u * 64 * 64);  // at least the camera rays
-  auto l = runPlc("render " + kFurnace + " --integrator lightcuts --vpls 3000 --iterations 2 --stats -q -o " +
+  auto l = runPlc("render " + kFurnace + " --integrator lightcuts --vpls 3000 --iterations 2 --no-compensate --stats -q -o " +
                   dir.file("l.exr") + " --aov cutsize");
   ASSERT_EQ(l.exitCode, 0) << l.err;
   for (const char* key : {"\"vpls_oriented\": [1-9]", "\"tree_build_seconds\": ", "\"mean_cut\": [1-9]",
@@ -88,6 +88,37 @@ TEST(Cli, StatsReportRaysAndTheLightcutsIteration) {
   for (const char* key : {"\"vpls_glossy\": [1-9]", "\"compensate\": true", "\"compensation_rays\": [1-9]",
                           "\"compensation_hits\": [1-9]", "\"compensation_shadow_rays\": [1-9]"})
     EXPECT_TRUE(std::regex_search(c.out, std::regex(key))) << key << " in " << c.out;
+}
+
+// Without a render block or options, lightcuts renders with the defaults that won at equal
+// time (docs/lightcuts.md, "Default settings"): 20000 VPLs, cuts of at most 100, sampled
+// direct light, 4 camera samples a pixel of which one gets a cut, path-traced compensation.
+// The Mitsuba export of the Cornell box has no render block: a user's scene.
+TEST(Cli, LightcutsDefaultsAreTheEqualTimeSettings) {
+  TempDir dir;
+  const std::string scene = test::sourcePath("scenes/cornell-box/mitsuba/cornell-box.xml");
+  auto d = runPlc("render " + scene +
+                  " --integrator lightcuts --iterations 1 --width 32 --height 32 --stats -q -o " + dir.file("d.exr"));
+  ASSERT_EQ(d.exitCode, 0) << d.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(d.out, m, std::regex("\"vpls\": ([0-9]+)"))) << d.out;
+  EXPECT_NEAR(std::stod(m[1]), 20000.0, 2000.0);
+  ASSERT_TRUE(std::regex_search(d.out, m, std::regex("\"max_cut\": ([0-9]+)"))) << d.out;
+  EXPECT_LE(std::stoi(m[1]), 100);
+  for (const char* key : {"\"compensate\": true", "\"compensation_rays\": [1-9]", "\"direct_rays\": [1-9]"})
+    EXPECT_TRUE(std::regex_search(d.out, std::regex(key))) << key << " in " << d.out;
+  // 4 camera samples a pixel, each with its sampled direct light (a light and a BSDF ray, or
+  // none where a sample sees the light itself), one of them with a cut.
+  ASSERT_TRUE(std::regex_search(d.out, m, std::regex("\"direct_rays\": ([0-9]+)"))) << d.out;
+  EXPECT_GE(std::stoull(m[1]), 2u * 4 * 32 * 32 / 2);
+  ASSERT_TRUE(std::regex_search(d.out, m, std::regex("\"mean_cut\": ([0-9.]+)"))) << d.out;
+  EXPECT_GT(std::stod(m[1]), 1.0);
+  // The command line still wins.
+  auto c = runPlc("render " + scene +
+                  " --integrator lightcuts --iterations 1 --width 32 --height 32 --spp 1 --direct vpl --stats -q -o " +
+                  dir.file("c.exr"));
+  ASSERT_EQ(c.exitCode, 0) << c.err;
+  EXPECT_TRUE(std::regex_search(c.out, std::regex("\"direct_rays\": 0"))) << c.out;
 }
 
 TEST(Cli, CompensateWithThePathTracerIsAnError) {
