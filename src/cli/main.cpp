@@ -58,7 +58,7 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_option("--error", ro.error, "Lightcut error ratio")->check(CLI::Range(0.0, 1.0));
   app->add_option("--max-cut", ro.maxCut, "Largest cut size")->check(CLI::Range(1, 1 << 20));
   app->add_option("--clamp", ro.clamp,
-                  "First iteration's bound b1 on the VPL geometry term (0: 1/(0.01 D)^2, D the visible scene size)")
+                  "First iteration's bound b1 on the VPL geometry term (0: 1/(0.01 D)^2, D the visible scene size; 1/(0.1 D)^2 with path-traced compensation)")
       ->check(CLI::Range(0.0, 1e30));
   app->add_option("--alpha", ro.alpha, "Clamp relaxation b_i = b1 * i^alpha (0: none)")->check(CLI::Range(0.0, 10.0));
   app->add_flag("--compensate,!--no-compensate", ro.compensate,

@@ -69,9 +69,10 @@ RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 constexpr uint64_t kEmissionStream = 0x456d697373696f6eull;  // "Emission"
 
-// What a camera ray sees directly: an emitter's front face, or the sky where it leaves.
+// What a camera ray (or one that left a delta bounce) sees directly: an emitter's front face,
+// or where it leaves the scene the sky and the suns' disks.
 RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit) {
-  if (!found) return scene.hasEnvironment ? scene.environment.eval(ray.d) : RGB{};
+  if (!found) return (scene.hasEnvironment ? scene.environment.eval(ray.d) : RGB{}) + scene.sunRadiance(ray.d);
   const Material& m = scene.material(hit.prim);
   if (isBlack(m.ke) || !(dot(ray.d, scene.geometricNormal(hit.prim)) < 0.f)) return RGB{};
   return scene.emission(hit.prim, hit.b1, hit.b2);
@@ -128,6 +129,7 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
     // every sample's sky where estimate() left the sky to them.
     if (!next.found) {
       if ((bs.delta || skyByBsdf) && c.scene.hasEnvironment) L += beta * c.scene.environment.eval(ray.d);
+      if (bs.delta) L += beta * c.scene.sunRadiance(ray.d);  // estimate() samples the suns exactly
       break;
     }
     if (bs.delta && dot(ray.d, c.scene.geometricNormal(hit.prim)) < 0.f) L += beta * c.scene.emission(hit.prim, hit.b1, hit.b2);
@@ -296,7 +298,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     Hit hit;
     ++n.rays;
     if (!c.tracer.intersect(ray, hit)) {
-      if (emission && c.scene.hasEnvironment) L += beta * c.scene.environment.eval(ray.d);
+      if (emission) L += beta * seenDirectly(c.scene, ray, false, hit);
       break;
     }
     SurfacePoint y = surfacePoint(c.scene, ray, hit);
@@ -487,7 +489,7 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
 
 }  // namespace
 
-float defaultClamp(const Scene& scene, const Tracer& tracer) {
+float defaultClamp(const Scene& scene, const Tracer& tracer, float distance) {
   // D: the diagonal of the box holding what the camera sees, between the 2nd and 98th
   // percentiles per axis, so that a little far-away geometry seen through a window does
   // not set the scale of a room.
@@ -513,7 +515,7 @@ float defaultClamp(const Scene& scene, const Tracer& tracer) {
     d = length(ext);
   }
   if (!(d > 0.f)) d = 1.f;
-  return 1.f / sqr(0.01f * d);
+  return 1.f / sqr(distance * d);
 }
 
 size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads) {
@@ -528,7 +530,9 @@ size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int
 
 LightcutsRenderer::LightcutsRenderer(const Scene& scene, const Tracer& tracer, LightcutsSettings settings)
     : m_scene(scene), m_tracer(tracer), m_settings(settings), m_direct(scene) {
-  m_schedule.b1 = settings.clamp > 0.f ? settings.clamp : defaultClamp(scene, tracer);
+  const bool pathCompensated = settings.compensate && settings.nestedMaxCut == 0;
+  m_schedule.b1 = settings.clamp > 0.f ? settings.clamp
+                                       : defaultClamp(scene, tracer, pathCompensated ? kPathCompensatedClampDistance : kClampDistance);
   m_schedule.alpha = settings.alpha;
   for (const BsdfParams& p : scene.bsdfParams) m_specular |= hasSpecularLobe(p);
   if (settings.emissionSamples != 0) findEmissionPixels();
@@ -687,7 +691,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
         Hit hit;
         ++n.rays;
         if (!m_tracer.intersect(ray, hit)) {
-          if (m_scene.hasEnvironment && emission) (split && k == 0 ? seen : sum) += beta * m_scene.environment.eval(ray.d);
+          if (emission) (split && k == 0 ? seen : sum) += beta * seenDirectly(m_scene, ray, false, hit);
           break;
         }
         SurfacePoint surf = surfacePoint(m_scene, ray, hit);

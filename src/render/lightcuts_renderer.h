@@ -18,7 +18,7 @@ struct LightcutsSettings {
   size_t vpls = 100000;
   float errorRatio = 0.02f;
   int maxCut = 1000;
-  float clamp = 0.f;  // b_1, the first iteration's bound on the geometry term; 0: defaultClamp(scene)
+  float clamp = 0.f;  // b_1, the first iteration's bound on the geometry term; 0: defaultClamp(scene, ...)
   float alpha = 2.f / 3.f;  // clamping relaxation b_i = b_1 i^alpha (0: none)
   bool bruteForce = false;
   int spp = 1;
@@ -121,7 +121,14 @@ struct IterationStats {
 // percentile) box of what the camera sees: a VPL counts as if it were no closer than 1% of
 // the visible scene (for a receiver and light facing each other). 5% lost 21% of the blinds
 // scene's energy (its slats are 4 cm apart); 1% loses 9% at the first iteration.
-float defaultClamp(const Scene& scene, const Tracer& tracer);
+// With path-traced compensation (compensate, nestedMaxCut 0) the clamp loses nothing: what it
+// removes, the paths bring back, never clamped. There b = 1 / (kPathCompensatedClampDistance
+// D)^2: the near field, where a cluster's representative close to the receiver makes a spike
+// of up to the cluster's power times b, goes to the paths (docs/lightcuts.md, "Default
+// settings"; on the classroom 0.070 -> 0.044 RMS at equal time).
+constexpr float kClampDistance = 0.01f;
+constexpr float kPathCompensatedClampDistance = 0.1f;
+float defaultClamp(const Scene& scene, const Tracer& tracer, float distance = kClampDistance);
 
 // Peak bytes one VPL takes during an iteration (generation, then the tree: 40-byte VPL, or
 // 60-byte glossy VPL, plus the 64-byte node), with a margin for the generator's overshoot of

@@ -97,6 +97,9 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
           w = powerHeuristic(prevPdf, scene.environmentPmf() * scene.environment.pdfFor(prevN, ray.d));
         L += beta * scene.environment.eval(ray.d) * w;
       }
+      // A sun's disk: light samples stand for it after non-delta bounces (no MIS: the BSDF
+      // sample leaves it to them).
+      if (depth == 0 || prevDelta || !s.lightSampling) L += beta * scene.sunRadiance(ray.d);
       break;
     }
     SurfacePoint sp = surfacePoint(scene, ray, hit);

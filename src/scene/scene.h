@@ -40,10 +40,17 @@ struct DirectionalLight {
   RGB irradiance;   // W/m^2 on a surface facing the light
   // A sun of finite size: the cosine of its angular radius (1: a single direction). Its
   // light comes uniformly from the cone of directions within that radius, radiance
-  // E / (pi sin^2 radius), so shadows are soft; like the point-like light, it is reached by
-  // light samples only (a BSDF-sampled ray does not see the disk).
+  // E / (pi sin^2 radius), so shadows are soft. Light samples reach it, and so does a ray
+  // that leaves the scene within the disk where no light sample was taken: a camera ray, or
+  // one that left a delta bounce (a mirror or glass: the sun's caustics). Scene::sunRadiance.
   float cosRadius = 1.f;
   bool hasCone() const { return cosRadius < 1.f; }
+  // The disk's radiance toward -d for a ray travelling along d (0 outside it, and always 0
+  // for a point-like sun, which no ray can hit).
+  RGB radianceAlong(Vec3f d) const {
+    if (!hasCone() || !(-dot(d, direction) >= cosRadius)) return RGB{};
+    return irradiance * (1.f / (3.14159265358979f * (1.f - cosRadius * cosRadius)));
+  }
   // One direction of travel from the cone (uniform, from u1, u2) and the irradiance that
   // sample stands for on a surface facing it: L times the cone's solid angle, so that the
   // average over the cone is exactly the light's irradiance on any surface it fully lights.
@@ -153,6 +160,14 @@ struct Scene {
     const Vec2f* uv = &cornerUVs[3 * tri];
     float b0 = 1.f - b1 - b2;
     return Vec2f{uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2, uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2};
+  }
+  // What a ray travelling along d sees of the suns with a disk once it leaves the scene (the
+  // environment apart): for camera rays and rays that left a delta bounce, where no light
+  // sample stood for the suns.
+  RGB sunRadiance(Vec3f d) const {
+    RGB L{};
+    for (const DirectionalLight& dl : directionalLights) L += dl.radianceAlong(d);
+    return L;
   }
   // Emitted radiance (front face) at barycentrics (b1, b2): Ke, times its texture.
   RGB emission(size_t tri, float b1, float b2) const {

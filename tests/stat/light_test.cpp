@@ -114,6 +114,33 @@ TEST(SunDisk, LightcutsMatchesThePathTracer) {
   }
 }
 
+// The sun's caustics: the box with two spheres, the left one a mirror, lit through its open
+// front by a sun with a 10-degree disk. The light that the mirror throws on the walls and the
+// floor reaches the path tracer only along camera paths that leave the mirror within the disk
+// (Scene::sunRadiance), and lightcuts through VPLs on the light paths that pass the mirror.
+// Before the path tracer saw the disk after a delta bounce, it missed that light.
+TEST(SunDisk, ItsCausticsThroughAMirrorMatchLightcuts) {
+  Scene s = loadScene(test::sourcePath("scenes/cornell-materials/cornell-materials.json")).scene;
+  s.camera.width = s.camera.height = 32;
+  for (size_t i = 0; i < s.materials.size(); ++i)
+    if (s.materialNames[i] == "sphere_left") {
+      BsdfParams& p = s.materials[i];
+      p = BsdfParams{};
+      p.type = BsdfType::Conductor;
+      p.etaC = RGB{0.155f, 0.117f, 0.138f};  // silver
+      p.kC = RGB{4.83f, 3.12f, 2.15f};
+      p.ks = rgb(1.f);
+      p.alpha = 0.f;
+    }
+  DirectionalLight dl{normalize(Vec3f{0.3f, 1.f, -0.5f}), rgb(4.f)};
+  dl.cosRadius = std::cos(10.f * kPi / 180.f);
+  s.directionalLights.push_back(dl);
+  s.finalize();
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  LightcutsSettings ls = lightcuts(41, true);
+  expectAgreement("sun caustics through a mirror", lightcutsStats(s, ls, 200), pt, 0.015);
+}
+
 // scenes/envmap (a ground, three spheres, an HDR sky with a small sun) at 48x27: 6x3 blocks.
 Scene envScene() {
   Scene s = loadScene(test::sourcePath("scenes/envmap/envmap.json")).scene;
