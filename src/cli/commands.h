@@ -66,6 +66,12 @@ struct RenderOptions {
   std::string resume;  // continue from this checkpoint
 };
 
+// --spp where neither the command line nor the scene gave it: kLightcutsSpp for the VPL
+// integrators (the path tracer keeps its 1 a pass).
+inline void applyIntegratorSpp(RenderOptions& o) {
+  if (o.integrator != "path" && !o.sppGiven) o.spp = kLightcutsSpp;
+}
+
 // The options that shape the image (a resumed render must use the same ones), and the
 // rest of a run (outputs, stopping), as JSON with the long option names as keys.
 nlohmann::json imageOptions(const RenderOptions& o);

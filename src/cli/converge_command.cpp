@@ -56,7 +56,7 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
     for (float a : opt.alphas) {
       Config c{fmt::format("alpha={:.3g}{}", a, comp ? " compensated" : ""), opt.render};
       c.ro.integrator = "lightcuts";
-      if (!c.ro.sppGiven) c.ro.spp = kLightcutsSpp;
+      applyIntegratorSpp(c.ro);
       c.ro.alpha = a;
       c.ro.compensate = comp;
       configs.push_back(c);

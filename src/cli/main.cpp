@@ -116,12 +116,11 @@ void applySceneDefaults(CLI::App& app, const CLI::App& render, const nlohmann::j
   }
 }
 
-// The VPL integrators' camera samples per pixel per iteration where neither the command line
-// nor the scene's render block gives --spp (applySceneDefaults counts as given).
-void applyIntegratorDefaults(const CLI::App& app, RenderOptions& o) {
+// Whether the command line or the scene's render block gave --spp (applySceneDefaults counts
+// as given).
+bool sppGiven(const CLI::App& app) {
   const CLI::Option* spp = app.get_option_no_throw("--spp");
-  o.sppGiven = spp && spp->count() > 0;
-  if (o.integrator != "path" && !o.sppGiven) o.spp = plc::cli::kLightcutsSpp;
+  return spp && spp->count() > 0;
 }
 
 std::vector<float> parseAlphas(const std::string& text) {
@@ -268,7 +267,8 @@ int run(int argc, char** argv) {
       bool compensateOnCommandLine = compensateOption && compensateOption->count() > 0;
       applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
       if (*reference) o.integrator = "path";  // whatever the scene's render block says
-      applyIntegratorDefaults(*sub, o);
+      o.sppGiven = sppGiven(*sub);
+      plc::cli::applyIntegratorSpp(o);
       // A render block's compensation is for the VPL integrators; the path tracer ignores it
       // (on the command line, --compensate with the path tracer is an error).
       if (o.integrator == "path" && !compensateOnCommandLine) o.compensate = false;
@@ -278,7 +278,7 @@ int run(int argc, char** argv) {
       co.alphas = parseAlphas(alphas);
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene, co.render.strict);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
-      applyIntegratorDefaults(*converge, co.render);
+      co.render.sppGiven = sppGiven(*converge);  // each lightcuts configuration applies kLightcutsSpp
       // After the scene's defaults: its render block may turn compensation on.
       co.compensation = parseCompensation(compensation, co.render.compensate);
       return plc::cli::runConverge(co, loaded);

@@ -51,8 +51,8 @@ constexpr float kPhongCutoff = 1e-3f;
 // one's, outside the clamp, so on such surfaces VPLs are rare spikes: in the classroom
 // (../shared/scenes/bitterli; chairs of plastic at alpha 0.05 and metal at 0.1) a single
 // glossy VPL lit a pixel at 10^4 times its value, and such spikes were most of the image's
-// error (docs/results.md, "Real interiors at equal time"). Both ways are unbiased, so the image does not jump at the threshold
-// (tests/stat/material_test.cpp checks both sides).
+// error (docs/results.md, "Real interiors at equal time"). Both ways are unbiased, so the
+// image does not jump at the threshold (tests/stat/material_test.cpp checks both sides).
 constexpr float kVeryGlossyAlpha = 0.15f;
 
 // The glossy lobe's shape without its weight: (e+2)/(2 pi) cos^e(axis, w), 0 below the cutoff.
