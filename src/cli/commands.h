@@ -15,7 +15,7 @@ namespace plc::cli {
 // Camera samples per pixel per iteration of the VPL integrators where neither the command
 // line nor the scene says (--spp): one of them gets a lightcut (--cut-samples 1), each its
 // own emission, sampled direct light and compensation.
-constexpr int kLightcutsSpp = 4;
+constexpr int kLightcutsSpp = 8;
 
 struct RenderOptions {
   std::string scene;

@@ -38,7 +38,7 @@ std::vector<bool> parseCompensation(const std::string& text, bool compensate) {
 void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sceneRequired = true) {
   CLI::Option* scene = app->add_option("scene", ro.scene, "Scene file (.json)");
   if (sceneRequired) scene->required();
-  app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration (default 1; lightcuts and vpl: 4)")->check(CLI::Range(1, 1 << 20));
+  app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration (default 1; lightcuts and vpl: 8)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--seed", ro.seed, "Random seed");
   app->add_option("--threads", ro.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
   app->add_option("--width", ro.width, "Image width (overrides the camera)")->check(CLI::Range(1, 16384));

@@ -35,6 +35,11 @@ struct ShadeContext {
   bool specular;     // the scene has delta or very glossy lobes: paths follow them
   const DirectLighting* nee;  // direct light at very glossy vertices that paths pass through
   int compensationSamples;    // compensation rays at a camera sample's shading point
+  // The probability that a gather path from a camera sample's shading point (depth 0) takes
+  // the lightcut at the vertex it reaches through delta or very glossy bounces: the share of
+  // camera samples that get a cut (--cut-samples over --spp); the cut is weighted by its
+  // inverse (Russian roulette, unbiased).
+  float gatherCutProb = 1.f;
 };
 
 // The longest run of delta and very glossy bounces a camera or gather path follows.
@@ -322,8 +327,13 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     if (!first && depth + 1 < c.maxDepth) {
       // The shadeable part of this vertex, chosen with probability 1 - deltaProb.
       RGB w = beta / (1.f - sp.bsdf.deltaProb(sp.wo));
-      L += w * (cutRadiance(c, sp, ws, c.nestedMaxCut > 0 ? depth + 1 : 0, n) +
-                shadeSample(c, sp, ws, rng, depth + 1, n, nullptr) + specularGather(c, sp, ws, rng, depth + 1, n));
+      // From a camera sample, the cut here is taken as often as the camera's own cuts: a
+      // full cut at every sample's gather vertex cost more than the camera cuts themselves
+      // where glossy surfaces abound (docs/results.md, "Real interiors at equal time").
+      const float q = depth == 0 ? c.gatherCutProb : 1.f;
+      RGB cut{};
+      if (q >= 1.f || rng.next() < q) cut = cutRadiance(c, sp, ws, c.nestedMaxCut > 0 ? depth + 1 : 0, n) / q;
+      L += w * (cut + shadeSample(c, sp, ws, rng, depth + 1, n, nullptr) + specularGather(c, sp, ws, rng, depth + 1, n));
     }
     break;
   }
@@ -623,6 +633,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   tbb::enumerable_thread_specific<ShadeCounts> counts;
   // Camera samples chosen for a lightcut, by reservoir sampling (uniform among the hits).
   const int cutsPerPixel = m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, m_settings.spp) : m_settings.spp;
+  ctx.gatherCutProb = float(cutsPerPixel) / float(std::max(1, m_settings.spp));
   tbb::enumerable_thread_specific<std::vector<ShadingPoint>> chosenSets(
       [cutsPerPixel] { return std::vector<ShadingPoint>(size_t(cutsPerPixel)); });
   tbb::enumerable_thread_specific<std::vector<RGB>> chosenBetas(

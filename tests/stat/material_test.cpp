@@ -120,6 +120,23 @@ TEST(MaterialBox, VeryGlossyPlasticAndMetal) {
   expectConsistent("very glossy plastic and metal", plastic(RGB{0.6f, 0.3f, 0.1f}, 0.05f), conductor("Cu", 0.1f));
 }
 
+// The defaults' shape: several camera samples a pixel, one of them with a cut, path-traced
+// compensation. A gather path from a camera sample's shading point that passes through the
+// mirror or the very glossy metal takes the cut where it lands at the camera cuts' share,
+// 1 in 4 here, weighted by 4 (Russian roulette): still the path tracer's image. With VPL
+// direct light that cut carries most of what the spheres show: without the weight the image
+// mean is 2% low (z 4.2) and the worst block 11% (z 5.4).
+TEST(MaterialBox, GatherCutsAtTheCameraCutsShare) {
+  Scene s = box(conductor("Ag", 0.f), conductor("Cu", 0.1f));
+  LightcutsSettings ls = settings(false);
+  ls.spp = 4;
+  ls.cutSamples = 1;
+  ls.nestedMaxCut = 0;
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  std::vector<MeanSe> lc = lightcutsStats(s, ls, 100);
+  expectAgreement("gather cuts at 1 in 4", lc, pt, 0.015);
+}
+
 // Just below the very-glossy threshold the plastic and the metal are passed through (sampled,
 // with next-event estimation at them); just above it, shaded with glossy VPLs. The two images
 // agree within their noise: the image does not jump at the threshold. (Each side against the

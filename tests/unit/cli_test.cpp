@@ -107,10 +107,11 @@ TEST(Cli, LightcutsDefaultsAreTheEqualTimeSettings) {
   EXPECT_LE(std::stoi(m[1]), 100);
   for (const char* key : {"\"compensate\": true", "\"compensation_rays\": [1-9]", "\"direct_rays\": [1-9]"})
     EXPECT_TRUE(std::regex_search(d.out, std::regex(key))) << key << " in " << d.out;
-  // 4 camera samples a pixel, each with its sampled direct light (a light and a BSDF ray, or
+  // 8 camera samples a pixel, each with its sampled direct light (a light and a BSDF ray, or
   // none where a sample sees the light itself), one of them with a cut.
   ASSERT_TRUE(std::regex_search(d.out, m, std::regex("\"direct_rays\": ([0-9]+)"))) << d.out;
-  EXPECT_GE(std::stoull(m[1]), 2u * 4 * 32 * 32 / 2);
+  EXPECT_GE(std::stoull(m[1]), 2u * 8 * 32 * 32 / 2);
+  EXPECT_LE(std::stoull(m[1]), 2u * 8 * 32 * 32);
   ASSERT_TRUE(std::regex_search(d.out, m, std::regex("\"mean_cut\": ([0-9.]+)"))) << d.out;
   EXPECT_GT(std::stod(m[1]), 1.0);
   // The command line still wins.
