@@ -35,11 +35,6 @@ struct ShadeContext {
   bool specular;     // the scene has delta or very glossy lobes: paths follow them
   const DirectLighting* nee;  // direct light at very glossy vertices that paths pass through
   int compensationSamples;    // compensation rays at a camera sample's shading point
-  // The probability that a gather path from a camera sample's shading point (depth 0) takes
-  // the lightcut at the vertex it reaches through delta or very glossy bounces: the share of
-  // camera samples that get a cut (--cut-samples over --spp); the cut is weighted by its
-  // inverse (Russian roulette, unbiased).
-  float gatherCutProb = 1.f;
 };
 
 // The longest run of delta and very glossy bounces a camera or gather path follows.
@@ -47,7 +42,7 @@ constexpr int kMaxSpecularChain = 16;
 
 struct ShadeCounts {
   uint64_t cutSum = 0, shadowRays = 0, shaded = 0, rays = 0, compRays = 0, compHits = 0, compShadowRays = 0;
-  uint64_t directRays = 0, emissionRays = 0;
+  uint64_t directRays = 0, emissionRays = 0, gatherPathRays = 0;
   int maxCut = 0;
   ShadeCounts& operator+=(const ShadeCounts& o) {
     cutSum += o.cutSum;
@@ -59,6 +54,7 @@ struct ShadeCounts {
     compShadowRays += o.compShadowRays;
     directRays += o.directRays;
     emissionRays += o.emissionRays;
+    gatherPathRays += o.gatherPathRays;
     maxCut = std::max(maxCut, o.maxCut);
     return *this;
   }
@@ -89,9 +85,10 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
 // continuation ray that finds an emitter or the sky adds nothing: estimate() counted it,
 // with its own BSDF sample. Not for scenes with point lights (estimate() leaves them out).
 // Not inlined, so that profiles (tools/profile_iteration.py) see it as a stage.
-// `first`: the surface point of `hit` (the caller has it).
+// `first`: the surface point of `hit` (the caller has it). Its rays count in n.rays and in
+// pathRays.
 [[gnu::noinline]] RGB reflectedByPath(const ShadeContext& c, Ray ray, Hit hit, const SurfacePoint& first, Pcg32& rng,
-                                      ShadeCounts& n) {
+                                      ShadeCounts& n, uint64_t& pathRays) {
   RGB L{}, beta = rgb(1.f);
   for (int depth = 0; depth < 256; ++depth) {
     SurfacePoint y = depth == 0 ? first : surfacePoint(c.scene, ray, hit);
@@ -106,7 +103,7 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
       uint64_t rays = 0;
       L += beta * c.direct->estimate(c.tracer, sp, rng, skyByBsdf ? 0 : c.directSamples, rays, nullptr, &next);
       n.rays += rays;
-      n.compShadowRays += rays;
+      pathRays += rays;
     }
     float uRR = rng.next();
     if (!next.sampled) {
@@ -117,7 +114,7 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
       if (next.valid && !(depth == 0 && bs.delta) && !isBlack(bs.weight)) {
         next.ray = spawnRay(sp.p, sp.ng, bs.wi);
         ++n.rays;
-        ++n.compShadowRays;
+        ++pathRays;
         next.found = c.tracer.intersect(next.ray, next.hit);
       }
     }
@@ -222,7 +219,7 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
     // Path-traced: the light leaving y, never clamped (its emission too when the VPLs carry
     // the direct light).
     if (c.direct && c.scene.pointLights.empty()) {
-      L = reflectedByPath(c, ray, hit, y, rng, n);
+      L = reflectedByPath(c, ray, hit, y, rng, n, n.compShadowRays);
     } else {
       uint64_t rays = 0;
       PathSettings ps;
@@ -243,6 +240,22 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
 
 RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                    ShadeCounts& n);
+
+// The light reflected at y (the hit of `ray`) back along it, direct and indirect, path-traced
+// and never clamped: the renderer's sampled direct light at every vertex, or the path tracer's
+// where the scene has point lights or the VPLs carry the direct light. y's emission is left
+// out, and so are y's delta lobes.
+RGB reflectedByPathAt(const ShadeContext& c, const Ray& ray, const Hit& hit, const SurfacePoint& y, Pcg32& rng,
+                      ShadeCounts& n) {
+  if (c.direct && c.scene.pointLights.empty()) return reflectedByPath(c, ray, hit, y, rng, n, n.gatherPathRays);
+  uint64_t rays = 0;
+  PathSettings ps;
+  ps.firstNonDelta = true;
+  RGB L = pathRadianceAtHit(c.scene, c.tracer, ps, ray, hit, false, rng, rays);
+  n.rays += rays;
+  n.gatherPathRays += rays;
+  return L;
+}
 
 // The direct light a very glossy (non-delta) vertex reflects, where paths pass through it:
 // point lights exactly by their own tree's cut (no VPL, no clamp), the others by next-event
@@ -327,13 +340,15 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     if (!first && depth + 1 < c.maxDepth) {
       // The shadeable part of this vertex, chosen with probability 1 - deltaProb.
       RGB w = beta / (1.f - sp.bsdf.deltaProb(sp.wo));
-      // From a camera sample, the cut here is taken as often as the camera's own cuts: a
-      // full cut at every sample's gather vertex cost more than the camera cuts themselves
-      // where glossy surfaces abound (docs/results.md, "Real interiors at equal time").
-      const float q = depth == 0 ? c.gatherCutProb : 1.f;
-      RGB cut{};
-      if (q >= 1.f || rng.next() < q) cut = cutRadiance(c, sp, ws, c.nestedMaxCut > 0 ? depth + 1 : 0, n) / q;
-      L += w * (cut + shadeSample(c, sp, ws, rng, depth + 1, n, nullptr) + specularGather(c, sp, ws, rng, depth + 1, n));
+      if (depth == 0) {
+        // From a camera sample's shading point, the light reflected here is path-traced:
+        // cheaper than a cut, and as good where the gather scatters (docs/lightcuts.md,
+        // "Several camera samples, one cut").
+        L += w * reflectedByPathAt(c, ray, hit, y, rng, n);
+      } else {
+        L += w * (cutRadiance(c, sp, ws, c.nestedMaxCut > 0 ? depth + 1 : 0, n) +
+                  shadeSample(c, sp, ws, rng, depth + 1, n, nullptr) + specularGather(c, sp, ws, rng, depth + 1, n));
+      }
     }
     break;
   }
@@ -633,7 +648,6 @@ PassResult LightcutsRenderer::renderPass(int index) {
   tbb::enumerable_thread_specific<ShadeCounts> counts;
   // Camera samples chosen for a lightcut, by reservoir sampling (uniform among the hits).
   const int cutsPerPixel = m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, m_settings.spp) : m_settings.spp;
-  ctx.gatherCutProb = float(cutsPerPixel) / float(std::max(1, m_settings.spp));
   tbb::enumerable_thread_specific<std::vector<ShadingPoint>> chosenSets(
       [cutsPerPixel] { return std::vector<ShadingPoint>(size_t(cutsPerPixel)); });
   tbb::enumerable_thread_specific<std::vector<RGB>> chosenBetas(
@@ -787,6 +801,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   st.compensationShadowRays = total.compShadowRays;
   st.directRays = total.directRays;
   st.emissionRays = total.emissionRays;
+  st.gatherPathRays = total.gatherPathRays;
   st.emissionPixels = m_emissionPixels;
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
   st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;

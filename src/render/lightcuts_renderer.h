@@ -91,6 +91,9 @@ struct IterationStats {
   uint64_t compensationRays = 0, compensationHits = 0, compensationShadowRays = 0;
   uint64_t directRays = 0;  // sampled direct light: light and BSDF rays
   uint64_t emissionRays = 0;    // emission samples' camera rays
+  // Path-traced gathers: the rays of the paths that a camera sample's shading point sends
+  // through delta and very glossy bounces.
+  uint64_t gatherPathRays = 0;
   uint64_t emissionPixels = 0;  // pixels that take emission samples
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
@@ -112,6 +115,7 @@ struct IterationStats {
     compensationShadowRays += it.compensationShadowRays;
     directRays += it.directRays;
     emissionRays += it.emissionRays;
+    gatherPathRays += it.gatherPathRays;
     emissionPixels = it.emissionPixels;
     clamp = it.clamp;
   }

@@ -121,20 +121,23 @@ TEST(MaterialBox, VeryGlossyPlasticAndMetal) {
 }
 
 // The defaults' shape: several camera samples a pixel, one of them with a cut, path-traced
-// compensation. A gather path from a camera sample's shading point that passes through the
-// mirror or the very glossy metal takes the cut where it lands at the camera cuts' share,
-// 1 in 4 here, weighted by 4 (Russian roulette): still the path tracer's image. With VPL
-// direct light that cut carries most of what the spheres show: without the weight the image
-// mean is 2% low (z 4.2) and the worst block 11% (z 5.4).
-TEST(MaterialBox, GatherCutsAtTheCameraCutsShare) {
+// compensation. What a camera sample's shading point gathers through the mirror or the very
+// glossy metal is path-traced from where the gather lands (its direct and indirect light,
+// neither its emission nor its delta lobes, which the gather path counts itself): still the
+// path tracer's image, with the VPLs' direct light (the path tracer's own next-event
+// estimation there) and with the sampled one (the renderer's). Without the gather paths the
+// image is 3.5% dark (z 7) and the worst block 20% (z 10.5).
+TEST(MaterialBox, GatherPathsThroughMirrorAndVeryGlossyMetal) {
   Scene s = box(conductor("Ag", 0.f), conductor("Cu", 0.1f));
-  LightcutsSettings ls = settings(false);
-  ls.spp = 4;
-  ls.cutSamples = 1;
-  ls.nestedMaxCut = 0;
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
-  std::vector<MeanSe> lc = lightcutsStats(s, ls, 100);
-  expectAgreement("gather cuts at 1 in 4", lc, pt, 0.015);
+  for (bool sampled : {false, true}) {
+    LightcutsSettings ls = settings(sampled);
+    ls.spp = 4;
+    ls.cutSamples = 1;
+    ls.nestedMaxCut = 0;
+    expectAgreement(sampled ? "gather paths, sampled direct light" : "gather paths, VPL direct light",
+                    lightcutsStats(s, ls, 100), pt, 0.015);
+  }
 }
 
 // Just below the very-glossy threshold the plastic and the metal are passed through (sampled,
