@@ -239,7 +239,7 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
 }
 
 RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                   ShadeCounts& n);
+                   ShadeCounts& n, const TracedBsdfSample* known = nullptr);
 
 // The light reflected at y (the hit of `ray`) back along it, direct and indirect, path-traced
 // and never clamped: the renderer's sampled direct light at every vertex, or the path tracer's
@@ -305,17 +305,25 @@ SpecularStep specularStep(const ShadeContext& c, const ShadingPoint& sp, const C
 // Follows `ray` through delta lobes and pass-through surfaces (Bsdf::passThrough) and returns
 // the light that comes back along it through at least one such bounce: what a light or
 // emitter seen through them sends, and at the first shadeable vertex after them all the
-// light reflected there (its cut, sampled direct light, compensation and own gather). A
-// first hit that is shadeable ends the path with nothing: the VPLs and the direct light
-// stand for the light it reflects. `first` false: the ray itself left a delta bounce.
+// light reflected there (from a camera sample's shading point path-traced, deeper its cut,
+// sampled direct light, compensation and own gather). A first hit that is shadeable ends the
+// path with nothing: the VPLs and the direct light stand for the light it reflects. `first`
+// false: the ray itself left a delta bounce. `known`: the ray's closest hit, already traced.
 RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32& rng, int depth, ShadeCounts& n,
-                   bool first) {
+                   bool first, const TracedBsdfSample* known = nullptr) {
   RGB L{}, beta = rgb(1.f);
   bool emission = !first;  // the ray left a delta lobe: what it finds, no light sample found
   for (int k = 0; k < kMaxSpecularChain; ++k) {
     Hit hit;
-    ++n.rays;
-    if (!c.tracer.intersect(ray, hit)) {
+    bool found;
+    if (k == 0 && known) {
+      found = known->found;  // traced by the caller (its rays counted there)
+      hit = known->hit;
+    } else {
+      ++n.rays;
+      found = c.tracer.intersect(ray, hit);
+    }
+    if (!found) {
       if (emission) L += beta * seenDirectly(c.scene, ray, false, hit);
       break;
     }
@@ -347,7 +355,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
         L += w * reflectedByPathAt(c, ray, hit, y, rng, n);
       } else {
         L += w * (cutRadiance(c, sp, ws, c.nestedMaxCut > 0 ? depth + 1 : 0, n) +
-                  shadeSample(c, sp, ws, rng, depth + 1, n, nullptr) + specularGather(c, sp, ws, rng, depth + 1, n));
+                  shadeSample(c, sp, ws, rng, depth + 1, n, nullptr));
       }
     }
     break;
@@ -359,8 +367,13 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
 // coat): no VPL stands for it, because VPLs are left only where a cut can shade and shine
 // along straight shadow rays. One sample of sp's non-delta lobes, followed by followSpecular.
 RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                   ShadeCounts& n) {
+                   ShadeCounts& n, const TracedBsdfSample* known) {
   if (!c.specular) return RGB{};
+  if (known) {
+    // The direct light's BSDF sample, already traced: drawn as one of its own would be.
+    if (!known->valid || known->bs.delta) return RGB{};
+    return known->bs.weight * followSpecular(c, known->ray, ws, rng, depth, n, true, known);
+  }
   float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
   BsdfSample bs;
   if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) || bs.delta || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return RGB{};
@@ -444,16 +457,18 @@ RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace&
 }
 
 // What every camera sample gets besides its emission and (at some samples) its lightcut:
-// the sampled direct light, and the compensation of the clamp. `strata`: three 2D numbers
+// the sampled direct light, the compensation of the clamp, and what comes through delta and
+// very glossy bounces (specularGather). `strata`: three 2D numbers
 // stratified over the pixel's camera samples (light point, BSDF direction, gather direction).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                 ShadeCounts& n, const Vec2f* strata) {
   RGB L{};
-  // The direct light's BSDF ray doubles as the first compensation ray.
+  // The direct light's BSDF ray doubles as the first compensation ray and as the gather's.
   TracedBsdfSample traced;
   if (c.direct) {
     uint64_t rays = 0;
-    L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays, strata, c.compensate ? &traced : nullptr);
+    L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays, strata,
+                            c.compensate || c.specular ? &traced : nullptr);
     n.directRays += rays;
     n.rays += rays;
   }
@@ -468,7 +483,7 @@ RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
     }
     L += sum / float(k);
   }
-  return L;
+  return L + specularGather(c, sp, ws, rng, depth, n, traced.sampled ? &traced : nullptr);
 }
 
 // Stratified 2D numbers for a pixel's K camera samples: a gx x gy grid of strata (gx the
@@ -508,8 +523,7 @@ struct PixelStrata {
 // comes through delta lobes.
 RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                ShadeCounts& n) {
-  return cutRadiance(c, sp, ws, depth, n) + shadeSample(c, sp, ws, rng, depth, n, nullptr) +
-         specularGather(c, sp, ws, rng, depth, n);
+  return cutRadiance(c, sp, ws, depth, n) + shadeSample(c, sp, ws, rng, depth, n, nullptr);
 }
 
 }  // namespace
@@ -741,7 +755,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
         break;
       }
       if (!shade) continue;
-      add(beta * (shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr) + specularGather(ctx, sp, ws, rng, 0, n)));
+      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));
