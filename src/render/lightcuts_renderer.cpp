@@ -261,12 +261,13 @@ RGB reflectedByPathAt(const ShadeContext& c, const Ray& ray, const Hit& hit, con
 // point lights exactly by their own tree's cut (no VPL, no clamp), the others by next-event
 // estimation with MIS (DirectLighting), whose own BSDF sample finds emitters and the sky, so
 // that the path continuing from here adds no emission. No VPL lights such a vertex.
+// `traced`, if given, receives the light sample's BSDF direction and hit (where it is taken).
 RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
-                      ShadeCounts& n) {
+                      ShadeCounts& n, TracedBsdfSample* traced) {
   RGB L{};
   if (!c.nee->empty()) {
     uint64_t rays = 0;
-    L += c.nee->estimate(c.tracer, sp, rng, 1, rays);
+    L += c.nee->estimate(c.tracer, sp, rng, 1, rays, nullptr, traced);
     n.rays += rays;
     n.directRays += rays;
   }
@@ -283,18 +284,32 @@ RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWo
 
 // One vertex of a path that follows delta lobes and pass-through surfaces (the camera's and
 // followSpecular's), with the BSDF sample's numbers given. Follow: beta, ray and `emission`
-// (the next hit's emission and the sky count, since a delta was followed) are updated. Shade:
+// (the next hit's emission and the sky count, since a delta was followed) are updated; where
+// the direct light's BSDF sample at a very glossy vertex is where the path goes on, `next`
+// holds its ray's hit (next->sampled), which the caller uses instead of tracing. Shade:
 // sp is where a cut shades, its non-delta part chosen with probability 1 - deltaProb. End: the
 // sample left nothing to follow. At a very glossy vertex, `direct` receives its direct light
 // (times beta), Follow or End.
 enum class SpecularStep { Follow, Shade, End };
 SpecularStep specularStep(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
                           ShadeCounts& n, float uLobe, float u1, float u2, RGB& beta, Ray& ray, bool& emission,
-                          RGB& direct) {
+                          RGB& direct, TracedBsdfSample& next) {
+  next = TracedBsdfSample{};
   BsdfSample bs;
   bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
   if (!sp.bsdf.passThrough() && !(ok && bs.delta)) return SpecularStep::Shade;
-  if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) direct = beta * passThroughDirect(c, sp, ws, rng, n);
+  if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) {
+    direct = beta * passThroughDirect(c, sp, ws, rng, n, &next);
+    if (next.sampled) {
+      // The light sample's BSDF direction, drawn as bs was, is where the path goes on (as in
+      // a path tracer): its ray is traced already.
+      if (!next.valid) return SpecularStep::End;
+      emission = next.bs.delta;
+      beta *= next.bs.weight;
+      ray = next.ray;
+      return SpecularStep::Follow;
+    }
+  }
   if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return SpecularStep::End;
   emission = bs.delta;
   beta *= bs.weight;
@@ -313,12 +328,14 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
                    bool first, const TracedBsdfSample* known = nullptr) {
   RGB L{}, beta = rgb(1.f);
   bool emission = !first;  // the ray left a delta lobe: what it finds, no light sample found
+  TracedBsdfSample next;
   for (int k = 0; k < kMaxSpecularChain; ++k) {
     Hit hit;
     bool found;
-    if (k == 0 && known) {
-      found = known->found;  // traced by the caller (its rays counted there)
+    if (known) {
+      found = known->found;  // traced already (its ray counted there)
       hit = known->hit;
+      known = nullptr;
     } else {
       ++n.rays;
       found = c.tracer.intersect(ray, hit);
@@ -333,7 +350,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     if (sp.bsdf.isZero()) break;
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
     RGB direct{};
-    SpecularStep step = specularStep(c, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct);
+    SpecularStep step = specularStep(c, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next);
     L += direct;
     if (step == SpecularStep::End) break;
     if (step == SpecularStep::Follow) {
@@ -343,6 +360,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
         beta = beta / q;
       }
       first = false;
+      if (next.sampled) known = &next;
       continue;
     }
     if (!first && depth + 1 < c.maxDepth) {
@@ -726,10 +744,20 @@ PassResult LightcutsRenderer::renderPass(int index) {
       RGB beta = rgb(1.f);
       bool shade = false, emission = true;
       ShadingPoint sp;
+      TracedBsdfSample next;
+      const TracedBsdfSample* known = nullptr;
       for (int k = 0; k <= kMaxSpecularChain; ++k) {
         Hit hit;
-        ++n.rays;
-        if (!m_tracer.intersect(ray, hit)) {
+        bool found;
+        if (known) {
+          found = known->found;  // traced by the direct light's BSDF sample
+          hit = known->hit;
+          known = nullptr;
+        } else {
+          ++n.rays;
+          found = m_tracer.intersect(ray, hit);
+        }
+        if (!found) {
           if (emission) (split && k == 0 ? seen : sum) += beta * seenDirectly(m_scene, ray, false, hit);
           break;
         }
@@ -743,11 +771,12 @@ PassResult LightcutsRenderer::renderPass(int index) {
         }
         float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
         RGB direct{};
-        SpecularStep step = specularStep(ctx, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct);
+        SpecularStep step = specularStep(ctx, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next);
         add(direct);
         if (step == SpecularStep::End) break;
         if (step == SpecularStep::Follow) {
           if (isBlack(beta) || !isFinite(beta)) break;
+          if (next.sampled) known = &next;
           continue;
         }
         beta = beta / (1.f - sp.bsdf.deltaProb(sp.wo));  // the shadeable part, chosen with that probability
