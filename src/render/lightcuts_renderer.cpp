@@ -139,6 +139,23 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
   return L;
 }
 
+// The light reflected at y (the hit of `ray`) back along it, direct and indirect, path-traced
+// and never clamped: reflectedByPath, or the path tracer where the scene has point lights or
+// the VPLs carry the direct light. y's delta lobes are left out; y's emission counts only with
+// `emission` (which only the VPLs' direct light asks for). Its rays count in n.rays and in
+// pathRays.
+RGB reflectedByPathAt(const ShadeContext& c, const Ray& ray, const Hit& hit, const SurfacePoint& y, bool emission,
+                      Pcg32& rng, ShadeCounts& n, uint64_t& pathRays) {
+  if (c.direct && c.scene.pointLights.empty()) return reflectedByPath(c, ray, hit, y, rng, n, pathRays);
+  uint64_t rays = 0;
+  PathSettings ps;
+  ps.firstNonDelta = true;
+  RGB L = pathRadianceAtHit(c.scene, c.tracer, ps, ray, hit, emission, rng, rays);
+  n.rays += rays;
+  pathRays += rays;
+  return L;
+}
+
 // Clamping compensation (Kollig & Keller 2004). The clamped VPL estimate at x misses
 //   integral over directions of f(wo, wi) cos_x L(y -> x) max(0, 1 - b / G(x, y)) dwi,
 // y the surface point seen along wi, G = cos_x cos_y / d^2 with cos_y about y's geometric
@@ -218,16 +235,7 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
   if (c.nestedMaxCut == 0) {
     // Path-traced: the light leaving y, never clamped (its emission too when the VPLs carry
     // the direct light).
-    if (c.direct && c.scene.pointLights.empty()) {
-      L = reflectedByPath(c, ray, hit, y, rng, n, n.compShadowRays);
-    } else {
-      uint64_t rays = 0;
-      PathSettings ps;
-      ps.firstNonDelta = true;
-      L = pathRadianceAtHit(c.scene, c.tracer, ps, ray, hit, !c.direct, rng, rays);
-      n.rays += rays;
-      n.compShadowRays += rays;
-    }
+    L = reflectedByPathAt(c, ray, hit, y, !c.direct, rng, n, n.compShadowRays);
     return beta * L * (1.f - b / g);
   }
   if (!c.direct) L += y.emitted(c.scene);
@@ -240,22 +248,6 @@ RGB seenDirectly(const Scene& scene, const Ray& ray, bool found, const Hit& hit)
 
 RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                    ShadeCounts& n, const TracedBsdfSample* known = nullptr);
-
-// The light reflected at y (the hit of `ray`) back along it, direct and indirect, path-traced
-// and never clamped: the renderer's sampled direct light at every vertex, or the path tracer's
-// where the scene has point lights or the VPLs carry the direct light. y's emission is left
-// out, and so are y's delta lobes.
-RGB reflectedByPathAt(const ShadeContext& c, const Ray& ray, const Hit& hit, const SurfacePoint& y, Pcg32& rng,
-                      ShadeCounts& n) {
-  if (c.direct && c.scene.pointLights.empty()) return reflectedByPath(c, ray, hit, y, rng, n, n.gatherPathRays);
-  uint64_t rays = 0;
-  PathSettings ps;
-  ps.firstNonDelta = true;
-  RGB L = pathRadianceAtHit(c.scene, c.tracer, ps, ray, hit, false, rng, rays);
-  n.rays += rays;
-  n.gatherPathRays += rays;
-  return L;
-}
 
 // The direct light a very glossy (non-delta) vertex reflects, where paths pass through it:
 // point lights exactly by their own tree's cut (no VPL, no clamp), the others by next-event
@@ -282,6 +274,19 @@ RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWo
   return L;
 }
 
+// The closest hit of `ray`: `known`'s if the ray was traced already (its ray counted where
+// it was traced; `known` is then used up), else traced here.
+bool closestHit(const Tracer& tracer, const Ray& ray, const TracedBsdfSample*& known, Hit& hit, ShadeCounts& n) {
+  if (known) {
+    hit = known->hit;
+    bool found = known->found;
+    known = nullptr;
+    return found;
+  }
+  ++n.rays;
+  return tracer.intersect(ray, hit);
+}
+
 // One vertex of a path that follows delta lobes and pass-through surfaces (the camera's and
 // followSpecular's), with the BSDF sample's numbers given. Follow: beta, ray and `emission`
 // (the next hit's emission and the sky count, since a delta was followed) are updated; where
@@ -295,14 +300,11 @@ SpecularStep specularStep(const ShadeContext& c, const ShadingPoint& sp, const C
                           ShadeCounts& n, float uLobe, float u1, float u2, RGB& beta, Ray& ray, bool& emission,
                           RGB& direct, TracedBsdfSample& next) {
   next = TracedBsdfSample{};
-  BsdfSample bs;
-  bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
-  if (!sp.bsdf.passThrough() && !(ok && bs.delta)) return SpecularStep::Shade;
   if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) {
     direct = beta * passThroughDirect(c, sp, ws, rng, n, &next);
     if (next.sampled) {
-      // The light sample's BSDF direction, drawn as bs was, is where the path goes on (as in
-      // a path tracer): its ray is traced already.
+      // The light sample's BSDF direction (a sample of sp's BSDF, as the one below) is where
+      // the path goes on, as in a path tracer: its ray is traced already.
       if (!next.valid) return SpecularStep::End;
       emission = next.bs.delta;
       beta *= next.bs.weight;
@@ -310,6 +312,9 @@ SpecularStep specularStep(const ShadeContext& c, const ShadingPoint& sp, const C
       return SpecularStep::Follow;
     }
   }
+  BsdfSample bs;
+  bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
+  if (!sp.bsdf.passThrough() && !(ok && bs.delta)) return SpecularStep::Shade;
   if (!ok || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return SpecularStep::End;
   emission = bs.delta;
   beta *= bs.weight;
@@ -331,16 +336,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
   TracedBsdfSample next;
   for (int k = 0; k < kMaxSpecularChain; ++k) {
     Hit hit;
-    bool found;
-    if (known) {
-      found = known->found;  // traced already (its ray counted there)
-      hit = known->hit;
-      known = nullptr;
-    } else {
-      ++n.rays;
-      found = c.tracer.intersect(ray, hit);
-    }
-    if (!found) {
+    if (!closestHit(c.tracer, ray, known, hit, n)) {
       if (emission) L += beta * seenDirectly(c.scene, ray, false, hit);
       break;
     }
@@ -370,7 +366,7 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
         // From a camera sample's shading point, the light reflected here is path-traced:
         // cheaper than a cut, and as good where the gather scatters (docs/lightcuts.md,
         // "Several camera samples, one cut").
-        L += w * reflectedByPathAt(c, ray, hit, y, rng, n);
+        L += w * reflectedByPathAt(c, ray, hit, y, false, rng, n, n.gatherPathRays);
       } else {
         L += w * (cutRadiance(c, sp, ws, c.nestedMaxCut > 0 ? depth + 1 : 0, n) +
                   shadeSample(c, sp, ws, rng, depth + 1, n, nullptr));
@@ -748,16 +744,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       const TracedBsdfSample* known = nullptr;
       for (int k = 0; k <= kMaxSpecularChain; ++k) {
         Hit hit;
-        bool found;
-        if (known) {
-          found = known->found;  // traced by the direct light's BSDF sample
-          hit = known->hit;
-          known = nullptr;
-        } else {
-          ++n.rays;
-          found = m_tracer.intersect(ray, hit);
-        }
-        if (!found) {
+        if (!closestHit(m_tracer, ray, known, hit, n)) {
           if (emission) (split && k == 0 ? seen : sum) += beta * seenDirectly(m_scene, ray, false, hit);
           break;
         }
