@@ -204,6 +204,28 @@ struct Bsdf {
     // A smooth plastic's coat is a delta (deltaProb) over a base that a cut shades.
     return (type == BsdfType::Conductor || (type == BsdfType::Plastic && !smooth())) && alpha < kVeryGlossyAlpha;
   }
+  // A very glossy rough plastic, split into its two lobes where the VPL integrators' camera
+  // paths meet it: the coat, followed by sampling, and the base, which a cut shades as it
+  // shades any diffuse surface (docs/materials.md). coatOnly() + baseOnly() is this BSDF, and
+  // coatProb(wo) is the probability with which sample() picks the coat.
+  PLC_HOST_DEVICE bool splitsCoat() const { return type == BsdfType::Plastic && !smooth() && alpha < kVeryGlossyAlpha; }
+  PLC_HOST_DEVICE float coatProb(Vec3f wo) const { return plasticCoatProb(fresnelDielectric(dot(wo, frame.n), eta)); }
+  // The coat alone: kd 0, so eval, pdf and sample are the microfacet lobe's.
+  PLC_HOST_DEVICE Bsdf coatOnly() const {
+    Bsdf b = *this;
+    b.kd = RGB{};
+    b.specWeight = 1.f;
+    return b;
+  }
+  // The base alone: ks 0 and smooth, so the Fresnel-weighted diffuse base, cosine-sampled, and
+  // not passed through.
+  PLC_HOST_DEVICE Bsdf baseOnly() const {
+    Bsdf b = *this;
+    b.ks = RGB{};
+    b.alpha = 0.f;
+    b.specWeight = 0.f;
+    return b;
+  }
   // The probability that sample() returns a delta lobe from wo.
   PLC_HOST_DEVICE float deltaProb(Vec3f wo) const {
     if (isDelta()) return 1.f;

@@ -64,8 +64,9 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
                ShadeCounts& n);
 RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n,
                 float* maxBound = nullptr);
+// sampledDirectLight false: sp's sampled direct light was estimated already (a coat's base).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n, const Vec2f* strata);
+                ShadeCounts& n, const Vec2f* strata, bool sampledDirectLight = true);
 
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 constexpr uint64_t kEmissionStream = 0x456d697373696f6eull;  // "Emission"
@@ -254,24 +255,30 @@ RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorks
 // estimation with MIS (DirectLighting), whose own BSDF sample finds emitters and the sky, so
 // that the path continuing from here adds no emission. No VPL lights such a vertex.
 // `traced`, if given, receives the light sample's BSDF direction and hit (where it is taken).
+// The point lights' direct light at sp, exactly, by their own tree's cut (no VPL, no clamp).
+RGB pointLightsDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, ShadeCounts& n) {
+  const LightTreeView& omni = c.views[int(LightKind::Omni)];
+  if (omni.lightCount == 0) return RGB{};
+  TracerVisibility visible{c.tracer};
+  CutResult r = c.bruteForce ? bruteForceVpls(&omni, 1, sp, c.cut.clamp, visible) : lightcut(&omni, 1, sp, c.cut, ws, visible);
+  n.shadowRays += uint64_t(r.shadowRays);
+  n.rays += uint64_t(r.shadowRays);
+  return r.radiance;
+}
+
+// The other lights' direct light at sp by next-event estimation with MIS (DirectLighting).
+RGB sampledDirect(const ShadeContext& c, const ShadingPoint& sp, Pcg32& rng, ShadeCounts& n, TracedBsdfSample* traced) {
+  if (c.nee->empty()) return RGB{};
+  uint64_t rays = 0;
+  RGB L = c.nee->estimate(c.tracer, sp, rng, 1, rays, nullptr, traced);
+  n.rays += rays;
+  n.directRays += rays;
+  return L;
+}
+
 RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
                       ShadeCounts& n, TracedBsdfSample* traced) {
-  RGB L{};
-  if (!c.nee->empty()) {
-    uint64_t rays = 0;
-    L += c.nee->estimate(c.tracer, sp, rng, 1, rays, nullptr, traced);
-    n.rays += rays;
-    n.directRays += rays;
-  }
-  const LightTreeView& omni = c.views[int(LightKind::Omni)];
-  if (omni.lightCount > 0) {
-    TracerVisibility visible{c.tracer};
-    CutResult r = c.bruteForce ? bruteForceVpls(&omni, 1, sp, c.cut.clamp, visible) : lightcut(&omni, 1, sp, c.cut, ws, visible);
-    n.shadowRays += uint64_t(r.shadowRays);
-    n.rays += uint64_t(r.shadowRays);
-    L += r.radiance;
-  }
-  return L;
+  return sampledDirect(c, sp, rng, n, traced) + pointLightsDirect(c, sp, ws, n);
 }
 
 // The closest hit of `ray`: `known`'s if the ray was traced already (its ray counted where
@@ -295,11 +302,38 @@ bool closestHit(const Tracer& tracer, const Ray& ray, const TracedBsdfSample*& k
 // sp is where a cut shades, its non-delta part chosen with probability 1 - deltaProb. End: the
 // sample left nothing to follow. At a very glossy vertex, `direct` receives its direct light
 // (times beta), Follow or End.
-enum class SpecularStep { Follow, Shade, End };
-SpecularStep specularStep(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
+//
+// `splitCoat` (the camera's path, whose shading points the pixel's cut shades), with sampled
+// direct light: at a very glossy rough plastic, the sampled direct light of both lobes is
+// estimated as at any very glossy vertex; then the coat is followed with probability coatProb (ray: a sample of the coat), or
+// else its base is shaded, less its direct light (ShadeBase: sp then holds the base alone), as
+// a smooth plastic's delta coat and base are. Elsewhere the whole BSDF is passed through: a
+// gather path's first hit must not be shaded (no VPL is left on a very glossy surface to stand
+// for the light it reflects).
+enum class SpecularStep { Follow, Shade, ShadeBase, End };
+SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
                           ShadeCounts& n, float uLobe, float u1, float u2, RGB& beta, Ray& ray, bool& emission,
-                          RGB& direct, TracedBsdfSample& next) {
+                          RGB& direct, TracedBsdfSample& next, bool splitCoat = false) {
   next = TracedBsdfSample{};
+  if (splitCoat && c.direct && sp.bsdf.splitsCoat() && dot(sp.wo, sp.bsdf.frame.n) > 0.f) {
+    // The sampled lights for both lobes; the point lights per lobe (the base's in its cut).
+    direct = beta * sampledDirect(c, sp, rng, n, nullptr);
+    float pc = sp.bsdf.coatProb(sp.wo);
+    if (!(uLobe < pc)) {
+      beta = beta / (1.f - pc);
+      sp.bsdf = sp.bsdf.baseOnly();
+      return SpecularStep::ShadeBase;
+    }
+    beta = beta / pc;
+    sp.bsdf = sp.bsdf.coatOnly();
+    direct += beta * pointLightsDirect(c, sp, ws, n);
+    BsdfSample bs;
+    if (!sp.bsdf.sample(sp.wo, 0.f, u1, u2, bs) || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return SpecularStep::End;
+    emission = false;  // the direct light counted here
+    beta *= bs.weight;
+    ray = spawnRay(sp.p, sp.ng, bs.wi);
+    return SpecularStep::Follow;
+  }
   if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) {
     direct = beta * passThroughDirect(c, sp, ws, rng, n, &next);
     if (next.sampled) {
@@ -475,11 +509,11 @@ RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace&
 // very glossy bounces (specularGather). `strata`: three 2D numbers
 // stratified over the pixel's camera samples (light point, BSDF direction, gather direction).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n, const Vec2f* strata) {
+                ShadeCounts& n, const Vec2f* strata, bool sampledDirectLight) {
   RGB L{};
   // The direct light's BSDF ray doubles as the first compensation ray and as the gather's.
   TracedBsdfSample traced;
-  if (c.direct) {
+  if (c.direct && sampledDirectLight) {
     uint64_t rays = 0;
     L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays, strata,
                             c.compensate || c.specular ? &traced : nullptr);
@@ -739,6 +773,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       // first vertex a cut can shade, with the throughput beta.
       RGB beta = rgb(1.f);
       bool shade = false, emission = true;
+      bool sampled = true;  // sp's sampled direct light still to estimate (not at a coat's base)
       ShadingPoint sp;
       TracedBsdfSample next;
       const TracedBsdfSample* known = nullptr;
@@ -758,7 +793,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
         }
         float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
         RGB direct{};
-        SpecularStep step = specularStep(ctx, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next);
+        SpecularStep step = specularStep(ctx, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next, true);
         add(direct);
         if (step == SpecularStep::End) break;
         if (step == SpecularStep::Follow) {
@@ -768,10 +803,11 @@ PassResult LightcutsRenderer::renderPass(int index) {
         }
         beta = beta / (1.f - sp.bsdf.deltaProb(sp.wo));  // the shadeable part, chosen with that probability
         shade = true;
+        sampled = step == SpecularStep::Shade;
         break;
       }
       if (!shade) continue;
-      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr));
+      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr, sampled));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));

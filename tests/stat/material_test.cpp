@@ -140,6 +140,22 @@ TEST(MaterialBox, GatherPathsThroughMirrorAndVeryGlossyMetal) {
   }
 }
 
+// With sampled direct light, a camera path that meets a very glossy rough plastic follows its
+// coat with the coat's probability and otherwise shades its base with the pixel's cut, as a
+// smooth plastic's delta coat and base are (the direct light of both lobes estimated before
+// the choice, the point lights per lobe). Plastic at alpha 0.1 with a light base, as the
+// staircase's wood (../shared/scenes/bitterli), and at 0.05 with a dark one, against the path
+// tracer, in the defaults' shape.
+TEST(MaterialBox, VeryGlossyPlasticBaseShadedByTheCut) {
+  Scene s = box(plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f), plastic(RGB{0.1f, 0.05f, 0.3f}, 0.05f));
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  LightcutsSettings ls = settings(true);
+  ls.spp = 4;
+  ls.cutSamples = 1;
+  ls.nestedMaxCut = 0;
+  expectAgreement("very glossy plastic, its base shaded", lightcutsStats(s, ls, 100), pt, 0.015);
+}
+
 // Just below the very-glossy threshold the plastic and the metal are passed through (sampled,
 // with next-event estimation at them); just above it, shaded with glossy VPLs. The two images
 // agree within their noise: the image does not jump at the threshold. (Each side against the
