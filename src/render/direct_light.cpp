@@ -230,7 +230,10 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
     // A delta lobe's sample is left out: the camera path follows delta lobes (the renderer).
     BsdfSample bs;
     const bool last = traced && s + 1 == samples;
-    if (last) traced->sampled = true;
+    if (last) {
+      traced->sampled = true;
+      traced->coat = bsdf.splitsCoat() && uLobe < bsdf.coatProb(sp.wo);  // the lobe sample() chooses
+    }
     bool ok = bsdf.sample(sp.wo, uLobe, v1, v2, bs) && !isBlack(bs.weight);
     // For the light: non-delta directions above the geometric surface. For the caller: any
     // direction on the shading normal's side (what a path follows).

@@ -28,6 +28,7 @@ struct TracedBsdfSample {
   Ray ray;
   bool found = false;  // ray hit something: hit
   Hit hit;
+  bool coat = false;  // sampled: a very glossy plastic's (Bsdf::splitsCoat) coat lobe was chosen, not its base
 };
 
 class DirectLighting {

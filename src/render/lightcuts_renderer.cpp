@@ -64,9 +64,10 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
                ShadeCounts& n);
 RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n,
                 float* maxBound = nullptr);
-// sampledDirectLight false: sp's sampled direct light was estimated already (a coat's base).
+// `base`: sp is a very glossy plastic's base whose sampled direct light was estimated already
+// (specularStep), with that estimate's BSDF sample, if it drew one, as the base's own.
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n, const Vec2f* strata, bool sampledDirectLight = true);
+                ShadeCounts& n, const Vec2f* strata, const TracedBsdfSample* base = nullptr);
 
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 constexpr uint64_t kEmissionStream = 0x456d697373696f6eull;  // "Emission"
@@ -305,11 +306,11 @@ bool closestHit(const Tracer& tracer, const Ray& ray, const TracedBsdfSample*& k
 //
 // `splitCoat` (the camera's path, whose shading points the pixel's cut shades), with sampled
 // direct light: at a very glossy rough plastic, the sampled direct light of both lobes is
-// estimated as at any very glossy vertex; then the coat is followed with probability coatProb (ray: a sample of the coat), or
-// else its base is shaded, less its direct light (ShadeBase: sp then holds the base alone), as
-// a smooth plastic's delta coat and base are. Elsewhere the whole BSDF is passed through: a
-// gather path's first hit must not be shaded (no VPL is left on a very glossy surface to stand
-// for the light it reflects).
+// estimated as at any very glossy vertex; then the coat is followed with probability
+// coatProb, or else its base is shaded, less its direct light (ShadeBase: sp then holds the
+// base alone, `next` the base's traced sample), as a smooth plastic's delta coat and base are.
+// Elsewhere the whole BSDF is passed through: a gather path's first hit must not be shaded (no
+// VPL is left on a very glossy surface to stand for the light it reflects).
 enum class SpecularStep { Follow, Shade, ShadeBase, End };
 SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
                           ShadeCounts& n, float uLobe, float u1, float u2, RGB& beta, Ray& ray, bool& emission,
@@ -317,19 +318,32 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
   next = TracedBsdfSample{};
   if (splitCoat && c.direct && sp.bsdf.splitsCoat() && dot(sp.wo, sp.bsdf.frame.n) > 0.f) {
     // The sampled lights for both lobes; the point lights per lobe (the base's in its cut).
-    direct = beta * sampledDirect(c, sp, rng, n, nullptr);
-    float pc = sp.bsdf.coatProb(sp.wo);
-    if (!(uLobe < pc)) {
-      beta = beta / (1.f - pc);
-      sp.bsdf = sp.bsdf.baseOnly();
-      return SpecularStep::ShadeBase;
+    // The light sample's BSDF sample chooses the lobe (with probability coatProb, as uLobe
+    // would) and is the lobe's own sample: the coat's continuation, or the base's first
+    // compensation and gather ray (`next`, its weight and pdf the lobe's alone).
+    direct = beta * sampledDirect(c, sp, rng, n, &next);
+    const Bsdf full = sp.bsdf;
+    float pc = full.coatProb(sp.wo);
+    bool coat = next.sampled ? next.coat : uLobe < pc;
+    sp.bsdf = coat ? full.coatOnly() : full.baseOnly();
+    beta = beta / (coat ? pc : 1.f - pc);
+    if (next.sampled && next.valid) {
+      float cosI = dot(next.bs.wi, sp.bsdf.frame.n);
+      next.bs.pdf = sp.bsdf.pdf(sp.wo, next.bs.wi);
+      next.valid = next.bs.pdf > 0.f && cosI > 0.f;
+      if (next.valid) next.bs.weight = sp.bsdf.eval(sp.wo, next.bs.wi) * (cosI / next.bs.pdf);
     }
-    beta = beta / pc;
-    sp.bsdf = sp.bsdf.coatOnly();
+    if (!coat) return SpecularStep::ShadeBase;
     direct += beta * pointLightsDirect(c, sp, ws, n);
+    emission = false;  // the direct light counted here
+    if (next.sampled) {
+      if (!next.valid) return SpecularStep::End;
+      beta *= next.bs.weight;
+      ray = next.ray;
+      return SpecularStep::Follow;
+    }
     BsdfSample bs;
     if (!sp.bsdf.sample(sp.wo, 0.f, u1, u2, bs) || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return SpecularStep::End;
-    emission = false;  // the direct light counted here
     beta *= bs.weight;
     ray = spawnRay(sp.p, sp.ng, bs.wi);
     return SpecularStep::Follow;
@@ -509,11 +523,13 @@ RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace&
 // very glossy bounces (specularGather). `strata`: three 2D numbers
 // stratified over the pixel's camera samples (light point, BSDF direction, gather direction).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n, const Vec2f* strata, bool sampledDirectLight) {
+                ShadeCounts& n, const Vec2f* strata, const TracedBsdfSample* base) {
   RGB L{};
   // The direct light's BSDF ray doubles as the first compensation ray and as the gather's.
   TracedBsdfSample traced;
-  if (c.direct && sampledDirectLight) {
+  if (base) {
+    traced = *base;
+  } else if (c.direct) {
     uint64_t rays = 0;
     L += c.direct->estimate(c.tracer, sp, rng, c.directSamples, rays, strata,
                             c.compensate || c.specular ? &traced : nullptr);
@@ -807,7 +823,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
         break;
       }
       if (!shade) continue;
-      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr, sampled));
+      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr, sampled ? nullptr : &next));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));
