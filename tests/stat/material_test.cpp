@@ -145,15 +145,22 @@ TEST(MaterialBox, GatherPathsThroughMirrorAndVeryGlossyMetal) {
 // smooth plastic's delta coat and base are (the direct light of both lobes estimated before
 // the choice, the point lights per lobe). Plastic at alpha 0.1 with a light base, as the
 // staircase's wood (../shared/scenes/bitterli), and at 0.05 with a dark one, against the path
-// tracer, in the defaults' shape.
+// tracer, in the defaults' shape; then with a point light added to the area light, so that the
+// point lights' share (the coat's by its exact cut, the base's in the camera cut) is checked too.
 TEST(MaterialBox, VeryGlossyPlasticBaseShadedByTheCut) {
   Scene s = box(plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f), plastic(RGB{0.1f, 0.05f, 0.3f}, 0.05f));
-  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
   LightcutsSettings ls = settings(true);
   ls.spp = 4;
   ls.cutSamples = 1;
   ls.nestedMaxCut = 0;
-  expectAgreement("very glossy plastic, its base shaded", lightcutsStats(s, ls, 100), pt, 0.015);
+  expectAgreement("very glossy plastic, its base shaded", lightcutsStats(s, ls, 100), pathStats(s, 32, 24, 3), 0.015);
+  PointLight lamp;
+  lamp.position = Vec3f{0.3f, -0.6f, 0.9f};
+  lamp.intensity = rgb(1.5f);
+  s.pointLights.push_back(lamp);
+  s.finalize();
+  expectAgreement("very glossy plastic, its base shaded, and a point light", lightcutsStats(s, ls, 100),
+                  pathStats(s, 32, 24, 3), 0.015);
 }
 
 // Just below the very-glossy threshold the plastic and the metal are passed through (sampled,
