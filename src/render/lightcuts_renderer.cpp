@@ -251,11 +251,6 @@ RGB reflectedByPathAt(const ShadeContext& c, const Ray& ray, const Hit& hit, con
 RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
                    ShadeCounts& n, const TracedBsdfSample* known = nullptr);
 
-// The direct light a very glossy (non-delta) vertex reflects, where paths pass through it:
-// point lights exactly by their own tree's cut (no VPL, no clamp), the others by next-event
-// estimation with MIS (DirectLighting), whose own BSDF sample finds emitters and the sky, so
-// that the path continuing from here adds no emission. No VPL lights such a vertex.
-// `traced`, if given, receives the light sample's BSDF direction and hit (where it is taken).
 // The point lights' direct light at sp, exactly, by their own tree's cut (no VPL, no clamp).
 RGB pointLightsDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, ShadeCounts& n) {
   const LightTreeView& omni = c.views[int(LightKind::Omni)];
@@ -267,19 +262,26 @@ RGB pointLightsDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWo
   return r.radiance;
 }
 
-// The other lights' direct light at sp by next-event estimation with MIS (DirectLighting).
-RGB sampledDirect(const ShadeContext& c, const ShadingPoint& sp, Pcg32& rng, ShadeCounts& n, TracedBsdfSample* traced) {
+// The other lights' direct light at sp by next-event estimation with MIS (DirectLighting),
+// `samples` light and BSDF samples, the first with the stratified numbers `strata` if given.
+RGB sampledDirect(const ShadeContext& c, const ShadingPoint& sp, Pcg32& rng, ShadeCounts& n, TracedBsdfSample* traced,
+                  const Vec2f* strata, int samples) {
   if (c.nee->empty()) return RGB{};
   uint64_t rays = 0;
-  RGB L = c.nee->estimate(c.tracer, sp, rng, 1, rays, nullptr, traced);
+  RGB L = c.nee->estimate(c.tracer, sp, rng, samples, rays, strata, traced);
   n.rays += rays;
   n.directRays += rays;
   return L;
 }
 
+// The direct light a very glossy (non-delta) vertex reflects, where paths pass through it:
+// point lights exactly by their own tree's cut (no VPL, no clamp), the others by next-event
+// estimation with MIS (DirectLighting), whose own BSDF sample finds emitters and the sky, so
+// that the path continuing from here adds no emission. No VPL lights such a vertex.
+// `traced`, if given, receives the light sample's BSDF direction and hit (where it is taken).
 RGB passThroughDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
                       ShadeCounts& n, TracedBsdfSample* traced) {
-  return sampledDirect(c, sp, rng, n, traced) + pointLightsDirect(c, sp, ws, n);
+  return sampledDirect(c, sp, rng, n, traced, nullptr, 1) + pointLightsDirect(c, sp, ws, n);
 }
 
 // The closest hit of `ray`: `known`'s if the ray was traced already (its ray counted where
@@ -314,14 +316,16 @@ bool closestHit(const Tracer& tracer, const Ray& ray, const TracedBsdfSample*& k
 enum class SpecularStep { Follow, Shade, ShadeBase, End };
 SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng,
                           ShadeCounts& n, float uLobe, float u1, float u2, RGB& beta, Ray& ray, bool& emission,
-                          RGB& direct, TracedBsdfSample& next, bool splitCoat = false) {
+                          RGB& direct, TracedBsdfSample& next, bool splitCoat = false,
+                          const Vec2f** strata = nullptr) {
   next = TracedBsdfSample{};
   if (splitCoat && c.direct && sp.bsdf.splitsCoat() && dot(sp.wo, sp.bsdf.frame.n) > 0.f) {
-    // The sampled lights for both lobes; the point lights per lobe (the base's in its cut).
-    // The light sample's BSDF sample chooses the lobe (with probability coatProb, as uLobe
-    // would) and is the lobe's own sample: the coat's continuation, or the base's first
+    // The sampled lights for both lobes, as at a shaded point (--direct-samples, the pixel's
+    // strata, which the coat's branch then uses up); the point lights per lobe (the base's in
+    // its cut). The light sample's BSDF sample chooses the lobe (with probability coatProb, as
+    // uLobe would) and is the lobe's own sample: the coat's continuation, or the base's first
     // compensation and gather ray (`next`, its weight and pdf the lobe's alone).
-    direct = beta * sampledDirect(c, sp, rng, n, &next);
+    direct = beta * sampledDirect(c, sp, rng, n, &next, strata ? *strata : nullptr, c.directSamples);
     const Bsdf full = sp.bsdf;
     float pc = full.coatProb(sp.wo);
     bool coat = next.sampled ? next.coat : uLobe < pc;
@@ -334,6 +338,7 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
       if (next.valid) next.bs.weight = sp.bsdf.eval(sp.wo, next.bs.wi) * (cosI / next.bs.pdf);
     }
     if (!coat) return SpecularStep::ShadeBase;
+    if (strata) *strata = nullptr;
     direct += beta * pointLightsDirect(c, sp, ws, n);
     emission = false;  // the direct light counted here
     if (next.sampled) {
@@ -790,6 +795,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
       RGB beta = rgb(1.f);
       bool shade = false, emission = true;
       bool sampled = true;  // sp's sampled direct light still to estimate (not at a coat's base)
+      // The sample's stratified light point, BSDF and gather directions, used once: at the
+      // shaded point, or where a coat's direct light took them (specularStep).
+      const Vec2f* shadeStrata = st ? st + 1 : nullptr;
       ShadingPoint sp;
       TracedBsdfSample next;
       const TracedBsdfSample* known = nullptr;
@@ -809,7 +817,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
         }
         float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
         RGB direct{};
-        SpecularStep step = specularStep(ctx, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next, true);
+        SpecularStep step =
+            specularStep(ctx, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next, true, &shadeStrata);
         add(direct);
         if (step == SpecularStep::End) break;
         if (step == SpecularStep::Follow) {
@@ -823,7 +832,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
         break;
       }
       if (!shade) continue;
-      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, st ? st + 1 : nullptr, sampled ? nullptr : &next));
+      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, sampled ? nullptr : &next));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));
