@@ -339,31 +339,18 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
     }
     if (!coat) return SpecularStep::ShadeBase;
     if (strata) *strata = nullptr;
-    direct += beta * pointLightsDirect(c, sp, ws, n);
-    emission = false;  // the direct light counted here
-    if (next.sampled) {
-      if (!next.valid) return SpecularStep::End;
-      beta *= next.bs.weight;
-      ray = next.ray;
-      return SpecularStep::Follow;
-    }
-    BsdfSample bs;
-    if (!sp.bsdf.sample(sp.wo, 0.f, u1, u2, bs) || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return SpecularStep::End;
-    beta *= bs.weight;
-    ray = spawnRay(sp.p, sp.ng, bs.wi);
-    return SpecularStep::Follow;
-  }
-  if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) {
+    direct += beta * pointLightsDirect(c, sp, ws, n);  // the coat goes on below, as any very glossy vertex
+  } else if (sp.bsdf.passThrough() && !sp.bsdf.isDelta()) {
     direct = beta * passThroughDirect(c, sp, ws, rng, n, &next);
-    if (next.sampled) {
-      // The light sample's BSDF direction (a sample of sp's BSDF, as the one below) is where
-      // the path goes on, as in a path tracer: its ray is traced already.
-      if (!next.valid) return SpecularStep::End;
-      emission = next.bs.delta;
-      beta *= next.bs.weight;
-      ray = next.ray;
-      return SpecularStep::Follow;
-    }
+  }
+  if (next.sampled) {
+    // The light sample's BSDF direction (a sample of sp's BSDF, as the one below) is where
+    // the path goes on, as in a path tracer: its ray is traced already.
+    if (!next.valid) return SpecularStep::End;
+    emission = next.bs.delta;
+    beta *= next.bs.weight;
+    ray = next.ray;
+    return SpecularStep::Follow;
   }
   BsdfSample bs;
   bool ok = sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs);
@@ -794,7 +781,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
       // first vertex a cut can shade, with the throughput beta.
       RGB beta = rgb(1.f);
       bool shade = false, emission = true;
-      bool sampled = true;  // sp's sampled direct light still to estimate (not at a coat's base)
+      const TracedBsdfSample* base = nullptr;  // at a coat's base: its traced sample (specularStep)
       // The sample's stratified light point, BSDF and gather directions, used once: at the
       // shaded point, or where a coat's direct light took them (specularStep).
       const Vec2f* shadeStrata = st ? st + 1 : nullptr;
@@ -828,11 +815,11 @@ PassResult LightcutsRenderer::renderPass(int index) {
         }
         beta = beta / (1.f - sp.bsdf.deltaProb(sp.wo));  // the shadeable part, chosen with that probability
         shade = true;
-        sampled = step == SpecularStep::Shade;
+        if (step == SpecularStep::ShadeBase) base = &next;
         break;
       }
       if (!shade) continue;
-      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, sampled ? nullptr : &next));
+      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));

@@ -76,6 +76,16 @@ LightcutsSettings settings(bool sampledDirect) {
   return ls;
 }
 
+// The defaults' shape: several camera samples a pixel, one of them with a cut, path-traced
+// compensation.
+LightcutsSettings defaultsShape(bool sampledDirect) {
+  LightcutsSettings ls = settings(sampledDirect);
+  ls.spp = 4;
+  ls.cutSamples = 1;
+  ls.nestedMaxCut = 0;
+  return ls;
+}
+
 void expectConsistent(const char* what, const BsdfParams& left, const BsdfParams& right, bool sampledDirect = false,
                       int iterations = 200) {
   Scene s = box(left, right);
@@ -120,21 +130,17 @@ TEST(MaterialBox, VeryGlossyPlasticAndMetal) {
   expectConsistent("very glossy plastic and metal", plastic(RGB{0.6f, 0.3f, 0.1f}, 0.05f), conductor("Cu", 0.1f));
 }
 
-// The defaults' shape: several camera samples a pixel, one of them with a cut, path-traced
-// compensation. What a camera sample's shading point gathers through the mirror or the very
-// glossy metal is path-traced from where the gather lands (its direct and indirect light,
-// neither its emission nor its delta lobes, which the gather path counts itself): still the
-// path tracer's image, with the VPLs' direct light (the path tracer's own next-event
+// In the defaults' shape (defaultsShape), what a camera sample's shading point gathers
+// through the mirror or the very glossy metal is path-traced from where the gather lands (its
+// direct and indirect light, neither its emission nor its delta lobes, which the gather path
+// counts itself): still the path tracer's image, with the VPLs' direct light (the path tracer's own next-event
 // estimation there) and with the sampled one (the renderer's). Without the gather paths the
 // image is 3.5% dark (z 7) and the worst block 20% (z 10.5).
 TEST(MaterialBox, GatherPathsThroughMirrorAndVeryGlossyMetal) {
   Scene s = box(conductor("Ag", 0.f), conductor("Cu", 0.1f));
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
   for (bool sampled : {false, true}) {
-    LightcutsSettings ls = settings(sampled);
-    ls.spp = 4;
-    ls.cutSamples = 1;
-    ls.nestedMaxCut = 0;
+    LightcutsSettings ls = defaultsShape(sampled);
     expectAgreement(sampled ? "gather paths, sampled direct light" : "gather paths, VPL direct light",
                     lightcutsStats(s, ls, 100), pt, 0.015);
   }
@@ -149,10 +155,7 @@ TEST(MaterialBox, GatherPathsThroughMirrorAndVeryGlossyMetal) {
 // point lights' share (the coat's by its exact cut, the base's in the camera cut) is checked too.
 TEST(MaterialBox, VeryGlossyPlasticBaseShadedByTheCut) {
   Scene s = box(plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f), plastic(RGB{0.1f, 0.05f, 0.3f}, 0.05f));
-  LightcutsSettings ls = settings(true);
-  ls.spp = 4;
-  ls.cutSamples = 1;
-  ls.nestedMaxCut = 0;
+  LightcutsSettings ls = defaultsShape(true);
   expectAgreement("very glossy plastic, its base shaded", lightcutsStats(s, ls, 100), pathStats(s, 32, 24, 3), 0.015);
   PointLight lamp;
   lamp.position = Vec3f{0.3f, -0.6f, 0.9f};
