@@ -74,7 +74,8 @@ def main():
                     continue
                 for key in ("total_seconds", "render_seconds"):
                     if key in st:
-                        sec = float(st[key])
+                        # An adaptive render's pilot pass runs once per render, not per pass.
+                        sec = float(st[key]) - (float(st.get("pilot_seconds", 0.0)) if key == "total_seconds" else 0.0)
                         break
             secs.append(sec)
             pw, ph, _, data = read_pfm(out)

@@ -106,6 +106,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.cutSamples = opt.cutSamples;
   ls.cutShare = opt.cutShare;
   ls.emissionSamples = opt.emissionSamples;
+  ls.adaptive = opt.adaptive;
   ls.nestedMaxCut = opt.compensationCut;
   ls.compensationSamples = opt.compensationSamples;
   ls.bruteForce = opt.integrator == "vpl";

@@ -41,11 +41,11 @@ std::string statsJson(const std::string& name, const IterationStats& t, const Pr
       "\"compensation_shadow_rays\": {}, \"direct_rays\": {}, \"emission_rays\": {}, \"emission_pixels\": {}, \"gather_path_rays\": {}, \"rays\": {}, \"rays_per_render_second\": {:.4g}, "
       "\"vpl_seconds\": {:.4f}, \"tree_build_seconds\": {:.4f}, \"tree_bytes\": {}, \"bytes_per_vpl\": {:.1f}, "
       "\"mean_cut\": {:.2f}, \"max_cut\": {}, \"shadow_rays\": {}, \"render_seconds\": {:.4f}, "
-      "\"total_seconds\": {:.4f}, \"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}",
+      "\"pilot_seconds\": {:.4f}, \"total_seconds\": {:.4f}, \"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}",
       name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.vplsByKind[3], t.indirectVpls, b1,
       t.clamp, compensate, t.compensationRays, t.compensationHits, t.compensationShadowRays, t.directRays, t.emissionRays, t.emissionPixels, t.gatherPathRays, res.rays,
       t.renderSeconds > 0 ? double(res.rays) / t.renderSeconds : 0.0, t.vplSeconds, t.buildSeconds, t.treeBytes, vpls > 0 ? double(t.treeBytes) / double(vpls) : 0.0, t.meanCut,
-      t.maxCut, t.shadowRays, t.renderSeconds, res.seconds, res.nonFinite, peakRssBytes());
+      t.maxCut, t.shadowRays, t.renderSeconds, t.pilotSeconds, res.seconds, res.nonFinite, peakRssBytes());
 }
 
 // out/x.exr + cutsize -> out/x_cutsize.exr

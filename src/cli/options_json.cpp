@@ -19,6 +19,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["cut-samples"] = o.cutSamples;
     j["cut-share"] = o.cutShare;
     j["emission-samples"] = o.emissionSamples;
+    j["adaptive"] = o.adaptive;
     j["compensation-cut"] = o.compensationCut;
     j["compensation-samples"] = o.compensationSamples;
     j["aov"] = o.aov;
@@ -55,6 +56,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("cut-samples", o.cutSamples);
   set("cut-share", o.cutShare);
   set("emission-samples", o.emissionSamples);
+  set("adaptive", o.adaptive);
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);
   set("aov", o.aov);

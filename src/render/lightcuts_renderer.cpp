@@ -677,15 +677,41 @@ void LightcutsRenderer::findEmissionPixels() {
   }
 }
 
+// The pilot pass's seeds: its own VPLs, trees and camera samples, apart from every iteration's.
+// Its samples a pixel: spp, and at least kPilotSpp for a variance to be measured.
+constexpr uint64_t kPilotPass = 0x50696c6f74506173ull;  // "PilotPas"
+constexpr int kPilotSpp = 4;
+
 PassResult LightcutsRenderer::renderPass(int index) {
+  double pilotSeconds = 0.0;
+  if (m_settings.adaptive && m_pixelSpp.empty()) {
+    auto t = std::chrono::steady_clock::now();
+    const Camera& cam = m_scene.camera;
+    std::vector<PilotPixel> pilot(size_t(cam.width) * size_t(cam.height));
+    iterate(-1, pilot.data());
+    SampleAllocation a;
+    a.spp = m_settings.spp;
+    a.minSpp = std::max(1, m_settings.spp / 4);
+    a.maxSpp = 8 * m_settings.spp;
+    m_pixelSpp = allocateSamples(pilot, cam.width, cam.height, a);
+    pilotSeconds = since(t);
+  }
+  PassResult r = iterate(index, nullptr);
+  m_last.pilotSeconds = pilotSeconds;
+  return r;
+}
+
+
+PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
   auto t0 = std::chrono::steady_clock::now();
   IterationStats st;
-  const float clamp = m_schedule.bound(index + 1);
+  const uint64_t passKey = pilot ? kPilotPass : uint64_t(index);
+  const float clamp = m_schedule.bound(pilot ? 1 : index + 1);
   st.clamp = clamp;
   VplSettings vs;
   vs.count = m_settings.vpls;
   vs.seed = m_settings.seed;
-  vs.iteration = m_settings.sameVplSet ? 0 : uint64_t(index);
+  vs.iteration = m_settings.sameVplSet ? 0 : passKey;
   const bool sampleDirect = m_settings.direct == LightcutsSettings::Direct::Sample;
   vs.directVpls = !sampleDirect;
   VplSet set = generateVpls(m_scene, m_tracer, vs);
@@ -693,7 +719,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   st.indirectVpls = set.indirect;
 
   auto t1 = std::chrono::steady_clock::now();
-  uint64_t treeSeed = hashCombine(hashCombine(m_settings.seed, uint64_t(index)), 0x7472656573ull);
+  uint64_t treeSeed = hashCombine(hashCombine(m_settings.seed, passKey), 0x7472656573ull);
   if (m_settings.treeSalt != 0) treeSeed = hashCombine(treeSeed, m_settings.treeSalt);
   for (int k = 0; k < kLightKinds; ++k) st.vplsByKind[k] = set.count(LightKind(k));
   LightTrees trees = buildLightTrees(std::move(set), treeSeed);
@@ -716,28 +742,29 @@ PassResult LightcutsRenderer::renderPass(int index) {
   tbb::enumerable_thread_specific<std::vector<CutEntry>> heaps(
       [capacity] { return std::vector<CutEntry>(size_t(capacity)); });
   tbb::enumerable_thread_specific<ShadeCounts> counts;
+  // Camera samples per pixel: spp, or with adaptive the pixel's own count (m_pixelSpp; the
+  // pilot pass takes spp).
+  const bool adaptive = !pilot && !m_pixelSpp.empty();
+  int maxSpp = pilot ? std::max(m_settings.spp, kPilotSpp) : m_settings.spp;
+  if (adaptive)
+    for (uint16_t k : m_pixelSpp) maxSpp = std::max(maxSpp, int(k));
+  auto cutsFor = [this](int spp) { return m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, spp) : spp; };
   // Camera samples chosen for a lightcut, by reservoir sampling (uniform among the hits).
-  const int cutsPerPixel = m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, m_settings.spp) : m_settings.spp;
+  const int maxCuts = cutsFor(maxSpp);
   tbb::enumerable_thread_specific<std::vector<ShadingPoint>> chosenSets(
-      [cutsPerPixel] { return std::vector<ShadingPoint>(size_t(cutsPerPixel)); });
-  tbb::enumerable_thread_specific<std::vector<RGB>> chosenBetas(
-      [cutsPerPixel] { return std::vector<RGB>(size_t(cutsPerPixel)); });
+      [maxCuts] { return std::vector<ShadingPoint>(size_t(maxCuts)); });
+  tbb::enumerable_thread_specific<std::vector<RGB>> chosenBetas([maxCuts] { return std::vector<RGB>(size_t(maxCuts)); });
   // Several camera samples per pixel: their jitter, light points and gather directions are
   // stratified over the pixel.
-  const int spp = m_settings.spp;
-  const bool stratify = spp > 1;
-  PixelStrata strata;
-  strata.setup(spp);
-  const int emissionSamples = m_emissionSamples;  // 0 where the mask is empty
+  const int emissionSamples = pilot ? 0 : m_emissionSamples;  // 0 where the mask is empty
   PixelStrata emissionStrata;
   emissionStrata.setup(std::max(1, emissionSamples));
   struct StrataBuffers {
     std::vector<Vec2f> values;
     std::vector<int> order;
   };
-  tbb::enumerable_thread_specific<StrataBuffers> strataBuffers([spp, stratify] {
-    return StrataBuffers{std::vector<Vec2f>(stratify ? size_t(spp) * PixelStrata::kPairs : 0),
-                         std::vector<int>(stratify ? size_t(spp) : 0)};
+  tbb::enumerable_thread_specific<StrataBuffers> strataBuffers([maxSpp] {
+    return StrataBuffers{std::vector<Vec2f>(size_t(maxSpp) * PixelStrata::kPairs), std::vector<int>(size_t(maxSpp))};
   });
   // Cut sharing in blocks of `share` x `share` pixels, each block shaded in one task.
   const int share = !m_settings.bruteForce && m_settings.independentShadingReps ? std::max(1, m_settings.cutShare) : 1;
@@ -756,12 +783,17 @@ PassResult LightcutsRenderer::renderPass(int index) {
     uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
+    const int spp = adaptive ? int(m_pixelSpp[pixel]) : pilot ? std::max(m_settings.spp, kPilotSpp) : m_settings.spp;
+    const int cutsPerPixel = cutsFor(spp);
     // With emission samples here, the camera samples' directly seen light goes to `seen`.
     const bool split = emissionSamples > 0 && m_seesEmission[pixel];
     RGB seen{};
-    Pcg32 pick = makeRng(m_settings.seed, uint64_t(index), pixel, kCutPickStream);
+    Pcg32 pick = makeRng(m_settings.seed, passKey, pixel, kCutPickStream);
+    const bool stratify = spp > 1;
     Vec2f* strataValues = nullptr;
     if (stratify) {
+      PixelStrata strata;
+      strata.setup(spp);
       StrataBuffers& b = strataBuffers.local();
       strata.fill(pick, spp, b.values.data(), b.order.data());
       strataValues = b.values.data();
@@ -773,8 +805,12 @@ PassResult LightcutsRenderer::renderPass(int index) {
       else
         ++nonFinite;  // never enters the film
     };
-    for (int s = 0; s < m_settings.spp; ++s) {
-      Pcg32 rng = makeRng(m_settings.seed, uint64_t(index), pixel, uint64_t(s));
+    // The pilot: the variance of one sample's luminance (Welford) and the samples' rays.
+    double pilotMean = 0.0, pilotM2 = 0.0;
+    const uint64_t pilotRays0 = n.rays;
+    for (int s = 0; s < spp; ++s) {
+      const float before = pilot ? luminance(sum) : 0.f;
+      Pcg32 rng = makeRng(m_settings.seed, passKey, pixel, uint64_t(s));
       const Vec2f* st = stratify ? strataValues + s * PixelStrata::kPairs : nullptr;
       Ray ray = st ? cam.pixelRay(x, y, st[0]) : cam.jitteredRay(x, y, rng);
       // The camera path follows delta lobes and pass-through surfaces (mirrors, glass) to the
@@ -818,8 +854,15 @@ PassResult LightcutsRenderer::renderPass(int index) {
         if (step == SpecularStep::ShadeBase) base = &next;
         break;
       }
+      if (shade) add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base));
+      if (pilot) {
+        // Where every sample gets a cut (--cut-samples 0), a sample's cut is its own light too.
+        if (shade && m_settings.cutSamples == 0) add(beta * cameraCut(ctx, sp, ws, nullptr, cam.eye, n));
+        double v = double(luminance(sum) - before), d = v - pilotMean;
+        pilotMean += d / double(s + 1);
+        pilotM2 += d * (v - pilotMean);
+      }
       if (!shade) continue;
-      add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base));
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
       int slot = hits < cutsPerPixel ? hits : int(pick.next() * float(hits + 1));
@@ -829,11 +872,15 @@ PassResult LightcutsRenderer::renderPass(int index) {
         chosenBeta[slot] = beta;
       }
     }
+    if (pilot) {
+      pilot[pixel] = PilotPixel{float(pilotM2 / double(std::max(1, spp - 1))), float(n.rays - pilotRays0) / float(spp)};
+      return PixelCount{n.rays - rays0, nonFinite};
+    }
     int cuts = std::min(hits, cutsPerPixel);
     float weight = cuts > 0 ? float(hits) / float(cuts) : 0.f;
     for (int j = 0; j < cuts; ++j) add(cameraCut(ctx, chosen[j], ws, shared, cam.eye, n) * chosenBeta[j] * weight);
     if (split) {
-      Pcg32 er = makeRng(m_settings.seed, uint64_t(index), pixel, kEmissionStream);
+      Pcg32 er = makeRng(m_settings.seed, passKey, pixel, kEmissionStream);
       for (int e = 0; e < emissionSamples; ++e) {
         float jx = er.next(), jy = er.next();
         Ray ray = cam.pixelRay(x, y, emissionStrata.point(e, jx, jy));
@@ -843,9 +890,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
         bool found = m_tracer.intersect(ray, hit);
         seen += seenDirectly(m_scene, ray, found, hit);
       }
-      out.image.at(x, y) = sum / float(m_settings.spp) + seen / float(m_settings.spp + emissionSamples);
+      out.image.at(x, y) = sum / float(spp) + seen / float(spp + emissionSamples);
     } else {
-      out.image.at(x, y) = sum / float(m_settings.spp);
+      out.image.at(x, y) = sum / float(spp);
     }
     if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     return PixelCount{n.rays - rays0, nonFinite};

@@ -8,6 +8,7 @@
 #include "accel/tracer.h"
 #include "lightcuts/clamp_schedule.h"
 #include "lightcuts/lightcut.h"
+#include "render/adaptive.h"
 #include "render/direct_light.h"
 #include "render/pass_renderer.h"
 #include "scene/scene.h"
@@ -73,6 +74,13 @@ struct LightcutsSettings {
   // they cost at most about one camera ray per camera sample where much of the view is sky.
   static constexpr int kAutoEmissionSamples = 64;
   int emissionSamples = -1;
+  // Adaptive camera samples (render/adaptive.h): before the first iteration, a pilot pass
+  // (spp samples a pixel, at least 4; no cuts unless every sample gets one) measures each
+  // pixel's variance of one camera sample and its rays; every iteration then gives pixel p
+  // n_p camera samples, n_p proportional to its standard deviation over the square root of
+  // its cost, between spp / 4 (at least 1) and 8 spp, spp on average by cost. Fixed for the
+  // render, so iterations stay independent of each other and unbiased.
+  bool adaptive = false;
 };
 
 struct IterationStats {
@@ -95,6 +103,7 @@ struct IterationStats {
   // through delta and very glossy bounces.
   uint64_t gatherPathRays = 0;
   uint64_t emissionPixels = 0;  // pixels that take emission samples
+  double pilotSeconds = 0;      // adaptive: the pilot pass (in the first iteration's time)
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
   // times add up, the cut's mean is averaged over iterations (`it` stands for `count` of them,
@@ -117,6 +126,7 @@ struct IterationStats {
     emissionRays += it.emissionRays;
     gatherPathRays += it.gatherPathRays;
     emissionPixels = it.emissionPixels;
+    pilotSeconds += it.pilotSeconds;
     clamp = it.clamp;
   }
 };
@@ -154,6 +164,9 @@ class LightcutsRenderer : public PassRenderer {
   const Image& cutSizeImage() const { return m_cutSize; }
   // Per pixel (row-major), whether it takes emission samples; empty where none does.
   const std::vector<uint8_t>& emissionPixelMask() const { return m_seesEmission; }
+  // Per pixel (row-major), its camera samples per iteration with adaptive; empty before the
+  // first iteration or without it.
+  const std::vector<uint16_t>& pixelSamples() const { return m_pixelSpp; }
   // b_1 and the schedule in use.
   float clamp() const { return m_schedule.b1; }
   const ClampSchedule& schedule() const { return m_schedule; }
@@ -172,7 +185,11 @@ class LightcutsRenderer : public PassRenderer {
   std::vector<uint8_t> m_seesEmission;
   uint64_t m_emissionPixels = 0;
   int m_emissionSamples = 0;  // per marked pixel per iteration
+  std::vector<uint16_t> m_pixelSpp;  // adaptive: per pixel; empty: spp everywhere
+  double m_pilotSeconds = 0.0;
   void findEmissionPixels();
+  // One iteration (pilot null), or the pilot pass, which fills pilot[pixel] and shades no cut.
+  PassResult iterate(int index, PilotPixel* pilot);
 };
 
 }  // namespace plc

@@ -6,7 +6,9 @@
 // errors (stat/consistency.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <stdexcept>
 
@@ -164,6 +166,38 @@ TEST(MaterialBox, VeryGlossyPlasticBaseShadedByTheCut) {
   s.finalize();
   expectAgreement("very glossy plastic, its base shaded, and a point light", lightcutsStats(s, ls, 100),
                   pathStats(s, 32, 24, 3), 0.015);
+}
+
+// Adaptive camera samples (LightcutsSettings::adaptive, render/adaptive.h): a pilot pass sets
+// each pixel's count for the render. In the defaults' shape with the glass sphere and the
+// very glossy plastic one, the counts spread widely (the spheres' pixels, whose samples
+// scatter, take many; the walls' few), and the image stays the path tracer's: every pixel's
+// estimate is the mean of its own samples. And each iteration stays independent of the
+// others: a fresh renderer (a resumed render, another MPI rank) renders iteration 3 bit for
+// bit as one that rendered 0 to 2 first does.
+TEST(MaterialBox, AdaptiveCameraSamples) {
+  Scene s = box(glass(BsdfType::Dielectric), plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f));
+  LightcutsSettings ls = defaultsShape(true);
+  ls.adaptive = true;
+  Tracer tracer(s);
+  LightcutsRenderer first(s, tracer, ls);
+  for (int i = 0; i < 3; ++i) first.renderPass(i);
+  const std::vector<uint16_t>& counts = first.pixelSamples();
+  ASSERT_EQ(counts.size(), size_t(s.camera.width * s.camera.height));
+  int lowest = 1 << 20, highest = 0;
+  for (uint16_t k : counts) {
+    lowest = std::min(lowest, int(k));
+    highest = std::max(highest, int(k));
+  }
+  RecordProperty("counts", fmt::format("{} to {} (spp {})", lowest, highest, ls.spp));
+  EXPECT_EQ(lowest, 1);                // spp / 4
+  EXPECT_GE(highest, 4 * ls.spp);      // of 8 spp at most
+  Image third = first.renderPass(3).image;
+  LightcutsRenderer fresh(s, tracer, ls);
+  Image again = fresh.renderPass(3).image;
+  ASSERT_EQ(third.pixels.size(), again.pixels.size());
+  EXPECT_EQ(std::memcmp(third.pixels.data(), again.pixels.data(), third.pixels.size() * sizeof(RGB)), 0);
+  expectAgreement("adaptive camera samples", lightcutsStats(s, ls, 100), pathStats(s, 32, 24, 3), 0.015);
 }
 
 // Just below the very-glossy threshold the plastic and the metal are passed through (sampled,

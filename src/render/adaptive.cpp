@@ -1,0 +1,55 @@
+#include "render/adaptive.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plc {
+
+std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int width, int height,
+                                      const SampleAllocation& a) {
+  const size_t count = size_t(width) * size_t(height);
+  const int lo = std::max(1, std::min(a.minSpp, a.spp)), hi = std::max(a.spp, a.maxSpp);
+  std::vector<uint16_t> out(count, uint16_t(std::clamp(a.spp, lo, hi)));
+  if (pilot.size() != count || count == 0) return out;
+  std::vector<double> sigma(count), cost(count);
+  double costSum = 0.0, weightSum = 0.0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double v = 0.0;
+      int k = 0;
+      for (int yy = std::max(0, y - 1); yy <= std::min(height - 1, y + 1); ++yy)
+        for (int xx = std::max(0, x - 1); xx <= std::min(width - 1, x + 1); ++xx) {
+          float pv = pilot[size_t(yy) * size_t(width) + size_t(xx)].variance;
+          if (std::isfinite(pv) && pv > 0.f) v += double(pv);
+          ++k;
+        }
+      size_t i = size_t(y) * size_t(width) + size_t(x);
+      float r = pilot[i].raysPerSample;
+      sigma[i] = std::sqrt(v / double(k));
+      cost[i] = 1.0 + (std::isfinite(r) && r > 0.f ? double(r) : 0.0);
+      costSum += cost[i];
+      weightSum += sigma[i] * std::sqrt(cost[i]);
+    }
+  if (!(weightSum > 0.0) || !std::isfinite(weightSum)) return out;
+  // n_p = clamp(lambda s_p / sqrt(c_p), lo, hi), lambda such that sum_p n_p c_p = spp sum_p c_p
+  // (bisection: the sum grows with lambda).
+  const double budget = double(a.spp) * costSum;
+  auto spent = [&](double lambda) {
+    double s = 0.0;
+    for (size_t i = 0; i < count; ++i) s += std::clamp(lambda * sigma[i] / std::sqrt(cost[i]), double(lo), double(hi)) * cost[i];
+    return s;
+  };
+  double l0 = 0.0, l1 = budget / weightSum;  // unclamped, l1 spends the budget exactly
+  while (spent(l1) < budget && l1 < 1e30) l1 *= 2.0;
+  for (int it = 0; it < 60; ++it) {
+    double m = 0.5 * (l0 + l1);
+    (spent(m) < budget ? l0 : l1) = m;
+  }
+  for (size_t i = 0; i < count; ++i) {
+    double n = std::clamp(l1 * sigma[i] / std::sqrt(cost[i]), double(lo), double(hi));
+    out[i] = uint16_t(std::clamp(int(std::lround(n)), lo, hi));
+  }
+  return out;
+}
+
+}  // namespace plc
