@@ -7,8 +7,14 @@ error of one pass, as RMS counts it, less any bias) and multiplies it by the mea
 pass took (the --stats line's render_seconds, or the wall time). Lower is better; for two
 unbiased methods, RMS(a) / RMS(b) at equal time tends to sqrt(cost(a) / cost(b)).
 
-Usage: tools/seed_variance.py [--plc build/plc] [--seeds K] [--label NAME] SCENE -- PLC_RENDER_ARGS...
-Prints one JSON line: label, args, variance, seconds, cost (= variance * seconds) and its
+With --second-pass, the pass measured is each seed's second (iteration 1: with adaptive camera
+samples, the first that uses the counts the first one measured): its image is 2 a - b, a the
+two-iteration render and b the one-iteration render of the same seed, and its seconds those the
+two-iteration render's --log gives it.
+
+Usage: tools/seed_variance.py [--plc build/plc] [--seeds K] [--second-pass] [--label NAME] SCENE -- PLC_RENDER_ARGS...
+Prints one JSON line: label, args, variance, rel_variance (each pixel's variance over its
+squared mean plus 0.01, as relMSE weighs errors), seconds, cost (= variance * seconds) and its
 standard error over the pixels (a rough one: pixels are not independent).
 """
 import argparse
@@ -53,6 +59,7 @@ def main():
     ap.add_argument("--label", default="")
     ap.add_argument("--var-out", default="", help="also write the per-pixel variance (channel mean) as a PFM")
     ap.add_argument("--mean-out", default="", help="also write the mean of the seeds' images as a PFM")
+    ap.add_argument("--second-pass", action="store_true", help="measure each seed's second pass (see above)")
     a = ap.parse_args(argv)
     images, secs = [], []
     read_pfm_size = (0, 0)
@@ -77,8 +84,21 @@ def main():
                         # An adaptive render's pilot pass runs once per render, not per pass.
                         sec = float(st[key]) - (float(st.get("pilot_seconds", 0.0)) if key == "total_seconds" else 0.0)
                         break
-            secs.append(sec)
             pw, ph, _, data = read_pfm(out)
+            if a.second_pass:
+                two = os.path.join(tmp, "t%d.pfm" % k)
+                log = os.path.join(tmp, "t%d.csv" % k)
+                cmd2 = [a.plc, "render", a.scene, "--iterations", "2", "--seed", str(a.first_seed + k), "-q",
+                        "--log", log, "-o", two] + extra
+                r = subprocess.run(cmd2, capture_output=True, text=True)
+                if r.returncode != 0:
+                    sys.exit("seed_variance: %s failed: %s" % (" ".join(cmd2), r.stderr.strip()))
+                _, _, _, both = read_pfm(two)
+                data = [2.0 * x - y for x, y in zip(both, data)]
+                with open(log) as f:
+                    rows = [line.split(",") for line in f.read().splitlines()[1:]]
+                sec = float(rows[1][1]) - float(rows[0][1])
+            secs.append(sec)
             read_pfm_size = (pw, ph)
             images.append(data)
     n = len(images)
@@ -87,6 +107,7 @@ def main():
     pixvar = [0.0] * (npx // 3)
     total = 0.0
     total2 = 0.0
+    rel = 0.0  # as relMSE weighs it (plc compare): variance / (mean^2 + 0.01), the seeds' mean for the reference
     for i in range(npx):
         s = 0.0
         s2 = 0.0
@@ -95,6 +116,7 @@ def main():
             s += v
             s2 += v * v
         var = (s2 - s * s / n) / (n - 1)
+        rel += var / ((s / n) ** 2 + 0.01)
         total += var
         total2 += var * var
         pixvar[i // 3] += var / 3
@@ -108,7 +130,7 @@ def main():
     mean = total / npx
     sd = math.sqrt(max(0.0, total2 / npx - mean * mean) / npx)
     sec = sum(secs) / n
-    print(json.dumps({"label": a.label, "args": " ".join(extra), "variance": mean, "seconds": round(sec, 3), "seconds_each": [round(x, 3) for x in secs],
+    print(json.dumps({"label": a.label, "args": " ".join(extra), "variance": mean, "rel_variance": rel / npx, "seconds": round(sec, 3), "seconds_each": [round(x, 3) for x in secs],
                       "cost": mean * sec, "cost_se": sd * sec,
                       "variance_share_of_top_pixels": share}))
 

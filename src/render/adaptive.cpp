@@ -5,31 +5,45 @@
 
 namespace plc {
 
+// A camera sample's cost beyond its rays (surface points, BSDFs, the direct light's
+// sampling), in rays: 1, 4 and 16 gave the same variance at equal time on the Bitterli
+// staircase and classroom within their noise.
+constexpr double kShadingCost = 4.0;
+
 std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int width, int height,
                                       const SampleAllocation& a) {
   const size_t count = size_t(width) * size_t(height);
   const int lo = std::max(1, std::min(a.minSpp, a.spp)), hi = std::max(a.spp, a.maxSpp);
   std::vector<uint16_t> out(count, uint16_t(std::clamp(a.spp, lo, hi)));
   if (pilot.size() != count || count == 0) return out;
-  std::vector<double> sigma(count), cost(count);
-  double costSum = 0.0, weightSum = 0.0;
+  auto positive = [](float v) { return std::isfinite(v) && v > 0.f ? double(v) : 0.0; };
+  // sigma: the 3x3 mean variance's square root times sqrt(w), w from the 3x3 mean luminance.
+  std::vector<double> sigma(count), cost(count), mean(count);
+  double meanSum = 0.0;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      double v = 0.0;
+      double v = 0.0, m = 0.0;
       int k = 0;
       for (int yy = std::max(0, y - 1); yy <= std::min(height - 1, y + 1); ++yy)
         for (int xx = std::max(0, x - 1); xx <= std::min(width - 1, x + 1); ++xx) {
-          float pv = pilot[size_t(yy) * size_t(width) + size_t(xx)].variance;
-          if (std::isfinite(pv) && pv > 0.f) v += double(pv);
+          const PilotPixel& q = pilot[size_t(yy) * size_t(width) + size_t(xx)];
+          v += positive(q.variance);
+          m += positive(q.luminance);
           ++k;
         }
       size_t i = size_t(y) * size_t(width) + size_t(x);
-      float r = pilot[i].raysPerSample;
       sigma[i] = std::sqrt(v / double(k));
-      cost[i] = 1.0 + (std::isfinite(r) && r > 0.f ? double(r) : 0.0);
-      costSum += cost[i];
-      weightSum += sigma[i] * std::sqrt(cost[i]);
+      mean[i] = m / double(k);
+      meanSum += mean[i];
+      cost[i] = kShadingCost + positive(pilot[i].raysPerSample);
     }
+  const double e = meanSum > 0.0 ? 0.01 * meanSum / double(count) : 1.0;
+  double costSum = 0.0, weightSum = 0.0;
+  for (size_t i = 0; i < count; ++i) {
+    if (a.brightness != 0.f) sigma[i] *= std::pow(mean[i] + e, -0.5 * double(a.brightness));
+    costSum += cost[i];
+    weightSum += sigma[i] * std::sqrt(cost[i]);
+  }
   if (!(weightSum > 0.0) || !std::isfinite(weightSum)) return out;
   // n_p = clamp(lambda s_p / sqrt(c_p), lo, hi), lambda such that sum_p n_p c_p = spp sum_p c_p
   // (bisection: the sum grows with lambda).

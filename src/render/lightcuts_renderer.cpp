@@ -677,36 +677,33 @@ void LightcutsRenderer::findEmissionPixels() {
   }
 }
 
-// The pilot pass's seeds: its own VPLs, trees and camera samples, apart from every iteration's.
-// Its samples a pixel: spp, and at least kPilotSpp for a variance to be measured.
-constexpr uint64_t kPilotPass = 0x50696c6f74506173ull;  // "PilotPas"
-constexpr int kPilotSpp = 4;
-
+// With adaptive, the first iteration is also the pilot: what it measures sets the counts of
+// the iterations after it. A renderer whose first pass is a later one (a resumed render, an
+// MPI rank's) renders iteration 0 first for the same counts.
 PassResult LightcutsRenderer::renderPass(int index) {
-  double pilotSeconds = 0.0;
-  if (m_settings.adaptive && m_pixelSpp.empty()) {
-    auto t = std::chrono::steady_clock::now();
-    const Camera& cam = m_scene.camera;
-    std::vector<PilotPixel> pilot(size_t(cam.width) * size_t(cam.height));
-    iterate(-1, pilot.data());
-    SampleAllocation a;
-    a.spp = m_settings.spp;
-    a.minSpp = std::max(1, m_settings.spp / 4);
-    a.maxSpp = 8 * m_settings.spp;
-    m_pixelSpp = allocateSamples(pilot, cam.width, cam.height, a);
-    pilotSeconds = since(t);
-  }
+  // At spp 1 no pixel can take fewer samples, so none can take more: nothing to allocate.
+  if (!m_settings.adaptive || m_settings.spp < 2 || !m_pixelSpp.empty()) return iterate(index, nullptr);
+  auto t = std::chrono::steady_clock::now();
+  const Camera& cam = m_scene.camera;
+  std::vector<PilotPixel> pilot(size_t(cam.width) * size_t(cam.height));
+  PassResult first = iterate(0, pilot.data());
+  SampleAllocation a;
+  a.spp = m_settings.spp;
+  a.minSpp = std::max(1, m_settings.spp / 4);
+  a.maxSpp = 8 * m_settings.spp;
+  m_pixelSpp = allocateSamples(pilot, cam.width, cam.height, a);
+  if (index == 0) return first;
+  double pilotSeconds = since(t);
   PassResult r = iterate(index, nullptr);
   m_last.pilotSeconds = pilotSeconds;
   return r;
 }
 
-
 PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
   auto t0 = std::chrono::steady_clock::now();
   IterationStats st;
-  const uint64_t passKey = pilot ? kPilotPass : uint64_t(index);
-  const float clamp = m_schedule.bound(pilot ? 1 : index + 1);
+  const uint64_t passKey = uint64_t(index);
+  const float clamp = m_schedule.bound(index + 1);
   st.clamp = clamp;
   VplSettings vs;
   vs.count = m_settings.vpls;
@@ -743,9 +740,9 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
       [capacity] { return std::vector<CutEntry>(size_t(capacity)); });
   tbb::enumerable_thread_specific<ShadeCounts> counts;
   // Camera samples per pixel: spp, or with adaptive the pixel's own count (m_pixelSpp; the
-  // pilot pass takes spp).
-  const bool adaptive = !pilot && !m_pixelSpp.empty();
-  int maxSpp = pilot ? std::max(m_settings.spp, kPilotSpp) : m_settings.spp;
+  // pilot takes spp).
+  const bool adaptive = !m_pixelSpp.empty();
+  int maxSpp = m_settings.spp;
   if (adaptive)
     for (uint16_t k : m_pixelSpp) maxSpp = std::max(maxSpp, int(k));
   auto cutsFor = [this](int spp) { return m_settings.cutSamples > 0 ? std::min(m_settings.cutSamples, spp) : spp; };
@@ -756,15 +753,18 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
   tbb::enumerable_thread_specific<std::vector<RGB>> chosenBetas([maxCuts] { return std::vector<RGB>(size_t(maxCuts)); });
   // Several camera samples per pixel: their jitter, light points and gather directions are
   // stratified over the pixel.
-  const int emissionSamples = pilot ? 0 : m_emissionSamples;  // 0 where the mask is empty
+  const int emissionSamples = m_emissionSamples;  // 0 where the mask is empty
   PixelStrata emissionStrata;
   emissionStrata.setup(std::max(1, emissionSamples));
   struct StrataBuffers {
     std::vector<Vec2f> values;
     std::vector<int> order;
+    std::vector<float> sampleLum;  // the pilot: each sample's luminance
+    std::vector<int> chosenSample;  // the pilot: the sample in each cut slot
   };
   tbb::enumerable_thread_specific<StrataBuffers> strataBuffers([maxSpp] {
-    return StrataBuffers{std::vector<Vec2f>(size_t(maxSpp) * PixelStrata::kPairs), std::vector<int>(size_t(maxSpp))};
+    return StrataBuffers{std::vector<Vec2f>(size_t(maxSpp) * PixelStrata::kPairs), std::vector<int>(size_t(maxSpp)),
+                         std::vector<float>(size_t(maxSpp)), std::vector<int>(size_t(maxSpp))};
   });
   // Cut sharing in blocks of `share` x `share` pixels, each block shaded in one task.
   const int share = !m_settings.bruteForce && m_settings.independentShadingReps ? std::max(1, m_settings.cutShare) : 1;
@@ -783,20 +783,20 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
     uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
-    const int spp = adaptive ? int(m_pixelSpp[pixel]) : pilot ? std::max(m_settings.spp, kPilotSpp) : m_settings.spp;
+    const int spp = adaptive ? int(m_pixelSpp[pixel]) : m_settings.spp;
     const int cutsPerPixel = cutsFor(spp);
     // With emission samples here, the camera samples' directly seen light goes to `seen`.
     const bool split = emissionSamples > 0 && m_seesEmission[pixel];
     RGB seen{};
     Pcg32 pick = makeRng(m_settings.seed, passKey, pixel, kCutPickStream);
     const bool stratify = spp > 1;
+    StrataBuffers& buffers = strataBuffers.local();
     Vec2f* strataValues = nullptr;
     if (stratify) {
       PixelStrata strata;
       strata.setup(spp);
-      StrataBuffers& b = strataBuffers.local();
-      strata.fill(pick, spp, b.values.data(), b.order.data());
-      strataValues = b.values.data();
+      strata.fill(pick, spp, buffers.values.data(), buffers.order.data());
+      strataValues = buffers.values.data();
     }
     int hits = 0;
     auto add = [&](RGB L) {
@@ -805,8 +805,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
       else
         ++nonFinite;  // never enters the film
     };
-    // The pilot: the variance of one sample's luminance (Welford) and the samples' rays.
-    double pilotMean = 0.0, pilotM2 = 0.0;
+    // The pilot: each sample's luminance (sampleLum) and the samples' rays.
     const uint64_t pilotRays0 = n.rays;
     for (int s = 0; s < spp; ++s) {
       const float before = pilot ? luminance(sum) : 0.f;
@@ -855,13 +854,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
         break;
       }
       if (shade) add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base));
-      if (pilot) {
-        // Where every sample gets a cut (--cut-samples 0), a sample's cut is its own light too.
-        if (shade && m_settings.cutSamples == 0) add(beta * cameraCut(ctx, sp, ws, nullptr, cam.eye, n));
-        double v = double(luminance(sum) - before), d = v - pilotMean;
-        pilotMean += d / double(s + 1);
-        pilotM2 += d * (v - pilotMean);
-      }
+      if (pilot) buffers.sampleLum[size_t(s)] = luminance(sum) - before;
       if (!shade) continue;
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
@@ -870,15 +863,18 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
       if (slot < cutsPerPixel) {
         chosen[slot] = sp;
         chosenBeta[slot] = beta;
+        buffers.chosenSample[size_t(slot)] = s;
       }
     }
-    if (pilot) {
-      pilot[pixel] = PilotPixel{float(pilotM2 / double(std::max(1, spp - 1))), float(n.rays - pilotRays0) / float(spp)};
-      return PixelCount{n.rays - rays0, nonFinite};
-    }
+    const uint64_t pilotRays = n.rays - pilotRays0;
     int cuts = std::min(hits, cutsPerPixel);
     float weight = cuts > 0 ? float(hits) / float(cuts) : 0.f;
-    for (int j = 0; j < cuts; ++j) add(cameraCut(ctx, chosen[j], ws, shared, cam.eye, n) * chosenBeta[j] * weight);
+    for (int j = 0; j < cuts; ++j) {
+      const float before = pilot ? luminance(sum) : 0.f;
+      add(cameraCut(ctx, chosen[j], ws, shared, cam.eye, n) * chosenBeta[j] * weight);
+      // Where every sample gets a cut (--cut-samples 0), a sample's cut is its own light too.
+      if (pilot && cuts == hits) buffers.sampleLum[size_t(buffers.chosenSample[size_t(j)])] += luminance(sum) - before;
+    }
     if (split) {
       Pcg32 er = makeRng(m_settings.seed, passKey, pixel, kEmissionStream);
       for (int e = 0; e < emissionSamples; ++e) {
@@ -895,6 +891,14 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
       out.image.at(x, y) = sum / float(spp);
     }
     if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
+    if (pilot) {
+      double mean = 0.0, m2 = 0.0;
+      for (int s = 0; s < spp; ++s) mean += double(buffers.sampleLum[size_t(s)]);
+      mean /= double(spp);
+      for (int s = 0; s < spp; ++s) m2 += (double(buffers.sampleLum[size_t(s)]) - mean) * (double(buffers.sampleLum[size_t(s)]) - mean);
+      pilot[pixel] = PilotPixel{float(m2 / double(std::max(1, spp - 1))), float(pilotRays) / float(spp),
+                                luminance(out.image.at(x, y))};
+    }
     return PixelCount{n.rays - rays0, nonFinite};
   };
   PixelCount count;

@@ -74,12 +74,16 @@ struct LightcutsSettings {
   // they cost at most about one camera ray per camera sample where much of the view is sky.
   static constexpr int kAutoEmissionSamples = 64;
   int emissionSamples = -1;
-  // Adaptive camera samples (render/adaptive.h): before the first iteration, a pilot pass
-  // (spp samples a pixel, at least 4; no cuts unless every sample gets one) measures each
-  // pixel's variance of one camera sample and its rays; every iteration then gives pixel p
-  // n_p camera samples, n_p proportional to its standard deviation over the square root of
-  // its cost, between spp / 4 (at least 1) and 8 spp, spp on average by cost. Fixed for the
-  // render, so iterations stay independent of each other and unbiased.
+  // Adaptive camera samples (render/adaptive.h): the first iteration, with spp samples in
+  // every pixel, is also a pilot that measures each pixel's variance of one camera sample
+  // (its own light; its cut too where every sample gets one), its rays and its brightness;
+  // every later iteration gives pixel p n_p camera samples, n_p proportional to the sample's
+  // standard deviation over the square roots of its cost and of the pixel's brightness,
+  // between spp / 4 (at least 1) and 8 spp, spp on average by cost. The counts depend on
+  // iteration 0 alone, so each later iteration is unbiased given them and none depends on
+  // another; a renderer whose first pass is a later one (a resumed render, an MPI rank)
+  // renders iteration 0 first for the same counts. At spp 1 nothing can move (no pixel can
+  // take fewer): off.
   bool adaptive = false;
 };
 
@@ -103,7 +107,9 @@ struct IterationStats {
   // through delta and very glossy bounces.
   uint64_t gatherPathRays = 0;
   uint64_t emissionPixels = 0;  // pixels that take emission samples
-  double pilotSeconds = 0;      // adaptive: the pilot pass (in the first iteration's time)
+  // Adaptive: iteration 0 rendered again as the pilot, where a renderer's first pass is a
+  // later one (in that pass's time).
+  double pilotSeconds = 0;
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
   // times add up, the cut's mean is averaged over iterations (`it` stands for `count` of them,
@@ -188,7 +194,7 @@ class LightcutsRenderer : public PassRenderer {
   std::vector<uint16_t> m_pixelSpp;  // adaptive: per pixel; empty: spp everywhere
   double m_pilotSeconds = 0.0;
   void findEmissionPixels();
-  // One iteration (pilot null), or the pilot pass, which fills pilot[pixel] and shades no cut.
+  // One iteration; with pilot non-null, with spp samples everywhere and pilot[pixel] filled.
   PassResult iterate(int index, PilotPixel* pilot);
 };
 

@@ -191,7 +191,7 @@ TEST(MaterialBox, AdaptiveCameraSamples) {
   }
   RecordProperty("counts", fmt::format("{} to {} (spp {})", lowest, highest, ls.spp));
   EXPECT_EQ(lowest, 1);                // spp / 4
-  EXPECT_GE(highest, 4 * ls.spp);      // of 8 spp at most
+  EXPECT_GE(highest, 2 * ls.spp);      // of 8 spp at most
   Image third = first.renderPass(3).image;
   LightcutsRenderer fresh(s, tracer, ls);
   Image again = fresh.renderPass(3).image;

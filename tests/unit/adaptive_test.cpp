@@ -46,12 +46,29 @@ TEST(AdaptiveSamples, SamplesFollowTheStandardDeviation) {
 
 // At equal variance, a pixel whose samples cost 4 times as much takes half the samples.
 TEST(AdaptiveSamples, CostlySamplesTakeFewer) {
-  std::vector<PilotPixel> p = uniformPilot(0.2f, 1.f);  // cost 2 (rays + 1)
+  std::vector<PilotPixel> p = uniformPilot(0.2f, 1.f);  // cost 5 (rays + 4)
   for (int y = 0; y < kH / 2; ++y)
-    for (int x = 0; x < kW; ++x) p[size_t(y * kW + x)].raysPerSample = 7.f;  // cost 8
+    for (int x = 0; x < kW; ++x) p[size_t(y * kW + x)].raysPerSample = 16.f;  // cost 20
   std::vector<uint16_t> n = allocateSamples(p, kW, kH, SampleAllocation{16, 1, 256});
   int top = n[size_t(3 * kW + 10)], bottom = n[size_t((kH - 3) * kW + 10)];
   EXPECT_NEAR(double(bottom) / double(top), 2.0, 0.15) << top << " " << bottom;
+}
+
+// At equal variance and cost, a pixel 4 times as bright takes half the samples with the
+// default weight (error against the square root of the brightness), as many with brightness 0
+// (the mean squared error), a quarter with 2 (relative error).
+TEST(AdaptiveSamples, BrightPixelsTakeFewerByTheWeight) {
+  std::vector<PilotPixel> p = uniformPilot(0.2f, 6.f);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) p[size_t(y * kW + x)].luminance = x < kW / 2 ? 4.f : 1.f;
+  for (float power : {0.f, 1.f, 2.f}) {
+    SampleAllocation a{16, 1, 256};
+    a.brightness = power;
+    std::vector<uint16_t> n = allocateSamples(p, kW, kH, a);
+    int bright = n[size_t(5 * kW + 3)], dark = n[size_t(5 * kW + kW - 3)];
+    // e (1% of the mean luminance, 2.5) moves the ratio by under 1%.
+    EXPECT_NEAR(double(bright) / double(dark), std::pow(4.0, -0.5 * power), 0.06) << "power " << power << ": " << bright << " " << dark;
+  }
 }
 
 // Random pilots: every count within [min, max], and the cost sum_p n_p c_p that of the uniform
@@ -65,6 +82,7 @@ TEST(AdaptiveSamples, BoundsAndBudgetHold) {
       float u = rng.next();
       q.variance = u < 0.3f ? 0.f : std::pow(10.f, 4.f * rng.next() - 3.f);
       q.raysPerSample = 20.f * rng.next();
+      q.luminance = rng.next() < 0.5f ? 0.f : std::pow(10.f, 3.f * rng.next() - 2.f);
     }
     if (trial == 0) p[5].variance = NAN;  // ignored, not spread
     SampleAllocation a{8, 2, 64};
@@ -72,7 +90,7 @@ TEST(AdaptiveSamples, BoundsAndBudgetHold) {
     double spent = 0.0, uniform = 0.0;
     int lowest = 1 << 20, highest = 0;
     for (size_t i = 0; i < p.size(); ++i) {
-      double c = 1.0 + p[i].raysPerSample;
+      double c = 4.0 + p[i].raysPerSample;
       spent += n[i] * c;
       uniform += a.spp * c;
       lowest = std::min(lowest, int(n[i]));
