@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
     cli::RendererSetup setup = cli::makeRenderer(opt, scene, tracer, 0);
     LightcutsRenderer& lc = *setup.lightcuts;
 
+    // With adaptive camera samples (the default), the first pass also sets every pixel's
+    // count: render it once so that the recorded and the timed passes use the counts.
+    lc.renderPass(0);
     // The iteration's rays: pass 0 once more with the recorder on (the same seed, the same rays).
     RayRecorder recorder;
     tracer.setRecorder(&recorder);

@@ -93,7 +93,7 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_flag("--adaptive,!--no-adaptive", ro.adaptive,
                "Adaptive camera samples: a pilot pass before the first iteration measures each pixel's "
                "variance of one camera sample and its cost; every iteration then gives each pixel between "
-               "--spp / 4 and 8 --spp samples, --spp on average by cost, where they lower the error most");
+               "--spp / 2 and 8 --spp samples, --spp on average by cost, where they lower the error most");
   app->add_option("--memory-budget", ro.memoryBudget,
                   "Memory for one iteration's VPLs, trees and buffers, e.g. 1.5G: sets the VPL count");
 }

@@ -57,6 +57,8 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("cut-share", o.cutShare);
   set("emission-samples", o.emissionSamples);
   set("adaptive", o.adaptive);
+  // A VPL render's checkpoint from before --adaptive rendered without it.
+  if (j.contains("vpls") && !j.contains("adaptive")) o.adaptive = false;
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);
   set("aov", o.aov);

@@ -620,6 +620,8 @@ size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int
   // The emission samples' mask, one byte per pixel (the corner rays' luminance before it, 4
   // bytes per corner, is freed before the first iteration's VPLs exist).
   perPixel += sizeof(uint8_t);
+  // Adaptive camera samples: the counts, and during the first iteration its measurements.
+  perPixel += sizeof(uint16_t) + sizeof(PilotPixel);
   return pixels * perPixel + size_t(threads) * size_t(maxCut + 8) * sizeof(CutEntry);
 }
 
@@ -689,7 +691,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   PassResult first = iterate(0, pilot.data());
   SampleAllocation a;
   a.spp = m_settings.spp;
-  a.minSpp = std::max(1, m_settings.spp / 4);
+  a.minSpp = std::max(1, m_settings.spp / 2);
   a.maxSpp = 8 * m_settings.spp;
   m_pixelSpp = allocateSamples(pilot, cam.width, cam.height, a);
   if (index == 0) return first;

@@ -79,7 +79,7 @@ struct LightcutsSettings {
   // (its own light; its cut too where every sample gets one), its rays and its brightness;
   // every later iteration gives pixel p n_p camera samples, n_p proportional to the sample's
   // standard deviation over the square roots of its cost and of the pixel's brightness,
-  // between spp / 4 (at least 1) and 8 spp, spp on average by cost. The counts depend on
+  // between spp / 2 (at least 1) and 8 spp, spp on average by cost. The counts depend on
   // iteration 0 alone, so each later iteration is unbiased given them and none depends on
   // another; a renderer whose first pass is a later one (a resumed render, an MPI rank)
   // renders iteration 0 first for the same counts. At spp 1 nothing can move (no pixel can

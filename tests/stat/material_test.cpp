@@ -190,7 +190,7 @@ TEST(MaterialBox, AdaptiveCameraSamples) {
     highest = std::max(highest, int(k));
   }
   RecordProperty("counts", fmt::format("{} to {} (spp {})", lowest, highest, ls.spp));
-  EXPECT_EQ(lowest, 1);                // spp / 4
+  EXPECT_EQ(lowest, 2);                // spp / 2
   EXPECT_GE(highest, 2 * ls.spp);      // of 8 spp at most
   Image third = first.renderPass(3).image;
   LightcutsRenderer fresh(s, tracer, ls);
