@@ -81,8 +81,7 @@ def main():
                     continue
                 for key in ("total_seconds", "render_seconds"):
                     if key in st:
-                        # An adaptive render's pilot pass runs once per render, not per pass.
-                        sec = float(st[key]) - (float(st.get("pilot_seconds", 0.0)) if key == "total_seconds" else 0.0)
+                        sec = float(st[key])
                         break
             pw, ph, _, data = read_pfm(out)
             if a.second_pass:

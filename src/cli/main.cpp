@@ -91,8 +91,8 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
                   "(default -1: automatic, at most 64 and about one per camera sample over the image; 0: none)")
       ->check(CLI::Range(-1, 1 << 16));
   app->add_flag("--adaptive,!--no-adaptive", ro.adaptive,
-               "Adaptive camera samples: a pilot pass before the first iteration measures each pixel's "
-               "variance of one camera sample and its cost; every iteration then gives each pixel between "
+               "Adaptive camera samples: the first iteration also measures each pixel's variance of one "
+               "camera sample, its cost and its brightness; every later iteration gives each pixel between "
                "--spp / 2 and 8 --spp samples, --spp on average by cost, where they lower the error most");
   app->add_option("--memory-budget", ro.memoryBudget,
                   "Memory for one iteration's VPLs, trees and buffers, e.g. 1.5G: sets the VPL count");

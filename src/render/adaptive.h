@@ -1,6 +1,6 @@
 #pragma once
 // Adaptive camera samples: how many camera samples each pixel takes per iteration, from a
-// pilot pass. A pixel's estimate is the mean of its n camera samples' own light (emission,
+// pilot (LightcutsRenderer's first iteration). A pixel's estimate is the mean of its n camera samples' own light (emission,
 // sampled direct light, compensation, gather; the pixel's shared cut aside), whose variance
 // is s^2 / n, s^2 the variance of one sample; a sample costs c (its rays). For a fixed cost
 // sum_p n_p c_p, the weighted sum over pixels of w_p s_p^2 / n_p is least at n_p proportional
