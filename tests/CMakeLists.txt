@@ -60,6 +60,12 @@ endif()
 add_test(NAME suite.BiasCheckIndependentRenders
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/tools/bias_check_test.py $<TARGET_FILE:plc> ${CMAKE_SOURCE_DIR})
 set_tests_properties(suite.BiasCheckIndependentRenders PROPERTIES LABELS suite COST 10 TIMEOUT 120)
+# tools/bias_check.py --path (the reference's own noise taken out) on the furnace, against the
+# exact answer (tests/tools/bias_check_reference_noise_test.py).
+add_test(NAME suite.BiasCheckReferenceNoise
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/tools/bias_check_reference_noise_test.py $<TARGET_FILE:plc>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(suite.BiasCheckReferenceNoise PROPERTIES LABELS suite COST 3 TIMEOUT 120)
 
 # The equal-time suite (tools/equal_time.sh, `make experiment-equal-time`) in its smoke
 # version: a tiny reference, both methods for seconds, the table and the ratio rows.

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Bias against noise of a progressive render, from `plc converge --images` output.
 
-Usage: bias_check.py [--plc PATH] [--block N] FINAL.exr N EARLY.exr M REFERENCE.exr
+Usage: bias_check.py [--plc PATH] [--block N] [--path PATH.exr n N] FINAL.exr N EARLY.exr M REFERENCE.exr
 FINAL is the average of N iterations, EARLY that of its first M (the `-early-M.exr` image
 converge writes beside it). The iterations are independent, so FINAL - EARLY measures FINAL's
 own noise: var(FINAL) = var(FINAL - EARLY) * M / (N - M). Over the N x N pixel blocks
@@ -11,6 +11,13 @@ so bias^2 + (reference noise)^2 = mean d_b^2 - noise^2, printed as `excess`: at 
 noise^2 the bias is below the render's noise. The same for the image mean, and for EARLY
 (whose noise is FINAL's times sqrt(N/M)), so that the trend with iterations shows.
 Images are read through `plc compare` (|X - 0| written as PFM), so only plc is needed.
+
+The reference's own noise: with --path PATH.exr n N, PATH is a path-traced image of n samples
+per pixel, independent of the reference (another seed) of N samples by the same path tracer.
+Both being unbiased, mean over blocks of ((PATH_b - REF_b) / REF_b)^2 = s^2/n + s^2/N, so the
+reference's relative block noise is s^2/N = that mean / (N/n + 1), and it is taken out of the
+excess too: excess^2 = mean d_b^2 - noise^2 - (reference noise)^2, the bias alone. The same for
+the image mean.
 
 Independent renders: bias_check.py [--plc PATH] [--block N] [--reference-noise X]
                                    --seeds S1,S2[,...] REFERENCE.exr -- SCENE [plc render options]
@@ -110,7 +117,7 @@ def independent(plc, n, seeds, ref, refNoise, renderArgs):
 
 def main():
     args = sys.argv[1:]
-    plc, n, seeds, refNoise = "build/plc", 8, None, 0.0
+    plc, n, seeds, refNoise, path = "build/plc", 8, None, 0.0, None
     while args and args[0].startswith("--") and args[0] != "--":
         if args[0] == "--plc":
             plc, args = args[1], args[2:]
@@ -120,6 +127,8 @@ def main():
             seeds, args = [int(x) for x in args[1].split(",")], args[2:]
         elif args[0] == "--reference-noise":
             refNoise, args = float(args[1]), args[2:]
+        elif args[0] == "--path":
+            path, args = (args[1], float(args[2]), float(args[3])), args[4:]
         else:
             sys.exit(__doc__)
     if seeds is not None:
@@ -132,10 +141,17 @@ def main():
     final, N, early, M, ref = args[0], int(args[1]), args[2], int(args[3]), args[4]
     if not 0 < M < N:
         sys.exit("bias_check: need 0 < M < N")
+    if path is not None and not (path[1] > 0 and path[2] > 0):
+        sys.exit("bias_check: --path needs positive sample counts")
     with tempfile.TemporaryDirectory() as tmp:
         w, h, F = load(plc, final, tmp)
         _, _, A = load(plc, early, tmp)
         _, _, R = load(plc, ref, tmp)
+        P = None
+        if path is not None:
+            pw, ph, P = load(plc, path[0], tmp)
+            if (pw, ph) != (w, h):
+                sys.exit(f"bias_check: {path[0]} and {ref} differ in size")
     fb, ab, rb = blocks(w, h, F, n), blocks(w, h, A, n), blocks(w, h, R, n)
     keep = lit_blocks(rb)
     k = M / (N - M)
@@ -145,10 +161,21 @@ def main():
     enoise2 = noise2 * N / M
     mf, ma, mr = sum(F) / len(F), sum(A) / len(A), sum(R) / len(R)
     mnoise = abs(mf - ma) / mr * k ** 0.5
+    ref2, mref = 0.0, 0.0  # the reference's relative block noise squared, its image mean's noise
+    if P is not None:
+        pb = blocks(w, h, P, n)
+        share = 1.0 / (path[2] / path[1] + 1.0)  # (s^2/N) / (s^2/n + s^2/N)
+        ref2 = sum(((pb[i] - rb[i]) / rb[i]) ** 2 for i in keep) / len(keep) * share
+        mref = abs(sum(P) / len(P) - mr) / mr * share ** 0.5  # one draw: a rough scale
     print(f"blocks {n}x{n}: {len(keep)}; final ({N} iterations): rms deviation {dev2 ** 0.5:.4f}, noise {noise2 ** 0.5:.4f}, "
-          f"excess {max(0.0, dev2 - noise2) ** 0.5:.4f}; early ({M}): rms deviation {edev2 ** 0.5:.4f}, noise "
-          f"{enoise2 ** 0.5:.4f}, excess {max(0.0, edev2 - enoise2) ** 0.5:.4f}")
-    print(f"image mean: final {(mf - mr) / mr:+.5f} (noise about {mnoise:.5f}), early {(ma - mr) / mr:+.5f}")
+          + (f"reference noise {ref2 ** 0.5:.4f}, " if P is not None else "")
+          + f"excess {max(0.0, dev2 - noise2 - ref2) ** 0.5:.4f}; early ({M}): rms deviation {edev2 ** 0.5:.4f}, noise "
+          f"{enoise2 ** 0.5:.4f}, excess {max(0.0, edev2 - enoise2 - ref2) ** 0.5:.4f}")
+    # One difference FINAL - EARLY gives the image mean's noise: one draw of it, which can be
+    # far below or above it (independent renders, --seeds, measure it properly).
+    print(f"image mean: final {(mf - mr) / mr:+.5f} (noise about {mnoise:.5f} from one draw"
+          + (f", the reference's about {mref:.5f}" if P is not None else "")
+          + f"), early {(ma - mr) / mr:+.5f}")
 
 
 if __name__ == "__main__":

@@ -118,7 +118,15 @@ for entry in $ALL; do
   if [ -n "$final" ] && [ -n "$early" ] && command -v python3 > /dev/null; then
     n=$(awk -F, 'NR > 1 && $1 != "path" { n = $4 } END { print n }' "$csv")
     m=${early##*-early-}; m=${m%.exr}
-    echo "- $name: $(python3 tools/bias_check.py --plc "$PLC" "$final" "$n" "$early" "$m" "$ref" | tr '\n' ' ')" \
+    # The path tracer's final image, independent of the reference, measures the reference's
+    # own block noise, which bias_check then takes out of the excess.
+    pathArgs=()
+    pathImage=$WORK/equal-time-$name-path.exr
+    pathPasses=$(awk -F, 'NR > 1 && $1 == "path" { n = $4 } END { print n + 0 }' "$csv")
+    if [ -f "$pathImage" ] && [ "$pathPasses" -gt 0 ] && [ "$refSamples" -gt 0 ]; then
+      pathArgs=(--path "$pathImage" $((pathPasses * spp)) "$refSamples")
+    fi
+    echo "- $name: $(python3 tools/bias_check.py --plc "$PLC" "${pathArgs[@]}" "$final" "$n" "$early" "$m" "$ref" | tr '\n' ' ')" \
       >> "$table.bias"
   fi
 done
