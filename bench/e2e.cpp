@@ -98,7 +98,7 @@ int benchLightcuts(const std::string& path, int stride, const std::vector<size_t
         relMax = std::max(relMax, rel);
         over += rel > ls.errorRatio;
         ++count;
-        if (t == 0 && lc.cutSizeImage().pixels[i].r >= float(ls.maxCut)) {
+        if (t == 0 && lc.aovImage().pixels[i].r >= float(ls.maxCut)) {
           ++atMax;
           relAtMax += rel;
         }

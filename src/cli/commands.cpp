@@ -237,13 +237,13 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
       dist::PassExtras e;
       if (lightcuts) {
         e.stats = lightcuts->lastStats();
-        if (cutFilm) e.cutSize = lightcuts->cutSizeImage();
+        if (cutFilm) e.aov = lightcuts->aovImage();
       }
       return e;
     };
     dist::DistributedResult d = dist::renderDistributed(
         renderer, film, stop, extras, [&](const PassEvent& ev, const Film& f, const dist::PassExtras& e) {
-          handlePass(ev, f, lightcuts ? &e.stats : nullptr, cutFilm ? &e.cutSize : nullptr);
+          handlePass(ev, f, lightcuts ? &e.stats : nullptr, cutFilm ? &e.aov : nullptr);
         },
         opt.mpiBatch,
         [&](const Film& f) {
@@ -262,7 +262,7 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     }
   } else {
     res = renderProgressive(renderer, film, stop, [&](const PassEvent& ev, const Film& f) {
-      handlePass(ev, f, lightcuts ? &lightcuts->lastStats() : nullptr, cutFilm ? &lightcuts->cutSizeImage() : nullptr);
+      handlePass(ev, f, lightcuts ? &lightcuts->lastStats() : nullptr, cutFilm ? &lightcuts->aovImage() : nullptr);
     });
   }
   progress.finish();

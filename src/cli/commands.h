@@ -43,7 +43,7 @@ struct RenderOptions {
   int maxCut = 100;
   float clamp = 0.f;  // 0: scene-scale default
   bool stats = false;
-  std::string aov;  // "cutsize"
+  std::string aov;  // "cutsize" or "samples"
   // Progressive lightcuts.
   float alpha = 2.f / 3.f;
   bool compensate = true;    // clamping compensation (Kollig & Keller 2004)

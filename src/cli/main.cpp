@@ -203,7 +203,11 @@ int run(int argc, char** argv) {
   render->add_option("--log", ro.log, "CSV log, one row per iteration");
   render->add_option("--reference", ro.reference, "Reference image (.exr/.pfm): the log gets RMS and relMSE");
   render->add_flag("--stats", ro.stats, "Print a JSON line of statistics on stdout");
-  render->add_option("--aov", ro.aov, "Also write an AOV image: cutsize")->check(CLI::IsMember({"cutsize"}));
+  render->add_option("--aov", ro.aov,
+                     "Also write an AOV image beside the first output (<output>_<aov>.exr), averaged over the iterations: "
+                     "cutsize (each pixel's mean cut size) or samples (its camera samples per iteration, which "
+                     "--adaptive sets)")
+      ->check(CLI::IsMember({"cutsize", "samples"}));
   render->add_option("--checkpoint", ro.checkpoint,
                      "Write a checkpoint here every --checkpoint-every iterations (an interrupt always writes one)");
   render->add_option("--checkpoint-every", ro.checkpointEvery, "Iterations between checkpoints")

@@ -97,14 +97,14 @@ std::vector<char> packPass(int index, const PassResult& r, const PassExtras& e) 
   h.first = index;
   h.width = r.image.width;
   h.height = r.image.height;
-  h.hasCut = e.cutSize.pixels.empty() ? 0 : 1;
+  h.hasCut = e.aov.pixels.empty() ? 0 : 1;
   h.rays = r.rays;
   h.nonFinite = r.nonFinite;
   h.stats = e.stats;
-  size_t img = r.image.pixels.size() * sizeof(RGB), cut = e.cutSize.pixels.size() * sizeof(RGB);
+  size_t img = r.image.pixels.size() * sizeof(RGB), cut = e.aov.pixels.size() * sizeof(RGB);
   std::vector<char> buf = packHeader(h, img + cut);
   if (img) std::memcpy(buf.data() + sizeof h, r.image.pixels.data(), img);
-  if (cut) std::memcpy(buf.data() + sizeof h + img, e.cutSize.pixels.data(), cut);
+  if (cut) std::memcpy(buf.data() + sizeof h + img, e.aov.pixels.data(), cut);
   return buf;
 }
 
@@ -131,8 +131,8 @@ Received unpack(const std::vector<char>& buf, int rank, int& first) {
   if (buf.size() != sizeof h + img * (h.hasCut ? 2 : 1)) throw Error("MPI: a pass message has the wrong size");
   std::memcpy(r.pass.image.pixels.data(), buf.data() + sizeof h, img);
   if (h.hasCut) {
-    r.extras.cutSize = Image(h.width, h.height);
-    std::memcpy(r.extras.cutSize.pixels.data(), buf.data() + sizeof h + img, img);
+    r.extras.aov = Image(h.width, h.height);
+    std::memcpy(r.extras.aov.pixels.data(), buf.data() + sizeof h + img, img);
   }
   return r;
 }

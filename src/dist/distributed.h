@@ -33,10 +33,10 @@ void finalize();
 void abortJob(int code);
 const World& world();
 
-// What one pass left besides its image: the lightcuts statistics and the cut-size AOV.
+// What one pass left besides its image: the lightcuts statistics and the AOV image.
 struct PassExtras {
   IterationStats stats;
-  Image cutSize;  // empty unless asked for
+  Image aov;  // the AOV image (--aov); empty unless asked for
 };
 
 // Gives a finished pass's extras (called on the rank that rendered it, right after).

@@ -613,10 +613,10 @@ float defaultClamp(const Scene& scene, const Tracer& tracer, float distance) {
   return 1.f / sqr(distance * d);
 }
 
-size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads) {
+size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads) {
   size_t pixels = size_t(width) * size_t(height);
   size_t perPixel = 3 * sizeof(double) + 3 * sizeof(float);  // film sum + pass image
-  if (cutSizeAov) perPixel *= 2;
+  if (aov) perPixel *= 2;
   // The emission samples' mask, one byte per pixel (the corner rays' luminance before it, 4
   // bytes per corner, is freed before the first iteration's VPLs exist).
   perPixel += sizeof(uint8_t);
@@ -729,7 +729,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
   const Camera& cam = m_scene.camera;
   PassResult out;
   out.image = Image(cam.width, cam.height);
-  if (m_settings.cutSizeAov) m_cutSize = Image(cam.width, cam.height);
+  if (m_settings.cutSizeAov || m_settings.samplesAov) m_aov = Image(cam.width, cam.height);
   ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
                    m_settings.compensationDepth, sampleDirect ? &m_direct : nullptr, m_settings.directSamples,
                    m_settings.nestedMaxCut, m_specular, &m_direct, std::max(1, m_settings.compensationSamples)};
@@ -892,7 +892,8 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
     } else {
       out.image.at(x, y) = sum / float(spp);
     }
-    if (m_settings.cutSizeAov) m_cutSize.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
+    if (m_settings.cutSizeAov) m_aov.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
+    if (m_settings.samplesAov) m_aov.at(x, y) = rgb(float(spp));
     if (pilot) {
       double mean = 0.0, m2 = 0.0;
       for (int s = 0; s < spp; ++s) mean += double(buffers.sampleLum[size_t(s)]);

@@ -24,7 +24,9 @@ struct LightcutsSettings {
   bool bruteForce = false;
   int spp = 1;
   uint64_t seed = 0;
+  // The AOV image (one at most): each pixel's mean cut size, or its camera samples.
   bool cutSizeAov = false;
+  bool samplesAov = false;
   // Every pass reuses the VPL set of pass 0 and only rebuilds the trees with fresh
   // representatives: the mean over passes then converges to the brute-force image of that
   // one set (how the tests check that lightcuts is unbiased).
@@ -156,7 +158,7 @@ float defaultClamp(const Scene& scene, const Tracer& tracer, float distance = kC
 constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(LightTreeNode));
 
 // Bytes of the per-iteration and film buffers of a width x height render.
-size_t renderBufferBytes(int width, int height, int maxCut, bool cutSizeAov, int threads);
+size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads);
 
 class LightcutsRenderer : public PassRenderer {
  public:
@@ -166,8 +168,9 @@ class LightcutsRenderer : public PassRenderer {
 
   const IterationStats& lastStats() const { return m_last; }
   const LightcutsSettings& settings() const { return m_settings; }
-  // Per-pixel mean cut size of the last pass (with cutSizeAov).
-  const Image& cutSizeImage() const { return m_cutSize; }
+  // The last pass's AOV image: per pixel its mean cut size (cutSizeAov) or its camera samples
+  // (samplesAov); empty without either.
+  const Image& aovImage() const { return m_aov; }
   // Per pixel (row-major), whether it takes emission samples; empty where none does.
   const std::vector<uint8_t>& emissionPixelMask() const { return m_seesEmission; }
   // Per pixel (row-major), its camera samples per iteration with adaptive; empty before the
@@ -185,7 +188,7 @@ class LightcutsRenderer : public PassRenderer {
   DirectLighting m_direct;
   bool m_specular = false;  // some material has a delta or very glossy lobe
   IterationStats m_last;
-  Image m_cutSize;
+  Image m_aov;
   // Per pixel: an edge of what the camera sees directly of emitters and the sky is in it or
   // beside it (emissionSamples). Empty, with the two counts 0, where no pixel takes them.
   std::vector<uint8_t> m_seesEmission;

@@ -180,7 +180,9 @@ TEST(MaterialBox, AdaptiveCameraSamples) {
   LightcutsSettings ls = defaultsShape(true);
   ls.adaptive = true;
   Tracer tracer(s);
-  LightcutsRenderer first(s, tracer, ls);
+  LightcutsSettings withAov = ls;  // --aov samples: the counts as an image, the image unchanged
+  withAov.samplesAov = true;
+  LightcutsRenderer first(s, tracer, withAov);
   for (int i = 0; i < 3; ++i) first.renderPass(i);
   const std::vector<uint16_t>& counts = first.pixelSamples();
   ASSERT_EQ(counts.size(), size_t(s.camera.width * s.camera.height));
@@ -193,6 +195,9 @@ TEST(MaterialBox, AdaptiveCameraSamples) {
   EXPECT_EQ(lowest, 2);                // spp / 2
   EXPECT_GE(highest, 2 * ls.spp);      // of 8 spp at most
   Image third = first.renderPass(3).image;
+  const Image& samples = first.aovImage();
+  ASSERT_EQ(samples.pixels.size(), counts.size());
+  for (size_t i = 0; i < counts.size(); ++i) ASSERT_EQ(samples.pixels[i].g, float(counts[i])) << "pixel " << i;
   LightcutsRenderer fresh(s, tracer, ls);
   Image again = fresh.renderPass(3).image;
   ASSERT_EQ(third.pixels.size(), again.pixels.size());

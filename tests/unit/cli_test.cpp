@@ -1,6 +1,7 @@
 // The plc command as a user runs it: outputs, errors, determinism across thread counts.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <regex>
 
@@ -15,6 +16,7 @@ using test::runPlc;
 using test::TempDir;
 
 const std::string kFurnace = test::sourcePath("scenes/furnace/furnace.json");
+const std::string kCornellBox = test::sourcePath("scenes/cornell-box/cornell-box.json");
 
 TEST(Cli, RenderWritesEveryOutputAndCompareReportsOneLine) {
   TempDir dir;
@@ -88,6 +90,39 @@ TEST(Cli, StatsReportRaysAndTheLightcutsIteration) {
   for (const char* key : {"\"vpls_glossy\": [1-9]", "\"compensate\": true", "\"compensation_rays\": [1-9]",
                           "\"compensation_hits\": [1-9]", "\"compensation_shadow_rays\": [1-9]"})
     EXPECT_TRUE(std::regex_search(c.out, std::regex(key))) << key << " in " << c.out;
+}
+
+// --aov samples: each pixel's camera samples per iteration, averaged over the iterations. With
+// --adaptive the first iteration takes --spp everywhere and the later ones the pixel's count,
+// between --spp / 2 and 8 --spp; without it, --spp everywhere.
+TEST(Cli, SamplesAovShowsTheAdaptiveCounts) {
+  TempDir dir;
+  const std::string common = " --integrator lightcuts --vpls 2000 --width 24 --height 24 --spp 4 --iterations 3 -q";
+  auto a = runPlc("render " + kCornellBox + common + " --aov samples -o " + dir.file("a.exr"));
+  ASSERT_EQ(a.exitCode, 0) << a.err;
+  Image s = readImage(dir.file("a_samples.exr"));
+  ASSERT_EQ(s.pixels.size(), size_t(24 * 24));
+  float lo = 1e30f, hi = 0.f;
+  for (const RGB& p : s.pixels) {
+    lo = std::min(lo, p.r);
+    hi = std::max(hi, p.r);
+    EXPECT_EQ(p.r, p.g);
+  }
+  EXPECT_GE(lo, (4.f + 2.f * 2.f) / 3.f - 1e-5f);
+  EXPECT_LE(hi, (4.f + 2.f * 32.f) / 3.f + 1e-5f);
+  EXPECT_LT(lo, hi) << "adaptive counts differ between pixels";
+  // The AOV does not change the image.
+  auto b = runPlc("render " + kCornellBox + common + " -o " + dir.file("b.exr"));
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  Image ia = readImage(dir.file("a.exr")), ib = readImage(dir.file("b.exr"));
+  ASSERT_EQ(ia.pixels.size(), ib.pixels.size());
+  EXPECT_EQ(std::memcmp(ia.pixels.data(), ib.pixels.data(), ia.pixels.size() * sizeof(RGB)), 0);
+  auto u = runPlc("render " + kCornellBox + common + " --no-adaptive --aov samples -o " + dir.file("u.exr"));
+  ASSERT_EQ(u.exitCode, 0) << u.err;
+  for (const RGB& p : readImage(dir.file("u_samples.exr")).pixels) ASSERT_EQ(p.r, 4.f);
+  auto p = runPlc("render " + kCornellBox + " --integrator path --iterations 1 -q --aov samples -o " + dir.file("p.exr"));
+  EXPECT_NE(p.exitCode, 0);
+  EXPECT_NE(p.err.find("--aov samples needs --integrator lightcuts or vpl"), std::string::npos) << p.err;
 }
 
 // Without a render block or options, lightcuts renders with the defaults that won at equal
