@@ -76,6 +76,8 @@ for entry in $ALL; do
     refSamples=$((refPasses * spp))
   fi
   csv=$WORK/equal-time-$name.csv
+  # A run before this one may have left an early image of another iteration count.
+  rm -f "$WORK/equal-time-$name"-*.exr
   "$PLC" converge "$scene" --width "$res" --height "$res" --threads 2 --reference "$ref" --alphas 0.667 --with-path \
     --time "$TIME" --images -q -o "$csv"
   # Each cell: the running average's error after the last pass that ended by that time.
