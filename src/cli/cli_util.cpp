@@ -107,6 +107,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.cutShare = opt.cutShare;
   ls.emissionSamples = opt.emissionSamples;
   ls.adaptive = opt.adaptive;
+  ls.sampledReps = opt.sampledReps;
   ls.nestedMaxCut = opt.compensationCut;
   ls.compensationSamples = opt.compensationSamples;
   ls.bruteForce = opt.integrator == "vpl";

@@ -54,6 +54,7 @@ struct RenderOptions {
   int cutSamples = 1;  // lightcuts per pixel per iteration, of the spp camera samples; 0: all
   int cutShare = 2;    // cut sharing in blocks of this many pixels square; 1: none
   int emissionSamples = -1;  // camera rays per pixel that see emitters and the sky only, where they are seen
+  bool sampledReps = false;  // glossy VPL clusters shaded by lights drawn at the shading point
   bool adaptive = true;      // camera samples per pixel from what the first iteration measured (render/adaptive.h)
   std::string memoryBudget;  // e.g. "1.5G"; empty: none
   int writeEvery = 0;        // rewrite outputs every K passes; 0: about every 10 s

@@ -20,6 +20,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["cut-share"] = o.cutShare;
     j["emission-samples"] = o.emissionSamples;
     j["adaptive"] = o.adaptive;
+    j["sampled-reps"] = o.sampledReps;
     j["compensation-cut"] = o.compensationCut;
     j["compensation-samples"] = o.compensationSamples;
     j["aov"] = o.aov;
@@ -57,6 +58,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("cut-share", o.cutShare);
   set("emission-samples", o.emissionSamples);
   set("adaptive", o.adaptive);
+  set("sampled-reps", o.sampledReps);  // off where absent, as before the option
   // A VPL render's checkpoint from before --adaptive rendered without it.
   if (j.contains("vpls") && !j.contains("adaptive")) o.adaptive = false;
   set("compensation-cut", o.compensationCut);

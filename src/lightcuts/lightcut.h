@@ -14,6 +14,14 @@
 // cut, hence unbiased, at up to one more shadow ray per cluster. Being fixed per tree, its
 // error is coherent across neighbouring pixels, as in Walter 2005, rather than noise.
 //
+// A glossy VPL's value at a point depends on its lobe's direction, which a representative
+// drawn by intensity ignores: where a cluster holds a few VPLs whose lobes point at the
+// point, the estimate is usually low and rarely a spike of the whole cluster's intensity (a
+// heavy tail; on the Bitterli staircase the image means of 4 iterations spread by 12%). With
+// CutWorkspace::repRng a glossy cluster of the final cut is shaded instead by a light drawn at
+// the point, down the tree by the children's bounds there (detail::sampleClusterLight), in the
+// manner of Yuksel's stochastic lightcuts (2019): still independent of the cut, so unbiased.
+//
 // Shadow rays go to the visibility callable kShadowBatch at a time where it takes batches (an
 // Embree packet on the CPU): refinement goes on by bounds while its rays wait (a waiting value
 // is needed only by the stopping test), so that it refines the clusters one ray at a time would.
@@ -22,6 +30,7 @@
 // callable so that each backend brings its own ray tracer.
 #include <type_traits>
 
+#include "core/rng.h"
 #include "lightcuts/bounds.h"
 
 namespace plc {
@@ -53,6 +62,10 @@ struct CutWorkspace {
   int32_t* cutTrees = nullptr;
   NodeRef* cutRefs = nullptr;
   int* cutCount = nullptr;
+  // Optional: shade the final cut's clusters of glossy VPLs by lights drawn at the shading
+  // point (detail::sampleClusterLight) from this generator, instead of their build-time
+  // shadingRep (LightcutsSettings::sampledReps).
+  Pcg32* repRng = nullptr;
 };
 
 struct CutResult {
@@ -256,6 +269,58 @@ PLC_HOST_DEVICE PLC_INLINE void resolvePending(const LightTreeView* trees, CutEn
   batch.count = 0;
 }
 
+// A light of the cluster under node r drawn at sp by descending the tree: each child with
+// probability proportional to its importance at sp (a node its error bound, a leaf its own
+// unoccluded value), so that the lights whose lobes and distances make them bright at sp are
+// drawn more often than their intensity alone would. Returns the light, and in `weight`
+// I_j / P(j): its f G V power / I times the weight is an unbiased estimate of the cluster's sum
+// at sp (the bounds are never below the true values, so a child of importance 0 contributes
+// nothing). -1 where the cluster provably contributes nothing.
+PLC_HOST_DEVICE PLC_INLINE int32_t sampleClusterLight(const LightTreeView& t, NodeRef r, const ShadingPoint& sp,
+                                                      const Receiver& rc, float clamp, Pcg32& rng, float& weight) {
+  double p = 1.0;
+  // The tree is far larger than the caches: while a level's bounds are computed, the next
+  // level's nodes (or lights) of both children are fetched.
+  auto prefetch = [&t](NodeRef c) {
+    if (isLeaf(c))
+      return;
+    const LightTreeNode& cn = t.nodes[c];
+    for (int g = 0; g < 2; ++g)
+      if (!isLeaf(cn.child[g]))
+        PLC_PREFETCH(&t.nodes[cn.child[g]]);
+      else if (t.kind == LightKind::Glossy)
+        PLC_PREFETCH(&t.glossy[leafLight(cn.child[g])]);
+      else
+        PLC_PREFETCH(&t.lights[leafLight(cn.child[g])]);
+  };
+  while (!isLeaf(r)) {
+    const LightTreeNode& node = t.nodes[r];
+    prefetch(node.child[0]);
+    prefetch(node.child[1]);
+    float w[2];
+    if (!isLeaf(node.child[0]) && !isLeaf(node.child[1])) {
+      Cluster c[2] = {clusterOf(t, node.child[0]), clusterOf(t, node.child[1])};
+      clusterErrorBound2(c, t.kind, rc, clamp, w);
+    } else {
+      for (int k = 0; k < 2; ++k) {
+        NodeRef ch = node.child[k];
+        w[k] = isLeaf(ch) ? maxComponent(vplContribution(sp, t, leafLight(ch), clamp))
+                          : clusterErrorBound(clusterOf(t, ch), t.kind, rc, clamp);
+      }
+    }
+    if (!(w[0] > 0.f)) w[0] = 0.f;
+    if (!(w[1] > 0.f)) w[1] = 0.f;
+    float sum = w[0] + w[1];
+    if (!(sum > 0.f)) return -1;
+    int k = w[0] > 0.f && (w[1] == 0.f || rng.next() * sum < w[0]) ? 0 : 1;
+    p *= double(w[k]) / double(sum);
+    r = node.child[k];
+  }
+  int32_t j = leafLight(r);
+  weight = float(double(lightIntensity(t, j)) / p);
+  return j;
+}
+
 PLC_HOST_DEVICE PLC_INLINE void recordCluster(const CutWorkspace& ws, int32_t tree, NodeRef ref) {
   if (!ws.cutCount) return;
   ws.cutTrees[*ws.cutCount] = tree;
@@ -366,9 +431,13 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
     // shadow rays kShadowBatch at a time.
     // Windows of up to kWindow heap entries, their lights queued four at a time (add4) until
     // kShadowBatch rays wait (at most kShadowBatch + 3 <= the batch's capacity).
+    // With ws.repRng a glossy cluster's light is drawn at sp instead (detail::sampleClusterLight),
+    // with its weight I_j / P(j) in place of the cluster's intensity.
     constexpr int kWindow = 2 * kShadowBatch;
-    constexpr int kSameLight = -2;
+    constexpr int kSameLight = -2, kNothing = -3;
     int slots[kWindow];
+    int32_t lights[kWindow];
+    float weights[kWindow];
     for (int first = 0; first < n;) {
       int w = 0;
       batch.count = 0;
@@ -379,7 +448,17 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
         for (; m < 4 && first + w < n && w < kWindow; ++w) {
           const CutEntry& e = ws.heap[first + w];
           detail::recordCluster(ws, e.tree, e.ref);
-          int32_t j = trees[e.tree].nodes[e.ref].shadingRep;
+          const LightTreeNode& node = trees[e.tree].nodes[e.ref];
+          int32_t j = node.shadingRep;
+          weights[w] = node.intensity;
+          if (ws.repRng && trees[e.tree].kind == LightKind::Glossy) {
+            j = detail::sampleClusterLight(trees[e.tree], e.ref, sp, rc, s.clamp, *ws.repRng, weights[w]);
+            if (j < 0) {
+              slots[w] = kNothing;
+              continue;
+            }
+          }
+          lights[w] = j;
           slots[w] = kSameLight;  // the same light as the cut's: its value is known
           if (j == e.rep) continue;
           laneTree[m] = &trees[e.tree];
@@ -391,11 +470,13 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
       }
       batch.trace(visible);
       for (int k = 0; k < w; ++k) {
-        if (slots[k] == kSameLight) continue;
         const CutEntry& f = ws.heap[first + k];
         const LightTreeView& tree = trees[f.tree];
         const LightTreeNode& node = tree.nodes[f.ref];
-        total = total - f.perIntensity * node.intensity + batch.result(tree, node.shadingRep, slots[k]) * node.intensity;
+        if (slots[k] == kSameLight && weights[k] == node.intensity) continue;
+        RGB value = slots[k] == kNothing ? RGB{} : slots[k] == kSameLight ? f.perIntensity
+                                                                          : batch.result(tree, lights[k], slots[k]);
+        total = total - f.perIntensity * node.intensity + value * weights[k];
       }
       first += w;
     }
@@ -429,12 +510,17 @@ PLC_HOST_DEVICE PLC_INLINE bool cutFits(const LightTreeView* trees, const int32_
 // 2006 (multidimensional lightcuts) and the reconstruction cuts of Walter 2005 sec. 5 reuse
 // cuts across neighbouring points the same way; here without interpolation, so the estimate
 // stays unbiased and only its variance depends on how well the cut fits sp.
+// With repRng, each glossy cluster's light is drawn at sp (detail::sampleClusterLight), as
+// lightcut() does with CutWorkspace::repRng.
 template <typename Visibility>
 PLC_HOST_DEVICE CutResult shadeCut(const LightTreeView* trees, const int32_t* cutTrees, const NodeRef* cutRefs,
-                                   int cutCount, const ShadingPoint& sp, float clamp, const Visibility& visible) {
+                                   int cutCount, const ShadingPoint& sp, float clamp, const Visibility& visible,
+                                   Pcg32* repRng = nullptr) {
   CutResult res;
   res.cutSize = cutCount;
   RGB total{};
+  Receiver rc;  // the draws' bounds need it
+  if (repRng) rc = Receiver::make(sp);
   detail::ShadowBatch batch;
   detail::Queued queued[detail::ShadowBatch::kCapacity];
   int w = 0;
@@ -451,6 +537,12 @@ PLC_HOST_DEVICE CutResult shadeCut(const LightTreeView* trees, const int32_t* cu
       if (isLeaf(r)) {
         laneLight[m] = leafLight(r);
         laneIntensity[m] = lightIntensity(t, laneLight[m]);
+      } else if (repRng && t.kind == LightKind::Glossy) {
+        laneLight[m] = detail::sampleClusterLight(t, r, sp, rc, clamp, *repRng, laneIntensity[m]);
+        if (laneLight[m] < 0) {  // nothing of it reaches sp
+          --m;
+          continue;
+        }
       } else {
         laneLight[m] = t.nodes[r].shadingRep;
         laneIntensity[m] = t.nodes[r].intensity;

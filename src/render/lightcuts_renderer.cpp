@@ -71,6 +71,7 @@ RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
 
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 constexpr uint64_t kEmissionStream = 0x456d697373696f6eull;  // "Emission"
+constexpr uint64_t kSampledRepStream = 0x53616d7052657073ull;  // "SampReps"
 
 // What a camera ray (or one that left a delta bounce) sees directly: an emitter's front face,
 // or where it leaves the scene the sky and the suns' disks.
@@ -491,7 +492,8 @@ RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace&
   if (shared->accepts(sp) && cutFits(c.views, shared->trees.data(), shared->refs.data(), shared->count, sp,
                                      c.cut.clamp, 2.f * shared->maxBound, int(LightKind::Glossy))) {
     TracerVisibility visible{c.tracer};
-    CutResult r = shadeCut(c.views, shared->trees.data(), shared->refs.data(), shared->count, sp, c.cut.clamp, visible);
+    CutResult r =
+        shadeCut(c.views, shared->trees.data(), shared->refs.data(), shared->count, sp, c.cut.clamp, visible, ws.repRng);
     countCut(r, 0, n);
     return r.radiance;
   }
@@ -776,6 +778,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
     sc.refs.resize(size_t(capacity));
     return sc;
   });
+  const bool sampledReps = m_settings.sampledReps;
   auto shadePixel = [&](int x, int y, SharedCut* shared) {
     if (x % m_settings.pixelStride != 0 || y % m_settings.pixelStride != 0) return PixelCount{};
     CutWorkspace ws{heaps.local().data(), capacity};
@@ -785,6 +788,8 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
     uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
+    Pcg32 repRng = makeRng(m_settings.seed, passKey, pixel, kSampledRepStream);
+    if (sampledReps) ws.repRng = &repRng;
     const int spp = adaptive ? int(m_pixelSpp[pixel]) : m_settings.spp;
     const int cutsPerPixel = cutsFor(spp);
     // With emission samples here, the camera samples' directly seen light goes to `seen`.

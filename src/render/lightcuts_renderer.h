@@ -87,6 +87,10 @@ struct LightcutsSettings {
   // renders iteration 0 first for the same counts. At spp 1 nothing can move (no pixel can
   // take fewer): off.
   bool adaptive = false;
+  // The cut's clusters of glossy VPLs shaded by a light drawn at each shading point
+  // (lightcut.h, detail::sampleClusterLight: down the tree by the children's error bounds),
+  // not by the build-time shadingRep; off: the build-time representative.
+  bool sampledReps = false;
 };
 
 struct IterationStats {

@@ -63,8 +63,9 @@ struct Estimate {
 
 // shareOffset > 0: point i is shaded by shadeCut() with the cut chosen at point i + shareOffset
 // (mod the count), as cut sharing does with a neighbour's.
+// sampled: glossy clusters shaded by lights drawn at the point (CutWorkspace::repRng).
 Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, int treeCount, bool independent,
-                            size_t shareOffset = 0) {
+                            size_t shareOffset = 0, bool sampled = false) {
   CutSettings cs;
   cs.errorRatio = errorRatio;
   cs.clamp = clamp;
@@ -80,6 +81,8 @@ Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, 
     int cutCount = 0;
     CutWorkspace ws{heap.data(), int(heap.size())};
     CutWorkspace rec{heap.data(), int(heap.size()), cutTrees.data(), cutRefs.data(), &cutCount};
+    Pcg32 rng = makeRng(5, uint64_t(t));
+    if (sampled) ws.repRng = rec.repRng = &rng;
     LightTrees trees = buildLightTrees(VplSet(s.vpls), uint64_t(1000 + t));
     const LightTreeView* views = trees.view;
     double diff = 0;
@@ -87,7 +90,8 @@ Estimate lightcutMinusBrute(const CutFixture& s, float errorRatio, float clamp, 
       double lc;
       if (shareOffset > 0) {
         lightcut(views, kLightKinds, s.points[(i + shareOffset) % s.points.size()], cs, rec, visible);
-        lc = luminance(shadeCut(views, cutTrees.data(), cutRefs.data(), cutCount, s.points[i], clamp, visible).radiance);
+        lc = luminance(
+            shadeCut(views, cutTrees.data(), cutRefs.data(), cutCount, s.points[i], clamp, visible, ws.repRng).radiance);
       } else {
         lc = luminance(lightcut(views, kLightKinds, s.points[i], cs, ws, visible).radiance);
       }
@@ -149,6 +153,29 @@ TEST(Lightcuts, ACutChosenAtAnotherPointShadesWithoutBias) {
   EXPECT_LT(std::fabs(e.meanDiff), 4.0 * e.se) << describe(e);
   // Power: a bias of 1% of the image would show.
   EXPECT_LT(e.se, 0.01 / 4 * imageMean(s.brute));
+}
+
+TEST(Lightcuts, GlossyClustersShadedByLightsDrawnAtThePointStayUnbiased) {
+  // --sampled-reps: the glossy box's glossy clusters shaded by a light drawn at each point
+  // down the tree by the children's bounds, weighted by I_j / P(j), in lightcut() (small cuts,
+  // error ratio 1: a sharp test) and in a neighbour's cut shaded by shadeCut().
+  const float clamp = 50.f;
+  CutFixture s = prepare("scenes/cornell-glossy/cornell-glossy.json", 24, 4000, clamp);
+  ASSERT_GT(s.points.size(), 400u);
+  Estimate own = lightcutMinusBrute(s, 1.f, clamp, 400, true, 0, true);
+  Estimate shared = lightcutMinusBrute(s, 0.02f, clamp, 100, true, 1, true);
+  Estimate build = lightcutMinusBrute(s, 1.f, clamp, 400, true, 0, false);
+  RecordProperty("sampled_mean_diff", describe(own));
+  RecordProperty("sampled_shared_mean_diff", describe(shared));
+  RecordProperty("build_time_mean_diff", describe(build));
+  for (const Estimate* e : {&own, &shared}) {
+    EXPECT_LT(std::fabs(e->meanDiff), 4.0 * e->se) << describe(*e);
+    EXPECT_LT(e->se, 0.01 / 4 * imageMean(s.brute));  // power: a bias of 1% of the image would show
+  }
+  // What it is for: the image mean of one tree's cuts varies less than with the build-time
+  // representatives, and single cuts are closer to the brute-force sum.
+  EXPECT_LT(own.se, build.se) << describe(own) << " against " << describe(build);
+  EXPECT_LT(own.meanRelError, build.meanRelError);
 }
 
 TEST(Lightcuts, ShadingTheCutWithItsOwnRepresentativesIsBiasedUpward) {

@@ -53,6 +53,12 @@ TEST(Cli, SameSeedSameImageForAnyThreadCount) {
   ASSERT_EQ(runPlc(lc + "--compensate --clamp 20 --threads 2 -o " + dir.file("c2.pfm")).exitCode, 0);
   EXPECT_EQ(test::readFile(dir.file("c1.pfm")), test::readFile(dir.file("c2.pfm")));
   EXPECT_NE(test::readFile(dir.file("c1.pfm")), test::readFile(dir.file("l1.pfm")));
+  // And with glossy clusters shaded by lights drawn at each point (--sampled-reps: the
+  // pixel's own stream; the blinds' slats make glossy VPLs).
+  ASSERT_EQ(runPlc(lc + "--sampled-reps --threads 1 -o " + dir.file("r1.pfm")).exitCode, 0);
+  ASSERT_EQ(runPlc(lc + "--sampled-reps --threads 2 -o " + dir.file("r2.pfm")).exitCode, 0);
+  EXPECT_EQ(test::readFile(dir.file("r1.pfm")), test::readFile(dir.file("r2.pfm")));
+  EXPECT_NE(test::readFile(dir.file("r1.pfm")), test::readFile(dir.file("l1.pfm")));
 }
 
 TEST(Cli, ResolutionOverrideAndSceneRenderDefaults) {
