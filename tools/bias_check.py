@@ -16,8 +16,8 @@ The reference's own noise: with --path PATH.exr n N, PATH is a path-traced image
 per pixel, independent of the reference (another seed) of N samples by the same path tracer.
 Both being unbiased, mean over blocks of ((PATH_b - REF_b) / REF_b)^2 = s^2/n + s^2/N, so the
 reference's relative block noise is s^2/N = that mean / (N/n + 1), and it is taken out of the
-excess too: excess^2 = mean d_b^2 - noise^2 - (reference noise)^2, the bias alone. The same for
-the image mean.
+excess too: excess^2 = mean d_b^2 - noise^2 - (reference noise)^2, the bias alone. For the
+image mean it prints only a rough scale of the reference's noise (from one draw).
 
 Independent renders: bias_check.py [--plc PATH] [--block N] [--reference-noise X]
                                    --seeds S1,S2[,...] REFERENCE.exr -- SCENE [plc render options]

@@ -155,8 +155,20 @@ std::vector<float> parseAlphas(const std::string& text) {
 int resumeRender(CLI::App& render, RenderOptions& ro) {
   plc::Checkpoint ck = plc::readCheckpoint(ro.resume);
   if (ro.scene.empty()) ro.scene = ck.scenePath;
-  const nlohmann::json& image = ck.options.at("image");
-  nlohmann::json given = plc::cli::imageOptions(ro);
+  nlohmann::json image = ck.options.at("image");
+  // A VPL render's checkpoint from before an option existed rendered without it: the option
+  // given now must agree with that too.
+  if (image.contains("vpls")) {
+    if (!image.contains("adaptive")) image["adaptive"] = false;
+    if (!image.contains("sampled-reps")) image["sampled-reps"] = false;
+  }
+  // What the command line gives now, with the checkpoint's integrator where it gives none (the
+  // VPL integrators' options are compared only for them).
+  plc::cli::RenderOptions probe = ro;
+  CLI::Option* integrator = render.get_option_no_throw("--integrator");
+  if (!(integrator && integrator->count() > 0) && image.contains("integrator"))
+    probe.integrator = image["integrator"].get<std::string>();
+  nlohmann::json given = plc::cli::imageOptions(probe);
   for (auto it = image.begin(); it != image.end(); ++it) {
     CLI::Option* opt = render.get_option_no_throw("--" + it.key());
     if (opt && opt->count() > 0 && given.contains(it.key()) && given[it.key()] != it.value())

@@ -58,9 +58,10 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("cut-share", o.cutShare);
   set("emission-samples", o.emissionSamples);
   set("adaptive", o.adaptive);
-  set("sampled-reps", o.sampledReps);  // off where absent, as before the option
-  // A VPL render's checkpoint from before --adaptive rendered without it.
+  set("sampled-reps", o.sampledReps);
+  // A VPL render's checkpoint from before --adaptive or --sampled-reps rendered without them.
   if (j.contains("vpls") && !j.contains("adaptive")) o.adaptive = false;
+  if (j.contains("vpls") && !j.contains("sampled-reps")) o.sampledReps = false;
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);
   set("aov", o.aov);

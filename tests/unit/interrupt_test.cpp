@@ -24,7 +24,11 @@ using test::TempDir;
 
 // Starts plc with args (split on spaces) in the background, output to dir/err.txt.
 pid_t startPlc(const std::string& args, const TempDir& dir) {
-  std::string cmd = std::string(PLC_BINARY) + " " + args + " 2>" + dir.file("err.txt") + " >/dev/null";
+  // Appended piece by piece: GCC 12's -Warray-bounds misreads the chain of operator+ here.
+  std::string cmd = PLC_BINARY;
+  cmd += " " + args;
+  cmd += " 2>" + dir.file("err.txt");
+  cmd += " >/dev/null";
   pid_t pid;
   const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
   // exec so that the signal reaches plc itself, not only the shell
@@ -110,6 +114,18 @@ TEST(Interrupt, ResumeRefusesAChangedSceneOrIncompatibleOptions) {
   auto spp = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 3 --spp 4");
   EXPECT_EQ(spp.exitCode, 2);
   EXPECT_NE(spp.err.find("incompatible"), std::string::npos) << spp.err;
+  // A checkpoint from before --sampled-reps (no such key) rendered without it: turning it on
+  // when resuming would mix two estimators in one image.
+  Checkpoint old = readCheckpoint(dir.file("a.ckpt"));
+  ASSERT_TRUE(old.options.at("image").contains("sampled-reps"));
+  old.options["image"].erase("sampled-reps");
+  writeCheckpoint(dir.file("old.ckpt"), old);
+  for (const char* ck : {"a.ckpt", "old.ckpt"}) {
+    auto reps = test::runPlc("render --resume " + dir.file(ck) + " --iterations 3 --sampled-reps");
+    EXPECT_EQ(reps.exitCode, 2) << ck;
+    EXPECT_NE(reps.err.find("--sampled-reps true is incompatible with the checkpoint (false)"), std::string::npos)
+        << reps.err;
+  }
   test::writeFile(dir.file("furnace.mtl"), "newmtl wall\nKd 0.6 0.6 0.6\nKe 1 1 1\n");
   auto changed = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 3");
   EXPECT_EQ(changed.exitCode, 2);
