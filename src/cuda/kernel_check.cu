@@ -45,6 +45,12 @@ __global__ void plcLightcutCheck(const plc::LightTreeView* trees, const plc::Sha
                    int(plc::LightKind::Glossy)))
     cut.radiance += plc::shadeCut(trees, rec.cutTrees, rec.cutRefs, *rec.cutCount, next, settings.clamp,
                                   SeesEverythingInBatches{}).radiance;
+  // Glossy clusters shaded by lights drawn at the point (--sampled-reps), in both.
+  plc::Pcg32 repRng = plc::makeRng(2, uint64_t(i));
+  ws.repRng = &repRng;
+  cut.radiance += plc::lightcut(trees, plc::kLightKinds, points[i], settings, ws, SeesEverythingInBatches{}).radiance;
+  cut.radiance += plc::shadeCut(trees, rec.cutTrees, rec.cutRefs, *rec.cutCount, next, settings.clamp,
+                                SeesEverythingInBatches{}, &repRng).radiance;
   plc::CutResult brute = plc::bruteForceVpls(trees, plc::kLightKinds, points[i], settings.clamp, SeesEverything{});
   plc::Cluster c = plc::clusterOf(trees[0], trees[0].root);
   float bound = plc::clusterErrorBound(c, trees[0].kind, points[i], settings.clamp);
