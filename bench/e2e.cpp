@@ -59,7 +59,7 @@ int benchLightcuts(const std::string& path, int stride, const std::vector<size_t
     LightcutsSettings ls;
     ls.vpls = n;
     ls.pixelStride = stride;
-    ls.cutSizeAov = true;
+    ls.aov = LightcutsSettings::Aov::CutSize;
     LightcutsRenderer lc(scene, tracer, ls);
     ls.bruteForce = true;
     LightcutsRenderer bf(scene, tracer, ls);

@@ -113,14 +113,13 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.bruteForce = opt.integrator == "vpl";
   ls.spp = opt.spp;
   ls.seed = opt.seed;
-  ls.cutSizeAov = opt.aov == "cutsize";
-  ls.samplesAov = opt.aov == "samples";
+  using Aov = LightcutsSettings::Aov;
+  ls.aov = opt.aov == "cutsize" ? Aov::CutSize : opt.aov == "samples" ? Aov::Samples : Aov::None;
   if (!opt.memoryBudget.empty()) {
     // The budget holds one iteration's VPLs and trees and the render buffers; the count is
     // the same every iteration, so peak memory does not grow with iterations.
     size_t budget = parseByteSize(opt.memoryBudget);
-    size_t buffers =
-        renderBufferBytes(scene.camera.width, scene.camera.height, opt.maxCut, ls.cutSizeAov || ls.samplesAov, threads);
+    size_t buffers = renderBufferBytes(scene.camera.width, scene.camera.height, opt.maxCut, ls.aov != Aov::None, threads);
     size_t fits = budget > buffers ? size_t(double(budget - buffers) / kPeakBytesPerVpl) : 0;
     if (opt.vplsGiven) {
       if (opt.vpls > fits)

@@ -80,6 +80,9 @@ nlohmann::json imageOptions(const RenderOptions& o);
 nlohmann::json runOptions(const RenderOptions& o);
 // Sets the options in j (keys as above) on o.
 void setOptions(const nlohmann::json& j, RenderOptions& o);
+// A checkpoint's image options, written before some option existed, with that option as the
+// render had it (off).
+void addOptionsAddedSince(nlohmann::json& image);
 
 struct ConvergeOptions {
   RenderOptions render;  // integrator settings shared by every configuration

@@ -156,12 +156,7 @@ int resumeRender(CLI::App& render, RenderOptions& ro) {
   plc::Checkpoint ck = plc::readCheckpoint(ro.resume);
   if (ro.scene.empty()) ro.scene = ck.scenePath;
   nlohmann::json image = ck.options.at("image");
-  // A VPL render's checkpoint from before an option existed rendered without it: the option
-  // given now must agree with that too.
-  if (image.contains("vpls")) {
-    if (!image.contains("adaptive")) image["adaptive"] = false;
-    if (!image.contains("sampled-reps")) image["sampled-reps"] = false;
-  }
+  plc::cli::addOptionsAddedSince(image);  // the options given now must agree with those too
   // What the command line gives now, with the checkpoint's integrator where it gives none (the
   // VPL integrators' options are compared only for them).
   plc::cli::RenderOptions probe = ro;

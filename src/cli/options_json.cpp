@@ -35,6 +35,13 @@ nlohmann::json runOptions(const RenderOptions& o) {
                         {"checkpoint-every", o.checkpointEvery}};
 }
 
+void addOptionsAddedSince(nlohmann::json& image) {
+  // A VPL render's checkpoint from before --adaptive or --sampled-reps rendered without them.
+  if (!image.contains("vpls")) return;
+  if (!image.contains("adaptive")) image["adaptive"] = false;
+  if (!image.contains("sampled-reps")) image["sampled-reps"] = false;
+}
+
 void setOptions(const nlohmann::json& j, RenderOptions& o) {
   auto set = [&j](const char* key, auto& field) {
     if (j.contains(key)) field = j.at(key).get<std::remove_reference_t<decltype(field)>>();
@@ -59,9 +66,6 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("emission-samples", o.emissionSamples);
   set("adaptive", o.adaptive);
   set("sampled-reps", o.sampledReps);
-  // A VPL render's checkpoint from before --adaptive or --sampled-reps rendered without them.
-  if (j.contains("vpls") && !j.contains("adaptive")) o.adaptive = false;
-  if (j.contains("vpls") && !j.contains("sampled-reps")) o.sampledReps = false;
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);
   set("aov", o.aov);

@@ -279,24 +279,8 @@ PLC_HOST_DEVICE PLC_INLINE void resolvePending(const LightTreeView* trees, CutEn
 PLC_HOST_DEVICE PLC_INLINE int32_t sampleClusterLight(const LightTreeView& t, NodeRef r, const ShadingPoint& sp,
                                                       const Receiver& rc, float clamp, Pcg32& rng, float& weight) {
   double p = 1.0;
-  // The tree is far larger than the caches: while a level's bounds are computed, the next
-  // level's nodes (or lights) of both children are fetched.
-  auto prefetch = [&t](NodeRef c) {
-    if (isLeaf(c))
-      return;
-    const LightTreeNode& cn = t.nodes[c];
-    for (int g = 0; g < 2; ++g)
-      if (!isLeaf(cn.child[g]))
-        PLC_PREFETCH(&t.nodes[cn.child[g]]);
-      else if (t.kind == LightKind::Glossy)
-        PLC_PREFETCH(&t.glossy[leafLight(cn.child[g])]);
-      else
-        PLC_PREFETCH(&t.lights[leafLight(cn.child[g])]);
-  };
   while (!isLeaf(r)) {
     const LightTreeNode& node = t.nodes[r];
-    prefetch(node.child[0]);
-    prefetch(node.child[1]);
     float w[2];
     if (!isLeaf(node.child[0]) && !isLeaf(node.child[1])) {
       Cluster c[2] = {clusterOf(t, node.child[0]), clusterOf(t, node.child[1])};
@@ -473,6 +457,7 @@ PLC_HOST_DEVICE CutResult lightcut(const LightTreeView* trees, int treeCount, co
         const CutEntry& f = ws.heap[first + k];
         const LightTreeView& tree = trees[f.tree];
         const LightTreeNode& node = tree.nodes[f.ref];
+        // The cut's own light at the cluster's intensity: its term is in the total already.
         if (slots[k] == kSameLight && weights[k] == node.intensity) continue;
         RGB value = slots[k] == kNothing ? RGB{} : slots[k] == kSameLight ? f.perIntensity
                                                                           : batch.result(tree, lights[k], slots[k]);

@@ -731,7 +731,8 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
   const Camera& cam = m_scene.camera;
   PassResult out;
   out.image = Image(cam.width, cam.height);
-  if (m_settings.cutSizeAov || m_settings.samplesAov) m_aov = Image(cam.width, cam.height);
+  using Aov = LightcutsSettings::Aov;
+  if (m_settings.aov != Aov::None) m_aov = Image(cam.width, cam.height);
   ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
                    m_settings.compensationDepth, sampleDirect ? &m_direct : nullptr, m_settings.directSamples,
                    m_settings.nestedMaxCut, m_specular, &m_direct, std::max(1, m_settings.compensationSamples)};
@@ -788,8 +789,11 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
     uint64_t rays0 = n.rays, cut0 = n.cutSum, nonFinite = 0;
     RGB sum{};
     uint64_t pixel = uint64_t(y) * uint64_t(cam.width) + uint64_t(x);
-    Pcg32 repRng = makeRng(m_settings.seed, passKey, pixel, kSampledRepStream);
-    if (sampledReps) ws.repRng = &repRng;
+    Pcg32 repRng;
+    if (sampledReps) {
+      repRng = makeRng(m_settings.seed, passKey, pixel, kSampledRepStream);
+      ws.repRng = &repRng;
+    }
     const int spp = adaptive ? int(m_pixelSpp[pixel]) : m_settings.spp;
     const int cutsPerPixel = cutsFor(spp);
     // With emission samples here, the camera samples' directly seen light goes to `seen`.
@@ -897,13 +901,14 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
     } else {
       out.image.at(x, y) = sum / float(spp);
     }
-    if (m_settings.cutSizeAov) m_aov.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
-    if (m_settings.samplesAov) m_aov.at(x, y) = rgb(float(spp));
+    if (m_settings.aov == Aov::CutSize) m_aov.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
+    if (m_settings.aov == Aov::Samples) m_aov.at(x, y) = rgb(float(spp));
     if (pilot) {
+      const float* lum = buffers.sampleLum.data();
       double mean = 0.0, m2 = 0.0;
-      for (int s = 0; s < spp; ++s) mean += double(buffers.sampleLum[size_t(s)]);
+      for (int s = 0; s < spp; ++s) mean += double(lum[s]);
       mean /= double(spp);
-      for (int s = 0; s < spp; ++s) m2 += (double(buffers.sampleLum[size_t(s)]) - mean) * (double(buffers.sampleLum[size_t(s)]) - mean);
+      for (int s = 0; s < spp; ++s) m2 += (double(lum[s]) - mean) * (double(lum[s]) - mean);
       pilot[pixel] = PilotPixel{float(m2 / double(std::max(1, spp - 1))), float(pilotRays) / float(spp),
                                 luminance(out.image.at(x, y))};
     }

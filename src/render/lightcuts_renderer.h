@@ -24,9 +24,8 @@ struct LightcutsSettings {
   bool bruteForce = false;
   int spp = 1;
   uint64_t seed = 0;
-  // The AOV image (one at most): each pixel's mean cut size, or its camera samples.
-  bool cutSizeAov = false;
-  bool samplesAov = false;
+  // The AOV image, if any: each pixel's mean cut size, or its camera samples.
+  enum class Aov { None, CutSize, Samples } aov = Aov::None;
   // Every pass reuses the VPL set of pass 0 and only rebuilds the trees with fresh
   // representatives: the mean over passes then converges to the brute-force image of that
   // one set (how the tests check that lightcuts is unbiased).
@@ -172,8 +171,7 @@ class LightcutsRenderer : public PassRenderer {
 
   const IterationStats& lastStats() const { return m_last; }
   const LightcutsSettings& settings() const { return m_settings; }
-  // The last pass's AOV image: per pixel its mean cut size (cutSizeAov) or its camera samples
-  // (samplesAov); empty without either.
+  // The last pass's AOV image (settings().aov); empty without one.
   const Image& aovImage() const { return m_aov; }
   // Per pixel (row-major), whether it takes emission samples; empty where none does.
   const std::vector<uint8_t>& emissionPixelMask() const { return m_seesEmission; }
@@ -199,7 +197,6 @@ class LightcutsRenderer : public PassRenderer {
   uint64_t m_emissionPixels = 0;
   int m_emissionSamples = 0;  // per marked pixel per iteration
   std::vector<uint16_t> m_pixelSpp;  // adaptive: per pixel; empty: spp everywhere
-  double m_pilotSeconds = 0.0;
   void findEmissionPixels();
   // One iteration; with pilot non-null, with spp samples everywhere and pilot[pixel] filled.
   PassResult iterate(int index, PilotPixel* pilot);

@@ -181,7 +181,7 @@ TEST(MaterialBox, AdaptiveCameraSamples) {
   ls.adaptive = true;
   Tracer tracer(s);
   LightcutsSettings withAov = ls;  // --aov samples: the counts as an image, the image unchanged
-  withAov.samplesAov = true;
+  withAov.aov = LightcutsSettings::Aov::Samples;
   LightcutsRenderer first(s, tracer, withAov);
   for (int i = 0; i < 3; ++i) first.renderPass(i);
   const std::vector<uint16_t>& counts = first.pixelSamples();
