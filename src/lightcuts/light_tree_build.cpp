@@ -3,7 +3,8 @@
 // O(n log n), parallel over subtrees and, for large ranges, within the binning pass. The
 // VPLs themselves are partitioned (no index indirection: the passes stream through memory).
 // Internal nodes are indexed by the gap between the two leaf ranges they split, so the
-// layout is the same for any thread count.
+// layout is the same for any thread count. The glossy tree's first splits separate its lobe
+// classes (vpl.h, glossyLobeClass; docs/lightcuts.md, "Light trees").
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
@@ -205,16 +206,32 @@ struct Builder {
     return boundsOf(all);
   }
 
-  NodeRef build(uint32_t b, uint32_t e, const CoordBounds& cb) {
+  // Splits at forced[0, forcedCount) (ascending) come first, in the middle one first: the
+  // glossy tree's lobe classes (buildInto).
+  NodeRef build(uint32_t b, uint32_t e, const CoordBounds& cb, const uint32_t* forced = nullptr, int forcedCount = 0) {
     if (e - b == 1) return leafRef(int32_t(b));
     CoordBounds lb, rb;
-    uint32_t m = split(b, e, cb, lb, rb);
+    uint32_t m;
+    int lo = 0, hi = forcedCount;  // the forced splits inside (b, e)
+    while (lo < hi && forced[lo] <= b) ++lo;
+    while (hi > lo && forced[hi - 1] >= e) --hi;
+    int mid = (lo + hi) / 2;
+    if (lo < hi) {
+      m = forced[mid];
+      lb = scan(b, m);
+      rb = scan(m, e);
+    } else {
+      m = split(b, e, cb, lb, rb);
+    }
     NodeRef l, r;
+    const uint32_t* lf = forced + lo;
+    const uint32_t* rf = forced + mid + 1;
+    int ln = lo < hi ? mid - lo : 0, rn = lo < hi ? hi - mid - 1 : 0;
     if (e - b > kParallelRange)
-      tbb::parallel_invoke([&] { l = build(b, m, lb); }, [&] { r = build(m, e, rb); });
+      tbb::parallel_invoke([&] { l = build(b, m, lb, lf, ln); }, [&] { r = build(m, e, rb, rf, rn); });
     else {
-      l = build(b, m, lb);
-      r = build(m, e, rb);
+      l = build(b, m, lb, lf, ln);
+      r = build(m, e, rb, rf, rn);
     }
     int32_t k = int32_t(m - 1);
     LightTreeView view;
@@ -261,7 +278,18 @@ void buildInto(std::vector<V>& lights, LightKind kind, uint64_t seed, std::vecto
   Bounds3f all;
   for (const V& v : lights) all.expand(kind == LightKind::Directional ? v.n : v.p);
   Builder<V> b{kind, lights, nodes, seed, lengthSquared(all.extent())};
-  root = b.build(0, n, b.scan(0, n));
+  // The glossy tree keeps its lobe classes apart below its top nodes (vpl.h, glossyLobeClass),
+  // each class in the order the lights came (a tree of one class is the same as without).
+  uint32_t forced[kGlossyLobeClasses];
+  int forcedCount = 0;
+  if constexpr (std::is_same_v<V, GlossyVpl>) {
+    std::stable_sort(lights.begin(), lights.end(), [](const GlossyVpl& x, const GlossyVpl& y) {
+      return glossyLobeClass(x) < glossyLobeClass(y);
+    });
+    for (uint32_t i = 1; i < n; ++i)
+      if (glossyLobeClass(lights[i]) != glossyLobeClass(lights[i - 1])) forced[forcedCount++] = i;
+  }
+  root = b.build(0, n, b.scan(0, n), forced, forcedCount);
 }
 
 }  // namespace

@@ -102,4 +102,15 @@ PLC_HOST_DEVICE PLC_INLINE Vec3f lightOrientation(const GlossyVpl& v) {
   return lobeKind(v.lobe) == EmissionLobe::Phong ? v.axis : v.n;
 }
 
+// Lobe classes that the glossy tree keeps apart below its top nodes (light_tree_build.cpp):
+// 0 Phong, 1 microfacet, 2 the wide lobes (plastic's base, Oren-Nayar). A cluster that mixes
+// a surface's wide and sharp lobes is represented, by intensity, mostly by the sharp lobes,
+// whose intensity is their peak: its estimate is then usually far too low and rarely a
+// spike of the whole cluster.
+constexpr int kGlossyLobeClasses = 3;
+PLC_HOST_DEVICE PLC_INLINE int glossyLobeClass(const GlossyVpl& v) {
+  EmissionLobe k = lobeKind(v.lobe);
+  return k == EmissionLobe::Phong ? 0 : k == EmissionLobe::Microfacet ? 1 : 2;
+}
+
 }  // namespace plc

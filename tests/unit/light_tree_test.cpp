@@ -354,6 +354,28 @@ LightTree randomTreeOf(LightKind kind, const std::vector<BsdfParams>& params) {
                                    : LightTree::build(randomLights(kind, 2000, 5), kind, 2);
 }
 
+// The glossy tree keeps its lobe classes (Phong, microfacet, the wide lobes) apart: only the
+// few top nodes that join the classes mix them, and each class keeps its own subtree.
+TEST(LightTree, GlossyLobeClassesStayApart) {
+  Pcg32 rng = makeRng(29, 29);
+  std::vector<BsdfParams> params = randomMaterials(rng);
+  LightTree tree = LightTree::build(randomGeneralGlossyLights(3000, params, 8), 3);
+  const std::vector<GlossyVpl>& lights = tree.glossy();
+  std::set<int> present;
+  for (const GlossyVpl& v : lights) present.insert(glossyLobeClass(v));
+  ASSERT_EQ(present.size(), size_t(kGlossyLobeClasses)) << "the test's lights have every class";
+  int mixed = 0;
+  std::function<uint32_t(NodeRef)> classes = [&](NodeRef r) -> uint32_t {  // a bit per class under r
+    if (isLeaf(r)) return 1u << glossyLobeClass(lights[size_t(leafLight(r))]);
+    const LightTreeNode& n = tree.nodes()[size_t(r)];
+    uint32_t c = classes(n.child[0]) | classes(n.child[1]);
+    mixed += (c & (c - 1)) != 0;
+    return c;
+  };
+  EXPECT_EQ(classes(tree.view().root), (1u << kGlossyLobeClasses) - 1);
+  EXPECT_EQ(mixed, kGlossyLobeClasses - 1);
+}
+
 TEST(Bounds, NeverBelowTheTrueContributionForEveryBsdf) {
   Pcg32 rng = makeRng(13, 13);
   std::vector<BsdfParams> params = randomMaterials(rng);
