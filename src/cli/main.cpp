@@ -93,8 +93,8 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_flag("--sampled-reps,!--no-sampled-reps", ro.sampledReps,
                "Shade each cluster of glossy VPLs in the cut by a light drawn at the shading point, down the "
                "light tree by the children's error bounds there, instead of by its build-time representative: "
-               "unbiased either way; this removes the heavy tail of the few glossy VPLs whose lobes point at a "
-               "surface (the image mean arrives early), at more cost per cut (default off)");
+               "unbiased either way; this lowers the heavy tail of the few glossy VPLs whose lobes point at a "
+               "surface, at more cost per cut and more per-pixel noise at equal time (default off)");
   app->add_flag("--adaptive,!--no-adaptive", ro.adaptive,
                "Adaptive camera samples: the first iteration also measures each pixel's variance of one "
                "camera sample, its cost and its brightness; every later iteration gives each pixel between "

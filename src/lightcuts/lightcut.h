@@ -17,7 +17,8 @@
 // A glossy VPL's value at a point depends on its lobe's direction, which a representative
 // drawn by intensity ignores: where a cluster holds a few VPLs whose lobes point at the
 // point, the estimate is usually low and rarely a spike of the whole cluster's intensity (a
-// heavy tail; on the Bitterli staircase the image means of 4 iterations spread by 12%). With
+// heavy tail: on the Bitterli staircase the image means of 4 iterations spread by 0.9%; by 12%
+// before the glossy tree kept its lobe classes apart, light_tree_build.cpp). With
 // CutWorkspace::repRng a glossy cluster of the final cut is shaded instead by a light drawn at
 // the point, down the tree by the children's bounds there (detail::sampleClusterLight), in the
 // manner of Yuksel's stochastic lightcuts (2019): still independent of the cut, so unbiased.
