@@ -120,12 +120,13 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
     // the same every iteration, so peak memory does not grow with iterations.
     size_t budget = parseByteSize(opt.memoryBudget);
     size_t buffers = renderBufferBytes(scene.camera.width, scene.camera.height, opt.maxCut, ls.aov != Aov::None, threads);
-    size_t fits = budget > buffers ? size_t(double(budget - buffers) / kPeakBytesPerVpl) : 0;
+    const double perVpl = peakBytesPerVpl(scene);
+    size_t fits = budget > buffers ? size_t(double(budget - buffers) / perVpl) : 0;
     if (opt.vplsGiven) {
       if (opt.vpls > fits)
         throw Error(fmt::format("--vpls {} does not fit --memory-budget {}: at most {} VPLs fit ({:.0f} bytes each, {:.1f} MiB "
                                 "of render buffers)",
-                                opt.vpls, opt.memoryBudget, fits, kPeakBytesPerVpl, buffers / 1048576.0));
+                                opt.vpls, opt.memoryBudget, fits, perVpl, buffers / 1048576.0));
     } else {
       if (fits < 1000)
         throw Error(fmt::format("--memory-budget {} is too small: the render buffers alone take {:.1f} MiB",

@@ -332,9 +332,14 @@ LightTrees buildLightTrees(VplSet&& set, uint64_t seed) {
   }
   t.tree[int(LightKind::Glossy)] = LightTree::build(std::move(set.glossy), seed);
   set.glossy = {};
+  const BsdfParams* params = set.params;
+  if (!set.ownParams.empty()) {
+    t.params = std::move(set.ownParams);  // a move keeps the array where set.params points
+    params = t.params.data();
+  }
   for (int k = 0; k < kLightKinds; ++k) {
     t.view[k] = t.tree[k].view();
-    t.view[k].params = set.params;
+    t.view[k].params = params;
   }
   return t;
 }
@@ -342,7 +347,7 @@ LightTrees buildLightTrees(VplSet&& set, uint64_t seed) {
 size_t LightTrees::bytes() const {
   size_t b = 0;
   for (const LightTree& x : tree) b += x.stats().bytes;
-  return b;
+  return b + params.size() * sizeof(BsdfParams);
 }
 
 LightTreeView LightTree::view() const {

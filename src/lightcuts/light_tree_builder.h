@@ -48,6 +48,7 @@ class LightTree {
 struct LightTrees {
   LightTree tree[kLightKinds];
   LightTreeView view[kLightKinds];  // into tree[]: valid after a move, not after a copy
+  std::vector<BsdfParams> params;   // the VPL set's own materials (VplSet::ownParams), if any
   LightTrees() = default;
   LightTrees(LightTrees&&) = default;
   LightTrees& operator=(LightTrees&&) = default;

@@ -586,6 +586,12 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
 
 }  // namespace
 
+double peakBytesPerVpl(const Scene& scene) {
+  bool perPoint = std::any_of(scene.materials.begin(), scene.materials.end(),
+                              [](const Material& m) { return m.metallicRoughness; });
+  return kPeakBytesPerVpl + (perPoint ? 1.1 * double(sizeof(BsdfParams)) : 0.0);
+}
+
 float defaultClamp(const Scene& scene, const Tracer& tracer, float distance) {
   // D: the diagonal of the box holding what the camera sees, between the 2nd and 98th
   // percentiles per axis, so that a little far-away geometry seen through a window does

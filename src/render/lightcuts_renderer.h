@@ -159,6 +159,9 @@ float defaultClamp(const Scene& scene, const Tracer& tracer, float distance = kC
 // 60-byte glossy VPL, plus the 64-byte node), with a margin for the generator's overshoot of
 // its target count. Budgeted at the glossy size.
 constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(LightTreeNode));
+// The same for a scene with surfaces whose BSDF parameters vary per point (glTF's
+// metallic-roughness textures): a glossy VPL there may carry its own (VplSet::ownParams).
+double peakBytesPerVpl(const Scene& scene);
 
 // Bytes of the per-iteration and film buffers of a width x height render.
 size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads);

@@ -23,9 +23,21 @@ constexpr int kMaxBounces = 256;
 struct PathOutput {
   std::vector<Vpl>* oriented = nullptr;  // null: count only (pilot)
   std::vector<GlossyVpl>* glossy = nullptr;
+  // The parameters of glossy lobes on surfaces whose BSDF varies per point (glTF's
+  // metallic-roughness textures): lobe material scene.bsdfParams.size() + i is local[i]
+  // (renumbered when the chunks are joined).
+  std::vector<BsdfParams>* local = nullptr;
   size_t direct = 0, indirect = 0;
   bool directVpls = true;  // area lights leave a VPL where each path starts
 };
+
+bool same(RGB a, RGB b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+// Field by field (the struct has padding): consecutive VPLs of one surface share an entry.
+bool sameParams(const BsdfParams& a, const BsdfParams& b) {
+  return a.type == b.type && a.distribution == b.distribution && a.nonlinear == b.nonlinear &&
+         a.twoSided == b.twoSided && same(a.kd, b.kd) && same(a.ks, b.ks) && same(a.kt, b.kt) && a.ns == b.ns &&
+         a.alpha == b.alpha && a.eta == b.eta && same(a.etaC, b.etaC) && same(a.kC, b.kC);
+}
 
 template <typename V>
 void emit(std::vector<V>* out, const V& v) {
@@ -198,8 +210,17 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
         ++out.indirect;
       }
     } else {
-      // One glossy VPL per non-delta lobe, its power the lobe's scale (vpl/emission.h).
+      // One glossy VPL per non-delta lobe, its power the lobe's scale (vpl/emission.h). Its
+      // lobe is evaluated with the material's parameters, or the point's where textures set
+      // them (metallicRoughnessAt), as the camera's paths see them.
       uint32_t material = uint32_t(scene.triMaterial[hit.prim]);
+      if (sp.material->metallicRoughness && out.glossy) {
+        RGB kd;
+        BsdfParams p = metallicRoughnessAt(scene, sp, hit, kd);
+        p.finalize();
+        if (out.local->empty() || !sameParams(out.local->back(), p)) out.local->push_back(p);
+        material = uint32_t(scene.bsdfParams.size() + out.local->size() - 1);
+      }
       auto emitLobe = [&](RGB scale, EmissionLobe kind) {
         RGB power = flux * scale * adjoint;
         if (isBlack(power)) return;
@@ -313,12 +334,14 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   size_t chunks = (paths + chunk - 1) / chunk;
   std::vector<std::vector<Vpl>> oriented(chunks);
   std::vector<std::vector<GlossyVpl>> glossy(chunks);
+  std::vector<std::vector<BsdfParams>> local(chunks);
   std::vector<size_t> indirect(chunks, 0);
   tbb::parallel_for(size_t(0), chunks, [&](size_t ci) {
     PathOutput out;
     out.directVpls = s.directVpls;
     out.oriented = &oriented[ci];
     out.glossy = &glossy[ci];
+    out.local = &local[ci];
     for (size_t k = ci * chunk; k < std::min(paths, (ci + 1) * chunk); ++k) {
       Pcg32 rng = makeRng(s.seed, s.iteration, uint64_t(k), kPathStream);
       traceLightPath(scene, tracer, rng, weight, out);
@@ -333,14 +356,26 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   }
   set.of(LightKind::Oriented).reserve(no);
   set.glossy.reserve(ng);
+  const uint32_t materials = uint32_t(scene.bsdfParams.size());
   for (size_t ci = 0; ci < chunks; ++ci) {
     auto& o = set.of(LightKind::Oriented);
     o.insert(o.end(), oriented[ci].begin(), oriented[ci].end());
     std::vector<Vpl>().swap(oriented[ci]);
+    // Per-point lobe parameters: renumbered past those of the chunks before.
+    if (!local[ci].empty()) {
+      if (set.ownParams.empty()) set.ownParams = scene.bsdfParams;
+      uint32_t offset = uint32_t(set.ownParams.size()) - materials;
+      for (GlossyVpl& v : glossy[ci])
+        if (lobeKind(v.lobe) != EmissionLobe::Phong && lobeMaterial(v.lobe) >= materials)
+          v.lobe = packLobe(lobeKind(v.lobe), lobeMaterial(v.lobe) + offset);
+      set.ownParams.insert(set.ownParams.end(), local[ci].begin(), local[ci].end());
+      std::vector<BsdfParams>().swap(local[ci]);
+    }
     set.glossy.insert(set.glossy.end(), glossy[ci].begin(), glossy[ci].end());
     std::vector<GlossyVpl>().swap(glossy[ci]);
     set.indirect += indirect[ci];
   }
+  if (!set.ownParams.empty()) set.params = set.ownParams.data();
   set.lightPaths = paths;
   return set;
 }

@@ -14,14 +14,18 @@ struct VplSet {
   std::vector<GlossyVpl> glossy;
   size_t indirect = 0;  // how many of the oriented and glossy VPLs are indirect
   size_t lightPaths = 0;
-  const BsdfParams* params = nullptr;  // the scene's materials, which non-Phong glossy VPLs name
+  const BsdfParams* params = nullptr;  // the materials that non-Phong glossy VPLs name:
+  // the scene's, or ownParams where some surfaces' parameters vary per point (glTF textures):
+  // the scene's followed by those points'.
+  std::vector<BsdfParams> ownParams;
 
   std::vector<Vpl>& of(LightKind k) { return lights[int(k)]; }
   const std::vector<Vpl>& of(LightKind k) const { return lights[int(k)]; }
   size_t count(LightKind k) const { return k == LightKind::Glossy ? glossy.size() : lights[int(k)].size(); }
   size_t size() const { return lights[0].size() + lights[1].size() + lights[2].size() + glossy.size(); }
   size_t bytes() const {
-    return (lights[0].size() + lights[1].size() + lights[2].size()) * sizeof(Vpl) + glossy.size() * sizeof(GlossyVpl);
+    return (lights[0].size() + lights[1].size() + lights[2].size()) * sizeof(Vpl) + glossy.size() * sizeof(GlossyVpl) +
+           ownParams.size() * sizeof(BsdfParams);
   }
 };
 

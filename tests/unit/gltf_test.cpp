@@ -9,10 +9,15 @@
 #include <algorithm>
 #include <cstring>
 
+#include "accel/tracer.h"
 #include "core/error.h"
+#include "core/rng.h"
+#include "core/sampling.h"
 #include "image/image_io.h"
+#include "lightcuts/vpl_shading.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
+#include "vpl/vpl_generator.h"
 
 namespace plc {
 namespace {
@@ -146,6 +151,64 @@ TEST(Gltf, MetallicRoughnessNormalAndMaskTextures) {
   EXPECT_TRUE(m.masked());
   // No warnings about these textures any more.
   for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("texture"), std::string::npos) << w;
+}
+
+// Glossy VPLs on a surface whose BSDF textures set per point (metallic, roughness) emit with
+// the point's parameters, as the camera's paths see them: a Cornell box whose floor is a glTF
+// rough metal leaves the same VPLs, giving the same light at every receiver, whether the
+// metal and its roughness come from factors or from a uniform metallic-roughness texture.
+// (The VPLs' lobes had used the material's factors, a plastic's, and lightcuts converged 3%
+// dark on such a scene.)
+TEST(Gltf, TexturedMetalLeavesTheVplsOfTheSameUntexturedMetal) {
+  test::TempDir dir;
+  unsigned char white[4] = {255, 255, 255, 255}, mr[4] = {0, 153, 255, 255};  // roughness 0.6, metallic 1
+  ASSERT_NE(stbi_write_png(dir.file("white.png").c_str(), 1, 1, 4, white, 4), 0);
+  ASSERT_NE(stbi_write_png(dir.file("mr.png").c_str(), 1, 1, 4, mr, 4), 0);
+  const char* floorNode = R"([{"mesh": 0, "translation": [-1.2, -1.2, -1.27], "scale": [2.4, 2.4, 1]}])";
+  writeGltf(dir, "textured.gltf", floorNode, R"(, "images": [{"uri": "white.png"}, {"uri": "mr.png"}],
+      "textures": [{"source": 0}, {"source": 1}], "materials": [{"name": "metal", "pbrMetallicRoughness":
+      {"baseColorFactor": [1, 1, 1, 1], "baseColorTexture": {"index": 0}, "metallicFactor": 1, "roughnessFactor": 1,
+       "metallicRoughnessTexture": {"index": 1}}}])");
+  writeGltf(dir, "plain.gltf", floorNode, R"(, "materials": [{"name": "metal", "pbrMetallicRoughness":
+      {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 1, "roughnessFactor": 0.6}}])");
+  std::vector<Scene> scenes;
+  for (const char* g : {"textured", "plain"}) {
+    test::writeFile(dir.file(std::string(g) + ".json"),
+                    R"({"camera": {"eye": [0, -4, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y": 40, "width": 8,
+      "height": 8}, "meshes": [{"obj": ")" + test::sourcePath("scenes/cornell-box/cornell_diffuse_area.obj") +
+                        R"("}, {"obj": ")" + std::string(g) + R"(.gltf"}]})");
+    scenes.push_back(loadScene(dir.file(std::string(g) + ".json")).scene);
+  }
+  ASSERT_TRUE(std::any_of(scenes[0].materials.begin(), scenes[0].materials.end(),
+                          [](const Material& m) { return m.metallicRoughness; }));
+  std::vector<VplSet> sets;
+  for (const Scene& sc : scenes) {
+    Tracer tracer(sc);
+    VplSettings vs;
+    vs.count = 4000;
+    vs.seed = 3;
+    sets.push_back(generateVpls(sc, tracer, vs));
+  }
+  ASSERT_EQ(sets[0].glossy.size(), sets[1].glossy.size());
+  ASSERT_GT(sets[0].glossy.size(), 200u) << "the floor leaves glossy VPLs";
+  Pcg32 rng = makeRng(4, 4);
+  int lit = 0;
+  for (size_t j = 0; j < sets[0].glossy.size(); ++j) {
+    const GlossyVpl &a = sets[0].glossy[j], &b = sets[1].glossy[j];
+    ASSERT_EQ(lengthSquared(a.p - b.p), 0.f) << j;
+    for (int k = 0; k < 4; ++k) {
+      ShadingPoint sp;
+      sp.p = Vec3f{2.2f * rng.next() - 1.1f, 2.2f * rng.next() - 1.1f, 2.2f * rng.next() - 1.1f};
+      sp.ng = sampleUniformSphere(rng.next(), rng.next());
+      sp.wo = sp.ng;
+      sp.bsdf = Bsdf::make(sp.ng, rgb(0.5f), RGB{}, 1.f);
+      float va = maxComponent(vplContribution(sp, a, kInfinity, sets[0].params));
+      float vb = maxComponent(vplContribution(sp, b, kInfinity, sets[1].params));
+      ASSERT_NEAR(va, vb, 1e-5f * std::max(1.f, vb)) << "VPL " << j << " receiver " << k;
+      lit += vb > 0.f;
+    }
+  }
+  EXPECT_GT(lit, 100);
 }
 
 TEST(Gltf, BrokenFilesAreOneLineErrors) {
