@@ -586,6 +586,26 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
 
 }  // namespace
 
+namespace {
+
+// Whether some point of material i has a delta or very glossy lobe. glTF's metallic-roughness
+// textures set the roughness per point (metallicRoughnessAt), down to the factor times the
+// texture's smallest green texel (bilinear lookups stay within the texels' range).
+bool mayHaveSpecularLobe(const Scene& scene, size_t i) {
+  const Material& m = scene.materials[i];
+  if (!m.metallicRoughness) return hasSpecularLobe(scene.bsdfParams[i]);
+  float rough = m.roughness;
+  if (m.roughnessTexture >= 0) {
+    float g = 1.f;
+    for (const RGB& t : scene.textures[size_t(m.roughnessTexture)].texels) g = std::min(g, t.g);
+    rough *= std::max(g, 0.f);
+  }
+  float alpha = rough > 0.f ? std::max(rough * rough, 1e-4f) : 0.f;  // as metallicRoughnessAt
+  return alpha < kVeryGlossyAlpha;
+}
+
+}  // namespace
+
 double peakBytesPerVpl(const Scene& scene) {
   bool perPoint = std::any_of(scene.materials.begin(), scene.materials.end(),
                               [](const Material& m) { return m.metallicRoughness; });
@@ -639,7 +659,7 @@ LightcutsRenderer::LightcutsRenderer(const Scene& scene, const Tracer& tracer, L
   m_schedule.b1 = settings.clamp > 0.f ? settings.clamp
                                        : defaultClamp(scene, tracer, pathCompensated ? kPathCompensatedClampDistance : kClampDistance);
   m_schedule.alpha = settings.alpha;
-  for (const BsdfParams& p : scene.bsdfParams) m_specular |= hasSpecularLobe(p);
+  for (size_t i = 0; i < scene.materials.size(); ++i) m_specular |= mayHaveSpecularLobe(scene, i);
   if (settings.emissionSamples != 0) findEmissionPixels();
 }
 

@@ -55,5 +55,42 @@ TEST(SceneFormats, CornellBoxExportsRenderLikeTheJson) {
   expectAgreement("glTF export, lightcuts", lightcutsStats(gltf, ls, 100), pt, 0.015);
 }
 
+// glTF's metallic-roughness textures set metal-or-not and the roughness per point. Progressive
+// lightcuts must see the point's BSDF everywhere the path tracer does: the glTF Cornell box
+// with its white surfaces a textured rough metal (its glossy VPLs' lobes) and a textured very
+// glossy plastic (alpha 0.125 below the factor's 1: passed through and gathered), each against
+// the path tracer on the same scene. Both had converged dark: by 3% and 16%.
+TEST(SceneFormats, GltfTexturedRoughnessRendersLikeThePathTracer) {
+  for (bool metal : {true, false}) {
+    Scene s = at32("scenes/cornell-box/gltf/cornell-box.gltf");
+    Texture t;  // blue: metallic, green: roughness, as glTF packs them
+    t.width = t.height = 1;
+    t.texels = {RGB{0.f, metal ? 0.6f : 90.f / 255.f, metal ? 1.f : 0.f}};
+    s.textures.push_back(t);
+    int white = -1;
+    for (size_t i = 0; i < s.materials.size(); ++i)
+      if (s.materialNames[i] == "white") white = int(i);
+    ASSERT_GE(white, 0);
+    Material& m = s.materials[size_t(white)];
+    m.type = BsdfType::Plastic;  // the non-metal: rough plastic over the base colour
+    m.ks = rgb(1.f);
+    m.eta = 1.5f;
+    m.metallicRoughness = true;
+    m.metallic = 1.f;
+    m.roughness = 1.f;
+    m.alpha = 1.f;  // the factor's: every point's comes from the texture
+    m.metallicTexture = m.roughnessTexture = int(s.textures.size()) - 1;
+    s.finalize();
+    std::vector<MeanSe> pt = pathStats(s, 32, 24, 5);
+    LightcutsSettings ls;
+    ls.vpls = 2000;
+    ls.seed = 59;
+    ls.maxCut = 50;
+    ls.compensate = true;
+    expectAgreement(metal ? "textured metal, lightcuts" : "textured very glossy plastic, lightcuts",
+                    lightcutsStats(s, ls, 100), pt, 0.015);
+  }
+}
+
 }  // namespace
 }  // namespace plc
