@@ -20,6 +20,16 @@ Scene at32(const std::string& file) {
   return s;
 }
 
+// Progressive lightcuts at the sizes these 32x32 scenes need (2000 VPLs, max cut 50).
+LightcutsSettings smallLightcuts(uint64_t seed) {
+  LightcutsSettings ls;
+  ls.vpls = 2000;
+  ls.seed = seed;
+  ls.maxCut = 50;
+  ls.compensate = true;
+  return ls;
+}
+
 void expectSameScene(const Scene& other, const Scene& json) {
   ASSERT_EQ(other.triangleCount(), json.triangleCount());
   ASSERT_EQ(other.emitters.size(), json.emitters.size());
@@ -47,12 +57,7 @@ TEST(SceneFormats, CornellBoxExportsRenderLikeTheJson) {
   expectSameScene(gltf, json);
   std::vector<MeanSe> pt = pathStats(json, 32, 24, 3);
   expectAgreement("Mitsuba export, path tracer", pathStats(xml, 32, 24, 4), pt, 0.01);
-  LightcutsSettings ls;
-  ls.vpls = 2000;
-  ls.seed = 53;
-  ls.maxCut = 50;
-  ls.compensate = true;
-  expectAgreement("glTF export, lightcuts", lightcutsStats(gltf, ls, 100), pt, 0.015);
+  expectAgreement("glTF export, lightcuts", lightcutsStats(gltf, smallLightcuts(53), 100), pt, 0.015);
 }
 
 // glTF's metallic-roughness textures set metal-or-not and the roughness per point. Progressive
@@ -82,13 +87,8 @@ TEST(SceneFormats, GltfTexturedRoughnessRendersLikeThePathTracer) {
     m.metallicTexture = m.roughnessTexture = int(s.textures.size()) - 1;
     s.finalize();
     std::vector<MeanSe> pt = pathStats(s, 32, 24, 5);
-    LightcutsSettings ls;
-    ls.vpls = 2000;
-    ls.seed = 59;
-    ls.maxCut = 50;
-    ls.compensate = true;
     expectAgreement(metal ? "textured metal, lightcuts" : "textured very glossy plastic, lightcuts",
-                    lightcutsStats(s, ls, 100), pt, 0.015);
+                    lightcutsStats(s, smallLightcuts(59), 100), pt, 0.015);
   }
 }
 
