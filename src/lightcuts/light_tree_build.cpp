@@ -334,7 +334,7 @@ LightTrees buildLightTrees(VplSet&& set, uint64_t seed) {
   set.glossy = {};
   const BsdfParams* params = set.params;
   if (!set.ownParams.empty()) {
-    t.params = std::move(set.ownParams);  // a move keeps the array where set.params points
+    t.params = std::move(set.ownParams);
     params = t.params.data();
   }
   for (int k = 0; k < kLightKinds; ++k) {

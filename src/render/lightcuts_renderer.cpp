@@ -601,7 +601,16 @@ bool mayHaveSpecularLobe(const Scene& scene, size_t i) {
     rough *= std::max(g, 0.f);
   }
   float alpha = rough > 0.f ? std::max(rough * rough, 1e-4f) : 0.f;  // as metallicRoughnessAt
-  return alpha < kVeryGlossyAlpha;
+  if (!(alpha < kVeryGlossyAlpha)) return false;
+  // A point is a metal where metallic (times the texture's blue) reaches 0.5, else the
+  // material's own type (plastic, or Lambertian Phong with KHR_materials_specular 0).
+  float metallic = m.metallic;
+  if (m.metallicTexture >= 0) {
+    float b = 0.f;
+    for (const RGB& t : scene.textures[size_t(m.metallicTexture)].texels) b = std::max(b, t.b);
+    metallic *= b;
+  }
+  return metallic >= 0.5f || m.type == BsdfType::Plastic;
 }
 
 }  // namespace
@@ -609,7 +618,7 @@ bool mayHaveSpecularLobe(const Scene& scene, size_t i) {
 double peakBytesPerVpl(const Scene& scene) {
   bool perPoint = std::any_of(scene.materials.begin(), scene.materials.end(),
                               [](const Material& m) { return m.metallicRoughness; });
-  return kPeakBytesPerVpl + (perPoint ? 1.1 * double(sizeof(BsdfParams)) : 0.0);
+  return kPeakBytesPerVpl + (perPoint ? 2.2 * double(sizeof(BsdfParams)) : 0.0);
 }
 
 float defaultClamp(const Scene& scene, const Tracer& tracer, float distance) {

@@ -160,7 +160,8 @@ float defaultClamp(const Scene& scene, const Tracer& tracer, float distance = kC
 // its target count. Budgeted at the glossy size.
 constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(LightTreeNode));
 // The same for a scene with surfaces whose BSDF parameters vary per point (glTF's
-// metallic-roughness textures): a glossy VPL there may carry its own (VplSet::ownParams).
+// metallic-roughness textures): a glossy VPL there may carry its own (VplSet::ownParams),
+// budgeted twice for the generator's per-chunk copies.
 double peakBytesPerVpl(const Scene& scene);
 
 // Bytes of the per-iteration and film buffers of a width x height render.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/cone.h"
+#include "core/error.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "render/surface.h"
@@ -357,13 +358,20 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
   set.of(LightKind::Oriented).reserve(no);
   set.glossy.reserve(ng);
   const uint32_t materials = uint32_t(scene.bsdfParams.size());
+  size_t locals = 0;
+  for (const auto& l : local) locals += l.size();
+  if (locals > 0) {
+    // packLobe keeps 30 bits of material index.
+    if (materials + locals >= (size_t(1) << 30)) throw Error("too many VPLs on textured surfaces for one iteration");
+    set.ownParams.reserve(materials + locals);
+    set.ownParams = scene.bsdfParams;
+  }
   for (size_t ci = 0; ci < chunks; ++ci) {
     auto& o = set.of(LightKind::Oriented);
     o.insert(o.end(), oriented[ci].begin(), oriented[ci].end());
     std::vector<Vpl>().swap(oriented[ci]);
     // Per-point lobe parameters: renumbered past those of the chunks before.
     if (!local[ci].empty()) {
-      if (set.ownParams.empty()) set.ownParams = scene.bsdfParams;
       uint32_t offset = uint32_t(set.ownParams.size()) - materials;
       for (GlossyVpl& v : glossy[ci])
         if (lobeKind(v.lobe) != EmissionLobe::Phong && lobeMaterial(v.lobe) >= materials)
@@ -375,7 +383,6 @@ VplSet generateVpls(const Scene& scene, const Tracer& tracer, const VplSettings&
     std::vector<GlossyVpl>().swap(glossy[ci]);
     set.indirect += indirect[ci];
   }
-  if (!set.ownParams.empty()) set.params = set.ownParams.data();
   set.lightPaths = paths;
   return set;
 }

@@ -14,10 +14,12 @@ struct VplSet {
   std::vector<GlossyVpl> glossy;
   size_t indirect = 0;  // how many of the oriented and glossy VPLs are indirect
   size_t lightPaths = 0;
-  const BsdfParams* params = nullptr;  // the materials that non-Phong glossy VPLs name:
-  // the scene's, or ownParams where some surfaces' parameters vary per point (glTF textures):
-  // the scene's followed by those points'.
+  const BsdfParams* params = nullptr;  // the scene's materials
+  // Where some surfaces' parameters vary per point (glTF textures): the scene's materials
+  // followed by those points' (vpl_generator.cpp); empty otherwise.
   std::vector<BsdfParams> ownParams;
+  // The materials that non-Phong glossy VPLs name (their lobeMaterial).
+  const BsdfParams* materials() const { return ownParams.empty() ? params : ownParams.data(); }
 
   std::vector<Vpl>& of(LightKind k) { return lights[int(k)]; }
   const std::vector<Vpl>& of(LightKind k) const { return lights[int(k)]; }

@@ -15,6 +15,7 @@
 #include "core/sampling.h"
 #include "image/image_io.h"
 #include "lightcuts/vpl_shading.h"
+#include "render/surface.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
 #include "vpl/vpl_generator.h"
@@ -202,13 +203,66 @@ TEST(Gltf, TexturedMetalLeavesTheVplsOfTheSameUntexturedMetal) {
       sp.ng = sampleUniformSphere(rng.next(), rng.next());
       sp.wo = sp.ng;
       sp.bsdf = Bsdf::make(sp.ng, rgb(0.5f), RGB{}, 1.f);
-      float va = maxComponent(vplContribution(sp, a, kInfinity, sets[0].params));
-      float vb = maxComponent(vplContribution(sp, b, kInfinity, sets[1].params));
+      float va = maxComponent(vplContribution(sp, a, kInfinity, sets[0].materials()));
+      float vb = maxComponent(vplContribution(sp, b, kInfinity, sets[1].materials()));
       ASSERT_NEAR(va, vb, 1e-5f * std::max(1.f, vb)) << "VPL " << j << " receiver " << k;
       lit += vb > 0.f;
     }
   }
   EXPECT_GT(lit, 100);
+}
+
+// With a texture that varies over the surface (metal or plastic, roughness 0.3 to 0.9), every
+// glossy VPL there names the parameters of its own point, across the generator's chunks (which
+// renumber them when they are joined): found again by a ray back to the VPL's point.
+TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
+  test::TempDir dir;
+  unsigned char mr[16] = {0, 77, 255, 255, 0, 230, 0, 255, 0, 115, 255, 255, 0, 191, 0, 255};  // 4x1
+  ASSERT_NE(stbi_write_png(dir.file("mr.png").c_str(), 4, 1, 4, mr, 16), 0);
+  float data[15] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};  // positions, then uvs
+  std::string bytes(reinterpret_cast<const char*>(data), sizeof data);
+  test::writeFile(dir.file("floor.gltf"), R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+    "nodes": [{"mesh": 0, "translation": [-1.2, -1.2, -1.27], "scale": [2.4, 2.4, 1]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": 0}]}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24}],
+    "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" + base64(bytes) + R"("}],
+    "images": [{"uri": "mr.png"}], "textures": [{"source": 0}], "materials": [{"name": "mr", "pbrMetallicRoughness":
+      {"baseColorFactor": [0.9, 0.8, 0.5, 1], "metallicFactor": 1, "roughnessFactor": 1, "metallicRoughnessTexture": {"index": 0}}}]})");
+  test::writeFile(dir.file("s.json"), R"({"camera": {"eye": [0, -4, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y": 40,
+    "width": 8, "height": 8}, "meshes": [{"obj": ")" + test::sourcePath("scenes/cornell-box/cornell_diffuse_area.obj") +
+                                             R"("}, {"obj": "floor.gltf"}]})");
+  Scene scene = loadScene(dir.file("s.json")).scene;
+  Tracer tracer(scene);
+  VplSettings vs;
+  vs.count = 6000;
+  vs.seed = 8;
+  VplSet set = generateVpls(scene, tracer, vs);
+  const uint32_t materials = uint32_t(scene.bsdfParams.size());
+  ASSERT_GT(set.ownParams.size(), materials + 100) << "the texture varies: many points' parameters";
+  int checked = 0, agree = 0, metals = 0;
+  for (const GlossyVpl& v : set.glossy) {
+    if (lobeMaterial(v.lobe) < materials) continue;
+    ASSERT_LT(lobeMaterial(v.lobe), set.ownParams.size());
+    const BsdfParams& got = set.materials()[lobeMaterial(v.lobe)];
+    Ray back = spawnRay(v.p + v.n * 1e-3f, v.n, -v.n);
+    back.o = v.p + v.n * 1e-3f;
+    Hit hit;
+    ASSERT_TRUE(tracer.intersect(back, hit));
+    SurfacePoint sp = surfacePoint(scene, back, hit);
+    ASSERT_TRUE(sp.material->metallicRoughness);
+    RGB kd;
+    BsdfParams want = metallicRoughnessAt(scene, sp, hit, kd);
+    ++checked;
+    metals += want.type == BsdfType::Conductor;
+    agree += got.type == want.type && std::fabs(got.alpha - want.alpha) <= 1e-3f * want.alpha &&
+             std::fabs(got.etaC.g - want.etaC.g) <= 1e-3f * std::max(1.f, want.etaC.g);
+  }
+  ASSERT_GT(checked, 300);
+  EXPECT_GT(metals, checked / 5);
+  EXPECT_LT(metals, checked * 4 / 5);
+  EXPECT_GE(agree, checked * 99 / 100) << agree << " of " << checked;
 }
 
 TEST(Gltf, BrokenFilesAreOneLineErrors) {
