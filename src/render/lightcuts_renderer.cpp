@@ -584,10 +584,6 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
   return cutRadiance(c, sp, ws, depth, n) + shadeSample(c, sp, ws, rng, depth, n, nullptr);
 }
 
-}  // namespace
-
-namespace {
-
 // Whether some point of material i has a delta or very glossy lobe. glTF's metallic-roughness
 // textures set the roughness per point (metallicRoughnessAt), down to the factor times the
 // texture's smallest green texel (bilinear lookups stay within the texels' range).
@@ -600,8 +596,7 @@ bool mayHaveSpecularLobe(const Scene& scene, size_t i) {
     for (const RGB& t : scene.textures[size_t(m.roughnessTexture)].texels) g = std::min(g, t.g);
     rough *= std::max(g, 0.f);
   }
-  float alpha = rough > 0.f ? std::max(rough * rough, 1e-4f) : 0.f;  // as metallicRoughnessAt
-  if (!(alpha < kVeryGlossyAlpha)) return false;
+  if (!(alphaFromRoughness(rough) < kVeryGlossyAlpha)) return false;
   // A point is a metal where metallic (times the texture's blue) reaches 0.5, else the
   // material's own type (plastic, or Lambertian Phong with KHR_materials_specular 0).
   float metallic = m.metallic;

@@ -126,7 +126,7 @@ inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp
   RGB mt = texel(m.metallicTexture);
   RGB rt = m.roughnessTexture == m.metallicTexture ? mt : texel(m.roughnessTexture);
   float metallic = m.metallic * mt.b, rough = m.roughness * rt.g;
-  p.alpha = rough > 0.f ? maxf(rough * rough, 1e-4f) : 0.f;
+  p.alpha = alphaFromRoughness(rough);
   kd = base;
   if (metallic >= 0.5f) {
     p.type = BsdfType::Conductor;

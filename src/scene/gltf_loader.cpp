@@ -199,7 +199,7 @@ struct GltfReader {
       int baseTex = texture(pbr.baseColorTexture.index, 0);
       float metallic = float(pbr.metallicFactor), rough = float(pbr.roughnessFactor);
       int mrTex = pbr.metallicRoughnessTexture.index;
-      m.alpha = rough > 0.f ? std::max(rough * rough, 1e-4f) : 0.f;  // 0: smooth (a mirror, a clear coat)
+      m.alpha = alphaFromRoughness(rough);
       // The non-metal: rough plastic over the base colour; KHR_materials_specular's factor
       // scales the coat, and 0 leaves a Lambertian base.
       m.kd = base;

@@ -41,4 +41,8 @@ struct Material : BsdfParams {
   }
 };
 
+// glTF's roughness as plc's alpha: squared, at least 1e-4 unless 0 (smooth: a mirror, a clear
+// coat).
+inline float alphaFromRoughness(float rough) { return rough > 0.f ? (rough * rough > 1e-4f ? rough * rough : 1e-4f) : 0.f; }
+
 }  // namespace plc

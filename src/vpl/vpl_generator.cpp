@@ -217,8 +217,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       uint32_t material = uint32_t(scene.triMaterial[hit.prim]);
       if (sp.material->metallicRoughness && out.glossy) {
         RGB kd;
-        BsdfParams p = metallicRoughnessAt(scene, sp, hit, kd);
-        p.finalize();
+        BsdfParams p = metallicRoughnessAt(scene, sp, hit, kd);  // finalized: its eta is the material's
         if (out.local->empty() || !sameParams(out.local->back(), p)) out.local->push_back(p);
         material = uint32_t(scene.bsdfParams.size() + out.local->size() - 1);
       }

@@ -154,6 +154,15 @@ TEST(Gltf, MetallicRoughnessNormalAndMaskTextures) {
   for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("texture"), std::string::npos) << w;
 }
 
+// The bundled Cornell box with the glTF file dir/gltf (a floor) in it, as a JSON scene.
+Scene cornellBoxWith(const test::TempDir& dir, const std::string& gltf) {
+  std::string json = dir.file(gltf + ".json");
+  test::writeFile(json, R"({"camera": {"eye": [0, -4, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y": 40,
+    "width": 8, "height": 8}, "meshes": [{"obj": ")" + test::sourcePath("scenes/cornell-box/cornell_diffuse_area.obj") +
+                            R"("}, {"obj": ")" + gltf + R"("}]})");
+  return loadScene(json).scene;
+}
+
 // Glossy VPLs on a surface whose BSDF textures set per point (metallic, roughness) emit with
 // the point's parameters, as the camera's paths see them: a Cornell box whose floor is a glTF
 // rough metal leaves the same VPLs, giving the same light at every receiver, whether the
@@ -174,11 +183,7 @@ TEST(Gltf, TexturedMetalLeavesTheVplsOfTheSameUntexturedMetal) {
       {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 1, "roughnessFactor": 0.6}}])");
   std::vector<Scene> scenes;
   for (const char* g : {"textured", "plain"}) {
-    test::writeFile(dir.file(std::string(g) + ".json"),
-                    R"({"camera": {"eye": [0, -4, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y": 40, "width": 8,
-      "height": 8}, "meshes": [{"obj": ")" + test::sourcePath("scenes/cornell-box/cornell_diffuse_area.obj") +
-                        R"("}, {"obj": ")" + std::string(g) + R"(.gltf"}]})");
-    scenes.push_back(loadScene(dir.file(std::string(g) + ".json")).scene);
+    scenes.push_back(cornellBoxWith(dir, std::string(g) + ".gltf"));
   }
   ASSERT_TRUE(std::any_of(scenes[0].materials.begin(), scenes[0].materials.end(),
                           [](const Material& m) { return m.metallicRoughness; }));
@@ -230,10 +235,7 @@ TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
     "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" + base64(bytes) + R"("}],
     "images": [{"uri": "mr.png"}], "textures": [{"source": 0}], "materials": [{"name": "mr", "pbrMetallicRoughness":
       {"baseColorFactor": [0.9, 0.8, 0.5, 1], "metallicFactor": 1, "roughnessFactor": 1, "metallicRoughnessTexture": {"index": 0}}}]})");
-  test::writeFile(dir.file("s.json"), R"({"camera": {"eye": [0, -4, 0], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y": 40,
-    "width": 8, "height": 8}, "meshes": [{"obj": ")" + test::sourcePath("scenes/cornell-box/cornell_diffuse_area.obj") +
-                                             R"("}, {"obj": "floor.gltf"}]})");
-  Scene scene = loadScene(dir.file("s.json")).scene;
+  Scene scene = cornellBoxWith(dir, "floor.gltf");
   Tracer tracer(scene);
   VplSettings vs;
   vs.count = 6000;
