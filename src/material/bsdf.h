@@ -17,6 +17,12 @@
 //   Dielectric     smooth glass: Fresnel reflection (Ks) and refraction (Kt); radiance
 //                  crossing it scales by 1/eta^2 (importance, on light paths, does not).
 //   ThinDielectric a thin sheet: reflection 2F/(1+F) and straight transmission 1 - that.
+//   RoughDielectric rough glass (Walter et al. 2007, Mitsuba's roughdielectric): with h the
+//                  microfacet normal, reflection Ks F(wo.h) D G / (4 cos_o cos_i) and refraction
+//                  Kt (1 - F) D G |wo.h| |wi.h| / (cos_o |cos_i| (wo.h + eta wi.h)^2) for radiance
+//                  (times eta^2 for importance, as smooth glass); sampled by visible normals,
+//                  the lobe chosen by F(wo.h). Both lobes are non-delta: eval and pdf hold for
+//                  wi on either side (Bsdf::transmits).
 //   RoughDiffuse   Oren-Nayar's qualitative model (pbrt's OrenNayar; Mitsuba's roughdiffuse
 //                  with useFastApprox): f = Kd/pi (A + B max(0, cos(phi_i - phi_o)) sin a tan b),
 //                  a, b the larger and smaller polar angle, sigma = alpha / sqrt(2).
@@ -69,7 +75,15 @@ struct GlossyEmission {
   RGB weight;
 };
 
-enum class BsdfType : uint8_t { Phong = 0, Conductor = 1, Plastic = 2, Dielectric = 3, ThinDielectric = 4, RoughDiffuse = 5 };
+enum class BsdfType : uint8_t {
+  Phong = 0,
+  Conductor = 1,
+  Plastic = 2,
+  Dielectric = 3,
+  ThinDielectric = 4,
+  RoughDiffuse = 5,
+  RoughDielectric = 6
+};
 
 // Which quantity a path carries: camera paths radiance, light paths importance (flux). They
 // differ only where light refracts (the 1/eta^2 of radiance).
@@ -185,7 +199,7 @@ struct Bsdf {
       b.fdr = p.fdrInternal;
       float wd = average(kd), ws = average(p.ks);
       b.specWeight = wd + ws > 0.f ? ws / (wd + ws) : 0.f;
-    } else if (p.type == BsdfType::Dielectric) {
+    } else if (p.type == BsdfType::Dielectric || p.type == BsdfType::RoughDielectric) {
       b.eta = woOnFront ? p.eta : 1.f / p.eta;
     } else if (p.type == BsdfType::ThinDielectric) {
       b.eta = p.eta;  // a sheet: air on both sides
@@ -198,9 +212,18 @@ struct Bsdf {
   PLC_HOST_DEVICE bool isDelta() const {
     return type == BsdfType::Dielectric || type == BsdfType::ThinDielectric || (type == BsdfType::Conductor && smooth());
   }
+  // Light crosses the surface: eval and pdf of RoughDielectric are non-zero below it too
+  // (the smooth kinds' refraction is a delta, found by sampling alone).
+  PLC_HOST_DEVICE bool transmits() const { return type == BsdfType::RoughDielectric; }
+  // Whether light from wi can reach wo through this BSDF's non-delta lobes, by the geometric
+  // normal ng on wo's side: from above it, or from below where the surface transmits.
+  PLC_HOST_DEVICE bool accepts(Vec3f wi, Vec3f ng) const {
+    float c = dot(wi, ng);
+    return c > 0.f || (c < 0.f && transmits());
+  }
   // What the VPL integrators pass through by sampling: deltas and very glossy microfacets.
   PLC_HOST_DEVICE bool passThrough() const {
-    if (isDelta()) return true;
+    if (isDelta() || type == BsdfType::RoughDielectric) return true;
     // A smooth plastic's coat is a delta (deltaProb) over a base that a cut shades.
     return (type == BsdfType::Conductor || (type == BsdfType::Plastic && !smooth())) && alpha < kVeryGlossyAlpha;
   }
@@ -284,7 +307,8 @@ struct Bsdf {
   // Phong type inline (the cut's inner loop), the others out of line.
   PLC_HOST_DEVICE PLC_FORCEINLINE RGB eval(Vec3f wo, Vec3f wi) const {
     float cosO = dot(wo, frame.n), cosI = dot(wi, frame.n);
-    if (cosO <= 0.f || cosI <= 0.f) return RGB{};
+    if (cosO <= 0.f) return RGB{};
+    if (cosI <= 0.f) return type == BsdfType::RoughDielectric ? evalOther(wo, wi, cosO, cosI) : RGB{};
     if (type == BsdfType::Phong) {
       RGB f = diffuseValue();
       if (!plc::isBlack(ks)) f += ks * glossyLobe(reflect(wo, frame.n), ns, wi);
@@ -313,13 +337,46 @@ struct Bsdf {
       }
       case BsdfType::RoughDiffuse:
         return kd * (kInvPi * orenNayarShape(alpha, frame.toLocal(wo), frame.toLocal(wi)));
+      case BsdfType::RoughDielectric: {
+        Vec3f lo = frame.toLocal(wo), li = frame.toLocal(wi), h;
+        float oh, ih, den2;
+        if (!roughDielectricHalf(lo, li, h, oh, ih, den2)) return RGB{};
+        float f = fresnelDielectric(oh, eta);
+        float dg = microfacetD(dist, alpha, h) * microfacetG(dist, alpha, lo, li, h);
+        if (cosI > 0.f) return ks * (f * dg / (4.f * cosO * cosI));
+        return kt * ((1.f - f) * dg * (oh * -ih) / (cosO * -cosI * den2));
+      }
       default: return RGB{};
     }
   }
 
+  // Rough glass: the microfacet normal h (up) of the pair lo, li (local; lo above, li on either
+  // side), wo.h and wi.h, and for refraction (wo.h + eta wi.h)^2; false where no microfacet
+  // joins them (wo or wi on its back).
+  PLC_HOST_DEVICE bool roughDielectricHalf(Vec3f lo, Vec3f li, Vec3f& h, float& oh, float& ih, float& den2) const {
+    if (li.z == 0.f) return false;
+    bool reflection = li.z > 0.f;
+    h = reflection ? lo + li : lo + li * eta;
+    float l2 = lengthSquared(h);
+    if (!(l2 > 0.f)) return false;
+    h = h * (1.f / sqrtf(l2));
+    if (h.z < 0.f) h = -h;
+    oh = dot(lo, h);
+    ih = dot(li, h);
+    if (!(oh > 0.f)) return false;
+    if (reflection) {
+      den2 = 0.f;
+      return ih > 0.f;
+    }
+    float den = oh + eta * ih;
+    den2 = den * den;
+    return ih < 0.f && den2 > 0.f;
+  }
+
   PLC_HOST_DEVICE float pdf(Vec3f wo, Vec3f wi) const {
     float cosO = dot(wo, frame.n), cosI = dot(wi, frame.n);
-    if (cosO <= 0.f || cosI <= 0.f) return 0.f;
+    if (cosO <= 0.f) return 0.f;
+    if (cosI <= 0.f) return type == BsdfType::RoughDielectric ? pdfOther(wo, wi, cosO, cosI) : 0.f;
     if (type == BsdfType::Phong) {
       float p = diffuseProb * cosI * kInvPi;
       if (diffuseProb < 1.f) p += (1.f - diffuseProb) * phongLobePdf(dot(reflect(wo, frame.n), wi), ns);
@@ -345,6 +402,16 @@ struct Bsdf {
         return p;
       }
       case BsdfType::RoughDiffuse: return cosI * kInvPi;
+      case BsdfType::RoughDielectric: {
+        Vec3f lo = frame.toLocal(wo), li = frame.toLocal(wi), h;
+        float oh, ih, den2;
+        if (!roughDielectricHalf(lo, li, h, oh, ih, den2)) return 0.f;
+        float f = fresnelDielectric(oh, eta);
+        // The visible normal's density, G1(wo) (wo.h) D / cos_o, times dh/dwi.
+        float ph = microfacetG1(dist, alpha, lo, h) * oh * microfacetD(dist, alpha, h) / lo.z;
+        if (cosI > 0.f) return f * ph / (4.f * oh);
+        return (1.f - f) * ph * eta * eta * -ih / den2;
+      }
       default: return 0.f;
     }
   }
@@ -422,6 +489,22 @@ struct Bsdf {
       case BsdfType::RoughDiffuse: {
         s.wi = frame.toWorld(sampleCosineHemisphere(u1, u2));
         return finishSample(wo, s);
+      }
+      case BsdfType::RoughDielectric: {
+        Vec3f lo = frame.toLocal(wo);
+        Vec3f h = sampleVisibleNormal(dist, alpha, lo, u1, u2);
+        float oh = dot(lo, h), cosT;
+        if (!(oh > 0.f)) return false;
+        float f = fresnelDielectric(oh, eta, cosT);
+        bool reflection = uLobe < f;
+        Vec3f li = reflection ? reflect(lo, h) : normalize(refract(lo, h, eta, cosT));
+        if (reflection ? !(li.z > 0.f) : !(li.z < 0.f)) return false;
+        s.wi = frame.toWorld(li);
+        s.pdf = pdf(wo, s.wi);
+        if (!(s.pdf > 0.f)) return false;
+        s.weight = eval(wo, s.wi) * (fabsf(dot(s.wi, frame.n)) / s.pdf);
+        if (!reflection && mode == Transport::Importance) s.weight = s.weight * (eta * eta);
+        return true;
       }
       case BsdfType::ThinDielectric: {
         float f = fresnelDielectric(cosO, eta);

@@ -141,11 +141,11 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
     // A point-like sun exactly; a sun with a disk by one direction from its cone.
     RGB e;
     Vec3f wi = -dl.sampleDirection(rng, e);
-    if (!(dot(wi, sp.ng) > 0.f)) continue;
+    if (!bsdf.accepts(wi, sp.ng)) continue;
     RGB f = bsdf.eval(sp.wo, wi);
     if (isBlack(f)) continue;
     ++rays;
-    if (!tracer.occluded(spawnRay(sp.p, sp.ng, wi))) exact += f * e * dot(wi, bsdf.frame.n);
+    if (!tracer.occluded(spawnRay(sp.p, sp.ng, wi))) exact += f * e * fabsf(dot(wi, bsdf.frame.n));
   }
   if (m_lights.empty() || samples <= 0) return exact;
   const bool portals = m_environmentPmf > 0.f && !scene.portals.empty();
@@ -217,12 +217,12 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
         break;
       }
     }
-    if (pdf > 0.f && dot(wi, sp.ng) > 0.f) {
+    if (pdf > 0.f && bsdf.accepts(wi, sp.ng)) {
       RGB f = bsdf.eval(sp.wo, wi);
       if (!isBlack(f)) {
         ++rays;
         if (!tracer.occluded(shadow))
-          sum += f * radiance * (dot(wi, bsdf.frame.n) * powerHeuristic(pdf, bsdf.pdf(sp.wo, wi)) / pdf);
+          sum += f * radiance * (fabsf(dot(wi, bsdf.frame.n)) * powerHeuristic(pdf, bsdf.pdf(sp.wo, wi)) / pdf);
       }
     }
 
@@ -235,9 +235,10 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
       traced->coat = bsdf.splitsCoat() && uLobe < bsdf.coatProb(sp.wo);  // the lobe sample() chooses
     }
     bool ok = bsdf.sample(sp.wo, uLobe, v1, v2, bs) && !isBlack(bs.weight);
-    // For the light: non-delta directions above the geometric surface. For the caller: any
-    // direction on the shading normal's side (what a path follows).
-    bool forLight = ok && !bs.delta && dot(bs.wi, sp.ng) > 0.f;
+    // For the light: non-delta directions above the geometric surface (or below it, where the
+    // BSDF transmits). For the caller: any direction on the shading normal's side (what a
+    // path follows).
+    bool forLight = ok && !bs.delta && bsdf.accepts(bs.wi, sp.ng);
     bool forCaller = last && ok && sameSide(bs.wi, sp.ng, bsdf.frame.n);
     if (!forLight && !forCaller) continue;
     float pdfB = bs.pdf;

@@ -253,9 +253,28 @@ RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorks
                    ShadeCounts& n, const TracedBsdfSample* known = nullptr);
 
 // The point lights' direct light at sp, exactly, by their own tree's cut (no VPL, no clamp).
+// Where the BSDF transmits (rough glass), light from behind the surface counts too, which the
+// cut's bounds (for the hemisphere above) leave out: there every point light, one by one.
 RGB pointLightsDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, ShadeCounts& n) {
   const LightTreeView& omni = c.views[int(LightKind::Omni)];
   if (omni.lightCount == 0) return RGB{};
+  if (sp.bsdf.transmits()) {
+    RGB L{};
+    for (int32_t j = 0; j < omni.lightCount; ++j) {
+      const Vpl& v = omni.lights[j];
+      Vec3f d = v.p - sp.p;
+      float d2 = lengthSquared(d);
+      if (!(d2 > 0.f)) continue;
+      Vec3f wi = d * (1.f / sqrtf(d2));
+      if (!sp.bsdf.accepts(wi, sp.ng)) continue;
+      RGB f = sp.bsdf.eval(sp.wo, wi) * v.power * (fabsf(dot(wi, sp.bsdf.frame.n)) * omniFalloff(v, -wi) / d2);
+      if (isBlack(f)) continue;
+      ++n.shadowRays;
+      ++n.rays;
+      if (!c.tracer.occluded(spawnShadowRay(sp.p, sp.ng, v.p, Vec3f{}))) L += f;
+    }
+    return L;
+  }
   TracerVisibility visible{c.tracer};
   CutResult r = c.bruteForce ? bruteForceVpls(&omni, 1, sp, c.cut.clamp, visible) : lightcut(&omni, 1, sp, c.cut, ws, visible);
   n.shadowRays += uint64_t(r.shadowRays);

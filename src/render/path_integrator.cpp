@@ -64,13 +64,13 @@ RGB sampleOneLight(const Scene& scene, const Tracer& tracer, const PathSettings&
       break;
     }
   }
-  if (!(pdf > 0.f) || dot(wi, ng) <= 0.f) return RGB{};
+  if (!(pdf > 0.f) || !bsdf.accepts(wi, ng)) return RGB{};
   RGB f = bsdf.eval(wo, wi);
   if (isBlack(f)) return RGB{};
   ++rays;
   if (tracer.occluded(shadow)) return RGB{};
   float w = (mis && s.bsdfSampling) ? powerHeuristic(pdf, bsdf.pdf(wo, wi)) : 1.f;
-  return f * radiance * (dot(wi, bsdf.frame.n) * w / pdf);
+  return f * radiance * (fabsf(dot(wi, bsdf.frame.n)) * w / pdf);
 }
 
 // The path from `ray`; with `first`, its first hit is already known (not traced again), and

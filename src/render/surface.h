@@ -144,7 +144,8 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
   bool front = dot(wo, sp.ng) >= 0.f;
   Vec3f ns = front ? sp.ns : -sp.ns;
   const Material& m = *sp.material;
-  if (!front && !m.twoSided && m.type != BsdfType::Dielectric && m.type != BsdfType::ThinDielectric)
+  if (!front && !m.twoSided && m.type != BsdfType::Dielectric && m.type != BsdfType::ThinDielectric &&
+      m.type != BsdfType::RoughDielectric)
     return Bsdf::make(ns, RGB{}, RGB{}, 1.f);
   if (m.metallicRoughness) {
     RGB kd;

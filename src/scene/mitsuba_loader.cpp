@@ -377,8 +377,11 @@ struct Reader {
       m.nonlinear = flag(n, "nonlinear", false);
       if (t == "roughplastic") roughness(n, m);
     } else if (t == "dielectric" || t == "thindielectric" || t == "roughdielectric") {
-      if (t == "roughdielectric") warn(n, "rough glass is not supported: smooth dielectric");
       m.type = t == "thindielectric" ? BsdfType::ThinDielectric : BsdfType::Dielectric;
+      if (t == "roughdielectric") {
+        m.type = BsdfType::RoughDielectric;
+        roughness(n, m);
+      }
       m.eta = ior(n, "intIOR", 1.5046f) / ior(n, "extIOR", 1.000277f);
       m.ks = colorOr(n, "specularReflectance", rgb(1.f));
       m.kt = colorOr(n, "specularTransmittance", rgb(1.f));

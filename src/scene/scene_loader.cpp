@@ -338,15 +338,19 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     m.eta = ior(1.49f);  // polypropylene, Mitsuba's default
     m.nonlinear = flag("nonlinear", false);
     if (t == "roughplastic") roughness();
-  } else if (t == "dielectric" || t == "thindielectric") {
-    keys({"eta", "int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"});
-    m.type = t == "dielectric" ? BsdfType::Dielectric : BsdfType::ThinDielectric;
+  } else if (t == "dielectric" || t == "thindielectric" || t == "roughdielectric") {
+    if (t == "roughdielectric")
+      keys({"eta", "int_ior", "ext_ior", "specular_reflectance", "specular_transmittance", "alpha", "distribution"});
+    else
+      keys({"eta", "int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"});
+    m.type = t == "dielectric" ? BsdfType::Dielectric : t == "thindielectric" ? BsdfType::ThinDielectric : BsdfType::RoughDielectric;
+    if (t == "roughdielectric") roughness();
     m.eta = ior(1.5046f);  // BK7, Mitsuba's default
     m.ks = albedo("specular_reflectance", rgb(1.f));
     m.kt = albedo("specular_transmittance", rgb(1.f));
   } else {
     throw r.err(where + ".type", "unknown material type '" + t +
-                                     "' (use diffuse, roughdiffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric or thindielectric)");
+                                     "' (use diffuse, roughdiffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric, roughdielectric or thindielectric)");
   }
   m.twoSided = flag("twosided", true);
   // Emission: a color, or an image (its texels times emission_scale, default 1).

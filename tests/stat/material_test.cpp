@@ -168,6 +168,36 @@ TEST(MaterialBox, VeryGlossyPlasticBaseShadedByTheCut) {
                   pathStats(s, 32, 24, 3), 0.015);
 }
 
+// Rough glass (Mitsuba's roughdielectric) is a pass-through surface that transmits: camera,
+// gather and light paths cross it by sampling, and next-event estimation at it counts the
+// lights behind it (the area light by the sampled direct light, a point light inside a sphere
+// one by one, not by the point lights' cut, whose bounds are for the hemisphere above). The
+// path tracer's light samples through it agree with its BSDF samples alone; lightcuts, in the
+// defaults' shape and with VPL direct light, with the path tracer; then with a point light
+// inside the GGX sphere, which only the light crossing the glass shows.
+TEST(MaterialBox, RoughGlass) {
+  BsdfParams a = glass(BsdfType::RoughDielectric), b = glass(BsdfType::RoughDielectric);
+  a.alpha = 0.3f;
+  a.distribution = Microfacet::GGX;
+  b.alpha = 0.1f;
+  b.distribution = Microfacet::Beckmann;
+  Scene s = box(a, b);
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 3);
+  PathSettings bsdfOnly;
+  bsdfOnly.lightSampling = false;
+  expectAgreement("rough glass, the path tracer by BSDF samples alone", pathStats(s, 32, 64, 5, bsdfOnly), pt, 0.015);
+  expectAgreement("rough glass, sampled direct light", lightcutsStats(s, defaultsShape(true), 100), pt, 0.015);
+  expectAgreement("rough glass, VPL direct light", lightcutsStats(s, settings(false), 100), pt, 0.015);
+  PointLight lamp;
+  lamp.position = Vec3f{-0.55f, 0.35f, -0.78f};  // the left sphere's centre
+  lamp.intensity = rgb(1.f);
+  s.pointLights.push_back(lamp);
+  s.finalize();
+  std::vector<MeanSe> lit = pathStats(s, 32, 24, 3);
+  EXPECT_GT(lit[0].mean, pt[0].mean * 1.05);  // the lamp shows
+  expectAgreement("rough glass around a point light", lightcutsStats(s, defaultsShape(true), 100), lit, 0.015);
+}
+
 // Adaptive camera samples (LightcutsSettings::adaptive, render/adaptive.h): a pilot pass sets
 // each pixel's count for the render. In the defaults' shape with the glass sphere and the
 // very glossy plastic one, the counts spread widely (the spheres' pixels, whose samples

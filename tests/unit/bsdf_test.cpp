@@ -152,8 +152,8 @@ TEST(Microfacet, BoundsHoldOverEveryDirection) {
 
 // Chi-square of every non-delta lobe's sampling against its pdf (delta samples are not
 // counted: the pdf leaves them out too, so it integrates to the non-delta probability).
-void expectSamplingMatchesPdf(const BsdfParams& p, Vec3f wo, const char* what) {
-  Bsdf b = makeLocal(p);
+void expectSamplingMatchesPdf(const BsdfParams& p, Vec3f wo, const char* what, bool front = true) {
+  Bsdf b = makeLocal(p, front);
   int dof;
   double chi2 = chiSquareSphere(
       [&](Pcg32& r, Vec3f& w) {
@@ -161,7 +161,7 @@ void expectSamplingMatchesPdf(const BsdfParams& p, Vec3f wo, const char* what) {
         BsdfSample s;
         if (!b.sample(wo, a, u, v, s) || s.delta) return false;
         // The weight is f cos / pdf, with the same pdf.
-        RGB expect = b.eval(wo, s.wi) * (s.wi.z / b.pdf(wo, s.wi));
+        RGB expect = b.eval(wo, s.wi) * (std::fabs(s.wi.z) / b.pdf(wo, s.wi));
         EXPECT_NEAR(s.weight.g, expect.g, 1e-4f * std::max(1.f, expect.g)) << what;
         w = s.wi;
         return true;
@@ -325,6 +325,105 @@ TEST(BsdfFurnace, GlassConservesImportanceAndScalesRadiance) {
   // The delta types are invisible to eval and pdf.
   EXPECT_TRUE(isBlack(g.eval(wo, Vec3f{0, 0, 1})));
   EXPECT_EQ(g.pdf(wo, Vec3f{0, 0, 1}), 0.f);
+}
+
+BsdfParams roughGlass(Microfacet d, float alpha, float eta = 1.5f) {
+  BsdfParams p = glass(BsdfType::RoughDielectric, eta);
+  p.distribution = d;
+  p.alpha = alpha;
+  return p;
+}
+
+// The integral of f |cos| over the whole sphere (reflection and transmission), from eval alone.
+double evaluatedSphereAlbedo(const Bsdf& b, Vec3f wo, int n) {
+  Pcg32 rng = makeRng(23, 6);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    Vec3f w = sampleUniformSphere(rng.next(), rng.next());
+    sum += double(average(b.eval(wo, w))) * std::fabs(w.z) * (4.0 * M_PI);
+  }
+  return sum / n;
+}
+
+TEST(BsdfSampling, RoughDielectricMatchesPdfChiSquare) {
+  // Both lobes over the whole sphere, entering (eta 1.5) and leaving (1/1.5: total internal
+  // reflection beyond the critical angle). Not at normal incidence: the refracted lobe is then
+  // a few degrees about the pole, inside one sub-cell of the expected counts' integration.
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
+    for (float alpha : {0.3f})
+      for (Vec3f wo : {normalize(Vec3f{0.5f, 0.f, 0.5f}), normalize(Vec3f{0.8f, 0.2f, 0.35f})})
+        for (bool front : {true, false})
+          expectSamplingMatchesPdf(roughGlass(d, alpha), wo,
+                                   fmt::format("rough glass {} alpha {} wo.z {:.2f} {}", d == Microfacet::GGX ? "ggx" : "beckmann",
+                                               alpha, wo.z, front ? "entering" : "leaving")
+                                       .c_str(),
+                                   front);
+}
+
+TEST(BsdfFurnace, RoughGlassConservesImportanceAgreesWithEvalAndIsReciprocal) {
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
+    for (float alpha : {0.05f, 0.3f, 0.7f})
+      for (bool front : {true, false})
+        for (float cz : {1.f, 0.5f}) {
+          Vec3f wo{std::sqrt(1 - cz * cz), 0.f, cz};
+          Bsdf b = makeLocal(roughGlass(d, alpha), front);
+          // Importance is conserved but for the single-scattering model's loss (the light that
+          // the masking term removes), which grows with roughness.
+          double imp = sampledAlbedo(b, wo, 200000, Transport::Importance);
+          double rad = sampledAlbedo(b, wo, 200000, Transport::Radiance);
+          double ev = alpha == 0.3f ? evaluatedSphereAlbedo(b, wo, 1000000) : 0.0;
+          ::testing::Test::RecordProperty(
+              fmt::format("rough glass {} alpha={} {} cos={}", d == Microfacet::GGX ? "ggx" : "beckmann", alpha,
+                          front ? "entering" : "leaving", cz),
+              fmt::format("importance {:.4f}, radiance sampled {:.4f}, evaluated {:.4f}", imp, rad, ev));
+          EXPECT_LE(imp, 1.0 + 0.005);
+          EXPECT_GT(imp, alpha < 0.1f ? 0.99 : 0.5);
+          if (d == Microfacet::Beckmann && alpha <= 0.3f && cz == 1.f) {
+            EXPECT_GT(imp, 0.995);  // its short tail: hardly a microfacet steep enough to lose light
+          }
+          if (alpha == 0.3f) {
+            EXPECT_NEAR(rad, ev, 0.02 * std::max(1.0, rad));
+          }
+        }
+  // Nearly smooth, it is the smooth glass: the reflected share F(cos) and the refracted
+  // radiance (1 - F) / eta^2 entering, (1 - F) eta^2 leaving.
+  for (bool front : {true, false}) {
+    Vec3f wo = normalize(Vec3f{0.3f, 0.f, 1.f});
+    Bsdf b = makeLocal(roughGlass(Microfacet::GGX, 0.002f), front);
+    float eta = front ? 1.5f : 1.f / 1.5f, f = fresnelDielectric(wo.z, eta);
+    Pcg32 rng = makeRng(31, 2);
+    double refl = 0, trans = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+      BsdfSample s;
+      if (!b.sample(wo, rng.next(), rng.next(), rng.next(), s)) continue;
+      (s.wi.z > 0.f ? refl : trans) += double(average(s.weight)) / n;
+    }
+    EXPECT_NEAR(refl, f, 0.005) << front;
+    EXPECT_NEAR(trans, (1 - f) / (eta * eta), 0.005 * (1 - f) / (eta * eta)) << front;
+  }
+  // Generalized reciprocity of the radiance BSDF: f(wo <- wi) / eta_o^2 = f(wi <- wo) / eta_i^2,
+  // with wo outside (index 1) and wi inside (1.5): from the inside, the same pair is 2.25 times
+  // brighter. Reflection on either side is symmetric.
+  Pcg32 rng = makeRng(32, 3);
+  Bsdf outside = makeLocal(roughGlass(Microfacet::Beckmann, 0.4f), true);
+  Bsdf inside = Bsdf::make(Vec3f{0, 0, -1}, roughGlass(Microfacet::Beckmann, 0.4f), RGB{}, false);
+  int checked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Vec3f a = sampleCosineHemisphere(rng.next(), rng.next()), c = sampleCosineHemisphere(rng.next(), rng.next());
+    Vec3f below{c.x, c.y, -c.z};
+    float out = outside.eval(a, below).g, in = inside.eval(below, a).g;
+    if (out > 1e-3f) {
+      EXPECT_NEAR(in / out, 2.25f, 2.25f * 1e-3f);
+      ++checked;
+    }
+    EXPECT_NEAR(outside.eval(a, c).g, outside.eval(c, a).g, 1e-4f * std::max(1.f, outside.eval(a, c).g));
+  }
+  EXPECT_GT(checked, 200);
+  // It is a pass-through surface of the VPL integrators that transmits.
+  EXPECT_TRUE(outside.passThrough() && outside.transmits() && !outside.isDelta());
+  EXPECT_TRUE(outside.accepts(Vec3f{0, 0, -1}, Vec3f{0, 0, 1}));
+  EXPECT_FALSE(makeLocal(conductor(Microfacet::GGX, 0.3f)).accepts(Vec3f{0, 0, -1}, Vec3f{0, 0, 1}));
 }
 
 TEST(BsdfFurnace, SmoothConductorIsAMirrorOfFresnelReflectance) {

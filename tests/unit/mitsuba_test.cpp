@@ -130,9 +130,17 @@ TEST(Mitsuba, BsdfsNestAndReferByIdWithMitsubasDefaults) {
         <emitter type="area"><rgb name="radiance" value="2, 2, 2"/></emitter></shape>
       <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="normalmap">
         <texture name="normalmap" type="bitmap"><string name="filename" value="n.png"/></texture>
-        <bsdf type="diffuse"/></bsdf></shape>)"));
+        <bsdf type="diffuse"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughdielectric">
+        <float name="alpha" value="0.3"/><float name="intIOR" value="1.33"/></bsdf></shape>)"));
   const Scene& s = ls.scene;
-  ASSERT_EQ(s.triangleCount(), 6u);
+  ASSERT_EQ(s.triangleCount(), 7u);
+  EXPECT_TRUE(ls.warnings.empty()) << ls.warnings[0];
+  const Material& frosted = s.material(6);  // rough glass: Beckmann by default, as Mitsuba's
+  EXPECT_EQ(frosted.type, BsdfType::RoughDielectric);
+  EXPECT_EQ(frosted.distribution, Microfacet::Beckmann);
+  EXPECT_FLOAT_EQ(frosted.alpha, 0.3f);
+  EXPECT_NEAR(frosted.eta, 1.33f / 1.000277f, 1e-5f);
   // The normal map is linear whatever its file (Mitsuba 3 reads it raw).
   const Material& bumpy = s.material(5);
   ASSERT_GE(bumpy.normalTexture, 0);

@@ -213,5 +213,23 @@ TEST(SceneLoader, SpotLightsReadMitsubaStyleAngles) {
   EXPECT_EQ(s.pointLights[0].falloff(Vec3f{1, 0, 0}), 0.f);
 }
 
+TEST(SceneLoader, RoughDielectricTakesAlphaAndDistribution) {
+  test::TempDir dir;
+  test::writeFile(dir.file("t.obj"), kTriangleObj);
+  test::writeFile(dir.file("m.mtl"), kMtl);
+  test::writeFile(dir.file("t.json"), sceneJson(R"(, "materials": {"white": {"type": "roughdielectric", "alpha": 0.25,
+    "distribution": "ggx", "int_ior": 1.33, "ext_ior": 1.0, "specular_transmittance": [0.9, 0.8, 0.7]}})"));
+  Scene s = loadScene(dir.file("t.json")).scene;
+  const Material& m = s.material(0);
+  EXPECT_EQ(m.type, BsdfType::RoughDielectric);
+  EXPECT_EQ(m.distribution, Microfacet::GGX);
+  EXPECT_FLOAT_EQ(m.alpha, 0.25f);
+  EXPECT_NEAR(m.eta, 1.33f, 1e-6f);
+  EXPECT_FLOAT_EQ(m.kt.b, 0.7f);
+  // Smooth glass takes no roughness.
+  std::string e = loadError(dir, sceneJson(R"(, "materials": {"white": {"type": "dielectric", "alpha": 0.25}})"));
+  EXPECT_NE(e.find("alpha"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace plc
