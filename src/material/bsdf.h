@@ -216,10 +216,12 @@ struct Bsdf {
   // (the smooth kinds' refraction is a delta, found by sampling alone).
   PLC_HOST_DEVICE bool transmits() const { return type == BsdfType::RoughDielectric; }
   // Whether light from wi can reach wo through this BSDF's non-delta lobes, by the geometric
-  // normal ng on wo's side: from above it, or from below where the surface transmits.
+  // normal ng on wo's side: from above it, or from below where the surface transmits; and on
+  // the same side of the shading normal, which says whether eval reflects or refracts (as
+  // sameSide() asks of a sample).
   PLC_HOST_DEVICE bool accepts(Vec3f wi, Vec3f ng) const {
     float c = dot(wi, ng);
-    return c > 0.f || (c < 0.f && transmits());
+    return c * dot(wi, frame.n) > 0.f && (c > 0.f || transmits());
   }
   // What the VPL integrators pass through by sampling: deltas and very glossy microfacets.
   PLC_HOST_DEVICE bool passThrough() const {

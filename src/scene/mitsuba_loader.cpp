@@ -235,6 +235,19 @@ struct Reader {
       }
       throw err(t, "a scale texture needs a nested texture");
     }
+    if (ty == "checkerboard") {
+      // Mitsuba's checkerboard: color0 where floor(2u) and floor(2v) have the same parity,
+      // else color1, in Mitsuba's uv (v from the image's top, as its OBJ loader flips it), so
+      // a 2x2 texture of nearest texels, color0 on its diagonal.
+      Texture tex;
+      RGB c0 = colorOr(t, "color0", rgb(0.4f)), c1 = colorOr(t, "color1", rgb(0.2f));
+      tex.width = tex.height = 2;
+      tex.texels = {c0, c1, c1, c0};
+      tex.nearest = true;
+      textureScale(t, tex);
+      out->scene.textures.push_back(std::move(tex));
+      return int(out->scene.textures.size()) - 1;
+    }
     if (ty != "bitmap") {
       warn(t, "texture type '" + ty + "' is not supported: white");
       return -1;
@@ -247,11 +260,18 @@ struct Reader {
     if (gamma != -1.f && gamma != 1.f) warn(t, "gamma other than 1 or sRGB (-1) is read as sRGB");
     bool srgb = !linear && gamma != 1.f && !flag(t, "raw", false);  // Mitsuba 3: raw = linear
     int index = addTexture(out->scene, path, full, &out->files, srgb);
-    Texture& tex = out->scene.textures[size_t(index)];
+    Texture& tex = out->scene.textures[size_t(index)];  // the lookup's own copy of the file
+    tex.nearest = str(t, "filterType", "ewa") == "nearest";
+    textureScale(t, tex);
+    return index;
+  }
+  // uvscale, uscale and vscale (Mitsuba's 2D texture transform; its offsets are not supported).
+  void textureScale(const pugi::xml_node& t, Texture& tex) const {
     float uv = float(num(t, "uvscale", 1.0));
     tex.uScale = float(num(t, "uscale", 1.0)) * uv;
     tex.vScale = float(num(t, "vscale", 1.0)) * uv;
-    return index;
+    for (const char* k : {"uoffset", "voffset"})
+      if (prop(t, k)) warn(prop(t, k), std::string(k) + " is not supported: ignored");
   }
 
   // A reflectance: a colour or a texture (then kd = 1 times its scale, texture index set).
@@ -381,6 +401,7 @@ struct Reader {
       if (t == "roughdielectric") {
         m.type = BsdfType::RoughDielectric;
         roughness(n, m);
+        if (m.eta == 1.f) throw err(n, "intIOR and extIOR must differ (rough glass of index 1 refracts nothing)");
       }
       m.eta = ior(n, "intIOR", 1.5046f) / ior(n, "extIOR", 1.000277f);
       m.ks = colorOr(n, "specularReflectance", rgb(1.f));

@@ -11,6 +11,11 @@ RGB Texture::lookup(float u, float v) const {
   u *= uScale;
   v *= vScale;
   // Texel centers at half-integers; OBJ's v runs bottom to top, image rows top to bottom.
+  if (nearest) {
+    int xi = std::min(width - 1, int((u - floorf(u)) * float(width)));
+    int yi = std::min(height - 1, int((1.f - (v - floorf(v))) * float(height)));
+    return texels[size_t(std::max(0, yi)) * size_t(width) + size_t(std::max(0, xi))];
+  }
   float x = (u - floorf(u)) * float(width) - 0.5f;
   float y = (1.f - (v - floorf(v))) * float(height) - 0.5f;
   int x0 = int(floorf(x)), y0 = int(floorf(y));

@@ -106,6 +106,7 @@ struct Texture {
   int width = 0, height = 0;
   std::vector<RGB> texels;  // linear RGB, row 0 at the top of the image
   float uScale = 1.f, vScale = 1.f;  // (u, v) are scaled before the lookup (Mitsuba's uvscale)
+  bool nearest = false;              // the nearest texel instead of bilinear (Mitsuba's filterType)
   RGB lookup(float u, float v) const;  // bilinear, repeat wrap, v = 0 at the bottom (OBJ)
 };
 

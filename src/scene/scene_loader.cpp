@@ -346,6 +346,8 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     m.type = t == "dielectric" ? BsdfType::Dielectric : t == "thindielectric" ? BsdfType::ThinDielectric : BsdfType::RoughDielectric;
     if (t == "roughdielectric") roughness();
     m.eta = ior(1.5046f);  // BK7, Mitsuba's default
+    if (t == "roughdielectric" && m.eta == 1.f)
+      throw r.err(where, "the indices inside and outside must differ (rough glass of index 1 refracts nothing)");
     m.ks = albedo("specular_reflectance", rgb(1.f));
     m.kt = albedo("specular_transmittance", rgb(1.f));
   } else {

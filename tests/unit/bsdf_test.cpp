@@ -423,6 +423,12 @@ TEST(BsdfFurnace, RoughGlassConservesImportanceAgreesWithEvalAndIsReciprocal) {
   // It is a pass-through surface of the VPL integrators that transmits.
   EXPECT_TRUE(outside.passThrough() && outside.transmits() && !outside.isDelta());
   EXPECT_TRUE(outside.accepts(Vec3f{0, 0, -1}, Vec3f{0, 0, 1}));
+  // Only where the geometric and the shading normal agree on the side (eval's reflection or
+  // refraction): below the tilted geometric normal but above the shading one, not at all.
+  Vec3f ng = normalize(Vec3f{0.5f, 0.f, 1.f}), wi = normalize(Vec3f{-1.f, 0.f, 0.1f});
+  ASSERT_TRUE(dot(wi, ng) < 0.f && wi.z > 0.f);
+  EXPECT_FALSE(outside.accepts(wi, ng));
+  EXPECT_FALSE(outside.accepts(Vec3f{0.99f, 0.f, -0.1411f}, ng));  // above ng, below the shading normal
   EXPECT_FALSE(makeLocal(conductor(Microfacet::GGX, 0.3f)).accepts(Vec3f{0, 0, -1}, Vec3f{0, 0, 1}));
 }
 

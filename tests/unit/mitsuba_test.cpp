@@ -234,5 +234,39 @@ TEST(Mitsuba, UnsupportedFeaturesWarnOrFailWithStrict) {
   }
 }
 
+// Mitsuba's checkerboard (color0 where floor(2u) and floor(2v), in Mitsuba's uv with v from
+// the image's top, have the same parity) and a bitmap's nearest filter.
+TEST(Mitsuba, CheckerboardAndNearestBitmaps) {
+  test::TempDir dir;
+  unsigned char px[6] = {255, 0, 0, 0, 0, 255};  // 2x1: red, blue
+  ASSERT_NE(stbi_write_png(dir.file("rb.png").c_str(), 2, 1, 3, px, 6), 0);
+  LoadedScene ls = load(dir, sceneXml(R"(
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <texture type="checkerboard" name="reflectance"><rgb name="color0" value="0.9, 0.1, 0.1"/>
+          <float name="uvscale" value="2"/></texture></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value="rb.png"/>
+          <string name="filterType" value="nearest"/></texture></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value="rb.png"/></texture></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  EXPECT_TRUE(ls.warnings.empty()) << ls.warnings[0];
+  const Texture& checker = s.textures[size_t(s.material(0).kdTexture)];
+  for (float u = 0.01f; u < 1.f; u += 0.0731f)
+    for (float v = 0.01f; v < 1.f; v += 0.0637f) {
+      // Mitsuba's (u, 1 - v), scaled by uvscale 2.
+      int cu = int(std::floor(2.f * 2.f * u)), cv = int(std::floor(2.f * 2.f * (1.f - v)));
+      float expect = (cu + cv) % 2 == 0 ? 0.9f : 0.2f;
+      EXPECT_FLOAT_EQ(checker.lookup(u, v).r, expect) << u << " " << v;
+    }
+  const Texture& nearest = s.textures[size_t(s.material(1).kdTexture)];
+  const Texture& bilinear = s.textures[size_t(s.material(2).kdTexture)];
+  EXPECT_TRUE(nearest.nearest);
+  EXPECT_FALSE(bilinear.nearest);
+  EXPECT_FLOAT_EQ(nearest.lookup(0.45f, 0.5f).r, 1.f);  // still the red texel just left of the middle
+  EXPECT_FLOAT_EQ(nearest.lookup(0.55f, 0.5f).b, 1.f);
+  EXPECT_LT(bilinear.lookup(0.45f, 0.5f).r, 0.9f);  // blended with the blue one
+}
+
 }  // namespace
 }  // namespace plc

@@ -229,6 +229,9 @@ TEST(SceneLoader, RoughDielectricTakesAlphaAndDistribution) {
   // Smooth glass takes no roughness.
   std::string e = loadError(dir, sceneJson(R"(, "materials": {"white": {"type": "dielectric", "alpha": 0.25}})"));
   EXPECT_NE(e.find("alpha"), std::string::npos) << e;
+  // Nor is rough glass of index 1 (Mitsuba refuses it too: it would refract nothing).
+  e = loadError(dir, sceneJson(R"(, "materials": {"white": {"type": "roughdielectric", "eta": 1}})"));
+  EXPECT_NE(e.find("must differ"), std::string::npos) << e;
 }
 
 }  // namespace
