@@ -22,6 +22,7 @@
 #include "image/image_io.h"
 #include "material/named.h"
 #include "scene/scene_loader.h"
+#include "scene/spectrum.h"
 #include "scene/transform.h"
 #include "scene/sky.h"
 
@@ -201,14 +202,28 @@ struct Reader {
         if (c == ':') c = ' ';
       auto v = numbers(p, t);
       if (v.size() < 2 || v.size() % 2) throw err(p, "expected wavelength:value pairs");
-      double sum = 0;
-      for (size_t i = 1; i < v.size(); i += 2) sum += v[i];
-      warn(p, "a sampled spectrum is averaged to grey");
-      return rgb(float(sum / double(v.size() / 2)));
+      // Piecewise linear between the pairs, 0 outside them, to RGB as Mitsuba 0.6 does.
+      std::vector<SpectrumSample> samples;
+      for (size_t i = 0; i < v.size(); i += 2) {
+        if (!samples.empty() && !(v[i] > samples.back().lambda)) throw err(p, "wavelengths must increase");
+        samples.push_back(SpectrumSample{v[i], v[i + 1]});
+      }
+      return sampledSpectrumToRgb(samples);
     }
     if (tag == "blackbody") {
-      warn(p, "blackbody is not supported: white of radiance 1");
-      return rgb(1.f);
+      // Mitsuba 0.6: <blackbody name=".." temperature="5000K" scale=".."/>, the black body's
+      // radiance in W m^-2 sr^-1 nm^-1 to RGB, times the scale.
+      std::string k = attr(p, "temperature");
+      if (!k.empty() && (k.back() == 'K' || k.back() == 'k')) k.pop_back();
+      auto tv = numbers(p, k);
+      if (tv.size() != 1 || !(tv[0] > 0.0) || tv[0] > 1e6) throw err(p, "temperature must be a number of kelvins in (0, 1e6]");
+      double scale = 1.0;
+      if (!attr(p, "scale").empty()) {
+        auto sv = numbers(p, attr(p, "scale"));
+        if (sv.size() != 1 || !(sv[0] >= 0.0)) throw err(p, "scale must be a non-negative number");
+        scale = sv[0];
+      }
+      return blackbodyToRgb(tv[0]) * float(scale);
     }
     throw err(p, "expected a colour (rgb, srgb, spectrum or float)");
   }
