@@ -218,7 +218,46 @@ struct GltfReader {
       // or 1 almost always, so only a constant fraction is worth a warning.
       if (metallic > 0.f && metallic < 1.f && mrTex < 0)
         warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metal ? "1" : "0"));
-      if (mrTex >= 0 || (metal && baseTex >= 0)) {
+      // KHR_materials_ior: the non-metal's index (its coat's Fresnel, glass's refraction).
+      auto iorExt = g.extensions.find("KHR_materials_ior");
+      if (iorExt != g.extensions.end() && iorExt->second.Has("ior")) {
+        float ior = float(iorExt->second.Get("ior").GetNumberAsDouble());
+        if (!(ior >= 1.f && ior <= 10.f)) throw fileError(path, "material '" + name + "': KHR_materials_ior's ior must be in [1, 10]");
+        m.eta = ior;
+      }
+      // KHR_materials_transmission: a non-metal that transmits is glass, its transmission
+      // tinted by the base colour; solid (KHR_materials_volume with a thickness) it refracts,
+      // smooth or rough; thin-walled (the extension's default) a thin sheet.
+      float transmission = 0.f;
+      auto trExt = g.extensions.find("KHR_materials_transmission");
+      if (trExt != g.extensions.end()) {
+        if (trExt->second.Has("transmissionFactor"))
+          transmission = std::clamp(float(trExt->second.Get("transmissionFactor").GetNumberAsDouble()), 0.f, 1.f);
+        if (trExt->second.Has("transmissionTexture")) warn("material '" + name + "': transmissionTexture is ignored (the factor is used)");
+        if (transmission > 0.f && transmission < 1.f)
+          warn("material '" + name + "': transmission " + std::to_string(transmission) + " is read as " + (transmission >= 0.5f ? "1" : "0"));
+      }
+      auto volExt = g.extensions.find("KHR_materials_volume");
+      bool solid = volExt != g.extensions.end() && volExt->second.Has("thicknessFactor") &&
+                   volExt->second.Get("thicknessFactor").GetNumberAsDouble() > 0.0;
+      if (solid && (volExt->second.Has("attenuationDistance") || volExt->second.Has("attenuationColor")))
+        warn("material '" + name + "': KHR_materials_volume's attenuation is ignored (no absorption inside)");
+      if (!metal && transmission >= 0.5f) {
+        if (mrTex >= 0) warn("material '" + name + "': glass ignores its metallic-roughness texture (the factors are used)");
+        m.kt = base;
+        m.kdTexture = -1;
+        if (baseTex >= 0) warn("material '" + name + "': glass ignores its base colour texture (the factor tints it)");
+        m.kd = RGB{};
+        if (m.type == BsdfType::Phong) m.ks = RGB{};  // KHR_materials_specular 0: no reflection
+        if (!solid) {
+          m.type = BsdfType::ThinDielectric;
+          if (m.alpha > 0.f) warn("material '" + name + "': a thin-walled glass is smooth in plc (its roughness is ignored)");
+          m.alpha = 0.f;
+        } else {
+          m.type = m.alpha > 0.f && m.eta > 1.f ? BsdfType::RoughDielectric : BsdfType::Dielectric;
+          if (m.type == BsdfType::Dielectric) m.alpha = 0.f;
+        }
+      } else if (mrTex >= 0 || (metal && baseTex >= 0)) {
         // Textures: metal or not, and the roughness, are read per point.
         m.metallicRoughness = true;
         m.metallic = metallic;
@@ -253,7 +292,9 @@ struct GltfReader {
       }
       m.twoSided = true;  // glTF's doubleSided is about culling; plc reflects on both sides
       for (const auto& [k, v] : g.extensions)
-        if (k != "KHR_materials_emissive_strength" && k != "KHR_materials_specular") warn("material '" + name + "': extension " + k + " is not supported");
+        if (k != "KHR_materials_emissive_strength" && k != "KHR_materials_specular" && k != "KHR_materials_ior" &&
+            k != "KHR_materials_transmission" && k != "KHR_materials_volume")
+          warn("material '" + name + "': extension " + k + " is not supported");
     }
     int idx = int(scene->materials.size());
     scene->materials.push_back(m);
@@ -361,7 +402,8 @@ void readGltf(GltfReader& r, bool all) {
   if (!ok) throw fileError(r.path, "invalid glTF: " + oneLine(err.empty() ? warn : err));
   if (!warn.empty()) r.warn(oneLine(warn));
   for (const std::string& e : r.model.extensionsRequired)
-    if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && e != "KHR_materials_specular")
+    if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && e != "KHR_materials_specular" &&
+        e != "KHR_materials_ior" && e != "KHR_materials_transmission" && e != "KHR_materials_volume")
       throw fileError(r.path, "requires extension " + e + ", which plc does not support");
   int sceneIndex = r.model.defaultScene >= 0 ? r.model.defaultScene : 0;
   if (r.model.scenes.empty()) {

@@ -280,5 +280,56 @@ TEST(Gltf, BrokenFilesAreOneLineErrors) {
   }
 }
 
+// KHR_materials_transmission, _volume and _ior: a transmitting non-metal is glass tinted by the
+// base colour, solid (a volume with a thickness) rough or smooth, thin-walled a thin sheet; the
+// index is KHR_materials_ior's, also for a plastic's coat.
+TEST(Gltf, TransmissionVolumeAndIorMakeGlass) {
+  test::TempDir dir;
+  const char* mats = R"(, "extensionsUsed": ["KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_ior",
+    "KHR_lights_punctual"], "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+    "materials": [
+    {"name": "frosted", "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.8, 0.7, 1], "metallicFactor": 0, "roughnessFactor": 0.4},
+     "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}, "KHR_materials_volume": {"thicknessFactor": 0.5},
+                    "KHR_materials_ior": {"ior": 1.33}}},
+    {"name": "pane", "pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0},
+     "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}}},
+    {"name": "clear", "pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0},
+     "extensions": {"KHR_materials_transmission": {"transmissionFactor": 0.9}, "KHR_materials_volume": {"thicknessFactor": 1}}},
+    {"name": "coat", "pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0.5},
+     "extensions": {"KHR_materials_ior": {"ior": 1.7}}}])";
+  auto load = [&](int material) {
+    std::string f = writeGltf(dir, "g" + std::to_string(material) + ".gltf",
+                              R"([{"mesh": 0, "children": [1]}, {"translation": [0, 0, 1],
+                                  "extensions": {"KHR_lights_punctual": {"light": 0}}}])",
+                              mats, material);
+    return loadScene(f);
+  };
+  LoadedScene frosted = load(0);
+  const Material& a = frosted.scene.material(0);
+  auto materialWarnings = [](const LoadedScene& ls) {
+    std::vector<std::string> w;
+    for (const std::string& m : ls.warnings)
+      if (m.find("material '") != std::string::npos) w.push_back(m);
+    return w;
+  };
+  EXPECT_TRUE(materialWarnings(frosted).empty()) << materialWarnings(frosted)[0];
+  EXPECT_EQ(a.type, BsdfType::RoughDielectric);
+  EXPECT_EQ(a.distribution, Microfacet::GGX);
+  EXPECT_NEAR(a.alpha, 0.16f, 1e-6f);
+  EXPECT_FLOAT_EQ(a.eta, 1.33f);
+  EXPECT_FLOAT_EQ(a.kt.b, 0.7f);
+  EXPECT_TRUE(isBlack(a.kd));
+  EXPECT_EQ(load(1).scene.material(0).type, BsdfType::ThinDielectric);
+  LoadedScene clear = load(2);
+  EXPECT_EQ(clear.scene.material(0).type, BsdfType::Dielectric);
+  EXPECT_FLOAT_EQ(clear.scene.material(0).eta, 1.5f);  // glTF's default index
+  ASSERT_EQ(materialWarnings(clear).size(), 1u);  // 0.9 is read as 1
+  EXPECT_NE(materialWarnings(clear)[0].find("transmission 0.9"), std::string::npos) << materialWarnings(clear)[0];
+  LoadedScene coated = load(3);
+  const Material& coat = coated.scene.material(0);
+  EXPECT_EQ(coat.type, BsdfType::Plastic);
+  EXPECT_FLOAT_EQ(coat.eta, 1.7f);
+}
+
 }  // namespace
 }  // namespace plc
