@@ -378,6 +378,64 @@ struct Reader {
       }
       return inner;
     }
+    if (t == "blendbsdf" || t == "mixturebsdf") {
+      // plc has no mixture of BSDFs: the nested BSDF of the largest weight stands for all (a
+      // textured blend weight by its mean), with a warning unless that weight is 1.
+      std::vector<pugi::xml_node> nested;
+      for (pugi::xml_node c : n.children())
+        if (std::string(c.name()) == "bsdf") nested.push_back(c);
+        else if (std::string(c.name()) == "ref") nested.push_back(resolve(c));
+      std::vector<double> w;
+      if (t == "blendbsdf") {
+        if (nested.size() != 2) throw err(n, "a blendbsdf needs two nested bsdfs");
+        double second = 0.5;
+        pugi::xml_node p = prop(n, "weight");
+        if (p && std::string(p.name()) == "texture") {
+          float scale = 1.f;
+          int i = texture(p, scale);
+          if (i >= 0) {
+            const Texture& tex = out->scene.textures[size_t(i)];
+            double sum = 0;
+            for (const RGB& c : tex.texels) sum += average(c);
+            second = tex.texels.empty() ? 0.5 : scale * sum / double(tex.texels.size());
+            if (i + 1 == int(out->scene.textures.size())) out->scene.textures.pop_back();  // not looked up
+          }
+        } else if (p) {
+          second = number(p);
+        }
+        second = std::clamp(second, 0.0, 1.0);
+        w = {1.0 - second, second};
+      } else {
+        w = numbers(n, str(n, "weights", ""));
+        if (w.size() != nested.size() || w.empty()) throw err(n, "a mixturebsdf needs one weight per nested bsdf");
+      }
+      size_t best = size_t(std::max_element(w.begin(), w.end()) - w.begin());
+      double total = 0;
+      for (double x : w) total += x;
+      if (!(w[best] >= total))
+        warn(n, fmt::format("a {} is not supported: its nested bsdf of the largest weight ({:.3g} of {:.3g}) stands for it", t,
+                            w[best], total));
+      return bsdf(nested[best], twoSided);
+    }
+    if (t == "coating" || t == "roughcoating") {
+      // A dielectric coat: over a diffuse BSDF it is plc's plastic (smooth or rough), the
+      // coat's internal reflections summed as plastic's are; over anything else it is not
+      // supported, and the nested BSDF stands alone.
+      Material inner = bsdf(child(), twoSided);
+      if (inner.type != BsdfType::Phong || !isBlack(inner.ks)) {
+        warn(n, "a " + t + " over a non-diffuse bsdf is not supported: the nested bsdf alone");
+        return inner;
+      }
+      inner.type = BsdfType::Plastic;
+      inner.eta = ior(n, "intIOR", 1.5046f) / ior(n, "extIOR", 1.000277f);
+      inner.ks = colorOr(n, "specularReflectance", rgb(1.f));
+      inner.nonlinear = false;
+      inner.alpha = 0.f;
+      if (t == "roughcoating") roughness(n, inner);
+      for (const char* k : {"thickness", "sigmaA"})
+        if (prop(n, k)) warn(prop(n, k), std::string(k) + " is not supported: a clear coat");
+      return inner;
+    }
     if (t == "diffuse" || t == "roughdiffuse") {
       m.kd = albedo(n, "reflectance", rgb(0.5f), m.kdTexture);
       if (t == "roughdiffuse") {

@@ -268,5 +268,38 @@ TEST(Mitsuba, CheckerboardAndNearestBitmaps) {
   EXPECT_LT(bilinear.lookup(0.45f, 0.5f).r, 0.9f);  // blended with the blue one
 }
 
+// Mitsuba's mixtures of BSDFs: the nested BSDF of the largest weight stands for them (with a
+// warning); a coating over a diffuse BSDF is plc's plastic.
+TEST(Mitsuba, BlendsTakeTheirHeaviestBsdfAndCoatingsOverDiffuseArePlastic) {
+  test::TempDir dir;
+  LoadedScene ls = load(dir, sceneXml(R"(
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="blendbsdf">
+        <float name="weight" value="0.8"/><bsdf type="diffuse"/><bsdf type="roughconductor"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="mixturebsdf">
+        <string name="weights" value="0.2, 0.5, 0.3"/><bsdf type="diffuse"/><bsdf type="dielectric"/>
+        <bsdf type="conductor"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="coating">
+        <float name="intIOR" value="1.6"/><bsdf type="diffuse"><rgb name="reflectance" value="0.2, 0.4, 0.6"/></bsdf></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughcoating">
+        <float name="alpha" value="0.3"/><bsdf type="diffuse"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="blendbsdf">
+        <float name="weight" value="0"/><bsdf type="plastic"/><bsdf type="diffuse"/></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  EXPECT_EQ(s.material(0).type, BsdfType::Conductor);
+  EXPECT_EQ(s.material(1).type, BsdfType::Dielectric);
+  const Material& coat = s.material(2);
+  EXPECT_EQ(coat.type, BsdfType::Plastic);
+  EXPECT_NEAR(coat.eta, 1.6f / 1.000277f, 1e-5f);
+  EXPECT_FLOAT_EQ(coat.kd.b, 0.6f);
+  EXPECT_FLOAT_EQ(coat.alpha, 0.f);
+  EXPECT_EQ(s.material(3).type, BsdfType::Plastic);
+  EXPECT_FLOAT_EQ(s.material(3).alpha, 0.3f);
+  EXPECT_EQ(s.material(4).type, BsdfType::Plastic);
+  // The two partial mixtures warn; the coatings and the blend of weight 0 do not.
+  ASSERT_EQ(ls.warnings.size(), 2u);
+  EXPECT_NE(ls.warnings[0].find("blendbsdf is not supported"), std::string::npos) << ls.warnings[0];
+  EXPECT_NE(ls.warnings[1].find("mixturebsdf is not supported"), std::string::npos) << ls.warnings[1];
+}
+
 }  // namespace
 }  // namespace plc
