@@ -16,7 +16,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <array>
 #include <map>
+#include <tuple>
 
 namespace plc {
 namespace {
@@ -55,7 +57,8 @@ struct GltfReader {
   std::vector<std::string>* warnings = nullptr;
   std::map<int, int> materials;             // glTF material -> plc material
   bool tangentWarned = false;
-  std::map<std::pair<int, int>, int> textures;  // (image, kind) -> plc texture
+  // (image, kind, uv transform, nearest) -> plc texture
+  std::map<std::tuple<int, int, std::array<float, 6>, bool>, int> textures;
   bool cameraSet = false;
 
   void warn(const std::string& what) const {
@@ -131,12 +134,41 @@ struct GltfReader {
     return out;
   }
 
+  // A material's texture reference (TextureInfo, NormalTextureInfo): its texture, with
+  // KHR_texture_transform's offset, rotation and scale and the sampler's nearest filter.
+  template <typename Info>
+  int texture(const Info& info, int kind) {
+    std::array<float, 6> uv = {1.f, 0.f, 0.f, 0.f, 1.f, 0.f};
+    int texCoord = info.texCoord;
+    auto ext = info.extensions.find("KHR_texture_transform");
+    if (ext != info.extensions.end()) {
+      const tinygltf::Value& x = ext->second;
+      auto pair = [&](const char* k, float def0, float def1) {
+        std::array<float, 2> v = {def0, def1};
+        if (x.Has(k) && x.Get(k).IsArray() && x.Get(k).ArrayLen() == 2)
+          for (int i = 0; i < 2; ++i) v[size_t(i)] = float(x.Get(k).Get(i).GetNumberAsDouble());
+        return v;
+      };
+      std::array<float, 2> o = pair("offset", 0.f, 0.f), sc = pair("scale", 1.f, 1.f);
+      float r = x.Has("rotation") ? float(x.Get("rotation").GetNumberAsDouble()) : 0.f;
+      if (x.Has("texCoord")) texCoord = x.Get("texCoord").GetNumberAsInt();
+      // glTF's uv' = T(offset) R(rotation) S(scale) uv, with v down the image; plc's v = 1 - v.
+      float a = std::cos(r) * sc[0], b = std::sin(r) * sc[1], c = -std::sin(r) * sc[0], d = std::cos(r) * sc[1];
+      uv = {a, -b, b + o[0], -c, d, 1.f - d - o[1]};
+    }
+    if (texCoord != 0 && info.index >= 0) warn("texture " + std::to_string(info.index) + ": TEXCOORD_" + std::to_string(texCoord) + " is not read: TEXCOORD_0");
+    return texture(info.index, kind, uv);
+  }
+
   // kind 0: colour (sRGB), 1: data (linear), 2: the alpha channel (linear)
-  int texture(int gltfTexture, int kind) {
+  int texture(int gltfTexture, int kind, const std::array<float, 6>& uv = {1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) {
     if (gltfTexture < 0 || size_t(gltfTexture) >= model.textures.size()) return -1;
     int src = model.textures[size_t(gltfTexture)].source;
     if (src < 0 || size_t(src) >= model.images.size()) return -1;
-    auto key = std::make_pair(src, kind);
+    int sampler = model.textures[size_t(gltfTexture)].sampler;
+    bool nearest = sampler >= 0 && size_t(sampler) < model.samplers.size() &&
+                   model.samplers[size_t(sampler)].magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    auto key = std::make_tuple(src, kind, uv, nearest);
     auto it = textures.find(key);
     if (it != textures.end()) return it->second;
     const tinygltf::Image& im = model.images[size_t(src)];
@@ -167,6 +199,8 @@ struct GltfReader {
       if (kind == 2) v = rgb(ch(px, 3));
       t.texels.push_back(v);
     }
+    std::copy(uv.begin(), uv.end(), t.uv);
+    t.nearest = nearest;
     scene->textures.push_back(std::move(t));
     return textures[key] = int(scene->textures.size()) - 1;
   }
@@ -196,7 +230,7 @@ struct GltfReader {
       if (g.emissiveFactor.size() != 3) throw fileError(path, "material '" + name + "': emissiveFactor needs 3 numbers");
       RGB base{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])};
       base = rgbMin(base, 1.f);
-      int baseTex = texture(pbr.baseColorTexture.index, 0);
+      int baseTex = texture(pbr.baseColorTexture, 0);
       float metallic = float(pbr.metallicFactor), rough = float(pbr.roughnessFactor);
       int mrTex = pbr.metallicRoughnessTexture.index;
       m.alpha = alphaFromRoughness(rough);
@@ -262,7 +296,7 @@ struct GltfReader {
         m.metallicRoughness = true;
         m.metallic = metallic;
         m.roughness = rough;
-        int mr = texture(mrTex, 1);  // -1 without one
+        int mr = texture(pbr.metallicRoughnessTexture, 1);  // -1 without one
         m.metallicTexture = metallic > 0.f ? mr : -1;
         m.roughnessTexture = rough > 0.f ? mr : -1;
       } else if (metal) {
@@ -279,15 +313,15 @@ struct GltfReader {
       if (ext != g.extensions.end() && ext->second.Has("emissiveStrength"))
         e = e * float(ext->second.Get("emissiveStrength").GetNumberAsDouble());
       m.ke = e;
-      m.keTexture = isBlack(e) ? -1 : texture(g.emissiveTexture.index, 0);
+      m.keTexture = isBlack(e) ? -1 : texture(g.emissiveTexture, 0);
       if (g.occlusionTexture.index >= 0) warn("material '" + name + "': occlusionTexture is ignored (plc computes the occlusion)");
       if (g.normalTexture.index >= 0) {
-        m.normalTexture = texture(g.normalTexture.index, 1);
+        m.normalTexture = texture(g.normalTexture, 1);
         m.normalScale = float(g.normalTexture.scale);
       }
       if (g.alphaMode == "MASK" || g.alphaMode == "BLEND") {
         m.opacity = float(pbr.baseColorFactor[3]);
-        m.opacityTexture = texture(pbr.baseColorTexture.index, 2);
+        m.opacityTexture = texture(pbr.baseColorTexture, 2);
         if (g.alphaMode == "MASK") m.opacityCutoff = float(g.alphaCutoff);
       }
       m.twoSided = true;  // glTF's doubleSided is about culling; plc reflects on both sides
@@ -403,7 +437,8 @@ void readGltf(GltfReader& r, bool all) {
   if (!warn.empty()) r.warn(oneLine(warn));
   for (const std::string& e : r.model.extensionsRequired)
     if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && e != "KHR_materials_specular" &&
-        e != "KHR_materials_ior" && e != "KHR_materials_transmission" && e != "KHR_materials_volume")
+        e != "KHR_materials_ior" && e != "KHR_materials_transmission" && e != "KHR_materials_volume" &&
+        e != "KHR_texture_transform")
       throw fileError(r.path, "requires extension " + e + ", which plc does not support");
   int sceneIndex = r.model.defaultScene >= 0 ? r.model.defaultScene : 0;
   if (r.model.scenes.empty()) {

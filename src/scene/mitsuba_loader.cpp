@@ -280,13 +280,14 @@ struct Reader {
     textureScale(t, tex);
     return index;
   }
-  // uvscale, uscale and vscale (Mitsuba's 2D texture transform; its offsets are not supported).
+  // Mitsuba's 2D texture transform, uv * scale + offset: uvscale, uscale and vscale, uoffset
+  // and voffset (Mitsuba's v runs down the image, plc's up: its offset is negated).
   void textureScale(const pugi::xml_node& t, Texture& tex) const {
     float uv = float(num(t, "uvscale", 1.0));
     tex.uScale = float(num(t, "uscale", 1.0)) * uv;
     tex.vScale = float(num(t, "vscale", 1.0)) * uv;
-    for (const char* k : {"uoffset", "voffset"})
-      if (prop(t, k)) warn(prop(t, k), std::string(k) + " is not supported: ignored");
+    tex.uv[2] = float(num(t, "uoffset", 0.0));
+    tex.uv[5] = -float(num(t, "voffset", 0.0));
   }
 
   // A reflectance: a colour or a texture (then kd = 1 times its scale, texture index set).

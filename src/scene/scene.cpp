@@ -10,6 +10,9 @@ RGB Texture::lookup(float u, float v) const {
   if (width <= 0 || height <= 0) return rgb(1.f);
   u *= uScale;
   v *= vScale;
+  float tu = uv[0] * u + uv[1] * v + uv[2], tv = uv[3] * u + uv[4] * v + uv[5];
+  u = tu;
+  v = tv;
   // Texel centers at half-integers; OBJ's v runs bottom to top, image rows top to bottom.
   if (nearest) {
     int xi = std::min(width - 1, int((u - floorf(u)) * float(width)));

@@ -106,6 +106,9 @@ struct Texture {
   int width = 0, height = 0;
   std::vector<RGB> texels;  // linear RGB, row 0 at the top of the image
   float uScale = 1.f, vScale = 1.f;  // (u, v) are scaled before the lookup (Mitsuba's uvscale)
+  // Then an affine map, (u, v) -> (m0 u + m1 v + m2, m3 u + m4 v + m5) (Mitsuba's offsets,
+  // glTF's KHR_texture_transform), in plc's (u, v).
+  float uv[6] = {1.f, 0.f, 0.f, 0.f, 1.f, 0.f};
   bool nearest = false;              // the nearest texel instead of bilinear (Mitsuba's filterType)
   RGB lookup(float u, float v) const;  // bilinear, repeat wrap, v = 0 at the bottom (OBJ)
 };

@@ -331,5 +331,40 @@ TEST(Gltf, TransmissionVolumeAndIorMakeGlass) {
   EXPECT_FLOAT_EQ(coat.eta, 1.7f);
 }
 
+// KHR_texture_transform (offset, rotation, scale, in glTF's uv whose v runs down the image) and
+// a sampler's NEAREST filter: looked up in plc's uv (v up), each texture reference its own.
+TEST(Gltf, TextureTransformsAndNearestSamplers) {
+  test::TempDir dir;
+  unsigned char px[12] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255};  // 2x2: red green / blue white
+  ASSERT_NE(stbi_write_png(dir.file("q.png").c_str(), 2, 2, 3, px, 6), 0);
+  auto material = [](const char* transform) {
+    return std::string(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0)") +
+           (transform[0] ? std::string(R"(, "extensions": {"KHR_texture_transform": )") + transform + "}" : "") +
+           R"(}, "metallicFactor": 0}})";
+  };
+  std::string mats = R"(, "images": [{"uri": "q.png"}], "samplers": [{"magFilter": 9728}],
+      "textures": [{"source": 0, "sampler": 0}], "extensionsUsed": ["KHR_texture_transform", "KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}}, "materials": [)" +
+                     material("") + ", " + material(R"({"offset": [0.5, 0]})") + ", " +
+                     material(R"({"rotation": 1.5707963})") + ", " + material(R"({"scale": [2, 2]})") + "]";
+  auto lookup = [&](int mat, float ug, float vg) {
+    std::string f = writeGltf(dir, "t" + std::to_string(mat) + ".gltf",
+                              R"([{"mesh": 0, "children": [1]}, {"extensions": {"KHR_lights_punctual": {"light": 0}}}])", mats, mat);
+    LoadedScene ls = loadScene(f);
+    const Texture& t = ls.scene.textures[size_t(ls.scene.material(0).kdTexture)];
+    EXPECT_TRUE(t.nearest);
+    return t.lookup(ug, 1.f - vg);  // glTF's (u, v) in plc's
+  };
+  auto is = [](RGB c, RGB want) { return std::fabs(c.r - want.r) + std::fabs(c.g - want.g) + std::fabs(c.b - want.b) < 1e-5f; };
+  const RGB red{1, 0, 0}, green{0, 1, 0}, blue{0, 0, 1}, white{1, 1, 1};
+  EXPECT_TRUE(is(lookup(0, 0.25f, 0.25f), red));
+  EXPECT_TRUE(is(lookup(0, 0.75f, 0.25f), green));
+  EXPECT_TRUE(is(lookup(0, 0.25f, 0.75f), blue));
+  EXPECT_TRUE(is(lookup(1, 0.25f, 0.25f), green));  // offset: u + 0.5
+  EXPECT_TRUE(is(lookup(2, 0.25f, 0.75f), white));  // rotation: (v, -u) = (0.75, -0.25)
+  EXPECT_TRUE(is(lookup(3, 0.3f, 0.3f), white));    // scale: (0.6, 0.6)
+  EXPECT_TRUE(is(lookup(3, 0.1f, 0.3f), blue));     // (0.2, 0.6)
+}
+
 }  // namespace
 }  // namespace plc
