@@ -99,7 +99,8 @@ struct BsdfParams {
   RGB ks = RGB{};          // Phong lobe weight; the other types' specular reflectance scale
   RGB kt = RGB{1, 1, 1};   // dielectrics: specular transmittance scale
   float ns = 1.f;          // Phong exponent
-  float alpha = 0.f;       // microfacet roughness; 0 is smooth
+  float alpha = 0.f;       // microfacet roughness; 0 is smooth (anisotropic: along dp/du)
+  float alphaV = 0.f;      // anisotropic: the roughness along dp/dv (0: isotropic, alpha)
   float eta = 1.5f;        // dielectric and plastic: interior index over exterior index
   RGB etaC = RGB{0, 0, 0}, kC = RGB{1, 1, 1};  // conductor: complex index (0 + 1i: a perfect mirror)
   float fdrInternal = 0.f;  // plastic: the coat's internal diffuse Fresnel reflectance (finalize)
@@ -155,6 +156,7 @@ struct Bsdf {
   BsdfType type = BsdfType::Phong;
   Microfacet dist = Microfacet::GGX;
   float alpha = 0.f;
+  float alphaY = 0.f;  // anisotropic: the roughness along the frame's t (0: isotropic)
   float eta = 1.f;  // dielectric: the other side's index over wo's side's; plastic: the coat's
   RGB kt;
   RGB etaC, kC;
@@ -175,14 +177,27 @@ struct Bsdf {
   }
 
   // Any type: normal flipped toward wo already; kd already textured; woOnFront says which
-  // side of the surface wo is on (glass only).
-  PLC_HOST_DEVICE static Bsdf make(Vec3f shadingNormal, const BsdfParams& p, RGB kd, bool woOnFront) {
+  // side of the surface wo is on (glass only). An anisotropic roughness needs `tangent` (dp/du,
+  // where the surface has texture coordinates): the frame's s follows it.
+  PLC_HOST_DEVICE static Bsdf make(Vec3f shadingNormal, const BsdfParams& p, RGB kd, bool woOnFront,
+                                   const Vec3f* tangent = nullptr) {
     if (p.type == BsdfType::Phong) return make(shadingNormal, kd, p.ks, p.ns);
     Bsdf b;
     b.frame = Frame::fromNormal(shadingNormal);
     b.type = p.type;
     b.dist = p.distribution;
     b.alpha = p.alpha;
+    if (p.alpha > 0.f && p.alphaV > 0.f && p.alphaV != p.alpha && p.type != BsdfType::RoughDiffuse) {
+      b.alphaY = p.alphaV;
+      if (tangent) {
+        Vec3f s = *tangent - shadingNormal * dot(*tangent, shadingNormal);
+        float l2 = lengthSquared(s);
+        if (l2 > 1e-20f) {
+          b.frame.s = s * (1.f / sqrtf(l2));
+          b.frame.t = cross(shadingNormal, b.frame.s);
+        }
+      }
+    }
     b.ks = p.ks;
     b.kt = p.kt;
     b.etaC = p.etaC;
@@ -208,6 +223,25 @@ struct Bsdf {
   }
 
   PLC_HOST_DEVICE bool smooth() const { return alpha == 0.f; }
+  // Two roughnesses (alpha along the frame's s, alphaY along t). The VPL integrators pass such
+  // a surface through (no VPL's lobe or cut bound handles the anisotropy).
+  PLC_HOST_DEVICE bool anisotropic() const { return alphaY > 0.f; }
+  // The microfacet distribution's terms, isotropic or not.
+  PLC_HOST_DEVICE float mfD(Vec3f h) const {
+    return anisotropic() ? microfacetD(dist, alpha, alphaY, h) : microfacetD(dist, alpha, h);
+  }
+  PLC_HOST_DEVICE float mfG1(Vec3f w, Vec3f h) const {
+    return anisotropic() ? microfacetG1(dist, alpha, alphaY, w, h) : microfacetG1(dist, alpha, w, h);
+  }
+  PLC_HOST_DEVICE float mfG(Vec3f wo, Vec3f wi, Vec3f h) const { return mfG1(wo, h) * mfG1(wi, h); }
+  PLC_HOST_DEVICE Vec3f mfSample(Vec3f wo, float u1, float u2) const {
+    return anisotropic() ? sampleVisibleNormal(dist, alpha, alphaY, wo, u1, u2) : sampleVisibleNormal(dist, alpha, wo, u1, u2);
+  }
+  // The pdf of wi = reflect(wo, h): G1(wo) D(h) / (4 wo.z).
+  PLC_HOST_DEVICE float mfReflectionPdf(Vec3f wo, Vec3f h) const {
+    if (!(wo.z > 0.f)) return 0.f;
+    return anisotropic() ? mfG1(wo, h) * mfD(h) / (4.f * wo.z) : visibleNormalReflectionPdf(dist, alpha, wo, h);
+  }
   // Every lobe is a delta: eval and pdf are 0 everywhere (mirror, glass).
   PLC_HOST_DEVICE bool isDelta() const {
     return type == BsdfType::Dielectric || type == BsdfType::ThinDielectric || (type == BsdfType::Conductor && smooth());
@@ -225,7 +259,7 @@ struct Bsdf {
   }
   // What the VPL integrators pass through by sampling: deltas and very glossy microfacets.
   PLC_HOST_DEVICE bool passThrough() const {
-    if (isDelta() || type == BsdfType::RoughDielectric) return true;
+    if (isDelta() || type == BsdfType::RoughDielectric || anisotropic()) return true;
     // A smooth plastic's coat is a delta (deltaProb) over a base that a cut shades.
     return (type == BsdfType::Conductor || (type == BsdfType::Plastic && !smooth())) && alpha < kVeryGlossyAlpha;
   }
@@ -233,7 +267,9 @@ struct Bsdf {
   // paths meet it: the coat, followed by sampling, and the base, which a cut shades as it
   // shades any diffuse surface (docs/materials.md). coatOnly() + baseOnly() is this BSDF, and
   // coatProb(wo) is the probability with which sample() picks the coat.
-  PLC_HOST_DEVICE bool splitsCoat() const { return type == BsdfType::Plastic && !smooth() && alpha < kVeryGlossyAlpha; }
+  PLC_HOST_DEVICE bool splitsCoat() const {
+    return type == BsdfType::Plastic && !smooth() && !anisotropic() && alpha < kVeryGlossyAlpha;
+  }
   PLC_HOST_DEVICE float coatProb(Vec3f wo) const { return plasticCoatProb(fresnelDielectric(dot(wo, frame.n), eta)); }
   // The coat alone: kd 0, so eval, pdf and sample are the microfacet lobe's.
   PLC_HOST_DEVICE Bsdf coatOnly() const {
@@ -296,7 +332,7 @@ struct Bsdf {
     Vec3f h = normalize(lo + li);
     cosOH = dot(lo, h);
     if (!(cosOH > 0.f)) return 0.f;
-    return microfacetD(dist, alpha, h) * microfacetG(dist, alpha, lo, li, h) / (4.f * lo.z * li.z);
+    return mfD(h) * mfG(lo, li, h) / (4.f * lo.z * li.z);
   }
 
   // Probability that plastic samples its coat, given cos_o.
@@ -344,7 +380,7 @@ struct Bsdf {
         float oh, ih, den2;
         if (!roughDielectricHalf(lo, li, h, oh, ih, den2)) return RGB{};
         float f = fresnelDielectric(oh, eta);
-        float dg = microfacetD(dist, alpha, h) * microfacetG(dist, alpha, lo, li, h);
+        float dg = mfD(h) * mfG(lo, li, h);
         if (cosI > 0.f) return ks * (f * dg / (4.f * cosO * cosI));
         return kt * ((1.f - f) * dg * (oh * -ih) / (cosO * -cosI * den2));
       }
@@ -392,14 +428,14 @@ struct Bsdf {
       case BsdfType::Conductor: {
         if (smooth()) return 0.f;
         Vec3f lo = frame.toLocal(wo), h = normalize(lo + frame.toLocal(wi));
-        return visibleNormalReflectionPdf(dist, alpha, lo, h);
+        return mfReflectionPdf(lo, h);
       }
       case BsdfType::Plastic: {
         float pc = plasticCoatProb(fresnelDielectric(cosO, eta));
         float p = (1.f - pc) * cosI * kInvPi;
         if (!smooth()) {
           Vec3f lo = frame.toLocal(wo), h = normalize(lo + frame.toLocal(wi));
-          p += pc * visibleNormalReflectionPdf(dist, alpha, lo, h);
+          p += pc * mfReflectionPdf(lo, h);
         }
         return p;
       }
@@ -410,7 +446,7 @@ struct Bsdf {
         if (!roughDielectricHalf(lo, li, h, oh, ih, den2)) return 0.f;
         float f = fresnelDielectric(oh, eta);
         // The visible normal's density, G1(wo) (wo.h) D / cos_o, times dh/dwi.
-        float ph = microfacetG1(dist, alpha, lo, h) * oh * microfacetD(dist, alpha, h) / lo.z;
+        float ph = mfG1(lo, h) * oh * mfD(h) / lo.z;
         if (cosI > 0.f) return f * ph / (4.f * oh);
         return (1.f - f) * ph * eta * eta * -ih / den2;
       }
@@ -444,7 +480,7 @@ struct Bsdf {
           return true;
         }
         Vec3f lo = frame.toLocal(wo);
-        Vec3f h = sampleVisibleNormal(dist, alpha, lo, u1, u2);
+        Vec3f h = mfSample(lo, u1, u2);
         s.wi = frame.toWorld(reflect(lo, h));
         return finishSample(wo, s);
       }
@@ -460,7 +496,7 @@ struct Bsdf {
             return true;
           }
           Vec3f lo = frame.toLocal(wo);
-          s.wi = frame.toWorld(reflect(lo, sampleVisibleNormal(dist, alpha, lo, u1, u2)));
+          s.wi = frame.toWorld(reflect(lo, mfSample(lo, u1, u2)));
         } else {
           s.wi = frame.toWorld(sampleCosineHemisphere(u1, u2));
         }
@@ -494,7 +530,7 @@ struct Bsdf {
       }
       case BsdfType::RoughDielectric: {
         Vec3f lo = frame.toLocal(wo);
-        Vec3f h = sampleVisibleNormal(dist, alpha, lo, u1, u2);
+        Vec3f h = mfSample(lo, u1, u2);
         float oh = dot(lo, h), cosT;
         if (!(oh > 0.f)) return false;
         float f = fresnelDielectric(oh, eta, cosT);
@@ -540,6 +576,8 @@ struct Bsdf {
 // Whether a material has a lobe that the VPL integrators follow rather than shade (a delta,
 // or a very glossy microfacet lobe).
 PLC_HOST_DEVICE PLC_INLINE bool hasSpecularLobe(const BsdfParams& p) {
+  if (p.type != BsdfType::Phong && p.type != BsdfType::RoughDiffuse && p.alpha > 0.f && p.alphaV > 0.f && p.alphaV != p.alpha)
+    return true;  // anisotropic: passed through
   switch (p.type) {
     case BsdfType::Phong:
     case BsdfType::RoughDiffuse: return false;

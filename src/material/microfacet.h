@@ -144,6 +144,60 @@ PLC_HOST_DEVICE PLC_INLINE float visibleNormalReflectionPdf(Microfacet type, flo
   return microfacetG1(type, alpha, wo, h) * microfacetD(type, alpha, h) / (4.f * wo.z);
 }
 
+// Anisotropic forms (Mitsuba's alphaU and alphaV; Heitz 2014): roughness ax along the local
+// x axis (the frame's s, along dp/du) and ay along y. The isotropic functions above are these
+// with ax = ay, kept apart so that isotropic materials evaluate exactly as before.
+PLC_HOST_DEVICE PLC_INLINE float microfacetD(Microfacet type, float ax, float ay, Vec3f h) {
+  float c2 = h.z * h.z;
+  if (!(c2 > 0.f)) return 0.f;
+  float e = h.x * h.x / (ax * ax) + h.y * h.y / (ay * ay);
+  if (type == Microfacet::GGX) {
+    float d = e + c2;
+    return 1.f / (kPi * ax * ay * d * d);
+  }
+  return expf(-e / c2) / (kPi * ax * ay * c2 * c2);
+}
+
+// Smith's Lambda(w) with the roughness projected on w's azimuth.
+PLC_HOST_DEVICE PLC_INLINE float microfacetLambda(Microfacet type, float ax, float ay, Vec3f w) {
+  float c2 = w.z * w.z;
+  if (!(c2 > 0.f)) return kInfinity;
+  float t2 = (w.x * w.x * ax * ax + w.y * w.y * ay * ay) / c2;  // (alpha_phi tan theta)^2
+  if (type == Microfacet::GGX) return 0.5f * (sqrtf(1.f + t2) - 1.f);
+  if (t2 == 0.f) return 0.f;
+  float a = 1.f / sqrtf(t2);
+  return 0.5f * (erff(a) - 1.f) + expf(-a * a) / (2.f * a * kSqrtPi);
+}
+
+PLC_HOST_DEVICE PLC_INLINE float microfacetG1(Microfacet type, float ax, float ay, Vec3f w, Vec3f h) {
+  if (dot(w, h) * w.z <= 0.f) return 0.f;
+  return 1.f / (1.f + microfacetLambda(type, ax, ay, w));
+}
+
+PLC_HOST_DEVICE PLC_INLINE Vec3f sampleVisibleNormal(Microfacet type, float ax, float ay, Vec3f wo, float u1, float u2) {
+  if (type == Microfacet::GGX) {
+    Vec3f vh = normalize(Vec3f{ax * wo.x, ay * wo.y, wo.z});
+    float lensq = vh.x * vh.x + vh.y * vh.y;
+    Vec3f t1 = lensq > 0.f ? Vec3f{-vh.y, vh.x, 0.f} * (1.f / sqrtf(lensq)) : Vec3f{1.f, 0.f, 0.f};
+    Vec3f t2 = cross(vh, t1);
+    float r = sqrtf(u1), phi = 2.f * kPi * u2;
+    float p1 = r * cosf(phi), p2 = r * sinf(phi);
+    float s = 0.5f * (1.f + vh.z);
+    p2 = (1.f - s) * safeSqrt(1.f - p1 * p1) + s * p2;
+    Vec3f nh = t1 * p1 + t2 * p2 + vh * safeSqrt(1.f - p1 * p1 - p2 * p2);
+    return normalize(Vec3f{ax * nh.x, ay * nh.y, maxf(1e-6f, nh.z)});
+  }
+  Vec3f ws = normalize(Vec3f{ax * wo.x, ay * wo.y, wo.z});
+  float sinT = safeSqrt(1.f - ws.z * ws.z);
+  float cosPhi = sinT > 0.f ? ws.x / sinT : 1.f, sinPhi = sinT > 0.f ? ws.y / sinT : 0.f;
+  float sx, sy;
+  beckmannVisibleSlopes(ws.z, u1, u2, sx, sy);
+  float tx = cosPhi * sx - sinPhi * sy;
+  sy = sinPhi * sx + cosPhi * sy;
+  sx = tx;
+  return normalize(Vec3f{-ax * sx, -ay * sy, 1.f});
+}
+
 // The largest D(h) over h.z <= 1 with
 // h.z <= cosUb, and over all h for cosUb = 1. GGX peaks at the normal for alpha <= 1 (else at
 // grazing, alpha^2/pi); Beckmann for alpha^2 <= 1/2 (else at tan^2 = 2 alpha^2 - 1).

@@ -154,7 +154,10 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
   }
   if (m.type == BsdfType::Phong) return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), m.ks, m.ns);
   bool diffuse = m.type == BsdfType::Plastic || m.type == BsdfType::RoughDiffuse;
-  return Bsdf::make(ns, m, diffuse ? diffuseAlbedo(scene, sp, hit) : RGB{}, front);
+  Vec3f dpdu, dpdv;
+  // An anisotropic roughness follows dp/du (Mitsuba's frame), where there are (u, v).
+  bool tangent = m.alphaV > 0.f && m.alphaV != m.alpha && uvTangents(scene, sp.prim, dpdu, dpdv);
+  return Bsdf::make(ns, m, diffuse ? diffuseAlbedo(scene, sp, hit) : RGB{}, front, tangent ? &dpdu : nullptr);
 }
 
 // The side of ng that wo lies on.

@@ -320,9 +320,14 @@ struct Reader {
   }
   void roughness(const pugi::xml_node& n, Material& m) const {
     m.alpha = float(num(n, "alpha", 0.1));
+    m.alphaV = 0.f;
     if (prop(n, "alphaU") || prop(n, "alphaV")) {
-      warn(n, "anisotropic roughness is not supported: the mean of alphaU and alphaV");
-      m.alpha = float(0.5 * (num(n, "alphaU", 0.1) + num(n, "alphaV", 0.1)));
+      // Anisotropic: alphaU along dp/du, alphaV along dp/dv (plc's VPL integrators pass such
+      // a surface through, as a very glossy one).
+      m.alpha = float(num(n, "alphaU", 0.1));
+      float v = float(num(n, "alphaV", 0.1));
+      if (!(v > 0.f) || v > 4.f) throw err(n, "alphaV must be in (0, 4]");
+      if (v != m.alpha) m.alphaV = v;
     }
     if (!(m.alpha > 0.f) || m.alpha > 4.f) throw err(n, "alpha must be in (0, 4]");
     std::string d = str(n, "distribution", "beckmann");

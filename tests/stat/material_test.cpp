@@ -198,6 +198,20 @@ TEST(MaterialBox, RoughGlass) {
   expectAgreement("rough glass around a point light", lightcutsStats(s, defaultsShape(true), 100), lit, 0.015);
 }
 
+// Anisotropic roughness (Mitsuba's alphaU, alphaV): the VPL integrators pass such surfaces
+// through, as very glossy ones, with next-event estimation at them. A silver sphere of alpha
+// 0.2 by 0.8 (GGX) and a plastic one of 0.4 by 0.1 (Beckmann; the spheres have no texture
+// coordinates, so their frames are the normal's own), in the defaults' shape.
+TEST(MaterialBox, AnisotropicMetalAndPlastic) {
+  BsdfParams a = conductor("Ag", 0.2f, Microfacet::GGX), b = plastic(RGB{0.2f, 0.5f, 0.3f}, 0.4f);
+  a.alphaV = 0.8f;
+  b.alphaV = 0.1f;
+  b.distribution = Microfacet::Beckmann;
+  Scene s = box(a, b);
+  expectAgreement("anisotropic metal and plastic", lightcutsStats(s, defaultsShape(true), 300), pathStats(s, 32, 64, 3),
+                  0.015);
+}
+
 // Adaptive camera samples (LightcutsSettings::adaptive, render/adaptive.h): a pilot pass sets
 // each pixel's count for the render. In the defaults' shape with the glass sphere and the
 // very glossy plastic one, the counts spread widely (the spheres' pixels, whose samples

@@ -132,6 +132,33 @@ TEST(Microfacet, DistributionsAreNormalizedAndVisibleNormalsToo) {
     }
 }
 
+TEST(Microfacet, AnisotropicDistributionsAreNormalizedAndIsotropicAtEqualRoughness) {
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann}) {
+    for (Vec3f a : {Vec3f{0.1f, 0.4f, 0}, Vec3f{0.6f, 0.2f, 0}, Vec3f{0.3f, 0.9f, 0}}) {
+      Vec3f wo = normalize(Vec3f{0.5f, 0.6f, 0.4f});
+      Pcg32 rng = makeRng(1, 3);
+      const int n = 400000;
+      double projected = 0, visible = 0;
+      for (int i = 0; i < n; ++i) {
+        Vec3f h = sampleCosineHemisphere(rng.next(), rng.next());
+        if (h.z <= 0.f) continue;
+        float dh = microfacetD(d, a.x, a.y, h);
+        projected += dh * h.z / (h.z / M_PI);
+        visible += microfacetG1(d, a.x, a.y, wo, h) * std::max(0.f, dot(wo, h)) * dh / wo.z / (h.z / M_PI);
+      }
+      EXPECT_NEAR(projected / n, 1.0, 0.03) << int(d) << " " << a.x << " " << a.y;
+      EXPECT_NEAR(visible / n, 1.0, 0.03) << int(d) << " " << a.x << " " << a.y;
+    }
+    Pcg32 rng = makeRng(2, 3);
+    for (int i = 0; i < 200; ++i) {
+      Vec3f w = sampleUniformSphere(rng.next(), rng.next());
+      w.z = std::fabs(w.z);
+      EXPECT_NEAR(microfacetD(d, 0.3f, 0.3f, w), microfacetD(d, 0.3f, w), 1e-4f * std::max(1.f, microfacetD(d, 0.3f, w)));
+      EXPECT_NEAR(microfacetLambda(d, 0.3f, 0.3f, w), microfacetLambda(d, 0.3f, w), 1e-4f);
+    }
+  }
+}
+
 TEST(Microfacet, BoundsHoldOverEveryDirection) {
   for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
     for (float alpha : {0.02f, 0.1f, 0.4f, 0.7f, 1.f, 1.5f, 3.f}) {
@@ -430,6 +457,47 @@ TEST(BsdfFurnace, RoughGlassConservesImportanceAgreesWithEvalAndIsReciprocal) {
   EXPECT_FALSE(outside.accepts(wi, ng));
   EXPECT_FALSE(outside.accepts(Vec3f{0.99f, 0.f, -0.1411f}, ng));  // above ng, below the shading normal
   EXPECT_FALSE(makeLocal(conductor(Microfacet::GGX, 0.3f)).accepts(Vec3f{0, 0, -1}, Vec3f{0, 0, 1}));
+}
+
+// Anisotropic roughness (Mitsuba's alphaU along dp/du, alphaV along dp/dv): sampling matches
+// the pdf for conductors, plastic and rough glass; the lobe follows the tangent; and the VPL
+// integrators pass such surfaces through.
+TEST(BsdfSampling, AnisotropicLobesMatchPdfChiSquareAndFollowTheTangent) {
+  for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann}) {
+    BsdfParams metal = conductor(d, 0.1f);
+    metal.alphaV = 0.45f;
+    BsdfParams coat = plastic(d, 0.4f, RGB{0.3f, 0.4f, 0.5f});
+    coat.alphaV = 0.15f;
+    BsdfParams frosted = roughGlass(d, 0.2f);
+    frosted.alphaV = 0.5f;
+    for (Vec3f wo : {normalize(Vec3f{0.5f, 0.3f, 0.5f}), normalize(Vec3f{-0.2f, 0.8f, 0.35f})}) {
+      const char* name = d == Microfacet::GGX ? "ggx" : "beckmann";
+      expectSamplingMatchesPdf(metal, wo, fmt::format("anisotropic metal {} wo.z {:.2f}", name, wo.z).c_str());
+      expectSamplingMatchesPdf(coat, wo, fmt::format("anisotropic plastic {} wo.z {:.2f}", name, wo.z).c_str());
+      expectSamplingMatchesPdf(frosted, wo, fmt::format("anisotropic rough glass {} wo.z {:.2f}", name, wo.z).c_str(), false);
+    }
+  }
+  // The tangent sets the frame: with alphaV > alphaU the lobe is wider along dp/dv.
+  BsdfParams metal = conductor(Microfacet::GGX, 0.05f);
+  metal.alphaV = 0.4f;
+  Vec3f n{0, 0, 1}, dpdu{1, 1, 0.3f};  // not yet orthogonal to n
+  Bsdf b = Bsdf::make(n, metal, RGB{}, true, &dpdu);
+  ASSERT_TRUE(b.anisotropic());
+  EXPECT_NEAR(dot(b.frame.s, normalize(Vec3f{1, 1, 0})), 1.f, 1e-5f);
+  EXPECT_NEAR(dot(b.frame.t, b.frame.s), 0.f, 1e-6f);
+  Vec3f wo{0, 0, 1};
+  auto tilted = [&](Vec3f axis) { return normalize(n + axis * 0.3f); };
+  float alongU = b.eval(wo, tilted(b.frame.s)).g, alongV = b.eval(wo, tilted(b.frame.t)).g;
+  EXPECT_GT(alongV, 20.f * alongU);
+  EXPECT_TRUE(b.passThrough() && !b.splitsCoat());
+  EXPECT_TRUE(hasSpecularLobe(metal));
+  // Equal roughnesses are isotropic, bit for bit.
+  BsdfParams same = conductor(Microfacet::GGX, 0.3f);
+  same.alphaV = 0.3f;
+  Bsdf iso = Bsdf::make(n, same, RGB{}, true, &dpdu), plain = makeLocal(conductor(Microfacet::GGX, 0.3f));
+  EXPECT_FALSE(iso.anisotropic());
+  Vec3f wi = normalize(Vec3f{0.2f, -0.4f, 0.8f});
+  EXPECT_EQ(iso.eval(wo, wi).g, plain.eval(wo, wi).g);
 }
 
 TEST(BsdfFurnace, SmoothConductorIsAMirrorOfFresnelReflectance) {
