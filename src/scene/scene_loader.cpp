@@ -258,6 +258,14 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
   };
   auto roughness = [&]() {
     alpha(0.1f);
+    // Anisotropic: alpha_u along dp/du and alpha_v along dp/dv (Mitsuba's alphaU, alphaV).
+    if (j.contains("alpha_u") || j.contains("alpha_v")) {
+      if (j.contains("alpha")) throw r.err(where, "give alpha or alpha_u/alpha_v, not both");
+      m.alpha = positive("alpha_u", 0.1f);
+      float v = positive("alpha_v", 0.1f);
+      if (m.alpha > 4.f || v > 4.f) throw r.err(where, "alpha_u and alpha_v must be at most 4");
+      m.alphaV = v != m.alpha ? v : 0.f;
+    }
     m.distribution = Microfacet::Beckmann;  // Mitsuba's default
     if (j.contains("distribution")) {
       const json& d = j["distribution"];
@@ -308,7 +316,7 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     if (t == "conductor")
       keys({"material", "eta", "k", "specular_reflectance"});
     else
-      keys({"material", "eta", "k", "specular_reflectance", "alpha", "distribution"});
+      keys({"material", "eta", "k", "specular_reflectance", "alpha", "alpha_u", "alpha_v", "distribution"});
     m.type = BsdfType::Conductor;
     ComplexIor c = *namedConductor("Cu");  // Mitsuba's default
     if (j.contains("material")) {
@@ -330,8 +338,8 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     if (t == "plastic")
       keys({"diffuse_reflectance", "specular_reflectance", "eta", "int_ior", "ext_ior", "nonlinear"});
     else
-      keys({"diffuse_reflectance", "specular_reflectance", "eta", "int_ior", "ext_ior", "nonlinear", "alpha",
-            "distribution"});
+      keys({"diffuse_reflectance", "specular_reflectance", "eta", "int_ior", "ext_ior", "nonlinear", "alpha", "alpha_u",
+            "alpha_v", "distribution"});
     m.type = BsdfType::Plastic;
     m.kd = diffuseAlbedo("diffuse_reflectance");
     m.ks = albedo("specular_reflectance", rgb(1.f));
@@ -340,7 +348,8 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     if (t == "roughplastic") roughness();
   } else if (t == "dielectric" || t == "thindielectric" || t == "roughdielectric") {
     if (t == "roughdielectric")
-      keys({"eta", "int_ior", "ext_ior", "specular_reflectance", "specular_transmittance", "alpha", "distribution"});
+      keys({"eta", "int_ior", "ext_ior", "specular_reflectance", "specular_transmittance", "alpha", "alpha_u", "alpha_v",
+            "distribution"});
     else
       keys({"eta", "int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"});
     m.type = t == "dielectric" ? BsdfType::Dielectric : t == "thindielectric" ? BsdfType::ThinDielectric : BsdfType::RoughDielectric;

@@ -226,6 +226,12 @@ TEST(SceneLoader, RoughDielectricTakesAlphaAndDistribution) {
   EXPECT_FLOAT_EQ(m.alpha, 0.25f);
   EXPECT_NEAR(m.eta, 1.33f, 1e-6f);
   EXPECT_FLOAT_EQ(m.kt.b, 0.7f);
+  // Anisotropic: alpha_u along dp/du, alpha_v along dp/dv.
+  test::writeFile(dir.file("t.json"), sceneJson(R"(, "materials": {"white": {"type": "roughconductor", "alpha_u": 0.1,
+    "alpha_v": 0.4}})"));
+  Scene a = loadScene(dir.file("t.json")).scene;
+  EXPECT_FLOAT_EQ(a.material(0).alpha, 0.1f);
+  EXPECT_FLOAT_EQ(a.material(0).alphaV, 0.4f);
   // Smooth glass takes no roughness.
   std::string e = loadError(dir, sceneJson(R"(, "materials": {"white": {"type": "dielectric", "alpha": 0.25}})"));
   EXPECT_NE(e.find("alpha"), std::string::npos) << e;
