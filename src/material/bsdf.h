@@ -155,6 +155,7 @@ struct Bsdf {
   float diffuseProb = 1.f;  // Phong: probability of sampling the diffuse lobe
   BsdfType type = BsdfType::Phong;
   Microfacet dist = Microfacet::GGX;
+  bool nonlinear = false;  // plastic: Mitsuba's `nonlinear` (beside the type: 128 bytes in all)
   float alpha = 0.f;
   float alphaY = 0.f;  // anisotropic: the roughness along the frame's t (0: isotropic)
   float eta = 1.f;  // dielectric: the other side's index over wo's side's; plastic: the coat's
@@ -162,7 +163,6 @@ struct Bsdf {
   RGB etaC, kC;
   float specWeight = 0.f;  // plastic: Mitsuba's specular sampling weight
   float fdr = 0.f;         // plastic: internal diffuse Fresnel reflectance
-  bool nonlinear = false;
 
   // The Phong BSDF (the type of every material before the microfacet types).
   PLC_HOST_DEVICE static Bsdf make(Vec3f shadingNormal, RGB kd, RGB ks, float ns) {

@@ -127,6 +127,7 @@ inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp
   RGB rt = m.roughnessTexture == m.metallicTexture ? mt : texel(m.roughnessTexture);
   float metallic = m.metallic * mt.b, rough = m.roughness * rt.g;
   p.alpha = alphaFromRoughness(rough);
+  p.alphaV = 0.f;  // glTF's roughness is isotropic
   kd = base;
   if (metallic >= 0.5f) {
     p.type = BsdfType::Conductor;

@@ -256,7 +256,12 @@ struct GltfReader {
       auto iorExt = g.extensions.find("KHR_materials_ior");
       if (iorExt != g.extensions.end() && iorExt->second.Has("ior")) {
         float ior = float(iorExt->second.Get("ior").GetNumberAsDouble());
-        if (!(ior >= 1.f && ior <= 10.f)) throw fileError(path, "material '" + name + "': KHR_materials_ior's ior must be in [1, 10]");
+        if (ior == 0.f) {
+          // The extension's compatibility value: a Fresnel reflectance of 1, which no index gives.
+          warn("material '" + name + "': KHR_materials_ior's ior 0 (full reflectance) is read as 10");
+          ior = 10.f;
+        }
+        if (!(ior >= 1.f && ior <= 10.f)) throw fileError(path, "material '" + name + "': KHR_materials_ior's ior must be 0 or in [1, 10]");
         m.eta = ior;
       }
       // KHR_materials_transmission: a non-metal that transmits is glass, its transmission

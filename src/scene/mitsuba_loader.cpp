@@ -202,12 +202,17 @@ struct Reader {
         if (c == ':') c = ' ';
       auto v = numbers(p, t);
       if (v.size() < 2 || v.size() % 2) throw err(p, "expected wavelength:value pairs");
-      // Piecewise linear between the pairs, 0 outside them, to RGB as Mitsuba 0.6 does.
+      // Piecewise linear between the pairs, to RGB as Mitsuba 0.6 does: a non-zero end falls
+      // to 0 one mean spacing beyond it (Mitsuba's zeroExtend), 0 outside.
       std::vector<SpectrumSample> samples;
       for (size_t i = 0; i < v.size(); i += 2) {
         if (!samples.empty() && !(v[i] > samples.back().lambda)) throw err(p, "wavelengths must increase");
         samples.push_back(SpectrumSample{v[i], v[i + 1]});
       }
+      if (samples.size() < 2) throw err(p, "a sampled spectrum needs at least two wavelength:value pairs");
+      double spacing = (samples.back().lambda - samples.front().lambda) / double(samples.size() - 1);
+      if (samples.front().value != 0.0) samples.insert(samples.begin(), SpectrumSample{samples.front().lambda - spacing, 0.0});
+      if (samples.back().value != 0.0) samples.push_back(SpectrumSample{samples.back().lambda + spacing, 0.0});
       return sampledSpectrumToRgb(samples);
     }
     if (tag == "blackbody") {
@@ -281,13 +286,14 @@ struct Reader {
     return index;
   }
   // Mitsuba's 2D texture transform, uv * scale + offset: uvscale, uscale and vscale, uoffset
-  // and voffset (Mitsuba's v runs down the image, plc's up: its offset is negated).
+  // and voffset (Mitsuba's v runs down the image, plc's up).
   void textureScale(const pugi::xml_node& t, Texture& tex) const {
     float uv = float(num(t, "uvscale", 1.0));
     tex.uScale = float(num(t, "uscale", 1.0)) * uv;
     tex.vScale = float(num(t, "vscale", 1.0)) * uv;
+    // Mitsuba's v' = v s + o with v = 1 - plc's v: plc's v' = s v + (1 - s - o).
     tex.uv[2] = float(num(t, "uoffset", 0.0));
-    tex.uv[5] = -float(num(t, "voffset", 0.0));
+    tex.uv[5] = 1.f - tex.vScale - float(num(t, "voffset", 0.0));
   }
 
   // A reflectance: a colour or a texture (then kd = 1 times its scale, texture index set).
@@ -434,6 +440,10 @@ struct Reader {
       }
       inner.type = BsdfType::Plastic;
       inner.eta = ior(n, "intIOR", 1.5046f) / ior(n, "extIOR", 1.000277f);
+      // Mitsuba's coating loses the light the coat reflects back inside, which plastic's
+      // Kd / (1 - Fdr) sums up: so the base's albedo is taken times (1 - Fdr), and the base
+      // term is Mitsuba's Kd (1 - F_i) (1 - F_o) / (pi eta^2).
+      inner.kd = inner.kd * (1.f - diffuseFresnelReflectance(1.f / inner.eta));
       inner.ks = colorOr(n, "specularReflectance", rgb(1.f));
       inner.nonlinear = false;
       inner.alpha = 0.f;

@@ -266,6 +266,15 @@ TEST(Mitsuba, CheckerboardAndNearestBitmaps) {
   EXPECT_FLOAT_EQ(nearest.lookup(0.45f, 0.5f).r, 1.f);  // still the red texel just left of the middle
   EXPECT_FLOAT_EQ(nearest.lookup(0.55f, 0.5f).b, 1.f);
   EXPECT_LT(bilinear.lookup(0.45f, 0.5f).r, 0.9f);  // blended with the blue one
+  // Mitsuba scales its own v, which runs down the image: vscale 0.5 shows the top half, red.
+  unsigned char tb[6] = {255, 0, 0, 0, 0, 255};  // 1x2: red above blue
+  ASSERT_NE(stbi_write_png(dir.file("tb.png").c_str(), 1, 2, 3, tb, 3), 0);
+  LoadedScene half = load(dir, sceneXml(R"(
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value="tb.png"/>
+          <string name="filterType" value="nearest"/><float name="vscale" value="0.5"/></texture></bsdf></shape>)"));
+  const Texture& top = half.scene.textures[size_t(half.scene.material(0).kdTexture)];
+  for (float v : {0.05f, 0.5f, 0.95f}) EXPECT_FLOAT_EQ(top.lookup(0.5f, v).r, 1.f) << v;
 }
 
 // Mitsuba's mixtures of BSDFs: the nested BSDF of the largest weight stands for them (with a
@@ -290,7 +299,8 @@ TEST(Mitsuba, BlendsTakeTheirHeaviestBsdfAndCoatingsOverDiffuseArePlastic) {
   const Material& coat = s.material(2);
   EXPECT_EQ(coat.type, BsdfType::Plastic);
   EXPECT_NEAR(coat.eta, 1.6f / 1.000277f, 1e-5f);
-  EXPECT_FLOAT_EQ(coat.kd.b, 0.6f);
+  // Mitsuba's coating loses what the coat reflects back inside; plastic sums it (Kd / (1 - Fdr)).
+  EXPECT_NEAR(coat.kd.b, 0.6f * (1.f - diffuseFresnelReflectance(1.000277f / 1.6f)), 1e-5f);
   EXPECT_FLOAT_EQ(coat.alpha, 0.f);
   EXPECT_EQ(s.material(3).type, BsdfType::Plastic);
   EXPECT_FLOAT_EQ(s.material(3).alpha, 0.3f);

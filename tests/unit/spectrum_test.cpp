@@ -54,7 +54,9 @@ TEST(Spectrum, MitsubaSpectraAndBlackBodiesBecomeColours) {
     <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
       <spectrum name="reflectance" value="360:0.5, 830:0.5"/></bsdf></shape>
     <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
-      <spectrum name="reflectance" value="600:0.8, 700:0.8"/></bsdf></shape>
+      <spectrum name="reflectance" value="600:0.4, 700:0.4"/></bsdf></shape>
+    <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+      <spectrum name="reflectance" value="500:0, 600:0.4, 700:0.4, 800:0"/></bsdf></shape>
     <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse"/>
       <emitter type="area"><blackbody name="radiance" temperature="3000K" scale="1e-4"/></emitter></shape></scene>)");
   LoadedScene ls = loadScene(dir.file("s.xml"));
@@ -69,8 +71,12 @@ TEST(Spectrum, MitsubaSpectraAndBlackBodiesBecomeColours) {
   RGB red = s.material(1).kd;
   EXPECT_GT(red.r, 3 * red.g);
   EXPECT_LT(red.b, 0.01f);
+  // A non-zero end falls to 0 one mean spacing beyond it (Mitsuba's zeroExtend).
+  RGB padded = s.material(2).kd;
+  EXPECT_FLOAT_EQ(red.r, padded.r);
+  EXPECT_FLOAT_EQ(red.g, padded.g);
   // A warm black body: red over green over blue, its luminance the Y of the spectrum.
-  RGB bb = s.material(2).ke;
+  RGB bb = s.material(3).ke;
   EXPECT_GT(bb.r, bb.g);
   EXPECT_GT(bb.g, bb.b);
   double xyz[3];
