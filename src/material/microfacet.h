@@ -111,31 +111,11 @@ PLC_HOST_DEVICE PLC_INLINE void beckmannVisibleSlopes(float cosThetaI, float u1,
   sy = erfInv(2.f * maxf(u2, 1e-6f) - 1.f);
 }
 
-// A microfacet normal h distributed as D_wo(h) = G1(wo) max(0, wo.h) D(h) / wo.z (wo.z > 0).
+// A microfacet normal h distributed as D_wo(h) = G1(wo) max(0, wo.h) D(h) / wo.z (wo.z > 0):
+// the anisotropic form below with both roughnesses alpha (the same operations).
+PLC_HOST_DEVICE PLC_INLINE Vec3f sampleVisibleNormal(Microfacet type, float ax, float ay, Vec3f wo, float u1, float u2);
 PLC_HOST_DEVICE PLC_INLINE Vec3f sampleVisibleNormal(Microfacet type, float alpha, Vec3f wo, float u1, float u2) {
-  if (type == Microfacet::GGX) {
-    // Heitz 2018, "Sampling the GGX Distribution of Visible Normals".
-    Vec3f vh = normalize(Vec3f{alpha * wo.x, alpha * wo.y, wo.z});
-    float lensq = vh.x * vh.x + vh.y * vh.y;
-    Vec3f t1 = lensq > 0.f ? Vec3f{-vh.y, vh.x, 0.f} * (1.f / sqrtf(lensq)) : Vec3f{1.f, 0.f, 0.f};
-    Vec3f t2 = cross(vh, t1);
-    float r = sqrtf(u1), phi = 2.f * kPi * u2;
-    float p1 = r * cosf(phi), p2 = r * sinf(phi);
-    float s = 0.5f * (1.f + vh.z);
-    p2 = (1.f - s) * safeSqrt(1.f - p1 * p1) + s * p2;
-    Vec3f nh = t1 * p1 + t2 * p2 + vh * safeSqrt(1.f - p1 * p1 - p2 * p2);
-    return normalize(Vec3f{alpha * nh.x, alpha * nh.y, maxf(1e-6f, nh.z)});
-  }
-  // Beckmann: stretch, sample the slopes for alpha = 1, rotate, unstretch.
-  Vec3f ws = normalize(Vec3f{alpha * wo.x, alpha * wo.y, wo.z});
-  float sinT = safeSqrt(1.f - ws.z * ws.z);
-  float cosPhi = sinT > 0.f ? ws.x / sinT : 1.f, sinPhi = sinT > 0.f ? ws.y / sinT : 0.f;
-  float sx, sy;
-  beckmannVisibleSlopes(ws.z, u1, u2, sx, sy);
-  float tx = cosPhi * sx - sinPhi * sy;
-  sy = sinPhi * sx + cosPhi * sy;
-  sx = tx;
-  return normalize(Vec3f{-alpha * sx, -alpha * sy, 1.f});
+  return sampleVisibleNormal(type, alpha, alpha, wo, u1, u2);
 }
 
 // The solid-angle pdf of wi = reflect(wo, h) for h from sampleVisibleNormal: D_wo(h) / (4 wo.h).
@@ -174,6 +154,8 @@ PLC_HOST_DEVICE PLC_INLINE float microfacetG1(Microfacet type, float ax, float a
   return 1.f / (1.f + microfacetLambda(type, ax, ay, w));
 }
 
+// GGX: Heitz 2018, "Sampling the GGX Distribution of Visible Normals". Beckmann: stretch,
+// sample the slopes for alpha = 1, rotate, unstretch (pbrt-v3).
 PLC_HOST_DEVICE PLC_INLINE Vec3f sampleVisibleNormal(Microfacet type, float ax, float ay, Vec3f wo, float u1, float u2) {
   if (type == Microfacet::GGX) {
     Vec3f vh = normalize(Vec3f{ax * wo.x, ay * wo.y, wo.z});

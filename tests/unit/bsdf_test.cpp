@@ -111,44 +111,38 @@ TEST(Fresnel, DiffuseReflectanceObeysTheReciprocityRelation) {
   EXPECT_NEAR(diffuseFresnelReflectance(1.f), 0.f, 1e-6f);
 }
 
+// integral D(h) cos dh = 1, and integral D_wo(h) dh = 1 for any wo (Heitz 2014), by
+// cosine-distributed h (pdf cos/pi, which keeps sharp lobes sampled near the normal).
+template <typename DFn, typename G1Fn>
+void expectNormalized(DFn dFn, G1Fn g1Fn, Vec3f wo, uint64_t seed, double tolerance, const std::string& what) {
+  Pcg32 rng = makeRng(1, seed);
+  const int n = 400000;
+  double projected = 0, visible = 0;
+  for (int i = 0; i < n; ++i) {
+    Vec3f h = sampleCosineHemisphere(rng.next(), rng.next());
+    if (h.z <= 0.f) continue;
+    float dh = dFn(h);
+    projected += dh * h.z / (h.z / M_PI);
+    visible += g1Fn(wo, h) * std::max(0.f, dot(wo, h)) * dh / wo.z / (h.z / M_PI);
+  }
+  EXPECT_NEAR(projected / n, 1.0, tolerance) << what;
+  EXPECT_NEAR(visible / n, 1.0, tolerance) << what;
+}
+
 TEST(Microfacet, DistributionsAreNormalizedAndVisibleNormalsToo) {
-  // integral D(h) cos dh = 1, and integral D_wo(h) dh = 1 for any wo (Heitz 2014).
   for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann})
-    for (float alpha : {0.05f, 0.2f, 0.6f, 1.f, 1.8f}) {
-      Vec3f wo = normalize(Vec3f{0.7f, 0.1f, 0.4f});
-      Pcg32 rng = makeRng(1, 2);
-      const int n = 400000;
-      double projected = 0, visible = 0;
-      for (int i = 0; i < n; ++i) {
-        // Cosine-distributed h (pdf cos/pi) keeps sharp lobes sampled near the normal.
-        Vec3f h = sampleCosineHemisphere(rng.next(), rng.next());
-        if (h.z <= 0.f) continue;
-        float dh = microfacetD(d, alpha, h);
-        projected += dh * h.z / (h.z / M_PI);
-        visible += microfacetG1(d, alpha, wo, h) * std::max(0.f, dot(wo, h)) * dh / wo.z / (h.z / M_PI);
-      }
-      EXPECT_NEAR(projected / n, 1.0, alpha < 0.1f ? 0.05 : 0.02) << int(d) << " alpha " << alpha;
-      EXPECT_NEAR(visible / n, 1.0, alpha < 0.1f ? 0.05 : 0.02) << int(d) << " alpha " << alpha;
-    }
+    for (float alpha : {0.05f, 0.2f, 0.6f, 1.f, 1.8f})
+      expectNormalized([&](Vec3f h) { return microfacetD(d, alpha, h); },
+                       [&](Vec3f w, Vec3f h) { return microfacetG1(d, alpha, w, h); }, normalize(Vec3f{0.7f, 0.1f, 0.4f}), 2,
+                       alpha < 0.1f ? 0.05 : 0.02, fmt::format("{} alpha {}", int(d), alpha));
 }
 
 TEST(Microfacet, AnisotropicDistributionsAreNormalizedAndIsotropicAtEqualRoughness) {
   for (Microfacet d : {Microfacet::GGX, Microfacet::Beckmann}) {
-    for (Vec3f a : {Vec3f{0.1f, 0.4f, 0}, Vec3f{0.6f, 0.2f, 0}, Vec3f{0.3f, 0.9f, 0}}) {
-      Vec3f wo = normalize(Vec3f{0.5f, 0.6f, 0.4f});
-      Pcg32 rng = makeRng(1, 3);
-      const int n = 400000;
-      double projected = 0, visible = 0;
-      for (int i = 0; i < n; ++i) {
-        Vec3f h = sampleCosineHemisphere(rng.next(), rng.next());
-        if (h.z <= 0.f) continue;
-        float dh = microfacetD(d, a.x, a.y, h);
-        projected += dh * h.z / (h.z / M_PI);
-        visible += microfacetG1(d, a.x, a.y, wo, h) * std::max(0.f, dot(wo, h)) * dh / wo.z / (h.z / M_PI);
-      }
-      EXPECT_NEAR(projected / n, 1.0, 0.03) << int(d) << " " << a.x << " " << a.y;
-      EXPECT_NEAR(visible / n, 1.0, 0.03) << int(d) << " " << a.x << " " << a.y;
-    }
+    for (Vec3f a : {Vec3f{0.1f, 0.4f, 0}, Vec3f{0.6f, 0.2f, 0}, Vec3f{0.3f, 0.9f, 0}})
+      expectNormalized([&](Vec3f h) { return microfacetD(d, a.x, a.y, h); },
+                       [&](Vec3f w, Vec3f h) { return microfacetG1(d, a.x, a.y, w, h); }, normalize(Vec3f{0.5f, 0.6f, 0.4f}),
+                       3, 0.03, fmt::format("{} {} x {}", int(d), a.x, a.y));
     Pcg32 rng = makeRng(2, 3);
     for (int i = 0; i < 200; ++i) {
       Vec3f w = sampleUniformSphere(rng.next(), rng.next());
