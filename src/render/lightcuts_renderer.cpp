@@ -871,7 +871,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
       const float before = pilot ? luminance(sum) : 0.f;
       Pcg32 rng = makeRng(m_settings.seed, passKey, pixel, uint64_t(s));
       const Vec2f* st = stratify ? strataValues + s * PixelStrata::kPairs : nullptr;
-      Ray ray = st ? cam.pixelRay(x, y, st[0]) : cam.jitteredRay(x, y, rng);
+      Ray ray = st ? cam.pixelRay(x, y, st[0], rng) : cam.jitteredRay(x, y, rng);
       // The camera path follows delta lobes and pass-through surfaces (mirrors, glass) to the
       // first vertex a cut can shade, with the throughput beta.
       RGB beta = rgb(1.f);
@@ -939,7 +939,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
       Pcg32 er = makeRng(m_settings.seed, passKey, pixel, kEmissionStream);
       for (int e = 0; e < emissionSamples; ++e) {
         float jx = er.next(), jy = er.next();
-        Ray ray = cam.pixelRay(x, y, emissionStrata.point(e, jx, jy));
+        Ray ray = cam.pixelRay(x, y, emissionStrata.point(e, jx, jy), er);
         Hit hit;
         ++n.rays;
         ++n.emissionRays;

@@ -1,8 +1,11 @@
 #pragma once
-// Pinhole perspective camera. Raster (0,0) is the top-left corner; +x right, +y down.
+// Perspective camera: a pinhole, or a thin lens (Mitsuba's thinlens: rays from a point of the
+// aperture disk through the point of the pixel's ray on the plane in focus). Raster (0,0) is
+// the top-left corner; +x right, +y down.
 #include "accel/ray.h"
 #include "core/math.h"
 #include "core/rng.h"
+#include "core/sampling.h"
 
 namespace plc {
 
@@ -10,6 +13,8 @@ struct Camera {
   Vec3f eye, forward, right, up;  // orthonormal basis
   float tanHalfFov = 1.f;         // tan(fov_y / 2)
   int width = 0, height = 0;
+  float lensRadius = 0.f;     // thin lens: the aperture's radius (0: a pinhole)
+  float focusDistance = 1.f;  // thin lens: the distance of the plane in focus, along forward
 
   static Camera lookAt(Vec3f eye, Vec3f target, Vec3f upHint, float fovYDegrees, int width, int height) {
     Camera c;
@@ -35,10 +40,30 @@ struct Camera {
   PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u) const {
     return Ray{eye, direction(float(x) + u.x, float(y) + u.y), kInfinity};
   }
-  // The camera ray through a uniformly jittered point of pixel (x, y): the box pixel filter.
+  // The same from the point `lens` in [0,1)^2 of a thin lens's aperture (a pinhole ignores it).
+  PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u, Vec2f lens) const {
+    Ray r = pixelRay(x, y, u);
+    if (!(lensRadius > 0.f)) return r;
+    Vec3f focus = eye + r.d * (focusDistance / dot(r.d, forward));
+    Vec2f l = sampleConcentricDisk(lens.x, lens.y);
+    Vec3f o = eye + (right * l.x + up * l.y) * lensRadius;
+    return Ray{o, normalize(focus - o), kInfinity};
+  }
+  // The camera ray through a uniformly jittered point of pixel (x, y): the box pixel filter
+  // (and, with a thin lens, two more numbers for the aperture).
   PLC_HOST_DEVICE Ray jitteredRay(int x, int y, Pcg32& rng) const {
     float u = rng.next(), v = rng.next();
+    if (lensRadius > 0.f) {
+      float a = rng.next(), b = rng.next();
+      return pixelRay(x, y, Vec2f{u, v}, Vec2f{a, b});
+    }
     return pixelRay(x, y, Vec2f{u, v});
+  }
+  // pixelRay at `u` from an aperture point drawn from rng where there is a lens.
+  PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u, Pcg32& rng) const {
+    if (!(lensRadius > 0.f)) return pixelRay(x, y, u);
+    float a = rng.next(), b = rng.next();
+    return pixelRay(x, y, u, Vec2f{a, b});
   }
 };
 

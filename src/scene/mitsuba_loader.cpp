@@ -880,7 +880,7 @@ void readEmitter(Reader& r, const pugi::xml_node& n) {
 
 void readSensor(Reader& r, const pugi::xml_node& n) {
   std::string t = r.type(n);
-  if (t != "perspective") r.warn(n, "sensor type '" + t + "' is read as a pinhole perspective camera");
+  if (t != "perspective" && t != "thinlens") r.warn(n, "sensor type '" + t + "' is read as a pinhole perspective camera");
   int w = 768, h = 576;
   for (pugi::xml_node f : n.children("film")) {
     w = int(r.num(f, "width", 768));
@@ -913,6 +913,16 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
   else
     throw r.err(n, "fovAxis must be x, y, diagonal, smaller or larger");
   r.out->scene.camera = Camera::lookAt(eye, eye + dir, up, float(fovY), w, h);
+  if (t == "thinlens") {
+    // Depth of field: both are required, as in Mitsuba.
+    if (!r.prop(n, "apertureRadius") || !r.prop(n, "focusDistance"))
+      throw r.err(n, "a thinlens sensor needs apertureRadius and focusDistance");
+    float radius = float(r.num(n, "apertureRadius", 0.0)), focus = float(r.num(n, "focusDistance", 1.0));
+    if (!(radius >= 0.f && radius < 1e6f)) throw r.err(n, "apertureRadius must be a non-negative length");
+    if (!(focus > 0.f && focus < 1e30f)) throw r.err(n, "focusDistance must be positive");
+    r.out->scene.camera.lensRadius = radius;
+    r.out->scene.camera.focusDistance = focus;
+  }
 }
 
 // The elements of a scene (or of an included file), in order.

@@ -84,7 +84,7 @@ struct JsonReader {
 };
 
 void parseCamera(const JsonReader& r, const json& j, Scene& scene) {
-  r.onlyKeys(j, "camera", {"eye", "target", "up", "fov_y", "width", "height"});
+  r.onlyKeys(j, "camera", {"eye", "target", "up", "fov_y", "width", "height", "aperture_radius", "focus_distance"});
   Vec3f eye = r.vec3(r.need(j, "camera", "eye"), "camera.eye");
   Vec3f target = r.vec3(r.need(j, "camera", "target"), "camera.target");
   Vec3f up = j.contains("up") ? r.vec3(j["up"], "camera.up") : Vec3f{0, 0, 1};
@@ -97,6 +97,18 @@ void parseCamera(const JsonReader& r, const json& j, Scene& scene) {
   if (!(length(fwd) > 0.f)) throw r.err("camera", "eye and target coincide");
   if (!(length(cross(normalize(fwd), normalize(up))) > 1e-6f)) throw r.err("camera.up", "is parallel to the view direction");
   scene.camera = Camera::lookAt(eye, target, up, fov, w, h);
+  // A thin lens (depth of field): the aperture's radius and the distance in focus, by default
+  // the target's.
+  if (j.contains("aperture_radius")) {
+    float radius = r.number(j["aperture_radius"], "camera.aperture_radius");
+    if (!(radius >= 0.f && radius < 1e6f)) throw r.err("camera.aperture_radius", "must be a non-negative length");
+    float focus = j.contains("focus_distance") ? r.number(j["focus_distance"], "camera.focus_distance") : length(fwd);
+    if (!(focus > 0.f && focus < 1e30f)) throw r.err("camera.focus_distance", "must be positive");
+    scene.camera.lensRadius = radius;
+    scene.camera.focusDistance = focus;
+  } else if (j.contains("focus_distance")) {
+    throw r.err("camera.focus_distance", "needs aperture_radius");
+  }
 }
 
 void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, std::vector<std::string>& files) {

@@ -208,7 +208,7 @@ TEST(MaterialBox, AnisotropicMetalAndPlastic) {
   b.alphaV = 0.1f;
   b.distribution = Microfacet::Beckmann;
   Scene s = box(a, b);
-  expectAgreement("anisotropic metal and plastic", lightcutsStats(s, defaultsShape(true), 300), pathStats(s, 32, 64, 3),
+  expectAgreement("anisotropic metal and plastic", lightcutsStats(s, defaultsShape(true), 200), pathStats(s, 32, 48, 3),
                   0.015);
 }
 

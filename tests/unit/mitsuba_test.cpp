@@ -311,5 +311,19 @@ TEST(Mitsuba, BlendsTakeTheirHeaviestBsdfAndCoatingsOverDiffuseArePlastic) {
   EXPECT_NE(ls.warnings[1].find("mixturebsdf is not supported"), std::string::npos) << ls.warnings[1];
 }
 
+// Mitsuba's thinlens: depth of field, its two parameters required.
+TEST(Mitsuba, ThinLensSensor) {
+  test::TempDir dir;
+  std::string sensor = R"(<sensor type="thinlens"><float name="fov" value="40"/><float name="apertureRadius" value="0.05"/>
+      <float name="focusDistance" value="4.5"/><transform name="toWorld"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/>
+      </transform></sensor>)";
+  LoadedScene ls = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/></shape>)", sensor));
+  EXPECT_FLOAT_EQ(ls.scene.camera.lensRadius, 0.05f);
+  EXPECT_FLOAT_EQ(ls.scene.camera.focusDistance, 4.5f);
+  for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("sensor"), std::string::npos) << w;
+  std::string noFocus = R"(<sensor type="thinlens"><float name="apertureRadius" value="0.05"/></sensor>)";
+  EXPECT_THROW(load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/></shape>)", noFocus)), Error);
+}
+
 }  // namespace
 }  // namespace plc

@@ -213,6 +213,21 @@ TEST(SceneLoader, SpotLightsReadMitsubaStyleAngles) {
   EXPECT_EQ(s.pointLights[0].falloff(Vec3f{1, 0, 0}), 0.f);
 }
 
+TEST(SceneLoader, ThinLensCameraFocusesOnTheTargetByDefault) {
+  test::TempDir dir;
+  test::writeFile(dir.file("t.obj"), kTriangleObj);
+  test::writeFile(dir.file("m.mtl"), kMtl);
+  std::string cam = R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40, "width": 8,
+    "height": 8, "aperture_radius": 0.1})";
+  test::writeFile(dir.file("t.json"), sceneJson("", cam));
+  Scene s = loadScene(dir.file("t.json")).scene;
+  EXPECT_FLOAT_EQ(s.camera.lensRadius, 0.1f);
+  EXPECT_FLOAT_EQ(s.camera.focusDistance, 2.f);
+  std::string bad = R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40, "width": 8,
+    "height": 8, "focus_distance": 3})";
+  EXPECT_NE(loadError(dir, sceneJson("", bad)).find("needs aperture_radius"), std::string::npos);
+}
+
 TEST(SceneLoader, RoughDielectricTakesAlphaAndDistribution) {
   test::TempDir dir;
   test::writeFile(dir.file("t.obj"), kTriangleObj);
