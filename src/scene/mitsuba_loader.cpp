@@ -487,12 +487,12 @@ struct Reader {
       if (t == "roughplastic") roughness(n, m);
     } else if (t == "dielectric" || t == "thindielectric" || t == "roughdielectric") {
       m.type = t == "thindielectric" ? BsdfType::ThinDielectric : BsdfType::Dielectric;
+      m.eta = ior(n, "intIOR", 1.5046f) / ior(n, "extIOR", 1.000277f);
       if (t == "roughdielectric") {
         m.type = BsdfType::RoughDielectric;
         roughness(n, m);
         if (m.eta == 1.f) throw err(n, "intIOR and extIOR must differ (rough glass of index 1 refracts nothing)");
       }
-      m.eta = ior(n, "intIOR", 1.5046f) / ior(n, "extIOR", 1.000277f);
       m.ks = colorOr(n, "specularReflectance", rgb(1.f));
       m.kt = colorOr(n, "specularTransmittance", rgb(1.f));
     } else if (t == "phong") {

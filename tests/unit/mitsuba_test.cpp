@@ -141,6 +141,9 @@ TEST(Mitsuba, BsdfsNestAndReferByIdWithMitsubasDefaults) {
   EXPECT_EQ(frosted.distribution, Microfacet::Beckmann);
   EXPECT_FLOAT_EQ(frosted.alpha, 0.3f);
   EXPECT_NEAR(frosted.eta, 1.33f / 1.000277f, 1e-5f);
+  // Rough glass of index 1 refracts nothing: an error, as in Mitsuba.
+  EXPECT_THROW(load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughdielectric">
+      <float name="intIOR" value="1.2"/><float name="extIOR" value="1.2"/></bsdf></shape>)")), Error);
   // The normal map is linear whatever its file (Mitsuba 3 reads it raw).
   const Material& bumpy = s.material(5);
   ASSERT_GE(bumpy.normalTexture, 0);
