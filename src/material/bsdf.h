@@ -105,6 +105,15 @@ struct BsdfParams {
   RGB etaC = RGB{0, 0, 0}, kC = RGB{1, 1, 1};  // conductor: complex index (0 + 1i: a perfect mirror)
   float fdrInternal = 0.f;  // plastic: the coat's internal diffuse Fresnel reflectance (finalize)
 
+  // Two microfacet roughnesses (alpha along dp/du, alphaV along dp/dv).
+  PLC_HOST_DEVICE bool anisotropic() const {
+    return type != BsdfType::Phong && type != BsdfType::RoughDiffuse && alpha > 0.f && alphaV > 0.f && alphaV != alpha;
+  }
+  // Glass of any kind: two sides by nature (a one-sided material is black from behind).
+  PLC_HOST_DEVICE bool glass() const {
+    return type == BsdfType::Dielectric || type == BsdfType::ThinDielectric || type == BsdfType::RoughDielectric;
+  }
+
   // Derived values, computed once on the host when the material is made.
   void finalize() {
     if (type == BsdfType::Plastic) fdrInternal = diffuseFresnelReflectance(1.f / eta);
@@ -187,7 +196,7 @@ struct Bsdf {
     b.type = p.type;
     b.dist = p.distribution;
     b.alpha = p.alpha;
-    if (p.alpha > 0.f && p.alphaV > 0.f && p.alphaV != p.alpha && p.type != BsdfType::RoughDiffuse) {
+    if (p.anisotropic()) {
       b.alphaY = p.alphaV;
       if (tangent) {
         Vec3f s = *tangent - shadingNormal * dot(*tangent, shadingNormal);
@@ -239,8 +248,7 @@ struct Bsdf {
   }
   // The pdf of wi = reflect(wo, h): G1(wo) D(h) / (4 wo.z).
   PLC_HOST_DEVICE float mfReflectionPdf(Vec3f wo, Vec3f h) const {
-    if (!(wo.z > 0.f)) return 0.f;
-    return anisotropic() ? mfG1(wo, h) * mfD(h) / (4.f * wo.z) : visibleNormalReflectionPdf(dist, alpha, wo, h);
+    return anisotropic() ? visibleNormalReflectionPdf(dist, alpha, alphaY, wo, h) : visibleNormalReflectionPdf(dist, alpha, wo, h);
   }
   // Every lobe is a delta: eval and pdf are 0 everywhere (mirror, glass).
   PLC_HOST_DEVICE bool isDelta() const {
@@ -576,8 +584,7 @@ struct Bsdf {
 // Whether a material has a lobe that the VPL integrators follow rather than shade (a delta,
 // or a very glossy microfacet lobe).
 PLC_HOST_DEVICE PLC_INLINE bool hasSpecularLobe(const BsdfParams& p) {
-  if (p.type != BsdfType::Phong && p.type != BsdfType::RoughDiffuse && p.alpha > 0.f && p.alphaV > 0.f && p.alphaV != p.alpha)
-    return true;  // anisotropic: passed through
+  if (p.anisotropic()) return true;  // passed through
   switch (p.type) {
     case BsdfType::Phong:
     case BsdfType::RoughDiffuse: return false;

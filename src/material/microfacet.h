@@ -154,6 +154,11 @@ PLC_HOST_DEVICE PLC_INLINE float microfacetG1(Microfacet type, float ax, float a
   return 1.f / (1.f + microfacetLambda(type, ax, ay, w));
 }
 
+PLC_HOST_DEVICE PLC_INLINE float visibleNormalReflectionPdf(Microfacet type, float ax, float ay, Vec3f wo, Vec3f h) {
+  if (!(wo.z > 0.f)) return 0.f;
+  return microfacetG1(type, ax, ay, wo, h) * microfacetD(type, ax, ay, h) / (4.f * wo.z);
+}
+
 // GGX: Heitz 2018, "Sampling the GGX Distribution of Visible Normals". Beckmann: stretch,
 // sample the slopes for alpha = 1, rotate, unstretch (pbrt-v3).
 PLC_HOST_DEVICE PLC_INLINE Vec3f sampleVisibleNormal(Microfacet type, float ax, float ay, Vec3f wo, float u1, float u2) {

@@ -271,7 +271,7 @@ RGB pointLightsDirect(const ShadeContext& c, const ShadingPoint& sp, const CutWo
       if (isBlack(f)) continue;
       ++n.shadowRays;
       ++n.rays;
-      if (!c.tracer.occluded(spawnShadowRay(sp.p, sp.ng, v.p, Vec3f{}))) L += f;
+      if (!c.tracer.occluded(vplShadowRay(sp, v, LightKind::Omni))) L += f;
     }
     return L;
   }

@@ -145,9 +145,7 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
   bool front = dot(wo, sp.ng) >= 0.f;
   Vec3f ns = front ? sp.ns : -sp.ns;
   const Material& m = *sp.material;
-  if (!front && !m.twoSided && m.type != BsdfType::Dielectric && m.type != BsdfType::ThinDielectric &&
-      m.type != BsdfType::RoughDielectric)
-    return Bsdf::make(ns, RGB{}, RGB{}, 1.f);
+  if (!front && !m.twoSided && !m.glass()) return Bsdf::make(ns, RGB{}, RGB{}, 1.f);
   if (m.metallicRoughness) {
     RGB kd;
     BsdfParams p = metallicRoughnessAt(scene, sp, hit, kd);
@@ -157,7 +155,7 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
   bool diffuse = m.type == BsdfType::Plastic || m.type == BsdfType::RoughDiffuse;
   Vec3f dpdu, dpdv;
   // An anisotropic roughness follows dp/du (Mitsuba's frame), where there are (u, v).
-  bool tangent = m.alphaV > 0.f && m.alphaV != m.alpha && uvTangents(scene, sp.prim, dpdu, dpdv);
+  bool tangent = m.anisotropic() && uvTangents(scene, sp.prim, dpdu, dpdv);
   return Bsdf::make(ns, m, diffuse ? diffuseAlbedo(scene, sp, hit) : RGB{}, front, tangent ? &dpdu : nullptr);
 }
 

@@ -49,21 +49,17 @@ struct Camera {
     Vec3f o = eye + (right * l.x + up * l.y) * lensRadius;
     return Ray{o, normalize(focus - o), kInfinity};
   }
-  // The camera ray through a uniformly jittered point of pixel (x, y): the box pixel filter
-  // (and, with a thin lens, two more numbers for the aperture).
-  PLC_HOST_DEVICE Ray jitteredRay(int x, int y, Pcg32& rng) const {
-    float u = rng.next(), v = rng.next();
-    if (lensRadius > 0.f) {
-      float a = rng.next(), b = rng.next();
-      return pixelRay(x, y, Vec2f{u, v}, Vec2f{a, b});
-    }
-    return pixelRay(x, y, Vec2f{u, v});
-  }
   // pixelRay at `u` from an aperture point drawn from rng where there is a lens.
   PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u, Pcg32& rng) const {
     if (!(lensRadius > 0.f)) return pixelRay(x, y, u);
     float a = rng.next(), b = rng.next();
     return pixelRay(x, y, u, Vec2f{a, b});
+  }
+  // The camera ray through a uniformly jittered point of pixel (x, y): the box pixel filter
+  // (and, with a thin lens, two more numbers for the aperture).
+  PLC_HOST_DEVICE Ray jitteredRay(int x, int y, Pcg32& rng) const {
+    float u = rng.next(), v = rng.next();
+    return pixelRay(x, y, Vec2f{u, v}, rng);
   }
 };
 

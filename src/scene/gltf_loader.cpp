@@ -23,6 +23,15 @@
 namespace plc {
 namespace {
 
+// The glTF extensions plc reads (a file that requires another is an error; a material that
+// uses another gets a warning).
+bool supportedExtension(const std::string& e) {
+  for (const char* k : {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
+                        "KHR_materials_ior", "KHR_materials_transmission", "KHR_materials_volume", "KHR_texture_transform"})
+    if (e == k) return true;
+  return false;
+}
+
 namespace fs = std::filesystem;
 
 
@@ -331,9 +340,7 @@ struct GltfReader {
       }
       m.twoSided = true;  // glTF's doubleSided is about culling; plc reflects on both sides
       for (const auto& [k, v] : g.extensions)
-        if (k != "KHR_materials_emissive_strength" && k != "KHR_materials_specular" && k != "KHR_materials_ior" &&
-            k != "KHR_materials_transmission" && k != "KHR_materials_volume")
-          warn("material '" + name + "': extension " + k + " is not supported");
+        if (!supportedExtension(k)) warn("material '" + name + "': extension " + k + " is not supported");
     }
     int idx = int(scene->materials.size());
     scene->materials.push_back(m);
@@ -441,9 +448,7 @@ void readGltf(GltfReader& r, bool all) {
   if (!ok) throw fileError(r.path, "invalid glTF: " + oneLine(err.empty() ? warn : err));
   if (!warn.empty()) r.warn(oneLine(warn));
   for (const std::string& e : r.model.extensionsRequired)
-    if (e != "KHR_lights_punctual" && e != "KHR_materials_emissive_strength" && e != "KHR_materials_specular" &&
-        e != "KHR_materials_ior" && e != "KHR_materials_transmission" && e != "KHR_materials_volume" &&
-        e != "KHR_texture_transform")
+    if (!supportedExtension(e))
       throw fileError(r.path, "requires extension " + e + ", which plc does not support");
   int sceneIndex = r.model.defaultScene >= 0 ? r.model.defaultScene : 0;
   if (r.model.scenes.empty()) {

@@ -264,7 +264,7 @@ struct Reader {
       tex.width = tex.height = 2;
       tex.texels = {c0, c1, c1, c0};
       tex.nearest = true;
-      textureScale(t, tex);
+      textureTransform(t, tex);
       out->scene.textures.push_back(std::move(tex));
       return int(out->scene.textures.size()) - 1;
     }
@@ -282,12 +282,12 @@ struct Reader {
     int index = addTexture(out->scene, path, full, &out->files, srgb);
     Texture& tex = out->scene.textures[size_t(index)];  // the lookup's own copy of the file
     tex.nearest = str(t, "filterType", "ewa") == "nearest";
-    textureScale(t, tex);
+    textureTransform(t, tex);
     return index;
   }
   // Mitsuba's 2D texture transform, uv * scale + offset: uvscale, uscale and vscale, uoffset
   // and voffset (Mitsuba's v runs down the image, plc's up).
-  void textureScale(const pugi::xml_node& t, Texture& tex) const {
+  void textureTransform(const pugi::xml_node& t, Texture& tex) const {
     float uv = float(num(t, "uvscale", 1.0));
     tex.uScale = float(num(t, "uscale", 1.0)) * uv;
     tex.vScale = float(num(t, "vscale", 1.0)) * uv;
@@ -443,7 +443,8 @@ struct Reader {
       // Mitsuba's coating loses the light the coat reflects back inside, which plastic's
       // Kd / (1 - Fdr) sums up: so the base's albedo is taken times (1 - Fdr), and the base
       // term is Mitsuba's Kd (1 - F_i) (1 - F_o) / (pi eta^2).
-      inner.kd = inner.kd * (1.f - diffuseFresnelReflectance(1.f / inner.eta));
+      inner.finalize();
+      inner.kd = inner.kd * (1.f - inner.fdrInternal);
       inner.ks = colorOr(n, "specularReflectance", rgb(1.f));
       inner.nonlinear = false;
       inner.alpha = 0.f;
