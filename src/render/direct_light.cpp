@@ -1,7 +1,6 @@
 #include "render/direct_light.h"
 
 #include <cmath>
-#include <optional>
 
 #include "core/sampling.h"
 
@@ -57,8 +56,11 @@ struct PortalViews {
     Slot() {}
   } cached[kCachedPortals];
   float total = 0.f;
-  PortalViews(const std::vector<Portal>& q, const char* isRect, Vec3f at) : portals(q), rect(isRect), p(at) {
-    for (size_t i = 0; i < portals.size(); ++i) {
+  // compute false: nothing is computed (total 0), for a caller that does not sample portals.
+  // (A local, not a std::optional: the optional's storage was zeroed at every call.)
+  PortalViews(const std::vector<Portal>& q, const char* isRect, Vec3f at, bool compute)
+      : portals(q), rect(isRect), p(at) {
+    for (size_t i = 0; compute && i < portals.size(); ++i) {
       PortalView v = viewPortal(portals[i], rect[i] != 0, p);
       if (i < size_t(kCachedPortals)) cached[i].v = v;
       total += v.weight;
@@ -133,7 +135,17 @@ bool DirectLighting::skyByBsdf(Vec3f p) const {
 
 RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays,
                              const Vec2f* strata, TracedBsdfSample* traced) const {
-  if (traced) *traced = TracedBsdfSample{};
+  if (traced) {
+    // Field by field: a zeroed temporary copied in stalls on store forwarding (5% of this
+    // function's samples). The same values as TracedBsdfSample{}.
+    traced->sampled = false;
+    traced->valid = false;
+    traced->bs = BsdfSample{};
+    traced->ray = Ray{};
+    traced->found = false;
+    traced->hit = Hit{};
+    traced->coat = false;
+  }
   const Bsdf& bsdf = sp.bsdf;
   const Scene& scene = m_scene;
   RGB exact{};
@@ -149,10 +161,9 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
   }
   if (m_lights.empty() || samples <= 0) return exact;
   const bool portals = m_environmentPmf > 0.f && !scene.portals.empty();
-  std::optional<PortalViews> views;
-  if (portals) views.emplace(scene.portals, m_portalRect.data(), sp.p);
+  const PortalViews views(scene.portals, m_portalRect.data(), sp.p, portals);
   const EnvironmentLight& env = scene.environment;
-  auto envPdf = [&](Vec3f wi) { return portals ? views->pdf(wi) : env.pdfFor(bsdf.frame.n, wi); };
+  auto envPdf = [&](Vec3f wi) { return portals ? views.pdf(wi) : env.pdfFor(bsdf.frame.n, wi); };
   RGB sum{};
   for (int s = 0; s < samples; ++s) {
     float uLight = rng.next(), uPortal = rng.next(), u1 = rng.next(), u2 = rng.next();
@@ -196,10 +207,10 @@ RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32
       shadow = spawnRay(sp.p, sp.ng, wi);
     } else {
       // A portal by its weight from sp.p.
-      float x = uPortal * views->total;
+      float x = uPortal * views.total;
       for (size_t i = 0; i < scene.portals.size(); ++i) {
         const Portal& q = scene.portals[i];
-        PortalView v = (*views)[i];
+        PortalView v = views[i];
         if (!(v.weight > 0.f)) continue;
         if (x >= v.weight && i + 1 < scene.portals.size()) {
           x -= v.weight;
