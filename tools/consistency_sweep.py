@@ -87,13 +87,13 @@ CONFIGS = [
     ("c15", "sun", {"white": "phong", "sphere_left": "rp2", "sphere_right": "rglass", "red": "rc3"}, ""),
     ("c16", "area", {"white": "rc3", "sphere_left": "rp05", "sphere_right": "rdiff"}, ""),
     ("x01", "spot", {"white": "diff", "sphere_left": "cond", "sphere_right": "diff", "red": "diff"},
-     "a spot's caustic off a mirror: lightcuts' light paths carry it, the path tracer cannot (expect lightcuts higher)"),
+     "a spot's caustic off a mirror: neither renders it, but lightcuts' VPLs carry the light it sends on (expect lightcuts higher)"),
     ("x02", "sky+portal", {"white": "rp5", "sphere_left": "cond", "sphere_right": "rc1", "red": "rglass"},
      "sky through a glass wall beside the portal: the VPLs carry light through portals only (expect lightcuts lower)"),
     ("x04", "area", {"white": "diff", "sphere_left": "cond", "sphere_right": "diff", "red": "diff"},
      "x01's mirror under the area light, whose caustic both integrators carry (the path tracer by BSDF samples that reach the emitter)"),
     ("x03", "spot", {"white": "diff", "sphere_left": "rc002", "sphere_right": "diff", "red": "diff"},
-     "x01 with the mirror of roughness 0.02: the path tracer finds the caustic by light samples at the sphere (compare its mean with x01's lightcuts)"),
+     "x01 with the mirror of roughness 0.02: both render the caustic, by light samples at the sphere"),
 ]
 
 
