@@ -5,8 +5,9 @@ Usage: consistency_sweep.py [--plc PATH] [--out DIR] [--time T] [--seeds K] [--f
 
 Each configuration is the bundled Cornell box (scenes/cornell-box) with the two spheres of
 scenes/cornell-materials, its materials replaced by name (the walls' MTL names white, red,
-green; sphere_left, sphere_right) and its light chosen from area, point, spot, directional
-with a disk and uniform sky, each with or without a portal on the box's open front. The scenes
+green; sphere_left, sphere_right; `pane`, where given, a window pane just outside the open
+front) and its light chosen from area, point, spot, directional with a disk and uniform sky,
+each with or without a portal on the box's open front. The scenes
 carry no render block: lightcuts runs with plc's defaults, as a user's scene would.
 
 For each configuration, K seeds of T seconds of `plc render --integrator path` and of
@@ -92,6 +93,10 @@ CONFIGS = [
      "sky through a glass wall beside the portal: the VPLs carry light through portals only (expect lightcuts lower)"),
     ("x04", "area", {"white": "diff", "sphere_left": "cond", "sphere_right": "diff", "red": "diff"},
      "x01's mirror under the area light, whose caustic both integrators carry (the path tracer by BSDF samples that reach the emitter)"),
+    ("x05", "sky+portal", {"pane": "thin", "white": "rp2", "sphere_left": "rc1", "sphere_right": "diff"}, ""),
+    ("x06", "sun+portal", {"pane": "thin", "white": "diff", "sphere_left": "glass", "sphere_right": "rp05"}, ""),
+    ("x07", "sky+portal", {"pane": "rglass", "white": "diff", "sphere_left": "rc3", "sphere_right": "diff"},
+     "a rough glass interface before the portal: light paths start only where light arrives unbent (expect lightcuts lower)"),
     ("x03", "spot", {"white": "diff", "sphere_left": "rc002", "sphere_right": "diff", "red": "diff"},
      "x01 with the mirror of roughness 0.02: both render the caustic, by light samples at the sphere"),
 ]
@@ -122,12 +127,27 @@ def mean_and_var(values):
     return m, sum((v - m) ** 2 for v in values) / (len(values) - 1) / len(values)
 
 
+def write_pane(path):
+    """A window pane (material `pane`) just outside the box's open front, a little larger."""
+    y = FRONT[0][1] - 0.05
+    with open(path, "w") as f:
+        f.write("# consistency_sweep.py: a pane before the open front\n")
+        for x, z in ((-1.4, -1.4), (1.42, -1.4), (1.42, 1.4), (-1.4, 1.4)):
+            f.write(f"v {x} {y} {z}\n")
+        f.write("f 1 2 3\nf 1 3 4\n")
+
+
 def write_scene(path, light, slots, size):
     lights, portals, area_off = LIGHTS[light]
     materials = {slot: dict(MATERIALS[m]) for slot, m in slots.items()}
     if area_off:
         materials["light"] = {"type": "diffuse", "reflectance": [0, 0, 0], "emission": [0, 0, 0]}
-    scene = {"camera": dict(CAMERA, width=size, height=size), "meshes": [{"obj": BOX}, {"obj": SPHERES}],
+    meshes = [{"obj": BOX}, {"obj": SPHERES}]
+    if "pane" in slots:
+        pane = os.path.splitext(path)[0] + "_pane.obj"
+        write_pane(pane)
+        meshes.append({"obj": pane, "material": "pane"})
+    scene = {"camera": dict(CAMERA, width=size, height=size), "meshes": meshes,
              "materials": materials, "lights": lights}
     if portals:
         scene["portals"] = [{"corners": p} for p in portals]

@@ -257,6 +257,15 @@ struct Bsdf {
   // Light crosses the surface: eval and pdf of RoughDielectric are non-zero below it too
   // (the smooth kinds' refraction is a delta, found by sampling alone).
   PLC_HOST_DEVICE bool transmits() const { return type == BsdfType::RoughDielectric; }
+  // What a thin sheet of glass (ThinDielectric) lets through straight, light arriving from
+  // wo's side: its transmission lobe's expected weight, kt (1 - 2F/(1 + F)) (sample() picks
+  // it with that probability). Black for every other type.
+  PLC_HOST_DEVICE RGB straightTransmission(Vec3f wo) const {
+    if (type != BsdfType::ThinDielectric) return RGB{};
+    float f = fresnelDielectric(fabsf(dot(wo, frame.n)), eta);
+    float r = f < 1.f ? 2.f * f / (1.f + f) : 1.f;
+    return kt * (1.f - r);
+  }
   // Whether light from wi can reach wo through this BSDF's non-delta lobes, by the geometric
   // normal ng on wo's side: from above it, or from below where the surface transmits; and on
   // the same side of the shading normal, which says whether eval reflects or refracts (as

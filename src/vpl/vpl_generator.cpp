@@ -59,6 +59,26 @@ const Portal* pickPortal(const Scene& scene, float x, const Weight& weight) {
   return &scene.portals.back();
 }
 
+// Whether light travelling along dir from outside reaches y, a point on a portal of normal n
+// (into the interior): the ray from y back toward the light meets nothing, or only thin sheets
+// of glass (ThinDielectric: a window pane, which lets light through without bending it),
+// whose straight transmission then multiplies `through`. Any other surface occludes.
+bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f n, Vec3f dir, RGB& through) {
+  through = rgb(1.f);
+  Ray ray = spawnRay(y, -n, -dir);
+  if (!tracer.occluded(ray)) return true;
+  for (int k = 0; k < 16; ++k) {
+    Hit hit;
+    if (!tracer.intersect(ray, hit)) return true;
+    SurfacePoint sp = surfacePoint(scene, ray, hit);
+    RGB t = surfaceBsdf(scene, sp, hit, -dir).straightTransmission(-dir);
+    if (isBlack(t)) return false;
+    through *= t;
+    ray = spawnRay(sp.p, sp.ng, -dir);
+  }
+  return false;
+}
+
 // Where a light path from an infinitely distant light starts: light travelling along dir,
 // of irradiance e on a surface facing it, enters through a portal chosen by cross-section
 // (uPick) at a point (u3, u4), counted only if one occlusion ray shows it reaching that point
@@ -71,9 +91,10 @@ bool startFromInfinity(const Scene& scene, const Tracer& tracer, Vec3f dir, RGB 
     if (!(section > 0.f)) return false;
     const Portal* p = pickPortal(scene, uPick * section, [&](const Portal& q) { return q.crossSection(dir); });
     Vec3f y = p->pointAt(u3, u4);
-    if (tracer.occluded(spawnRay(y, -p->n, -dir))) return false;
+    RGB through;
+    if (!reachesFromOutside(scene, tracer, y, p->n, dir, through)) return false;
     ray = spawnRay(y, p->n, dir);
-    flux = e * (section * w);
+    flux = e * through * (section * w);
     return true;
   }
   Vec3f c = scene.bounds.center();
@@ -161,9 +182,10 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
         Vec3f y = p->pointAt(u2, u3);
         float u5 = rng.next();
         Vec3f d = Frame::fromNormal(p->n).toWorld(sampleCosineHemisphere(u4, u5));
-        if (tracer.occluded(spawnRay(y, -p->n, -d))) return;
+        RGB through;
+        if (!reachesFromOutside(scene, tracer, y, p->n, d, through)) return;
         ray = spawnRay(y, p->n, d);
-        flux = le * (kPi * area * w);  // L cos / (1/A * cos/pi)
+        flux = le * through * (kPi * area * w);  // L cos / (1/A * cos/pi)
         break;
       }
       // A direction toward the sky; the path starts on a disk facing it.

@@ -277,5 +277,52 @@ TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   EXPECT_LT(d.se, 0.02 * ref.mean);
 }
 
+TEST(Portal, LightPathsEnterThroughAThinPaneBeforeThePortal) {
+  // A window pane of thin glass just outside the skylight. Light paths start on the portal
+  // where a ray back toward the light leaves the scene; the pane lets it through (times its
+  // transmission) instead of occluding it, as it did: then every path was discarded and the
+  // indirect light lost (lightcuts 14% dark on tools/consistency_sweep.py's x05). The
+  // direct light: the pane stops light samples, and the BSDF sample followed through it
+  // finds the sky and the sun's disk, in both integrators.
+  Scene s = boxWithSkylight(0.5f, 0.6f, true);
+  Material pane;
+  pane.type = BsdfType::ThinDielectric;
+  pane.eta = 1.5f;
+  pane.ks = rgb(1.f);
+  pane.kt = rgb(1.f);
+  s.materials.push_back(pane);
+  s.materialNames.push_back("pane");
+  const int paneM = int(s.materials.size()) - 1;
+  const float r = kHalf, h = kHeight + 0.05f;
+  addQuad(s, {-r, -r, h}, {r, -r, h}, {r, r, h}, {-r, r, h}, paneM);
+  s.hasEnvironment = true;
+  s.environment.radiance = rgb(0.5f);
+  DirectionalLight sun{normalize(Vec3f{0.15f, 0.1f, -1.f}), rgb(3.f)};
+  sun.cosRadius = std::cos(20.f * float(M_PI) / 180.f);  // wide, so that BSDF samples find it often
+  s.directionalLights.push_back(sun);
+  s.camera = Camera::lookAt(Vec3f{0.5f, 0.5f, 1.2f}, Vec3f{-0.3f, -0.2f, 0.f}, Vec3f{0, 0, 1}, 70.f, 32, 32);
+  s.finalize();
+  std::vector<double> pt;
+  for (int i = 0; i < 12; ++i) pt.push_back(imageMean(test::renderPath(s, 32, 1, 300 + uint64_t(i))));
+  MeanSe ref = meanAndStandardError(pt);
+  LightcutsSettings ls;
+  ls.vpls = 4000;
+  ls.clamp = 1.f;
+  ls.alpha = 0.f;
+  ls.compensate = true;
+  ls.direct = LightcutsSettings::Direct::Sample;
+  ls.nestedMaxCut = 0;
+  ls.compensationSamples = 2;
+  ls.spp = 4;
+  ls.cutSamples = 1;
+  ls.seed = 26;
+  MeanSe m = meanAndStandardError(test::lightcutsPassMeans(s, ls, 24));
+  RecordProperty("path", std::to_string(ref.mean) + " se " + std::to_string(ref.se));
+  RecordProperty("lightcuts", std::to_string(m.mean) + " se " + std::to_string(m.se));
+  double z = (m.mean - ref.mean) / std::sqrt(m.se * m.se + ref.se * ref.se);
+  EXPECT_LT(std::fabs(z), 4.0) << "mean " << m.mean << " se " << m.se << " path " << ref.mean << " se " << ref.se;
+  EXPECT_LT(m.se, 0.03 * ref.mean);  // tight enough to mean something: without the fix, -13%
+}
+
 }  // namespace
 }  // namespace plc
