@@ -80,6 +80,22 @@ MeanSe lightcutsMean(const Scene& s, int iterations, size_t vpls, float clamp, b
   return meanAndStandardError(test::lightcutsPassMeans(s, ls, iterations));
 }
 
+// Sampled direct light (sun exactly, sky through the portal with MIS), 4 camera samples per
+// pixel of which one gets a cut, and a clamp tight enough that its compensation carries much
+// of the indirect light.
+LightcutsSettings sampledDirectSettings(uint64_t seed) {
+  LightcutsSettings ls;
+  ls.vpls = 4000;
+  ls.clamp = 1.f;
+  ls.alpha = 0.f;
+  ls.compensate = true;
+  ls.direct = LightcutsSettings::Direct::Sample;
+  ls.spp = 4;
+  ls.cutSamples = 1;
+  ls.seed = seed;
+  return ls;
+}
+
 // Differential area at the origin to the hole: the corner form of the parallel-rectangle
 // form factor, four quadrants of a/2 x a/2 at height h.
 double holeFormFactor() {
@@ -246,18 +262,8 @@ TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   // The portal puts the budget where it counts: a lower spread per iteration.
   EXPECT_LT(a.se, b.se);
 
-  // Sampled direct light (sun exactly, sky through the portal with MIS), 4 camera samples
-  // per pixel of which one gets a cut, and a clamp tight enough that its compensation
-  // carries much of the indirect light: the same image mean.
-  LightcutsSettings ls;
-  ls.vpls = 4000;
-  ls.clamp = 1.f;
-  ls.alpha = 0.f;
-  ls.compensate = true;
-  ls.direct = LightcutsSettings::Direct::Sample;
-  ls.spp = 4;
-  ls.cutSamples = 1;
-  ls.seed = 24;
+  // Sampled direct light (sampledDirectSettings): the same image mean.
+  LightcutsSettings ls = sampledDirectSettings(24);
   MeanSe c = meanAndStandardError(test::lightcutsPassMeans(withPortal, ls, 24));
   RecordProperty("sampled_direct", std::to_string(c.mean) + " se " + std::to_string(c.se));
   double z = (c.mean - ref.mean) / std::sqrt(c.se * c.se + ref.se * ref.se);
@@ -305,17 +311,9 @@ TEST(Portal, LightPathsEnterThroughAThinPaneBeforeThePortal) {
   std::vector<double> pt;
   for (int i = 0; i < 12; ++i) pt.push_back(imageMean(test::renderPath(s, 32, 1, 300 + uint64_t(i))));
   MeanSe ref = meanAndStandardError(pt);
-  LightcutsSettings ls;
-  ls.vpls = 4000;
-  ls.clamp = 1.f;
-  ls.alpha = 0.f;
-  ls.compensate = true;
-  ls.direct = LightcutsSettings::Direct::Sample;
+  LightcutsSettings ls = sampledDirectSettings(26);  // and the blinds' path-traced compensation
   ls.nestedMaxCut = 0;
   ls.compensationSamples = 2;
-  ls.spp = 4;
-  ls.cutSamples = 1;
-  ls.seed = 26;
   MeanSe m = meanAndStandardError(test::lightcutsPassMeans(s, ls, 24));
   RecordProperty("path", std::to_string(ref.mean) + " se " + std::to_string(ref.se));
   RecordProperty("lightcuts", std::to_string(m.mean) + " se " + std::to_string(m.se));
