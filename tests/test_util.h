@@ -42,6 +42,21 @@ MeanSe meanAndStandardError(const std::vector<double>& samples);
 // Image means of `passes` lightcuts iterations (fresh VPLs and trees each) with settings s.
 std::vector<double> lightcutsPassMeans(const Scene& scene, const LightcutsSettings& s, int passes);
 
+// Sampled direct light with clamping compensation, 4 camera samples per pixel of which one
+// gets a cut, no clamp relaxation: the statistical tests' common lightcuts settings.
+inline LightcutsSettings sampledDirectSettings(size_t vpls, float clamp, uint64_t seed) {
+  LightcutsSettings ls;
+  ls.vpls = vpls;
+  ls.clamp = clamp;
+  ls.alpha = 0.f;
+  ls.compensate = true;
+  ls.direct = LightcutsSettings::Direct::Sample;
+  ls.spp = 4;
+  ls.cutSamples = 1;
+  ls.seed = seed;
+  return ls;
+}
+
 // Runs the plc binary with the given arguments; returns its exit code, and stdout and stderr.
 struct CommandResult {
   int exitCode = -1;

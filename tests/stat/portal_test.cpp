@@ -80,21 +80,9 @@ MeanSe lightcutsMean(const Scene& s, int iterations, size_t vpls, float clamp, b
   return meanAndStandardError(test::lightcutsPassMeans(s, ls, iterations));
 }
 
-// Sampled direct light (sun exactly, sky through the portal with MIS), 4 camera samples per
-// pixel of which one gets a cut, and a clamp tight enough that its compensation carries much
-// of the indirect light.
-LightcutsSettings sampledDirectSettings(uint64_t seed) {
-  LightcutsSettings ls;
-  ls.vpls = 4000;
-  ls.clamp = 1.f;
-  ls.alpha = 0.f;
-  ls.compensate = true;
-  ls.direct = LightcutsSettings::Direct::Sample;
-  ls.spp = 4;
-  ls.cutSamples = 1;
-  ls.seed = seed;
-  return ls;
-}
+// Sampled direct light (sun exactly, sky through the portal with MIS) with a clamp tight
+// enough that its compensation carries much of the indirect light.
+LightcutsSettings sampledDirectSettings(uint64_t seed) { return test::sampledDirectSettings(4000, 1.f, seed); }
 
 // Differential area at the origin to the hole: the corner form of the parallel-rectangle
 // form factor, four quadrants of a/2 x a/2 at height h.

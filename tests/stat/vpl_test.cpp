@@ -53,15 +53,7 @@ TEST(Vpl, UnclampedFurnaceIsEnergyConserving) {
 TEST(Vpl, SampledDirectLightFurnaceIsEnergyConserving) {
   for (float rho : {0.3f, 0.8f}) {
     Scene s = furnace(rho, 16);
-    LightcutsSettings ls;
-    ls.vpls = 5000;
-    ls.clamp = 2.f;
-    ls.alpha = 0.f;
-    ls.compensate = true;
-    ls.direct = LightcutsSettings::Direct::Sample;
-    ls.spp = 4;
-    ls.cutSamples = 1;
-    ls.seed = 5;
+    LightcutsSettings ls = test::sampledDirectSettings(5000, 2.f, 5);
     test::MeanSe m = test::meanAndStandardError(test::lightcutsPassMeans(s, ls, 16));
     double expected = 1.0 / (1.0 - rho);
     RecordProperty("sampled_direct_rho" + std::to_string(rho),
