@@ -262,9 +262,7 @@ struct Bsdf {
   // it with that probability). Black for every other type.
   PLC_HOST_DEVICE RGB straightTransmission(Vec3f wo) const {
     if (type != BsdfType::ThinDielectric) return RGB{};
-    float f = fresnelDielectric(fabsf(dot(wo, frame.n)), eta);
-    float r = f < 1.f ? 2.f * f / (1.f + f) : 1.f;
-    return kt * (1.f - r);
+    return kt * (1.f - thinSheetReflectance(fabsf(dot(wo, frame.n)), eta));
   }
   // Whether light from wi can reach wo through this BSDF's non-delta lobes, by the geometric
   // normal ng on wo's side: from above it, or from below where the surface transmits; and on
@@ -562,8 +560,7 @@ struct Bsdf {
         return true;
       }
       case BsdfType::ThinDielectric: {
-        float f = fresnelDielectric(cosO, eta);
-        float r = f < 1.f ? 2.f * f / (1.f + f) : 1.f;
+        float r = thinSheetReflectance(cosO, eta);
         s.delta = true;
         s.pdf = 0.f;
         if (uLobe < r) {

@@ -26,6 +26,13 @@ PLC_HOST_DEVICE PLC_INLINE float fresnelDielectric(float cosI, float eta) {
   return fresnelDielectric(cosI, eta, cosT);
 }
 
+// A thin sheet's reflectance, its internal reflections summed: 2F / (1 + F) for one face's
+// Fresnel F (Mitsuba's thindielectric); the sheet lets the rest through straight.
+PLC_HOST_DEVICE PLC_INLINE float thinSheetReflectance(float cosI, float eta) {
+  float f = fresnelDielectric(cosI, eta);
+  return f < 1.f ? 2.f * f / (1.f + f) : 1.f;
+}
+
 // The real index whose normal-incidence reflectance is f0 = ((eta - 1) / (eta + 1))^2, per
 // channel (glTF's metals: a conductor with k = 0 reflecting the base colour head-on).
 PLC_HOST_DEVICE PLC_INLINE float etaForReflectance(float f0) {

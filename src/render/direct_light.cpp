@@ -135,17 +135,7 @@ bool DirectLighting::skyByBsdf(Vec3f p) const {
 
 RGB DirectLighting::estimate(const Tracer& tracer, const ShadingPoint& sp, Pcg32& rng, int samples, uint64_t& rays,
                              const Vec2f* strata, TracedBsdfSample* traced) const {
-  if (traced) {
-    // Field by field: a zeroed temporary copied in stalls on store forwarding (5% of this
-    // function's samples). The same values as TracedBsdfSample{}.
-    traced->sampled = false;
-    traced->valid = false;
-    traced->bs = BsdfSample{};
-    traced->ray = Ray{};
-    traced->found = false;
-    traced->hit = Hit{};
-    traced->coat = false;
-  }
+  if (traced) traced->reset();
   const Bsdf& bsdf = sp.bsdf;
   const Scene& scene = m_scene;
   RGB exact{};

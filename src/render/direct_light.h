@@ -29,6 +29,17 @@ struct TracedBsdfSample {
   bool found = false;  // ray hit something: hit
   Hit hit;
   bool coat = false;  // sampled: a very glossy plastic's (Bsdf::splitsCoat) coat lobe was chosen, not its base
+  // Back to the values above, field by field: `*this = TracedBsdfSample{}` built a zeroed
+  // temporary and copied it in, which stalled on store forwarding (5% of estimate()'s samples).
+  void reset() {
+    sampled = false;
+    valid = false;
+    bs = BsdfSample{};
+    ray = Ray{};
+    found = false;
+    hit = Hit{};
+    coat = false;
+  }
 };
 
 class DirectLighting {

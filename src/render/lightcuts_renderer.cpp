@@ -338,7 +338,7 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
                           ShadeCounts& n, float uLobe, float u1, float u2, RGB& beta, Ray& ray, bool& emission,
                           RGB& direct, TracedBsdfSample& next, bool splitCoat = false,
                           const Vec2f** strata = nullptr) {
-  next = TracedBsdfSample{};
+  next.reset();
   if (splitCoat && c.direct && sp.bsdf.splitsCoat() && dot(sp.wo, sp.bsdf.frame.n) > 0.f) {
     // The sampled lights for both lobes, as at a shaded point (--direct-samples, the pixel's
     // strata, which the coat's branch then uses up); the point lights per lobe (the base's in
