@@ -22,9 +22,10 @@ import argparse
 import json
 import math
 import os
-import struct
 import subprocess
 import sys
+
+from bias_check import blocks as bias_check_blocks, read_pfm  # tools/, beside this file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BOX = os.path.join(ROOT, "scenes", "cornell-box", "cornell_diffuse_area.obj")
@@ -102,24 +103,10 @@ CONFIGS = [
 ]
 
 
-def read_pfm(path):
-    with open(path, "rb") as f:
-        kind = f.readline().strip()
-        w, h = map(int, f.readline().split())
-        scale = float(f.readline())
-        c = 3 if kind == b"PF" else 1
-        data = struct.unpack(("<" if scale < 0 else ">") + "f" * (w * h * c), f.read(4 * w * h * c))
-    return w, h, [sum(data[c * i:c * i + c]) / c for i in range(w * h)]
-
-
 def block_means(path, blocks=6):
+    """The 6 x 6 block means (bias_check.py's blocks, of size // 6 pixels) and the image mean."""
     w, h, px = read_pfm(path)
-    sums = [0.0] * (blocks * blocks)
-    for y in range(h):
-        for x in range(w):
-            sums[(y * blocks // h) * blocks + x * blocks // w] += px[y * w + x]
-    per = w * h / (blocks * blocks)
-    return [s / per for s in sums], sum(px) / (w * h)
+    return bias_check_blocks(w, h, px, max(1, min(w, h) // blocks)), sum(px) / (w * h)
 
 
 def mean_and_var(values):
