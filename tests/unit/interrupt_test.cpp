@@ -54,6 +54,21 @@ bool waitForRows(const std::string& log, int rows) {
   return false;
 }
 
+// Waits until pid is plc (the shell has exec'd it) and catches SIGINT: in /proc/PID/status
+// (Linux), Name is plc and the SigCgt mask has bit 1 set.
+bool waitForSigintHandler(pid_t pid) {
+  const std::string status = "/proc/" + std::to_string(pid) + "/status";
+  for (int i = 0; i < 3000; ++i) {
+    std::string text = test::readFile(status);
+    size_t at = text.find("SigCgt:");
+    if (text.find("Name:\tplc\n") != std::string::npos && at != std::string::npos &&
+        (std::stoull(text.substr(at + 7), nullptr, 16) & (1ull << (SIGINT - 1))))
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 const std::string kScene = test::sourcePath("scenes/furnace/furnace.json");
 const std::string kArgs = kScene + " --integrator lightcuts --vpls 2000 --spp 1 --width 32 --height 32 --iterations 30 --seed 11 -q";
 
@@ -79,28 +94,36 @@ TEST(Interrupt, SigintThenResumeIsBitIdenticalToAnUninterruptedRun) {
 
 TEST(Interrupt, SecondSigintExitsAtOnceLeavingGoodFiles) {
   TempDir dir;
-  // Slow iterations (seconds), so that the second signal lands while the first waits for the
-  // iteration in flight.
-  pid_t pid = startPlc("render " + kScene + " --integrator lightcuts --vpls 2000 --spp 32 --iterations 50 -q -o " +
-                           dir.file("x.exr") + " --log " + dir.file("log.csv") + " --checkpoint " + dir.file("x.ckpt") +
-                           " --write-every 1",
+  // The good files: one short pass writes the image and the checkpoint.
+  const std::string outputs = " -o " + dir.file("x.exr") + " --checkpoint " + dir.file("x.ckpt");
+  ASSERT_EQ(test::runPlc("render " + kScene + " --integrator lightcuts --vpls 2000 --spp 1 --iterations 1 -q" + outputs)
+                .exitCode,
+            0);
+  const std::string image = test::readFile(dir.file("x.exr")), checkpoint = test::readFile(dir.file("x.ckpt"));
+  // A render to the same files whose first pass takes seconds on one thread (4096 samples per
+  // pixel), so that both signals land inside it on any machine, with no timing assumed.
+  pid_t pid = startPlc("render " + kScene + " --integrator lightcuts --vpls 2000 --spp 4096 --iterations 50 " +
+                           "--threads 1 -q --write-every 1" + outputs,
                        dir);
-  ASSERT_TRUE(waitForRows(dir.file("log.csv"), 1));
-  // After the log row plc still writes the image and the checkpoint (with fsync): a signal
-  // landing then would end the render before the second could arrive. The checkpoint is the
-  // pass's last write; once it exists the next iteration (seconds long) is under way.
-  for (int i = 0; i < 1000 && !std::filesystem::exists(dir.file("x.ckpt")); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // The first signal once plc catches SIGINT (earlier, the default action would end it at once).
+  ASSERT_TRUE(waitForSigintHandler(pid)) << test::readFile(dir.file("err.txt"));
   kill(pid, SIGINT);
   // Two signals sent at once may merge into one: send the second once plc says it has the first.
   for (int i = 0; i < 500 && test::readFile(dir.file("err.txt")).find("interrupted:") == std::string::npos; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   kill(pid, SIGINT);
-  EXPECT_EQ(waitExit(pid), 130);
-  // Whatever was last written is whole (atomic writes), and no temporaries are left.
+  EXPECT_EQ(waitExit(pid), 130) << test::readFile(dir.file("err.txt"));
+  std::string err = test::readFile(dir.file("err.txt"));
+  EXPECT_NE(err.find("interrupted again: exiting now"), std::string::npos) << err;
+  // The last written files are whole and unchanged, and no temporaries are left.
+  EXPECT_EQ(test::readFile(dir.file("x.exr")), image);
+  EXPECT_EQ(test::readFile(dir.file("x.ckpt")), checkpoint);
   EXPECT_EQ(readImage(dir.file("x.exr")).width, 64);
-  EXPECT_GE(readCheckpoint(dir.file("x.ckpt")).passes, 1);
+  EXPECT_EQ(readCheckpoint(dir.file("x.ckpt")).passes, 1);
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == "x.exr" || name == "x.ckpt" || name == "err.txt") << "left behind: " << name;
+  }
 }
 
 TEST(Interrupt, ResumeRefusesAChangedSceneOrIncompatibleOptions) {
