@@ -228,11 +228,20 @@ TEST(Mpi, AnInterruptToMpirunFinishesAndCheckpoints) {
   test::TempDir dir;
   std::string ck = dir.file("i.ckpt");
   std::string cmd = mpirun(2) + " render " + scene() + kArgs + " --threads 1 --iterations 100000 --checkpoint " + ck +
-                    " --checkpoint-every 1000 -o " + dir.file("i.exr") + " > " + dir.file("i.log") + " 2>&1";
+                    " --checkpoint-every 1000 --log " + dir.file("i.csv") + " -o " + dir.file("i.exr") + " > " +
+                    dir.file("i.log") + " 2>&1";
   BackgroundJob job(cmd);
   ASSERT_GT(job.pid(), 0);
-  // --checkpoint-every 1000: the first checkpoint is the interrupt's (or the 1000th pass's).
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The signal once a pass is logged: the ranks are rendering, so they catch it, on a machine of
+  // any speed. --checkpoint-every 1000: the first checkpoint is the interrupt's.
+  auto t0 = std::chrono::steady_clock::now();
+  auto logged = [&] {
+    std::string text = test::readFile(dir.file("i.csv"));
+    return std::count(text.begin(), text.end(), '\n') >= 2;  // the header and a pass
+  };
+  while (!logged() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(logged()) << test::readFile(dir.file("i.log"));
   ASSERT_EQ(kill(job.pid(), SIGINT), 0);
   ASSERT_NE(job.wait(60), -1) << "the job must end after an interrupt";
   std::string log = test::readFile(dir.file("i.log"));
