@@ -96,8 +96,7 @@ CONFIGS = [
      "x01's mirror under the area light, whose caustic both integrators carry (the path tracer by BSDF samples that reach the emitter)"),
     ("x05", "sky+portal", {"pane": "thin", "white": "rp2", "sphere_left": "rc1", "sphere_right": "diff"}, ""),
     ("x06", "sun+portal", {"pane": "thin", "white": "diff", "sphere_left": "glass", "sphere_right": "rp05"}, ""),
-    ("x07", "sky+portal", {"pane": "rglass", "white": "diff", "sphere_left": "rc3", "sphere_right": "diff"},
-     "a rough glass interface before the portal: light paths start only where light arrives unbent (expect lightcuts lower)"),
+    ("x07", "sky+portal", {"pane": "rglass", "white": "diff", "sphere_left": "rc3", "sphere_right": "diff"}, ""),
     ("x03", "spot", {"white": "diff", "sphere_left": "rc002", "sphere_right": "diff", "red": "diff"},
      "x01 with the mirror of roughness 0.02: both render the caustic, by light samples at the sphere"),
 ]

@@ -63,7 +63,18 @@ const Portal* pickPortal(const Scene& scene, float x, const Weight& weight) {
 // (into the interior): the ray from y back toward the light meets nothing, or only thin sheets
 // of glass (ThinDielectric: a window pane, which lets light through without bending it),
 // whose straight transmission then multiplies `through`. Any other surface occludes.
-bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f n, Vec3f dir, RGB& through) {
+//
+// `rng`, for a sky of one radiance everywhere: the ray back from y goes on through glass of
+// any kind (panes, and glass that bends light) as the glass's sample() chooses, reflection
+// included, its weight in `through`: whichever way it then leaves the scene, it finds the
+// same radiance. So a pane also reflects into the portal the sky behind it on the interior's
+// side, past the walls' rims (which a start on a disk facing the sky carries as well). A ray
+// that enters the interior or meets another surface occludes: the light paths carry what the
+// interior sends back out. Without `rng` (one direction of a sun or of a sky map, whose
+// radiance toward another direction the path's pdf does not follow): panes' straight
+// transmission alone.
+bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f n, Vec3f dir, RGB& through,
+                        Pcg32* rng = nullptr) {
   through = rgb(1.f);
   Ray ray = spawnRay(y, -n, -dir);
   if (!tracer.occluded(ray)) return true;
@@ -71,10 +82,23 @@ bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f
     Hit hit;
     if (!tracer.intersect(ray, hit)) return true;
     SurfacePoint sp = surfacePoint(scene, ray, hit);
-    RGB t = surfaceBsdf(scene, sp, hit, -dir).straightTransmission(-dir);
-    if (isBlack(t)) return false;
-    through *= t;
-    ray = spawnRay(sp.p, sp.ng, -dir);
+    const Vec3f wo = -ray.d;  // toward y, where the light goes
+    Bsdf bsdf = surfaceBsdf(scene, sp, hit, wo);
+    Vec3f wi = ray.d;  // straight on
+    if (rng && (bsdf.type == BsdfType::ThinDielectric || bsdf.type == BsdfType::Dielectric ||
+                bsdf.type == BsdfType::RoughDielectric)) {
+      float uLobe = rng->next(), u1 = rng->next(), u2 = rng->next();
+      BsdfSample bs;
+      if (!bsdf.sample(wo, uLobe, u1, u2, bs) || !sameSide(bs.wi, facingNormal(sp.ng, wo), bsdf.frame.n)) return false;
+      wi = bs.wi;
+      through *= bs.weight;
+    } else if (bsdf.type == BsdfType::ThinDielectric) {
+      through *= bsdf.straightTransmission(wo);
+    } else {
+      return false;
+    }
+    if (isBlack(through) || !isFinite(through)) return false;
+    ray = spawnRay(sp.p, sp.ng, wi);
   }
   return false;
 }
@@ -183,7 +207,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
         float u5 = rng.next();
         Vec3f d = Frame::fromNormal(p->n).toWorld(sampleCosineHemisphere(u4, u5));
         RGB through;
-        if (!reachesFromOutside(scene, tracer, y, p->n, d, through)) return;
+        if (!reachesFromOutside(scene, tracer, y, p->n, d, through, &rng)) return;
         ray = spawnRay(y, p->n, d);
         flux = le * through * (kPi * area * w);  // L cos / (1/A * cos/pi)
         break;

@@ -271,6 +271,97 @@ TEST(Portal, SunAndSkyMatchThePathTracerWithAndWithoutThePortal) {
   EXPECT_LT(d.se, 0.02 * ref.mean);
 }
 
+// A thin glass pane's material, of index eta.
+int addPane(Scene& s, float eta) {
+  Material pane;
+  pane.type = BsdfType::ThinDielectric;
+  pane.eta = eta;
+  pane.ks = rgb(1.f);
+  pane.kt = rgb(1.f);
+  s.materials.push_back(pane);
+  s.materialNames.push_back("pane");
+  return int(s.materials.size()) - 1;
+}
+
+TEST(Portal, LightPathsCarryWhatGlassBeforeThePortalLetsIn) {
+  // A 2 x 2 x 1.5 box open at the top, its opening the portal, under a uniform sky; glass
+  // 0.05 above the opening and 0.3 wider on each side. Light paths that start on a disk facing
+  // the sky (no portal) carry all the light that enters the box; those that start on the
+  // portal must carry as much.
+  // - A pane of thin glass of index 4 (a sheet reflectance of about 0.53 head-on) lets the
+  //   sky in, and its underside reflects into the opening the sky beside the box, past the
+  //   walls' rims. The portal's paths carried only what it lets through: 10% less power
+  //   (z -42; 200 sets agree within 0.04% now). tools/consistency_sweep.py's x05, a pane of
+  //   index 1.5, was 0.3% dark in the image.
+  // - A sheet of rough glass (one interface: the box lies inside the glass) bends the light:
+  //   it occluded every path from the portal (x07: lightcuts 23% dark).
+  Material rough;
+  rough.type = BsdfType::RoughDielectric;
+  rough.eta = 1.5f;
+  rough.alpha = 0.2f;
+  rough.ks = rgb(1.f);
+  rough.kt = rgb(1.f);
+  for (int glass = 0; glass < 2; ++glass) {
+    SCOPED_TRACE(glass ? "rough glass" : "thin pane");
+    auto box = [&](bool portal) {
+      Scene s;
+      int wall = addMaterial(s, "wall", 0.6f), paneM = addPane(s, 4.f);
+      if (glass) s.materials[size_t(paneM)] = rough;
+      // One-sided, facing in (the box's outside, lit only by paths from a disk, is black).
+      s.materials[size_t(wall)].twoSided = false;
+      const float r = kHalf, h = kHeight, w = kHalf + 0.3f, hp = kHeight + 0.05f;
+      addQuad(s, {-r, -r, 0}, {r, -r, 0}, {r, r, 0}, {-r, r, 0}, wall);
+      addQuad(s, {-r, -r, 0}, {-r, -r, h}, {r, -r, h}, {r, -r, 0}, wall);
+      addQuad(s, {-r, r, 0}, {r, r, 0}, {r, r, h}, {-r, r, h}, wall);
+      addQuad(s, {-r, -r, 0}, {-r, r, 0}, {-r, r, h}, {-r, -r, h}, wall);
+      addQuad(s, {r, -r, 0}, {r, -r, h}, {r, r, h}, {r, r, 0}, wall);
+      addQuad(s, {-w, -w, hp}, {w, -w, hp}, {w, w, hp}, {-w, w, hp}, paneM);
+      if (portal) {
+        Portal p;
+        p.corner = Vec3f{-r, -r, h};
+        p.e1 = Vec3f{0, 2 * r, 0};  // cross(e1, e2) = -z: into the box
+        p.e2 = Vec3f{2 * r, 0, 0};
+        p.n = Vec3f{0, 0, -1};
+        p.area = 4 * r * r;
+        s.portals.push_back(p);
+      }
+      s.hasEnvironment = true;
+      s.environment.radiance = rgb(1.f);
+      s.camera = Camera::lookAt(Vec3f{0.5f, 0.5f, 1.2f}, Vec3f{-0.3f, -0.2f, 0.f}, Vec3f{0, 0, 1}, 70.f, 8, 8);
+      s.finalize();
+      return s;
+    };
+    // Per set of light paths, the power of the VPLs that light the box's inside.
+    auto insidePower = [](const Scene& s, int sets) {
+      Tracer tracer(s);
+      std::vector<double> power;
+      for (int i = 0; i < sets; ++i) {
+        VplSettings vs;
+        vs.count = 20000;
+        vs.seed = 41;
+        vs.iteration = uint64_t(i);
+        vs.directVpls = false;
+        VplSet set = generateVpls(s, tracer, vs);
+        double sum = 0;
+        for (const Vpl& v : set.of(LightKind::Oriented)) {
+          Vec3f q = v.p + v.n * 0.01f;
+          if (std::fabs(q.x) < kHalf && std::fabs(q.y) < kHalf && q.z > 0.f && q.z < kHeight) sum += average(v.power);
+        }
+        power.push_back(sum);
+      }
+      return meanAndStandardError(power);
+    };
+    MeanSe portal = insidePower(box(true), 24), disk = insidePower(box(false), 48);
+    const std::string name = glass ? "rough_" : "pane_";
+    RecordProperty(name + "portal", std::to_string(portal.mean) + " se " + std::to_string(portal.se));
+    RecordProperty(name + "disk", std::to_string(disk.mean) + " se " + std::to_string(disk.se));
+    double z = (portal.mean - disk.mean) / std::sqrt(portal.se * portal.se + disk.se * disk.se);
+    EXPECT_LT(std::fabs(z), 4.0) << "portal " << portal.mean << " se " << portal.se << ", disk " << disk.mean << " se "
+                                 << disk.se;
+    EXPECT_LT(disk.se, 0.01 * disk.mean);  // tight enough to see the 10% that was missing
+  }
+}
+
 TEST(Portal, LightPathsEnterThroughAThinPaneBeforeThePortal) {
   // A window pane of thin glass just outside the skylight. Light paths start on the portal
   // where a ray back toward the light leaves the scene; the pane lets it through (times its
@@ -279,14 +370,7 @@ TEST(Portal, LightPathsEnterThroughAThinPaneBeforeThePortal) {
   // direct light: the pane stops light samples, and the BSDF sample followed through it
   // finds the sky and the sun's disk, in both integrators.
   Scene s = boxWithSkylight(0.5f, 0.6f, true);
-  Material pane;
-  pane.type = BsdfType::ThinDielectric;
-  pane.eta = 1.5f;
-  pane.ks = rgb(1.f);
-  pane.kt = rgb(1.f);
-  s.materials.push_back(pane);
-  s.materialNames.push_back("pane");
-  const int paneM = int(s.materials.size()) - 1;
+  const int paneM = addPane(s, 1.5f);
   const float r = kHalf, h = kHeight + 0.05f;
   addQuad(s, {-r, -r, h}, {r, -r, h}, {r, r, h}, {-r, r, h}, paneM);
   s.hasEnvironment = true;
