@@ -389,10 +389,24 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
 // sampled direct light, compensation and own gather). A first hit that is shadeable ends the
 // path with nothing: the VPLs and the direct light stand for the light it reflects. `first`
 // false: the ray itself left a delta bounce. `known`: the ray's closest hit, already traced.
+// Whether `ray` leaves the interior through a portal before tmax.
+bool leavesThroughPortal(const Scene& scene, const Ray& ray, float tmax) {
+  float t;
+  for (const Portal& p : scene.portals)
+    if (p.exitAt(ray.o, ray.d, tmax, t)) return true;
+  return false;
+}
+
 RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32& rng, int depth, ShadeCounts& n,
                    bool first, const TracedBsdfSample* known = nullptr) {
   RGB L{}, beta = rgb(1.f);
   bool emission = !first;  // the ray left a delta lobe: what it finds, no light sample found
+  // With the sky's direct light as VPLs on the portals (VPL direct light), those VPLs stand for
+  // the sky's radiance along every direction from a shading point that leaves through a portal,
+  // as if nothing stood outside. Where such a first ray meets glass beyond the portal (a window
+  // pane), the path followed here estimates what really arrives along it; it counts that less
+  // the sky the VPLs gave (a control variate: the sum is unbiased, not the sky twice).
+  const bool portalSkyVpls = first && !c.direct && c.scene.skyOnPortals();
   TracedBsdfSample next;
   for (int k = 0; k < kMaxSpecularChain; ++k) {
     Hit hit;
@@ -404,10 +418,15 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     if (emission) L += beta * y.emitted(c.scene);
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
+    const bool pastPortal = k == 0 && portalSkyVpls && leavesThroughPortal(c.scene, ray, hit.t);
+    const Vec3f firstDir = ray.d;
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
     RGB direct{};
     SpecularStep step = specularStep(c, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next);
     L += direct;
+    // Followed (not shaded): this path stands for the light along firstDir, not the VPLs.
+    if (pastPortal && (step == SpecularStep::Follow || step == SpecularStep::End))
+      L = L - c.scene.environment.eval(firstDir);
     if (step == SpecularStep::End) break;
     if (step == SpecularStep::Follow) {
       if (k > 0 || depth > 0) {

@@ -392,6 +392,15 @@ TEST(Portal, LightPathsEnterThroughAThinPaneBeforeThePortal) {
   double z = (m.mean - ref.mean) / std::sqrt(m.se * m.se + ref.se * ref.se);
   EXPECT_LT(std::fabs(z), 4.0) << "mean " << m.mean << " se " << m.se << " path " << ref.mean << " se " << ref.se;
   EXPECT_LT(m.se, 0.03 * ref.mean);  // tight enough to mean something: without the fix, -13%
+
+  // The sky's direct light as VPLs on the portal (--direct vpl), unclamped: they stand for the
+  // sky as if nothing stood outside, and the gather path through the pane counts what really
+  // arrives less that sky. It had counted the sky a second time.
+  MeanSe v = lightcutsMean(s, 32, 4000, 1e30f);
+  RecordProperty("vpl_direct", std::to_string(v.mean) + " se " + std::to_string(v.se));
+  z = (v.mean - ref.mean) / std::sqrt(v.se * v.se + ref.se * ref.se);
+  EXPECT_LT(std::fabs(z), 4.0) << "mean " << v.mean << " se " << v.se << " path " << ref.mean << " se " << ref.se;
+  EXPECT_LT(v.se, 0.03 * ref.mean);
 }
 
 }  // namespace
