@@ -382,6 +382,15 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
   return SpecularStep::Follow;
 }
 
+// The nearest portal that `ray` leaves the interior through before tmax, and where (t).
+const Portal* portalLeftThrough(const Scene& scene, const Ray& ray, float tmax, float& t) {
+  const Portal* nearest = nullptr;
+  t = tmax;
+  for (const Portal& p : scene.portals)
+    if (p.exitAt(ray.o, ray.d, t, t)) nearest = &p;
+  return nearest;
+}
+
 // Follows `ray` through delta lobes and pass-through surfaces (Bsdf::passThrough) and returns
 // the light that comes back along it through at least one such bounce: what a light or
 // emitter seen through them sends, and at the first shadeable vertex after them all the
@@ -389,24 +398,20 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
 // sampled direct light, compensation and own gather). A first hit that is shadeable ends the
 // path with nothing: the VPLs and the direct light stand for the light it reflects. `first`
 // false: the ray itself left a delta bounce. `known`: the ray's closest hit, already traced.
-// Whether `ray` leaves the interior through a portal before tmax.
-bool leavesThroughPortal(const Scene& scene, const Ray& ray, float tmax) {
-  float t;
-  for (const Portal& p : scene.portals)
-    if (p.exitAt(ray.o, ray.d, tmax, t)) return true;
-  return false;
-}
-
+// `cosFrom`: with `first`, the ray's cosine to the shading normal where it starts.
 RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32& rng, int depth, ShadeCounts& n,
-                   bool first, const TracedBsdfSample* known = nullptr) {
+                   bool first, const TracedBsdfSample* known = nullptr, float cosFrom = 0.f) {
   RGB L{}, beta = rgb(1.f);
   bool emission = !first;  // the ray left a delta lobe: what it finds, no light sample found
   // With the sky's direct light as VPLs on the portals (VPL direct light), those VPLs stand for
   // the sky's radiance along every direction from a shading point that leaves through a portal,
-  // as if nothing stood outside. Where such a first ray meets glass beyond the portal (a window
-  // pane), the path followed here estimates what really arrives along it; it counts that less
-  // the sky the VPLs gave (a control variate: the sum is unbiased, not the sky twice).
-  const bool portalSkyVpls = first && !c.direct && c.scene.skyOnPortals();
+  // as if nothing stood outside: L min(1, b / G), G = cos_x cos_portal / t^2 the clamped
+  // geometry term, or L where compensation restores the rest. Where such a first ray meets
+  // glass beyond the portal (a window pane), or in its plane (within the shadow rays' offset,
+  // which the VPLs' shadow rays stop short of), the path followed here estimates what really
+  // arrives along it; it counts that less what the VPLs gave (a control variate: the sum is
+  // unbiased, not the sky twice).
+  const bool portalSkyVpls = first && !c.direct && c.scene.skyOnPortals() && cosFrom > 0.f;
   TracedBsdfSample next;
   for (int k = 0; k < kMaxSpecularChain; ++k) {
     Hit hit;
@@ -418,15 +423,22 @@ RGB followSpecular(const ShadeContext& c, Ray ray, const CutWorkspace& ws, Pcg32
     if (emission) L += beta * y.emitted(c.scene);
     ShadingPoint sp = shadingPoint(c.scene, y, hit, ray);
     if (sp.bsdf.isZero()) break;
-    const bool pastPortal = k == 0 && portalSkyVpls && leavesThroughPortal(c.scene, ray, hit.t);
+    float tPortal = 0.f;
+    const Portal* pastPortal =
+        k == 0 && portalSkyVpls
+            ? portalLeftThrough(c.scene, ray, hit.t + 2.f * rayOffsetScale(ray.o + ray.d * hit.t), tPortal)
+            : nullptr;
     const Vec3f firstDir = ray.d;
     float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next(), uRR = rng.next();
     RGB direct{};
     SpecularStep step = specularStep(c, sp, ws, rng, n, uLobe, u1, u2, beta, ray, emission, direct, next);
     L += direct;
     // Followed (not shaded): this path stands for the light along firstDir, not the VPLs.
-    if (pastPortal && (step == SpecularStep::Follow || step == SpecularStep::End))
-      L = L - c.scene.environment.eval(firstDir);
+    if (pastPortal && (step == SpecularStep::Follow || step == SpecularStep::End)) {
+      float g = cosFrom * -dot(firstDir, pastPortal->n) / (tPortal * tPortal);
+      float vplShare = c.compensate || !(g > c.cut.clamp) ? 1.f : c.cut.clamp / g;
+      L = L - c.scene.environment.eval(firstDir) * vplShare;
+    }
     if (step == SpecularStep::End) break;
     if (step == SpecularStep::Follow) {
       if (k > 0 || depth > 0) {
@@ -465,12 +477,14 @@ RGB specularGather(const ShadeContext& c, const ShadingPoint& sp, const CutWorks
   if (known) {
     // The direct light's BSDF sample, already traced: drawn as one of its own would be.
     if (!known->valid || known->bs.delta) return RGB{};
-    return known->bs.weight * followSpecular(c, known->ray, ws, rng, depth, n, true, known);
+    return known->bs.weight *
+           followSpecular(c, known->ray, ws, rng, depth, n, true, known, dot(known->bs.wi, sp.bsdf.frame.n));
   }
   float uLobe = rng.next(), u1 = rng.next(), u2 = rng.next();
   BsdfSample bs;
   if (!sp.bsdf.sample(sp.wo, uLobe, u1, u2, bs) || bs.delta || !sameSide(bs.wi, sp.ng, sp.bsdf.frame.n)) return RGB{};
-  return bs.weight * followSpecular(c, spawnRay(sp.p, sp.ng, bs.wi), ws, rng, depth, n, true);
+  return bs.weight *
+         followSpecular(c, spawnRay(sp.p, sp.ng, bs.wi), ws, rng, depth, n, true, nullptr, dot(bs.wi, sp.bsdf.frame.n));
 }
 
 // A cut's shadow rays, and at the camera's shading point (depth 0) its size, in the counts.

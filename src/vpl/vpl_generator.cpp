@@ -59,6 +59,17 @@ const Portal* pickPortal(const Scene& scene, float x, const Weight& weight) {
   return &scene.portals.back();
 }
 
+// Whether `ray` enters the interior through a portal before tmax.
+bool entersThroughPortal(const Scene& scene, const Ray& ray, float tmax) {
+  for (const Portal& p : scene.portals) {
+    Portal reversed = p;  // leaving its interior is entering p's
+    reversed.n = -p.n;
+    float t;
+    if (reversed.exitAt(ray.o, ray.d, tmax, t)) return true;
+  }
+  return false;
+}
+
 // Whether light travelling along dir from outside reaches y, a point on a portal of normal n
 // (into the interior): the ray from y back toward the light meets nothing, or only thin sheets
 // of glass (ThinDielectric: a window pane, which lets light through without bending it),
@@ -69,8 +80,8 @@ const Portal* pickPortal(const Scene& scene, float x, const Weight& weight) {
 // included, its weight in `through`: whichever way it then leaves the scene, it finds the
 // same radiance. So a pane also reflects into the portal the sky behind it on the interior's
 // side, past the walls' rims (which a start on a disk facing the sky carries as well). A ray
-// that enters the interior or meets another surface occludes: the light paths carry what the
-// interior sends back out. Without `rng` (one direction of a sun or of a sky map, whose
+// that enters the interior through a portal (or meets another surface) occludes: the light
+// paths carry what the interior sends back out, and what comes in through another portal. Without `rng` (one direction of a sun or of a sky map, whose
 // radiance toward another direction the path's pdf does not follow): panes' straight
 // transmission alone.
 bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f n, Vec3f dir, RGB& through,
@@ -80,7 +91,10 @@ bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f
   if (!tracer.occluded(ray)) return true;
   for (int k = 0; k < 16; ++k) {
     Hit hit;
-    if (!tracer.intersect(ray, hit)) return true;
+    const bool found = tracer.intersect(ray, hit);
+    // Back into the interior through a portal: that portal's own paths carry this light.
+    if (entersThroughPortal(scene, ray, found ? hit.t : kInfinity)) return false;
+    if (!found) return true;
     SurfacePoint sp = surfacePoint(scene, ray, hit);
     const Vec3f wo = -ray.d;  // toward y, where the light goes
     Bsdf bsdf = surfaceBsdf(scene, sp, hit, wo);
