@@ -81,9 +81,9 @@ bool entersThroughPortal(const Scene& scene, const Ray& ray, float tmax) {
 // same radiance. So a pane also reflects into the portal the sky behind it on the interior's
 // side, past the walls' rims (which a start on a disk facing the sky carries as well). A ray
 // that enters the interior through a portal (or meets another surface) occludes: the light
-// paths carry what the interior sends back out, and what comes in through another portal. Without `rng` (one direction of a sun or of a sky map, whose
-// radiance toward another direction the path's pdf does not follow): panes' straight
-// transmission alone.
+// paths carry what the interior sends back out, and what comes in through another portal.
+// Without `rng` (one direction of a sun or of a sky map, whose radiance toward another
+// direction the path's pdf does not follow): panes' straight transmission alone.
 bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f n, Vec3f dir, RGB& through,
                         Pcg32* rng = nullptr) {
   through = rgb(1.f);
