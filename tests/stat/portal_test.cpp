@@ -295,14 +295,19 @@ TEST(Portal, LightPathsCarryWhatGlassBeforeThePortalLetsIn) {
   //   index 1.5, was 0.3% dark in the image.
   // - A sheet of rough glass (one interface: the box lies inside the glass) bends the light:
   //   it occluded every path from the portal (x07: lightcuts 23% dark).
+  // - The pane, over a box without a floor and a second portal on its open bottom: a ray traced
+  //   back from the top portal and reflected by the pane may cross the box and leave through
+  //   the bottom, light that the bottom portal's own paths carry; it must occlude, not count.
   Material rough;
   rough.type = BsdfType::RoughDielectric;
   rough.eta = 1.5f;
   rough.alpha = 0.2f;
   rough.ks = rgb(1.f);
   rough.kt = rgb(1.f);
-  for (int glass = 0; glass < 2; ++glass) {
-    SCOPED_TRACE(glass ? "rough glass" : "thin pane");
+  for (int kind = 0; kind < 3; ++kind) {
+    const bool glass = kind == 1, floorless = kind == 2;
+    const char* names[] = {"pane_", "rough_", "two_portals_"};
+    SCOPED_TRACE(names[kind]);
     auto box = [&](bool portal) {
       Scene s;
       int wall = addMaterial(s, "wall", 0.6f), paneM = addPane(s, 4.f);
@@ -310,7 +315,7 @@ TEST(Portal, LightPathsCarryWhatGlassBeforeThePortalLetsIn) {
       // One-sided, facing in (the box's outside, lit only by paths from a disk, is black).
       s.materials[size_t(wall)].twoSided = false;
       const float r = kHalf, h = kHeight, w = kHalf + 0.3f, hp = kHeight + 0.05f;
-      addQuad(s, {-r, -r, 0}, {r, -r, 0}, {r, r, 0}, {-r, r, 0}, wall);
+      if (!floorless) addQuad(s, {-r, -r, 0}, {r, -r, 0}, {r, r, 0}, {-r, r, 0}, wall);
       addQuad(s, {-r, -r, 0}, {-r, -r, h}, {r, -r, h}, {r, -r, 0}, wall);
       addQuad(s, {-r, r, 0}, {r, r, 0}, {r, r, h}, {-r, r, h}, wall);
       addQuad(s, {-r, -r, 0}, {-r, r, 0}, {-r, r, h}, {-r, -r, h}, wall);
@@ -324,6 +329,11 @@ TEST(Portal, LightPathsCarryWhatGlassBeforeThePortalLetsIn) {
         p.n = Vec3f{0, 0, -1};
         p.area = 4 * r * r;
         s.portals.push_back(p);
+        if (floorless) {
+          p.corner = Vec3f{-r, -r, 0};
+          p.n = Vec3f{0, 0, 1};
+          s.portals.push_back(p);
+        }
       }
       s.hasEnvironment = true;
       s.environment.radiance = rgb(1.f);
@@ -352,7 +362,7 @@ TEST(Portal, LightPathsCarryWhatGlassBeforeThePortalLetsIn) {
       return meanAndStandardError(power);
     };
     MeanSe portal = insidePower(box(true), 24), disk = insidePower(box(false), 48);
-    const std::string name = glass ? "rough_" : "pane_";
+    const std::string name = names[kind];
     RecordProperty(name + "portal", std::to_string(portal.mean) + " se " + std::to_string(portal.se));
     RecordProperty(name + "disk", std::to_string(disk.mean) + " se " + std::to_string(disk.se));
     double z = (portal.mean - disk.mean) / std::sqrt(portal.se * portal.se + disk.se * disk.se);
