@@ -85,6 +85,11 @@ enum class BsdfType : uint8_t {
   RoughDielectric = 6
 };
 
+// Glass of any kind: smooth, thin or rough.
+PLC_HOST_DEVICE PLC_INLINE bool isGlass(BsdfType t) {
+  return t == BsdfType::Dielectric || t == BsdfType::ThinDielectric || t == BsdfType::RoughDielectric;
+}
+
 // Which quantity a path carries: camera paths radiance, light paths importance (flux). They
 // differ only where light refracts (the 1/eta^2 of radiance).
 enum class Transport : uint8_t { Radiance = 0, Importance = 1 };
@@ -110,9 +115,7 @@ struct BsdfParams {
     return type != BsdfType::Phong && type != BsdfType::RoughDiffuse && alpha > 0.f && alphaV > 0.f && alphaV != alpha;
   }
   // Glass of any kind: two sides by nature (a one-sided material is black from behind).
-  PLC_HOST_DEVICE bool glass() const {
-    return type == BsdfType::Dielectric || type == BsdfType::ThinDielectric || type == BsdfType::RoughDielectric;
-  }
+  PLC_HOST_DEVICE bool glass() const { return isGlass(type); }
 
   // Derived values, computed once on the host when the material is made.
   void finalize() {

@@ -159,6 +159,15 @@ RGB reflectedByPathAt(const ShadeContext& c, const Ray& ray, const Hit& hit, con
   return L;
 }
 
+// The nearest portal that `ray` leaves the interior through before tmax, and where (t).
+const Portal* portalLeftThrough(const Scene& scene, const Ray& ray, float tmax, float& t) {
+  const Portal* nearest = nullptr;
+  t = tmax;
+  for (const Portal& p : scene.portals)
+    if (p.exitAt(ray.o, ray.d, t, t)) nearest = &p;
+  return nearest;
+}
+
 // Clamping compensation (Kollig & Keller 2004). The clamped VPL estimate at x misses
 //   integral over directions of f(wo, wi) cos_x L(y -> x) max(0, 1 - b / G(x, y)) dwi,
 // y the surface point seen along wi, G = cos_x cos_y / d^2 with cos_y about y's geometric
@@ -205,10 +214,8 @@ RGB reflectedByPathAt(const ShadeContext& c, const Ray& ray, const Hit& hit, con
   float reach = sqrtf(cosX / b);
   Ray ray = spawnRay(sp.p, sp.ng, wi);
   // The nearest portal the ray leaves through within reach.
-  const Portal* portal = nullptr;
-  float tPortal = reach;
-  for (const Portal& p : c.scene.portals)
-    if (p.exitAt(ray.o, wi, tPortal, tPortal)) portal = &p;
+  float tPortal;
+  const Portal* portal = portalLeftThrough(c.scene, ray, reach, tPortal);
   ray.tmax = tPortal;
   ++n.compRays;
   Hit hit;
@@ -380,15 +387,6 @@ SpecularStep specularStep(const ShadeContext& c, ShadingPoint& sp, const CutWork
   beta *= bs.weight;
   ray = spawnRay(sp.p, sp.ng, bs.wi);
   return SpecularStep::Follow;
-}
-
-// The nearest portal that `ray` leaves the interior through before tmax, and where (t).
-const Portal* portalLeftThrough(const Scene& scene, const Ray& ray, float tmax, float& t) {
-  const Portal* nearest = nullptr;
-  t = tmax;
-  for (const Portal& p : scene.portals)
-    if (p.exitAt(ray.o, ray.d, t, t)) nearest = &p;
-  return nearest;
 }
 
 // Follows `ray` through delta lobes and pass-through surfaces (Bsdf::passThrough) and returns

@@ -89,7 +89,17 @@ struct Portal {
   // does not (it runs along or into the interior, or misses the parallelogram).
   bool exitAt(Vec3f o, Vec3f d, float tmax, float& t) const {
     float dn = dot(d, n);
-    if (dn >= 0.f) return false;
+    return dn < 0.f && crossesAt(o, d, dn, tmax, t);
+  }
+  // Where it enters the interior through the portal (the other way round).
+  bool entersAt(Vec3f o, Vec3f d, float tmax, float& t) const {
+    float dn = dot(d, n);
+    return dn > 0.f && crossesAt(o, d, dn, tmax, t);
+  }
+
+ private:
+  // The ray meets the parallelogram at 0 < t < tmax; dn = dot(d, n), not 0.
+  bool crossesAt(Vec3f o, Vec3f d, float dn, float tmax, float& t) const {
     float th = dot(corner - o, n) / dn;
     if (!(th > 0.f) || th >= tmax) return false;
     Vec3f q = o + d * th - corner;

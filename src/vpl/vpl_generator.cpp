@@ -61,12 +61,9 @@ const Portal* pickPortal(const Scene& scene, float x, const Weight& weight) {
 
 // Whether `ray` enters the interior through a portal before tmax.
 bool entersThroughPortal(const Scene& scene, const Ray& ray, float tmax) {
-  for (const Portal& p : scene.portals) {
-    Portal reversed = p;  // leaving its interior is entering p's
-    reversed.n = -p.n;
-    float t;
-    if (reversed.exitAt(ray.o, ray.d, tmax, t)) return true;
-  }
+  float t;
+  for (const Portal& p : scene.portals)
+    if (p.entersAt(ray.o, ray.d, tmax, t)) return true;
   return false;
 }
 
@@ -99,8 +96,7 @@ bool reachesFromOutside(const Scene& scene, const Tracer& tracer, Vec3f y, Vec3f
     const Vec3f wo = -ray.d;  // toward y, where the light goes
     Bsdf bsdf = surfaceBsdf(scene, sp, hit, wo);
     Vec3f wi = ray.d;  // straight on
-    if (rng && (bsdf.type == BsdfType::ThinDielectric || bsdf.type == BsdfType::Dielectric ||
-                bsdf.type == BsdfType::RoughDielectric)) {
+    if (rng && isGlass(bsdf.type)) {
       float uLobe = rng->next(), u1 = rng->next(), u2 = rng->next();
       BsdfSample bs;
       if (!bsdf.sample(wo, uLobe, u1, u2, bs) || !sameSide(bs.wi, facingNormal(sp.ng, wo), bsdf.frame.n)) return false;
