@@ -53,15 +53,17 @@ test-asan: deps
 	@cd $(BUILD)-asan && ctest --output-on-failure -j $(JOBS)
 
 # libFuzzer (clang, ASan+UBSan) on the JSON scene loader, the OBJ/MTL path, the Mitsuba XML
-# and the glTF loaders. fuzz-run runs each target for FUZZ_TIME seconds from the seed corpus
-# in fuzz/corpus; crashes land in build-fuzz/crashes (add each, fixed, to tests/bad-inputs).
+# and the glTF loaders, and Mitsuba's serialized meshes. fuzz-run runs each target for
+# FUZZ_TIME seconds from the seed corpus in fuzz/corpus; crashes land in build-fuzz/crashes
+# (add each, fixed, to tests/bad-inputs).
 fuzz: deps
 	@cmake -S . -B $(BUILD)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLC_FUZZ=ON \
 	    -DPLC_BUILD_TESTS=OFF -DPLC_BUILD_BENCH=OFF -DPLC_CUDA_CHECK=OFF > /dev/null
-	@cmake --build $(BUILD)-fuzz -j $(JOBS) --target scene_json_fuzzer obj_mtl_fuzzer mitsuba_xml_fuzzer gltf_fuzzer
+	@cmake --build $(BUILD)-fuzz -j $(JOBS) --target scene_json_fuzzer obj_mtl_fuzzer mitsuba_xml_fuzzer gltf_fuzzer serialized_fuzzer
 
 fuzz-run: fuzz
-	@mkdir -p $(BUILD)-fuzz/crashes $(BUILD)-fuzz/corpus/scene_json $(BUILD)-fuzz/corpus/obj_mtl $(BUILD)-fuzz/corpus/mitsuba_xml $(BUILD)-fuzz/corpus/gltf
+	@mkdir -p $(BUILD)-fuzz/crashes $(BUILD)-fuzz/corpus/scene_json $(BUILD)-fuzz/corpus/obj_mtl $(BUILD)-fuzz/corpus/mitsuba_xml $(BUILD)-fuzz/corpus/gltf \
+	    $(BUILD)-fuzz/corpus/serialized
 	$(BUILD)-fuzz/fuzz/scene_json_fuzzer -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(BUILD)-fuzz/crashes/ \
 	    $(BUILD)-fuzz/corpus/scene_json fuzz/corpus/scene_json
 	$(BUILD)-fuzz/fuzz/obj_mtl_fuzzer -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(BUILD)-fuzz/crashes/ \
@@ -70,6 +72,8 @@ fuzz-run: fuzz
 	    $(BUILD)-fuzz/corpus/mitsuba_xml fuzz/corpus/mitsuba_xml
 	$(BUILD)-fuzz/fuzz/gltf_fuzzer -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(BUILD)-fuzz/crashes/ \
 	    $(BUILD)-fuzz/corpus/gltf fuzz/corpus/gltf
+	$(BUILD)-fuzz/fuzz/serialized_fuzzer -max_total_time=$(FUZZ_TIME) -artifact_prefix=$(BUILD)-fuzz/crashes/ \
+	    $(BUILD)-fuzz/corpus/serialized fuzz/corpus/serialized
 
 bench: build
 	@$(BUILD)/bench/plc_bench

@@ -9,6 +9,9 @@
 //                              occlusion queries: plc_bench BlindsOcclusion on blinds)
 //   rate_against_occlusion     iteration rate over that: issue 10's shadow-ray rate
 //   ceiling_against_occlusion  replay rate over that: the most the iteration's ray mix allows
+//   path_against_occlusion     plc's path tracer on the same scene (a pass of 4 samples per
+//                              pixel, rays over its wall time) over the occlusion rate: what
+//                              plain path tracing, a vertex's shading per ray pair, reaches
 // Each rate is the median of `reps` interleaved runs (the machines' speed drifts).
 //
 // Usage: plc_ray_replay SCENE [WIDTH HEIGHT [REPS [CUT_SHARE]]]   (default 256 256 3, the default sharing)
@@ -104,7 +107,18 @@ int main(int argc, char** argv) {
     std::vector<std::vector<RecordedRay>> bench(1);
     for (const Ray& r : cameraAndBounceRays(scene, tracer, 1 << 19)) bench[0].push_back(RecordedRay{r, true});
 
-    std::vector<double> iteration, replay, bare;
+    // The path tracer on the same scene and film (its defaults: the render block's settings are
+    // the VPL integrators'), 4 samples per pixel a pass.
+    cli::RenderOptions pathOpt;
+    pathOpt.width = opt.width;
+    pathOpt.height = opt.height;
+    pathOpt.integrator = "path";
+    pathOpt.spp = 4;
+    pathOpt.sppGiven = true;
+    pathOpt.compensate = false;  // a VPL option
+    cli::RendererSetup pathSetup = cli::makeRenderer(pathOpt, scene, tracer, 0);
+
+    std::vector<double> iteration, replay, bare, path;
     uint64_t iterationRays = 0;
     for (int k = 0; k < reps; ++k) {
       PassResult p = lc.renderPass(0);
@@ -112,15 +126,18 @@ int main(int argc, char** argv) {
       iteration.push_back(double(p.rays) / lc.lastStats().renderSeconds);
       replay.push_back(double(rays) / trace(tracer, lists));
       bare.push_back(double(bench[0].size()) / trace(tracer, bench));
+      auto t0 = std::chrono::steady_clock::now();
+      PassResult pp = pathSetup.renderer->renderPass(k);
+      path.push_back(double(pp.rays) / seconds(t0));
     }
-    double it = median(iteration), re = median(replay), oc = median(bare);
+    double it = median(iteration), re = median(replay), oc = median(bare), pa = median(path);
     std::printf(
         "{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"rays\": %llu, \"recorded_rays\": %llu, "
         "\"occlusion_fraction\": %.4f, \"iteration_rays_per_second\": %.4g, \"replay_rays_per_second\": %.4g, "
         "\"ray_time_share\": %.3f, \"occlusion_rays_per_second\": %.4g, \"rate_against_occlusion\": %.3f, "
-        "\"ceiling_against_occlusion\": %.3f}\n",
+        "\"ceiling_against_occlusion\": %.3f, \"path_rays_per_second\": %.4g, \"path_against_occlusion\": %.3f}\n",
         argv[1], scene.camera.width, scene.camera.height, (unsigned long long)iterationRays, (unsigned long long)rays,
-        double(occlusion) / double(rays), it, re, it / re, oc, it / oc, re / oc);
+        double(occlusion) / double(rays), it, re, it / re, oc, it / oc, re / oc, pa, pa / oc);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plc_ray_replay: error: %s\n", e.what());
     return 1;

@@ -67,6 +67,13 @@ add_test(NAME suite.BiasCheckReferenceNoise
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(suite.BiasCheckReferenceNoise PROPERTIES LABELS suite COST 3 TIMEOUT 120)
 
+# tools/export_mitsuba.py --serialized against its OBJ export: the same scene, the same image
+# (tests/tools/export_mitsuba_serialized_test.py).
+add_test(NAME tools.ExportMitsubaSerialized
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/tools/export_mitsuba_serialized_test.py $<TARGET_FILE:plc>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools.ExportMitsubaSerialized PROPERTIES COST 2 TIMEOUT 120)
+
 # The equal-time suite (tools/equal_time.sh, `make experiment-equal-time`) in its smoke
 # version: a tiny reference, both methods for seconds, the table and the ratio rows.
 add_test(NAME suite.EqualTimeSmoke

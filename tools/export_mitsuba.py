@@ -3,8 +3,10 @@
 Mitsuba 0.6 XML scene beside one OBJ per material, for the tests that load a scene both ways
 (tests/stat/mitsuba_test.cpp) and for users who want to check plc against Mitsuba.
 
-    python3 tools/export_mitsuba.py scenes/cornell-box/cornell-box.json scenes/cornell-box/mitsuba
+    python3 tools/export_mitsuba.py [--serialized] scenes/cornell-box/cornell-box.json scenes/cornell-box/mitsuba
 
+--serialized writes the meshes into one Mitsuba serialized file (meshes.serialized, version
+4, one mesh per material, chosen by shapeIndex) instead of OBJ files.
 The camera becomes a perspective sensor (lookat, fov along y); each MTL material a
 twosided diffuse, or phong when it has Ks (plc's modified Phong is Mitsuba's phong); Ke an
 area emitter on that material's shape; point, directional and uniform environment lights
@@ -13,7 +15,9 @@ export with a message.
 """
 import json
 import os
+import struct
 import sys
+import zlib
 
 
 def parse_mtl(path):
@@ -88,14 +92,47 @@ def write_obj(path, v, vn, vt, faces):
         fh.write("\n".join(out_f) + "\n")
 
 
+def serialized_mesh(v, vn, vt, faces):
+    """One mesh of a serialized file (header and zlib stream): a vertex per distinct corner
+    (position, texture coordinate and normal indices), triangles fanned from each face."""
+    key_of, verts, tris = {}, [], []
+    for f in faces:
+        corner = []
+        for c in f:
+            parts = [(int(x) - 1 if int(x) > 0 else len(src) + int(x)) if x else None
+                     for x, src in zip((c.split("/") + ["", ""])[:3], (v, vt, vn))]
+            key = tuple(parts)
+            if key not in key_of:
+                key_of[key] = len(verts)
+                verts.append(key)
+            corner.append(key_of[key])
+        for k in range(1, len(corner) - 1):
+            tris += [corner[0], corner[k], corner[k + 1]]
+    has_uv, has_n = all(k[1] is not None for k in verts), all(k[2] is not None for k in verts)
+    raw = struct.pack("<I", 0x1000 | (1 if has_n else 0) | (2 if has_uv else 0)) + b"plc\0"
+    raw += struct.pack("<QQ", len(verts), len(tris) // 3)
+    raw += b"".join(struct.pack("<3f", *map(float, v[k[0]][:3])) for k in verts)
+    if has_n:
+        raw += b"".join(struct.pack("<3f", *map(float, vn[k[2]][:3])) for k in verts)
+    if has_uv:  # Mitsuba's v runs down, OBJ's up
+        raw += b"".join(struct.pack("<2f", float(vt[k[1]][0]), 1.0 - float(vt[k[1]][1])) for k in verts)
+    raw += struct.pack("<%dI" % len(tris), *tris)
+    return struct.pack("<HH", 0x041C, 4) + zlib.compress(raw, 9)
+
+
 def rgb(name, c):
     return '<rgb name="%s" value="%g, %g, %g"/>' % (name, c[0], c[1], c[2])
 
 
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    as_serialized = args[:1] == ["--serialized"]
+    if as_serialized:
+        args = args[1:]
+    if len(args) != 2:
         sys.exit(__doc__)
-    src, out = sys.argv[1], sys.argv[2]
+    src, out = args
+    blobs = []  # the serialized meshes, in shapeIndex order
     scene = json.load(open(src))
     os.makedirs(out, exist_ok=True)
     cam = scene["camera"]
@@ -114,10 +151,16 @@ def main():
         mats = parse_mtl(mtllib) if mtllib else {}
         for name, fs in faces.items():
             m = mats.get(name, {"Kd": [0.5] * 3})
-            file = "mesh%d_%s.obj" % (i, name or "default")
-            write_obj(os.path.join(out, file), v, vn, vt, fs)
-            x.append('  <shape type="obj">')
-            x.append('    <string name="filename" value="%s"/>' % file)
+            if as_serialized:
+                x.append('  <shape type="serialized">')
+                x.append('    <string name="filename" value="meshes.serialized"/>')
+                x.append('    <integer name="shapeIndex" value="%d"/>' % len(blobs))
+                blobs.append(serialized_mesh(v, vn, vt, fs))
+            else:
+                file = "mesh%d_%s.obj" % (i, name or "default")
+                write_obj(os.path.join(out, file), v, vn, vt, fs)
+                x.append('  <shape type="obj">')
+                x.append('    <string name="filename" value="%s"/>' % file)
             if not vn:  # Mitsuba would smooth a mesh without normals
                 x.append('    <boolean name="faceNormals" value="true"/>')
             if any(m.get("Ks", [0])):
@@ -140,6 +183,10 @@ def main():
         else:
             sys.exit("export_mitsuba: light %s is not exported" % json.dumps(l))
     x.append("</scene>")
+    if blobs:  # the meshes one after another, then where each starts and how many
+        starts = [sum(len(b) for b in blobs[:k]) for k in range(len(blobs))]
+        with open(os.path.join(out, "meshes.serialized"), "wb") as fh:
+            fh.write(b"".join(blobs) + struct.pack("<%dQI" % len(blobs), *(starts + [len(blobs)])))
     name = os.path.splitext(os.path.basename(src))[0]
     with open(os.path.join(out, name + ".xml"), "w") as fh:
         fh.write("\n".join(x) + "\n")

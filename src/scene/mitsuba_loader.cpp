@@ -722,6 +722,7 @@ void readShape(Reader& r, const pugi::xml_node& n) {
   std::string t = r.type(n);
   size_t firstVertex = s.positions.size(), firstTri = s.triangleCount(), firstMaterial = s.materials.size();
   Mat4d m = r.toWorld(n);
+  bool faceNormals = false;  // a serialized file's own flag
   if (t == "obj") {
     std::string file = r.str(n, "filename", "");
     if (file.empty()) throw r.err(n, "an obj shape needs a filename");
@@ -738,6 +739,18 @@ void readShape(Reader& r, const pugi::xml_node& n) {
     if (!fs::exists(full)) throw r.err(n, "mesh '" + full + "' not found");
     appendPly(s, full);
     r.out->files.push_back(full);
+  } else if (t == "serialized") {
+    std::string file = r.str(n, "filename", "");
+    if (file.empty()) throw r.err(n, "a serialized shape needs a filename");
+    std::string full = r.resolve(file);
+    if (!fs::exists(full)) throw r.err(n, "mesh '" + full + "' not found");
+    double index = r.num(n, "shapeIndex", 0.0);
+    if (!(index >= 0.0 && index < 2147483647.0 && index == std::floor(index)))
+      throw r.err(n, "shapeIndex must be a whole number >= 0");
+    bool fileFaceNormals = false;
+    appendSerialized(s, full, int(index), &fileFaceNormals);
+    r.out->files.push_back(full);
+    if (fileFaceNormals) faceNormals = true;
   } else if (t == "rectangle" || t == "cube" || t == "disk" || t == "sphere") {
     MeshBuilder b(s);
     if (t == "rectangle") rectangle(b);
@@ -751,8 +764,8 @@ void readShape(Reader& r, const pugi::xml_node& n) {
     r.warn(n, "shape type '" + t + "' is not supported: skipped");
     return;
   }
-  if (t == "obj" || t == "ply") {
-    if (r.flag(n, "faceNormals", false))
+  if (t == "obj" || t == "ply" || t == "serialized") {
+    if (faceNormals || r.flag(n, "faceNormals", false))
       std::fill(s.cornerNormals.begin() + ptrdiff_t(3 * firstTri), s.cornerNormals.end(), Vec3f{});
     else
       smoothNormals(s, firstTri);

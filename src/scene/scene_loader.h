@@ -48,4 +48,9 @@ void loadEnvironmentMap(const std::string& referrer, const std::string& file, En
 // Loads one OBJ (and its MTL files and textures) and appends it to the scene.
 void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string>* filesRead = nullptr);
 
+// Appends mesh `shapeIndex` of a Mitsuba `serialized` file (scene/serialized_mesh.cpp): its
+// normals (if it has them) and texture coordinates (turned to plc's v up). faceNormals, if
+// given, receives the file's face-normals flag.
+void appendSerialized(Scene& scene, const std::string& file, int shapeIndex, bool* faceNormals = nullptr);
+
 }  // namespace plc

@@ -3,10 +3,13 @@
 // are written here; tests/stat/mitsuba_test.cpp renders an exported scene both ways.
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "core/error.h"
 #include "image/image_io.h"
@@ -216,16 +219,142 @@ TEST(Mitsuba, PlyMeshesAndMitsubasVertexNormals) {
   EXPECT_EQ(lengthSquared(s.cornerNormals[3 * 4]), 0.f);
 }
 
+// One mesh of a Mitsuba serialized file (scene/serialized_mesh.cpp's layout), written here.
+struct SerializedMesh {
+  std::vector<double> p, n, uv;  // 3, 3 and 2 per vertex; n and uv may be empty
+  std::vector<uint32_t> tri;
+  bool dbl = false, faceNormals = false;
+};
+
+template <typename T>
+void put(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+std::string serialized(const std::vector<SerializedMesh>& meshes, uint16_t version = 4) {
+  std::string file;
+  std::vector<uint64_t> starts;
+  for (const SerializedMesh& m : meshes) {
+    starts.push_back(file.size());
+    put<uint16_t>(file, 0x041C);
+    put<uint16_t>(file, version);
+    std::string raw;
+    uint32_t flags = (m.n.empty() ? 0 : 1) | (m.uv.empty() ? 0 : 2) | (m.faceNormals ? 0x10 : 0) | (m.dbl ? 0x2000 : 0x1000);
+    put(raw, flags);
+    if (version == 4) raw.append("mesh", 5);  // with its NUL
+    put<uint64_t>(raw, m.p.size() / 3);
+    put<uint64_t>(raw, m.tri.size() / 3);
+    for (const std::vector<double>* a : {&m.p, &m.n, &m.uv})
+      for (double v : *a) m.dbl ? put(raw, v) : put(raw, float(v));
+    for (uint32_t i : m.tri) put(raw, i);
+    uLongf size = compressBound(uLong(raw.size()));
+    std::string z(size, '\0');
+    EXPECT_EQ(compress(reinterpret_cast<Bytef*>(z.data()), &size, reinterpret_cast<const Bytef*>(raw.data()), uLong(raw.size())), Z_OK);
+    file.append(z.data(), size);
+  }
+  for (uint64_t o : starts) version == 4 ? put(file, o) : put(file, uint32_t(o));
+  put(file, uint32_t(meshes.size()));
+  return file;
+}
+
+// Mitsuba's serialized meshes: each mesh of a file by shapeIndex, single or double precision,
+// its normals (turned by toWorld), its texture coordinates (v down in the file, plc's v up),
+// Mitsuba's smooth normals where it has none, and the file's face-normals flag; version 3 files.
+TEST(Mitsuba, SerializedMeshes) {
+  test::TempDir dir;
+  SerializedMesh quad;  // a unit square at z = 0 facing +z, normals tilted, two triangles
+  quad.p = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  quad.n = {0, 0.6, 0.8, 0, 0.6, 0.8, 0, 0.6, 0.8, 0, 0.6, 0.8};
+  quad.uv = {0, 0, 1, 0, 1, 0.25, 0, 0.25};
+  quad.tri = {0, 1, 2, 0, 2, 3, 1, 1, 2};  // the last has zero area: dropped
+  SerializedMesh bent;  // two triangles sharing an edge, no normals, in doubles
+  bent.p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 1};
+  bent.tri = {0, 1, 2, 1, 3, 2};
+  bent.dbl = true;
+  SerializedMesh flat = bent;
+  flat.faceNormals = true;
+  flat.dbl = false;
+  for (uint16_t version : {uint16_t(4), uint16_t(3)}) {
+    SCOPED_TRACE(version);
+    std::string bytes = serialized({quad, bent, flat}, version);
+    std::ofstream(dir.file("m.serialized"), std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+    auto shape = [](int index, const std::string& extra) {
+      return R"(<shape type="serialized"><string name="filename" value="m.serialized"/><integer name="shapeIndex" value=")" +
+             std::to_string(index) + "\"/>" + extra + "</shape>";
+    };
+    LoadedScene ls = load(dir, sceneXml(shape(0, R"(<transform name="toWorld"><rotate x="1" angle="90"/><translate z="2"/></transform>)") +
+                                        shape(1, "") + shape(2, "")));
+    EXPECT_TRUE(ls.warnings.empty());
+    const Scene& s = ls.scene;
+    ASSERT_EQ(s.triangleCount(), 2u + 2u + 2u);
+    // The square turned 90 degrees about x: y becomes z, z becomes -y; then moved up 2.
+    EXPECT_NEAR(s.vertex(0, 2).x, 1.f, 1e-6f);
+    EXPECT_NEAR(s.vertex(0, 2).z, 3.f, 1e-6f);
+    EXPECT_NEAR(s.vertex(0, 2).y, 0.f, 1e-6f);
+    Vec3f n0 = s.cornerNormals[0];
+    EXPECT_NEAR(n0.x, 0.f, 1e-6f);
+    EXPECT_NEAR(n0.y, -0.8f, 1e-6f);
+    EXPECT_NEAR(n0.z, 0.6f, 1e-6f);
+    EXPECT_NEAR(s.cornerUVs[2].y, 0.75f, 1e-6f);  // the file's v 0.25
+    EXPECT_NEAR(s.cornerUVs[0].y, 1.f, 1e-6f);
+    // The bent strip (mesh 1) gets Mitsuba's smooth normals: one at the shared vertex.
+    Vec3f a = s.cornerNormals[3 * 2 + 1], b = s.cornerNormals[3 * 3 + 0];
+    EXPECT_NEAR(a.x, b.x, 1e-6f);
+    EXPECT_NEAR(a.z, b.z, 1e-6f);
+    EXPECT_GT(dot(a, s.geometricNormal(2)), 0.8f);
+    EXPECT_LT(dot(a, s.geometricNormal(2)), 0.9999f);
+    EXPECT_EQ(lengthSquared(s.cornerNormals[3 * 4]), 0.f);  // mesh 2 has the face-normals flag
+    EXPECT_NEAR(s.vertex(5, 1).z, 1.f, 1e-6f);
+  }
+}
+
+// A broken serialized file is one error naming it.
+TEST(Mitsuba, BrokenSerializedMeshesAreErrorsNamingTheFile) {
+  test::TempDir dir;
+  SerializedMesh tri;
+  tri.p = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  tri.tri = {0, 1, 2};
+  const std::string good = serialized({tri});
+  SerializedMesh outOfRange = tri;
+  outOfRange.tri = {0, 1, 3};
+  std::string badHeader = good;
+  badHeader[0] = 'x';
+  std::string corrupt = good;
+  corrupt[12] = char(corrupt[12] ^ 0x5a);
+  const std::pair<std::string, std::string> cases[] = {
+      {good.substr(0, 20), "ends early"},
+      {badHeader, "not a Mitsuba serialized mesh"},
+      {corrupt, ""},  // whatever zlib or the check that meets it first says
+      {serialized({outOfRange}), "triangle 0 has vertex 3 of 3"},
+      {good, "shapeIndex 1 but the file holds 1 mesh"},
+  };
+  for (const auto& [bytes, expect] : cases) {
+    SCOPED_TRACE(expect);
+    std::ofstream(dir.file("b.serialized"), std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+    const int index = expect.rfind("shapeIndex", 0) == 0 ? 1 : 0;
+    try {
+      load(dir, sceneXml(R"(<shape type="serialized"><string name="filename" value="b.serialized"/><integer name="shapeIndex" value=")" +
+                         std::to_string(index) + "\"/></shape>"));
+      FAIL() << "must fail";
+    } catch (const Error& e) {
+      std::string m = e.what();
+      EXPECT_EQ(m.rfind(dir.file("b.serialized") + ": ", 0), 0u) << m;
+      EXPECT_NE(m.find(expect), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  }
+}
+
 // What plc does not support is one warning naming the element, and the scene still loads;
 // with strict it is an error naming the file, the line and the element.
 TEST(Mitsuba, UnsupportedFeaturesWarnOrFailWithStrict) {
   test::TempDir dir;
   std::string xml = sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/>
-      <bsdf type="hair"/></shape><shape type="serialized"><string name="filename" value="x.serialized"/></shape>)");
+      <bsdf type="hair"/></shape><shape type="shapegroup"/>)");
   LoadedScene ls = load(dir, xml);
   ASSERT_EQ(ls.warnings.size(), 2u);
   EXPECT_NE(ls.warnings[0].find("<bsdf type=\"hair\">: bsdf type 'hair' is not supported"), std::string::npos) << ls.warnings[0];
-  EXPECT_NE(ls.warnings[1].find("shape type 'serialized'"), std::string::npos) << ls.warnings[1];
+  EXPECT_NE(ls.warnings[1].find("shape type 'shapegroup'"), std::string::npos) << ls.warnings[1];
   EXPECT_EQ(ls.scene.triangleCount(), 1u);
   try {
     load(dir, xml, true);
