@@ -12,6 +12,8 @@
 //   path_against_occlusion     plc's path tracer on the same scene (a pass of 4 samples per
 //                              pixel, rays over its wall time) over the occlusion rate: what
 //                              plain path tracing, a vertex's shading per ray pair, reaches
+//   path_ceiling_against_occlusion  the path pass's own rays replayed bare, over that rate
+//   path_ray_time_share        the first over the second (as ray_time_share)
 // Each rate is the median of `reps` interleaved runs (the machines' speed drifts).
 //
 // Usage: plc_ray_replay SCENE [WIDTH HEIGHT [REPS [CUT_SHARE]]]   (default 256 256 3, the default sharing)
@@ -117,8 +119,15 @@ int main(int argc, char** argv) {
     pathOpt.sppGiven = true;
     pathOpt.compensate = false;  // a VPL option
     cli::RendererSetup pathSetup = cli::makeRenderer(pathOpt, scene, tracer, 0);
+    RayRecorder pathRecorder;  // its pass 0's rays (and a warm-up)
+    tracer.setRecorder(&pathRecorder);
+    pathSetup.renderer->renderPass(0);
+    tracer.setRecorder(nullptr);
+    std::vector<std::vector<RecordedRay>> pathLists = pathRecorder.take();
+    uint64_t pathRays = 0;
+    for (const auto& l : pathLists) pathRays += l.size();
 
-    std::vector<double> iteration, replay, bare, path;
+    std::vector<double> iteration, replay, bare, path, pathReplay;
     uint64_t iterationRays = 0;
     for (int k = 0; k < reps; ++k) {
       PassResult p = lc.renderPass(0);
@@ -127,17 +136,19 @@ int main(int argc, char** argv) {
       replay.push_back(double(rays) / trace(tracer, lists));
       bare.push_back(double(bench[0].size()) / trace(tracer, bench));
       auto t0 = std::chrono::steady_clock::now();
-      PassResult pp = pathSetup.renderer->renderPass(k);
+      PassResult pp = pathSetup.renderer->renderPass(0);
       path.push_back(double(pp.rays) / seconds(t0));
+      pathReplay.push_back(double(pathRays) / trace(tracer, pathLists));
     }
-    double it = median(iteration), re = median(replay), oc = median(bare), pa = median(path);
+    double it = median(iteration), re = median(replay), oc = median(bare), pa = median(path), pr = median(pathReplay);
     std::printf(
         "{\"scene\": \"%s\", \"width\": %d, \"height\": %d, \"rays\": %llu, \"recorded_rays\": %llu, "
         "\"occlusion_fraction\": %.4f, \"iteration_rays_per_second\": %.4g, \"replay_rays_per_second\": %.4g, "
         "\"ray_time_share\": %.3f, \"occlusion_rays_per_second\": %.4g, \"rate_against_occlusion\": %.3f, "
-        "\"ceiling_against_occlusion\": %.3f, \"path_rays_per_second\": %.4g, \"path_against_occlusion\": %.3f}\n",
+        "\"ceiling_against_occlusion\": %.3f, \"path_rays_per_second\": %.4g, \"path_against_occlusion\": %.3f, "
+        "\"path_ceiling_against_occlusion\": %.3f, \"path_ray_time_share\": %.3f}\n",
         argv[1], scene.camera.width, scene.camera.height, (unsigned long long)iterationRays, (unsigned long long)rays,
-        double(occlusion) / double(rays), it, re, it / re, oc, it / oc, re / oc, pa, pa / oc);
+        double(occlusion) / double(rays), it, re, it / re, oc, it / oc, re / oc, pa, pa / oc, pr / oc, pa / pr);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "plc_ray_replay: error: %s\n", e.what());
     return 1;

@@ -322,6 +322,10 @@ int runInfo(const std::string& path) {
   fmt::print("bounds: [{:.6g} {:.6g} {:.6g}] - [{:.6g} {:.6g} {:.6g}]\n", s.bounds.lo.x, s.bounds.lo.y, s.bounds.lo.z,
              s.bounds.hi.x, s.bounds.hi.y, s.bounds.hi.z);
   fmt::print("camera: {}x{}\n", s.camera.width, s.camera.height);
+  if (s.camera.filter == PixelFilter::Tent) fmt::print("pixel filter: tent, radius {:g}\n", s.camera.filterRadius);
+  if (s.camera.filter == PixelFilter::Gaussian)
+    fmt::print("pixel filter: gaussian, stddev {:g}, radius {:g}\n", s.camera.filterParam, s.camera.filterRadius);
+  if (s.camera.filter == PixelFilter::Box) fmt::print("pixel filter: box\n");
   return 0;
 }
 

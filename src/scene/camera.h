@@ -1,7 +1,14 @@
 #pragma once
 // Perspective camera: a pinhole, or a thin lens (Mitsuba's thinlens: rays from a point of the
 // aperture disk through the point of the pixel's ray on the plane in focus). Raster (0,0) is
-// the top-left corner; +x right, +y down.
+// the top-left corner; +x right, +y down. The pixel filter is a box (the pixel's area, the
+// default), or a separable tent or Gaussian (Mitsuba's and pbrt's), sampled by its inverse
+// distribution: each camera sample has weight 1, so a pixel's mean is the filter's weighted
+// mean of the radiance around it, what a renderer that splats filter weights converges to.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "accel/ray.h"
 #include "core/math.h"
 #include "core/rng.h"
@@ -9,12 +16,21 @@
 
 namespace plc {
 
+enum class PixelFilter : uint8_t { Box, Tent, Gaussian };
+
 struct Camera {
+  static constexpr int kFilterTable = 256;
   Vec3f eye, forward, right, up;  // orthonormal basis
   float tanHalfFov = 1.f;         // tan(fov_y / 2)
   int width = 0, height = 0;
   float lensRadius = 0.f;     // thin lens: the aperture's radius (0: a pinhole)
   float focusDistance = 1.f;  // thin lens: the distance of the plane in focus, along forward
+  PixelFilter filter = PixelFilter::Box;
+  float filterParam = 0.f;  // the Gaussian's standard deviation (pixels)
+  float filterRadius = 0.5f;  // where the filter ends (pixels from the centre)
+  // Not a box: the offset from the pixel's centre, per axis, at u = k / kFilterTable of the
+  // filter's distribution (its inverse CDF; linear in between).
+  float filterInverse[kFilterTable + 1] = {};
 
   static Camera lookAt(Vec3f eye, Vec3f target, Vec3f upHint, float fovYDegrees, int width, int height) {
     Camera c;
@@ -36,9 +52,18 @@ struct Camera {
     return normalize(forward + right * sx + up * sy);
   }
 
-  // The camera ray through the point (u, v) in [0,1)^2 of pixel (x, y).
+  // The filter's offset from a pixel's centre along one axis for u in [0, 1).
+  PLC_HOST_DEVICE float filterOffset(float u) const {
+    float t = u * float(kFilterTable);
+    int k = t < 0.f ? 0 : t >= float(kFilterTable - 1) ? kFilterTable - 1 : int(t);
+    return filterInverse[k] + (filterInverse[k + 1] - filterInverse[k]) * (t - float(k));
+  }
+
+  // The camera ray of the point u in [0,1)^2 of pixel (x, y): the point itself with the box
+  // filter, else the filter's sample for u around the pixel's centre.
   PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u) const {
-    return Ray{eye, direction(float(x) + u.x, float(y) + u.y), kInfinity};
+    if (filter == PixelFilter::Box) return Ray{eye, direction(float(x) + u.x, float(y) + u.y), kInfinity};
+    return Ray{eye, direction(float(x) + 0.5f + filterOffset(u.x), float(y) + 0.5f + filterOffset(u.y)), kInfinity};
   }
   // The same from the point `lens` in [0,1)^2 of a thin lens's aperture (a pinhole ignores it).
   PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u, Vec2f lens) const {
@@ -55,12 +80,55 @@ struct Camera {
     float a = rng.next(), b = rng.next();
     return pixelRay(x, y, u, Vec2f{a, b});
   }
-  // The camera ray through a uniformly jittered point of pixel (x, y): the box pixel filter
-  // (and, with a thin lens, two more numbers for the aperture).
+  // The camera ray of a uniformly drawn u for pixel (x, y) (and, with a thin lens, two more
+  // numbers for the aperture).
   PLC_HOST_DEVICE Ray jitteredRay(int x, int y, Pcg32& rng) const {
     float u = rng.next(), v = rng.next();
     return pixelRay(x, y, Vec2f{u, v}, rng);
   }
 };
+
+// The filter's weight at an offset x (pixels) along one axis, for the filter's param and
+// radius r: the tent 1 - |x| / r, the Gaussian exp(-x^2 / 2 param^2) less its value at r
+// (Mitsuba's and pbrt's windowed Gaussian), both 0 beyond r.
+inline float pixelFilterWeight(PixelFilter f, float param, float r, float x) {
+  x = fabsf(x);
+  if (x >= r) return 0.f;
+  if (f == PixelFilter::Tent) return maxf(0.f, 1.f - x / r);
+  if (f == PixelFilter::Gaussian) {
+    float a = -1.f / (2.f * param * param);
+    return maxf(0.f, expf(a * x * x) - expf(a * r * r));
+  }
+  return 1.f;
+}
+
+// Sets the camera's pixel filter and tabulates its inverse distribution: param is the
+// Gaussian's standard deviation, radius where the tent or the Gaussian ends (pixels; the box
+// ignores both and covers its pixel).
+inline void setPixelFilter(Camera& c, PixelFilter f, float param, float radius) {
+  c.filter = f;
+  c.filterParam = f == PixelFilter::Gaussian ? param : 0.f;
+  c.filterRadius = f == PixelFilter::Box ? 0.5f : radius;
+  if (f == PixelFilter::Box) {
+    for (int k = 0; k <= Camera::kFilterTable; ++k) c.filterInverse[k] = float(k) / Camera::kFilterTable - 0.5f;
+    return;
+  }
+  // The CDF on a fine grid (trapezoids), then inverted at kFilterTable + 1 levels.
+  constexpr int n = 8192;
+  const double r = c.filterRadius, dx = 2.0 * r / n;
+  std::vector<double> cdf(n + 1, 0.0);
+  for (int i = 0; i < n; ++i)
+    cdf[i + 1] = cdf[i] + 0.5 * dx * (double(pixelFilterWeight(f, param, float(r), float(-r + dx * i))) +
+                                      double(pixelFilterWeight(f, param, float(r), float(-r + dx * (i + 1)))));
+  int i = 0;
+  for (int k = 0; k <= Camera::kFilterTable; ++k) {
+    double target = cdf[n] * double(k) / Camera::kFilterTable;
+    while (i < n - 1 && cdf[i + 1] < target) ++i;
+    double seg = cdf[i + 1] - cdf[i], t = seg > 0.0 ? (target - cdf[i]) / seg : 0.0;
+    c.filterInverse[k] = float(-r + dx * (double(i) + std::min(1.0, std::max(0.0, t))));
+  }
+  c.filterInverse[0] = float(-r);
+  c.filterInverse[Camera::kFilterTable] = float(r);
+}
 
 }  // namespace plc

@@ -722,7 +722,6 @@ void readShape(Reader& r, const pugi::xml_node& n) {
   std::string t = r.type(n);
   size_t firstVertex = s.positions.size(), firstTri = s.triangleCount(), firstMaterial = s.materials.size();
   Mat4d m = r.toWorld(n);
-  bool faceNormals = false;  // a serialized file's own flag
   if (t == "obj") {
     std::string file = r.str(n, "filename", "");
     if (file.empty()) throw r.err(n, "an obj shape needs a filename");
@@ -747,10 +746,8 @@ void readShape(Reader& r, const pugi::xml_node& n) {
     double index = r.num(n, "shapeIndex", 0.0);
     if (!(index >= 0.0 && index < 2147483647.0 && index == std::floor(index)))
       throw r.err(n, "shapeIndex must be a whole number >= 0");
-    bool fileFaceNormals = false;
-    appendSerialized(s, full, int(index), &fileFaceNormals);
+    appendSerialized(s, full, int(index));
     r.out->files.push_back(full);
-    if (fileFaceNormals) faceNormals = true;
   } else if (t == "rectangle" || t == "cube" || t == "disk" || t == "sphere") {
     MeshBuilder b(s);
     if (t == "rectangle") rectangle(b);
@@ -765,7 +762,7 @@ void readShape(Reader& r, const pugi::xml_node& n) {
     return;
   }
   if (t == "obj" || t == "ply" || t == "serialized") {
-    if (faceNormals || r.flag(n, "faceNormals", false))
+    if (r.flag(n, "faceNormals", false))
       std::fill(s.cornerNormals.begin() + ptrdiff_t(3 * firstTri), s.cornerNormals.end(), Vec3f{});
     else
       smoothNormals(s, firstTri);
@@ -774,7 +771,9 @@ void readShape(Reader& r, const pugi::xml_node& n) {
   for (size_t i = firstVertex; i < s.positions.size(); ++i) s.positions[i] = m.point(s.positions[i]);
   for (size_t i = 3 * firstTri; i < s.cornerNormals.size(); ++i)
     if (lengthSquared(s.cornerNormals[i]) > 0.f) s.cornerNormals[i] = m.normal(s.cornerNormals[i]);
-  if (r.flag(n, "flipNormals", false))
+  // A mirroring toWorld turns the winding, which sets the front side: turned back (Mitsuba's
+  // mesh readers do so), unless flipNormals asks for the other side.
+  if (r.flag(n, "flipNormals", false) != (m.det3() < 0))
     for (size_t tr = firstTri; tr < s.triangleCount(); ++tr) {
       std::swap(s.indices[3 * tr + 1], s.indices[3 * tr + 2]);
       std::swap(s.cornerNormals[3 * tr + 1], s.cornerNormals[3 * tr + 2]);
@@ -896,11 +895,30 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
   std::string t = r.type(n);
   if (t != "perspective" && t != "thinlens") r.warn(n, "sensor type '" + t + "' is read as a pinhole perspective camera");
   int w = 768, h = 576;
+  // The film's reconstruction filter: Mitsuba's default is its Gaussian (standard deviation
+  // 0.5 pixels, to 4 of them).
+  PixelFilter filter = PixelFilter::Gaussian;
+  float stddev = 0.5f, filterRadius = 2.f;
   for (pugi::xml_node f : n.children("film")) {
     w = int(r.num(f, "width", 768));
     h = int(r.num(f, "height", 576));
-    for (pugi::xml_node rf : f.children("rfilter"))
-      if (r.type(rf) != "box") r.warn(rf, "reconstruction filter '" + r.type(rf) + "': plc uses a box filter");
+    for (pugi::xml_node rf : f.children("rfilter")) {
+      std::string ft = r.type(rf);
+      if (ft == "box") {
+        filter = PixelFilter::Box;
+      } else if (ft == "tent") {
+        filter = PixelFilter::Tent;
+        filterRadius = float(r.num(rf, "radius", 1.0));
+        if (!(filterRadius > 0.f && filterRadius <= 16.f)) throw r.err(rf, "a tent's radius must be in (0, 16] pixels");
+      } else {
+        if (ft != "gaussian")
+          r.warn(rf, "reconstruction filter '" + ft + "' (negative lobes) is replaced by a Gaussian of standard deviation 0.5");
+        filter = PixelFilter::Gaussian;
+        stddev = ft == "gaussian" ? float(r.num(rf, "stddev", 0.5)) : 0.5f;
+        if (!(stddev > 0.f && stddev <= 4.f)) throw r.err(rf, "a Gaussian's stddev must be in (0, 4] pixels");
+        filterRadius = 4.f * stddev;
+      }
+    }
   }
   checkResolution(r.path, w, h);
   Mat4d m = r.toWorld(n);
@@ -927,6 +945,7 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
   else
     throw r.err(n, "fovAxis must be x, y, diagonal, smaller or larger");
   r.out->scene.camera = Camera::lookAt(eye, eye + dir, up, float(fovY), w, h);
+  setPixelFilter(r.out->scene.camera, filter, stddev, filterRadius);
   if (t == "thinlens") {
     // Depth of field: both are required, as in Mitsuba.
     if (!r.prop(n, "apertureRadius") || !r.prop(n, "focusDistance"))
@@ -999,6 +1018,7 @@ LoadedScene loadMitsubaScene(const std::string& path, bool strict) {
   out.files.push_back(path);
   out.scene.sourcePath = path;
   out.scene.camera = Camera::lookAt(Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, Vec3f{0, 1, 0}, 30.f, 768, 576);
+  setPixelFilter(out.scene.camera, PixelFilter::Gaussian, 0.5f, 2.f);  // Mitsuba's default film's
   Reader r;
   r.path = path;
   r.dirs.push_back(fs::path(path).parent_path());

@@ -84,7 +84,7 @@ struct JsonReader {
 };
 
 void parseCamera(const JsonReader& r, const json& j, Scene& scene) {
-  r.onlyKeys(j, "camera", {"eye", "target", "up", "fov_y", "width", "height", "aperture_radius", "focus_distance"});
+  r.onlyKeys(j, "camera", {"eye", "target", "up", "fov_y", "width", "height", "aperture_radius", "focus_distance", "filter"});
   Vec3f eye = r.vec3(r.need(j, "camera", "eye"), "camera.eye");
   Vec3f target = r.vec3(r.need(j, "camera", "target"), "camera.target");
   Vec3f up = j.contains("up") ? r.vec3(j["up"], "camera.up") : Vec3f{0, 0, 1};
@@ -108,6 +108,30 @@ void parseCamera(const JsonReader& r, const json& j, Scene& scene) {
     scene.camera.focusDistance = focus;
   } else if (j.contains("focus_distance")) {
     throw r.err("camera.focus_distance", "needs aperture_radius");
+  }
+  // The pixel filter: "box" (the default), "tent" or "gaussian", or an object with its "type"
+  // and "radius" (tent: 1; Gaussian: 4 standard deviations) and "stddev" (Gaussian: 0.5).
+  if (j.contains("filter")) {
+    const json& f = j["filter"];
+    json spec = f.is_string() ? json{{"type", f}} : f;
+    if (!spec.is_object() || !spec.contains("type") || !spec["type"].is_string())
+      throw r.err("camera.filter", "must be \"box\", \"tent\", \"gaussian\" or an object with a \"type\"");
+    r.onlyKeys(spec, "camera.filter", {"type", "radius", "stddev"});
+    std::string type = spec["type"];
+    float stddev = spec.contains("stddev") ? r.number(spec["stddev"], "camera.filter.stddev") : 0.5f;
+    if (type == "box") {
+      if (spec.contains("radius") || spec.contains("stddev")) throw r.err("camera.filter", "a box filter takes no radius or stddev");
+      setPixelFilter(scene.camera, PixelFilter::Box, 0.f, 0.5f);
+    } else if (type == "tent" || type == "gaussian") {
+      const bool tent = type == "tent";
+      if (tent && spec.contains("stddev")) throw r.err("camera.filter.stddev", "is a Gaussian's");
+      if (!(stddev > 0.f && stddev <= 4.f)) throw r.err("camera.filter.stddev", "must be in (0, 4] pixels");
+      float radius = spec.contains("radius") ? r.number(spec["radius"], "camera.filter.radius") : tent ? 1.f : 4.f * stddev;
+      if (!(radius > 0.f && radius <= 16.f)) throw r.err("camera.filter.radius", "must be in (0, 16] pixels");
+      setPixelFilter(scene.camera, tent ? PixelFilter::Tent : PixelFilter::Gaussian, stddev, radius);
+    } else {
+      throw r.err("camera.filter", "unknown filter type '" + type + "' (box, tent or gaussian)");
+    }
   }
 }
 

@@ -49,8 +49,7 @@ void loadEnvironmentMap(const std::string& referrer, const std::string& file, En
 void appendObj(Scene& scene, const std::string& objPath, std::vector<std::string>* filesRead = nullptr);
 
 // Appends mesh `shapeIndex` of a Mitsuba `serialized` file (scene/serialized_mesh.cpp): its
-// normals (if it has them) and texture coordinates (turned to plc's v up). faceNormals, if
-// given, receives the file's face-normals flag.
-void appendSerialized(Scene& scene, const std::string& file, int shapeIndex, bool* faceNormals = nullptr);
+// normals (if it has them) and texture coordinates (turned to plc's v up).
+void appendSerialized(Scene& scene, const std::string& file, int shapeIndex);
 
 }  // namespace plc

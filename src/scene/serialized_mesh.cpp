@@ -1,7 +1,7 @@
 // Mitsuba's `serialized` meshes (Mitsuba 0.6 and 3 read the same files): per mesh, a header of
 // two little-endian uint16 (0x041C, version 3 or 4) and then one zlib stream holding
 //   uint32 flags (1: vertex normals, 2: texture coordinates, 8: vertex colours, 0x10: face
-//          normals, 0x1000: single precision, 0x2000: double precision),
+//          normals, which Mitsuba ignores, 0x1000: single precision, 0x2000: double precision),
 //   (version 4) the mesh's name, a NUL-terminated string,
 //   uint64 vertex count, uint64 triangle count,
 //   positions (3 floats or doubles per vertex), then normals, texture coordinates (2) and
@@ -23,10 +23,13 @@ namespace plc {
 namespace {
 
 constexpr uint16_t kHeader = 0x041C;
-constexpr uint32_t kHasNormals = 0x0001, kHasTexcoords = 0x0002, kHasColors = 0x0008, kFaceNormals = 0x0010,
-                   kDouble = 0x2000;
+constexpr uint32_t kHasNormals = 0x0001, kHasTexcoords = 0x0002, kHasColors = 0x0008, kDouble = 0x2000;
 // More than any mesh a scene file holds; a corrupt count must not allocate at will.
 constexpr uint64_t kMaxCount = uint64_t(1) << 30;
+// zlib packs repeated bytes up to about 1000 to 1; meshes (floats) about 3 to 1. A mesh that
+// would unpack to more than this many times its file is refused before it is read, so that a
+// small file cannot make plc allocate gigabytes.
+constexpr uint64_t kMaxExpansion = 64;
 
 template <typename T>
 T readLittle(const std::string& bytes, size_t at) {
@@ -99,7 +102,7 @@ std::vector<float> readReals(Inflater& z, uint64_t n, int dims, bool dbl) {
 
 }  // namespace
 
-void appendSerialized(Scene& s, const std::string& file, int shapeIndex, bool* faceNormals) {
+void appendSerialized(Scene& s, const std::string& file, int shapeIndex) {
   const std::string bytes = readWholeFile(file);
   if (bytes.size() < 4 || readLittle<uint16_t>(bytes, 0) != kHeader)
     throw fileError(file, "not a Mitsuba serialized mesh (no 0x041C header)");
@@ -119,7 +122,8 @@ void appendSerialized(Scene& s, const std::string& file, int shapeIndex, bool* f
     if (uint64_t(count) * entry + 4 > bytes.size()) throw fileError(file, "the serialized file's table of meshes is cut off");
     const size_t at = bytes.size() - 4 - size_t(count - uint32_t(shapeIndex)) * entry;
     const uint64_t o = version == 4 ? readLittle<uint64_t>(bytes, at) : readLittle<uint32_t>(bytes, at);
-    if (o + 4 > bytes.size() || readLittle<uint16_t>(bytes, size_t(o)) != kHeader)
+    if (o > bytes.size() - 4 || readLittle<uint16_t>(bytes, size_t(o)) != kHeader ||
+        readLittle<uint16_t>(bytes, size_t(o) + 2) != version)
       throw fileError(file, "mesh " + std::to_string(shapeIndex) + " of the serialized file does not start where its table says");
     offset = size_t(o);
   }
@@ -135,11 +139,20 @@ void appendSerialized(Scene& s, const std::string& file, int shapeIndex, bool* f
     throw fileError(file, "absurd serialized mesh size (" + std::to_string(nv) + " vertices, " + std::to_string(nt) +
                               " triangles)");
   const bool dbl = flags & kDouble;
+  const uint64_t perVertex = uint64_t(dbl ? 8 : 4) *
+                             (3 + (flags & kHasNormals ? 3 : 0) + (flags & kHasTexcoords ? 2 : 0) + (flags & kHasColors ? 3 : 0));
+  const uint64_t unpacked = nv * perVertex + nt * 12;
+  if (unpacked > kMaxExpansion * uint64_t(bytes.size()) + (uint64_t(1) << 20))
+    throw fileError(file, "the serialized mesh claims " + std::to_string(nv) + " vertices and " + std::to_string(nt) +
+                              " triangles, far more than its " + std::to_string(bytes.size()) + " bytes can hold");
   std::vector<float> p = readReals(z, nv, 3, dbl);
   std::vector<float> n = flags & kHasNormals ? readReals(z, nv, 3, dbl) : std::vector<float>{};
   std::vector<float> uv = flags & kHasTexcoords ? readReals(z, nv, 2, dbl) : std::vector<float>{};
   if (flags & kHasColors) readReals(z, nv, 3, dbl);  // vertex colours: not used
-  if (faceNormals) *faceNormals = flags & kFaceNormals;
+  // The flags' face-normals bit (0x10) is left alone, as both Mitsubas do: the shape's
+  // faceNormals property decides.
+  for (uint64_t v = 0; v < uv.size() / 2; ++v)
+    if (!std::isfinite(uv[2 * v]) || !std::isfinite(uv[2 * v + 1])) throw fileError(file, "a texture coordinate is not finite");
 
   const uint32_t base = uint32_t(s.positions.size());
   for (uint64_t v = 0; v < nv; ++v) {

@@ -12,6 +12,7 @@
 
 #include "accel/tracer.h"
 #include "render/lightcuts_renderer.h"
+#include "render/path_renderer.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
 
@@ -172,6 +173,77 @@ TEST(EmissionSamples, AutomaticCountFollowsTheMarkedShare) {
   none.renderPass(0);
   EXPECT_EQ(none.lastStats().emissionRays, 0u);
   EXPECT_TRUE(none.emissionPixelMask().empty());
+}
+
+// The share of pixel (x, y)'s filter (the scene camera's) that the square covers: the filter
+// is separable and the square a raster rectangle, so it is the product of the two axes'
+// shares, integrated here with the filter's weights.
+double filteredCoverage(const Camera& cam, int x, int y) {
+  const double t = std::tan(kFovY * M_PI / 360.0), half = kSize / 2.0;
+  auto rx = [&](double wx) { return (wx - 0.05) / (kDistance * t) * half + half; };
+  auto ry = [&](double wy) { return half - (wy - 0.02) / (kDistance * t) * half; };
+  auto share = [&](double centre, double lo, double hi) {
+    const int n = 4000;
+    const double r = cam.filterRadius;
+    double in = 0.0, all = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double o = -r + 2.0 * r * (i + 0.5) / n;
+      double w = pixelFilterWeight(cam.filter, cam.filterParam, cam.filterRadius, float(o));
+      all += w;
+      if (centre + o > lo && centre + o < hi) in += w;
+    }
+    return in / all;
+  };
+  return share(x + 0.5, rx(-kHalf), rx(kHalf)) * share(y + 0.5, ry(kHalf), ry(-kHalf));
+}
+
+// A Gaussian (Mitsuba's: standard deviation 0.5, to 2 pixels) and a tent of radius 1.5 spread
+// the square's edges over the pixels their filters reach: progressive lightcuts (with its
+// emission samples) and the path tracer converge to the filtered coverage in every pixel near
+// an edge, and far from the box's coverage, which these images must tell apart.
+TEST(PixelFilter, EdgesConvergeToTheFilteredCoverage) {
+  test::TempDir dir;
+  for (PixelFilter f : {PixelFilter::Gaussian, PixelFilter::Tent}) {
+    Scene scene = loadScene(emitterScene(dir)).scene;
+    if (f == PixelFilter::Gaussian) setPixelFilter(scene.camera, f, 0.5f, 2.f);
+    else setPixelFilter(scene.camera, f, 0.f, 1.5f);
+    Tracer tracer(scene);
+    const int passes = 256;
+    PixelStats lc = iterate(scene, -1, passes, 7), pt;
+    PathRenderer path(scene, tracer, PathSettings{}, 4, 9);
+    pt.sum.assign(kSize * kSize, 0.0);
+    pt.sum2.assign(kSize * kSize, 0.0);
+    pt.n = passes;
+    for (int k = 0; k < passes; ++k) {
+      Image img = path.renderPass(k).image;
+      for (int i = 0; i < kSize * kSize; ++i) {
+        double v = img.at(i % kSize, i / kSize).r;
+        pt.sum[size_t(i)] += v;
+        pt.sum2[size_t(i)] += v * v;
+      }
+    }
+    for (const PixelStats* p : {&lc, &pt}) {
+      SCOPED_TRACE(std::string(f == PixelFilter::Gaussian ? "gaussian, " : "tent, ") + (p == &lc ? "lightcuts" : "path"));
+      double chi2 = 0.0, chi2Box = 0.0;
+      int edges = 0;
+      for (int i = 0; i < kSize * kSize; ++i) {
+        const int x = i % kSize, y = i / kSize;
+        double c = filteredCoverage(scene.camera, x, y);
+        if (!(c > 0.02 && c < 0.98)) continue;
+        ++edges;
+        double mean = p->sum[size_t(i)] / p->n;
+        double var = (p->sum2[size_t(i)] - p->sum[size_t(i)] * mean) / (p->n - 1);
+        double se = std::sqrt(std::max(var, 1e-12) / p->n);
+        double z = (mean - kLe * c) / se, zBox = (mean - kLe * coverage(x, y)) / se;
+        chi2 += z * z;
+        chi2Box += zBox * zBox;
+        EXPECT_LT(std::fabs(z), 5.0) << "pixel " << x << " " << y << ": " << mean << " against " << kLe * c << " +- " << se;
+      }
+      ASSERT_GT(edges, 20);
+      EXPECT_LT(chi2 / edges, 2.0);
+      EXPECT_GT(chi2Box / edges, 20.0);  // the box's coverage is far off
+    }
+  }
 }
 
 }  // namespace

@@ -48,5 +48,50 @@ TEST(Camera, ThinLensRaysMeetOnThePlaneInFocus) {
   EXPECT_GT(widest, 0.18f);
 }
 
+// The pixel filters' samples: u on a fine grid mapped by filterOffset must spread like the
+// filter's weights (the share in each of 40 bins across its support within 0.2% of the
+// filter's own), stay in [-radius, radius] and rise with u; the box is the pixel's area.
+TEST(Camera, PixelFilterSamplesFollowTheFilter) {
+  struct Case {
+    PixelFilter f;
+    float param, radius;
+  };
+  for (Case k : {Case{PixelFilter::Gaussian, 0.5f, 2.f}, Case{PixelFilter::Gaussian, 0.5f, 1.5f},
+                 Case{PixelFilter::Tent, 0.f, 1.f}, Case{PixelFilter::Tent, 0.f, 2.5f}}) {
+    SCOPED_TRACE(int(k.f) * 100 + int(k.radius * 10));
+    Camera c = Camera::lookAt(Vec3f{0, -4, 0}, Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, 45.f, 200, 100);
+    setPixelFilter(c, k.f, k.param, k.radius);
+    const int bins = 40, n = 400000;
+    std::vector<double> got(bins, 0.0), want(bins, 0.0);
+    float last = -1e9f;
+    for (int i = 0; i < n; ++i) {
+      float x = c.filterOffset((float(i) + 0.5f) / float(n));
+      ASSERT_GE(x, -k.radius);
+      ASSERT_LE(x, k.radius);
+      ASSERT_GE(x, last);
+      last = x;
+      got[size_t(std::min(bins - 1, int((x + k.radius) / (2.f * k.radius) * bins)))] += 1.0 / n;
+    }
+    double total = 0.0;
+    for (int b = 0; b < bins; ++b)
+      for (int j = 0; j < 100; ++j) {  // the weights integrated over the bin (midpoints)
+        float x = -k.radius + 2.f * k.radius * (float(b) + (float(j) + 0.5f) / 100.f) / float(bins);
+        double w = pixelFilterWeight(k.f, k.param, k.radius, x);
+        want[size_t(b)] += w;
+        total += w;
+      }
+    for (int b = 0; b < bins; ++b) EXPECT_NEAR(got[size_t(b)], want[size_t(b)] / total, 0.002) << "bin " << b;
+  }
+  // The box: the point u of the pixel, exactly as before the filters.
+  Camera c = Camera::lookAt(Vec3f{0, -4, 0}, Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, 45.f, 200, 100);
+  Ray r = c.pixelRay(30, 70, Vec2f{0.25f, 0.75f});
+  Vec3f d = c.direction(30.25f, 70.75f);
+  EXPECT_EQ(r.d.x, d.x);
+  EXPECT_EQ(r.d.z, d.z);
+  // A Gaussian's u = 0.5 is the pixel's centre.
+  setPixelFilter(c, PixelFilter::Gaussian, 0.5f, 2.f);
+  EXPECT_NEAR(c.filterOffset(0.5f), 0.f, 1e-4f);
+}
+
 }  // namespace
 }  // namespace plc

@@ -221,9 +221,10 @@ TEST(Mitsuba, PlyMeshesAndMitsubasVertexNormals) {
 
 // One mesh of a Mitsuba serialized file (scene/serialized_mesh.cpp's layout), written here.
 struct SerializedMesh {
-  std::vector<double> p, n, uv;  // 3, 3 and 2 per vertex; n and uv may be empty
+  std::vector<double> p, n, uv, c;  // 3, 3, 2 and 3 per vertex; n, uv and c may be empty
   std::vector<uint32_t> tri;
   bool dbl = false, faceNormals = false;
+  uint64_t claimedVertices = 0;  // if set, the count written instead of the real one
 };
 
 template <typename T>
@@ -239,12 +240,13 @@ std::string serialized(const std::vector<SerializedMesh>& meshes, uint16_t versi
     put<uint16_t>(file, 0x041C);
     put<uint16_t>(file, version);
     std::string raw;
-    uint32_t flags = (m.n.empty() ? 0 : 1) | (m.uv.empty() ? 0 : 2) | (m.faceNormals ? 0x10 : 0) | (m.dbl ? 0x2000 : 0x1000);
+    uint32_t flags = (m.n.empty() ? 0 : 1) | (m.uv.empty() ? 0 : 2) | (m.c.empty() ? 0 : 8) | (m.faceNormals ? 0x10 : 0) |
+                     (m.dbl ? 0x2000 : 0x1000);
     put(raw, flags);
     if (version == 4) raw.append("mesh", 5);  // with its NUL
-    put<uint64_t>(raw, m.p.size() / 3);
+    put<uint64_t>(raw, m.claimedVertices ? m.claimedVertices : m.p.size() / 3);
     put<uint64_t>(raw, m.tri.size() / 3);
-    for (const std::vector<double>* a : {&m.p, &m.n, &m.uv})
+    for (const std::vector<double>* a : {&m.p, &m.n, &m.uv, &m.c})
       for (double v : *a) m.dbl ? put(raw, v) : put(raw, float(v));
     for (uint32_t i : m.tri) put(raw, i);
     uLongf size = compressBound(uLong(raw.size()));
@@ -257,9 +259,11 @@ std::string serialized(const std::vector<SerializedMesh>& meshes, uint16_t versi
   return file;
 }
 
-// Mitsuba's serialized meshes: each mesh of a file by shapeIndex, single or double precision,
-// its normals (turned by toWorld), its texture coordinates (v down in the file, plc's v up),
-// Mitsuba's smooth normals where it has none, and the file's face-normals flag; version 3 files.
+// Mitsuba's serialized meshes: each mesh of a file by shapeIndex, in single and in double
+// precision, with vertex colours read past; normals turned by toWorld's inverse transpose;
+// texture coordinates v down in the file (plc's v up); Mitsuba's smooth normals where a mesh
+// has none, the file's face-normals flag ignored as Mitsuba does (the shape's faceNormals
+// decides); a mirroring toWorld keeps the front side; version 3 files too.
 TEST(Mitsuba, SerializedMeshes) {
   test::TempDir dir;
   SerializedMesh quad;  // a unit square at z = 0 facing +z, normals tilted, two triangles
@@ -267,45 +271,90 @@ TEST(Mitsuba, SerializedMeshes) {
   quad.n = {0, 0.6, 0.8, 0, 0.6, 0.8, 0, 0.6, 0.8, 0, 0.6, 0.8};
   quad.uv = {0, 0, 1, 0, 1, 0.25, 0, 0.25};
   quad.tri = {0, 1, 2, 0, 2, 3, 1, 1, 2};  // the last has zero area: dropped
-  SerializedMesh bent;  // two triangles sharing an edge, no normals, in doubles
+  SerializedMesh quadDouble = quad;  // the same in doubles, with colours
+  quadDouble.dbl = true;
+  quadDouble.c = {1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1};
+  SerializedMesh bent;  // two triangles sharing an edge, no normals, the face-normals flag set
   bent.p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 1};
   bent.tri = {0, 1, 2, 1, 3, 2};
-  bent.dbl = true;
-  SerializedMesh flat = bent;
-  flat.faceNormals = true;
-  flat.dbl = false;
+  bent.faceNormals = true;
   for (uint16_t version : {uint16_t(4), uint16_t(3)}) {
     SCOPED_TRACE(version);
-    std::string bytes = serialized({quad, bent, flat}, version);
+    std::string bytes = serialized({quad, quadDouble, bent}, version);
     std::ofstream(dir.file("m.serialized"), std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
     auto shape = [](int index, const std::string& extra) {
       return R"(<shape type="serialized"><string name="filename" value="m.serialized"/><integer name="shapeIndex" value=")" +
              std::to_string(index) + "\"/>" + extra + "</shape>";
     };
-    LoadedScene ls = load(dir, sceneXml(shape(0, R"(<transform name="toWorld"><rotate x="1" angle="90"/><translate z="2"/></transform>)") +
-                                        shape(1, "") + shape(2, "")));
+    // The squares stretched 2x along y, turned 90 degrees about x, moved up 2; the strip as it
+    // is, with faceNormals, and mirrored in x.
+    const std::string frame = R"(<transform name="toWorld"><scale y="2"/><rotate x="1" angle="90"/><translate z="2"/></transform>)";
+    LoadedScene ls = load(dir, sceneXml(shape(0, frame) + shape(1, frame) + shape(2, "") +
+                                        shape(2, R"(<boolean name="faceNormals" value="true"/>)") +
+                                        shape(2, R"(<transform name="toWorld"><scale x="-1"/></transform>)")));
     EXPECT_TRUE(ls.warnings.empty());
     const Scene& s = ls.scene;
-    ASSERT_EQ(s.triangleCount(), 2u + 2u + 2u);
-    // The square turned 90 degrees about x: y becomes z, z becomes -y; then moved up 2.
-    EXPECT_NEAR(s.vertex(0, 2).x, 1.f, 1e-6f);
-    EXPECT_NEAR(s.vertex(0, 2).z, 3.f, 1e-6f);
-    EXPECT_NEAR(s.vertex(0, 2).y, 0.f, 1e-6f);
-    Vec3f n0 = s.cornerNormals[0];
-    EXPECT_NEAR(n0.x, 0.f, 1e-6f);
-    EXPECT_NEAR(n0.y, -0.8f, 1e-6f);
-    EXPECT_NEAR(n0.z, 0.6f, 1e-6f);
-    EXPECT_NEAR(s.cornerUVs[2].y, 0.75f, 1e-6f);  // the file's v 0.25
-    EXPECT_NEAR(s.cornerUVs[0].y, 1.f, 1e-6f);
-    // The bent strip (mesh 1) gets Mitsuba's smooth normals: one at the shared vertex.
-    Vec3f a = s.cornerNormals[3 * 2 + 1], b = s.cornerNormals[3 * 3 + 0];
+    ASSERT_EQ(s.triangleCount(), 2u + 2u + 2u + 2u + 2u);
+    // (1, 1, 0) stretched to (1, 2, 0), turned to (1, 0, 2), moved to (1, 0, 4); the normal
+    // (0, 0.6, 0.8) by the inverse transpose to (0, 0.3, 0.8), normalized, then turned.
+    const float ny = 0.3f / std::sqrt(0.73f), nz = 0.8f / std::sqrt(0.73f);
+    for (size_t t0 : {size_t(0), size_t(2)}) {  // the two squares alike
+      SCOPED_TRACE(t0);
+      EXPECT_NEAR(s.vertex(t0, 2).x, 1.f, 1e-6f);
+      EXPECT_NEAR(s.vertex(t0, 2).y, 0.f, 1e-6f);
+      EXPECT_NEAR(s.vertex(t0, 2).z, 4.f, 1e-6f);
+      Vec3f n0 = s.cornerNormals[3 * t0];
+      EXPECT_NEAR(n0.x, 0.f, 1e-6f);
+      EXPECT_NEAR(n0.y, -nz, 1e-6f);
+      EXPECT_NEAR(n0.z, ny, 1e-6f);
+      EXPECT_NEAR(s.cornerUVs[3 * t0 + 2].y, 0.75f, 1e-6f);  // the file's v 0.25
+      EXPECT_NEAR(s.cornerUVs[3 * t0 + 2].x, 1.f, 1e-6f);
+      EXPECT_NEAR(s.cornerUVs[3 * t0].y, 1.f, 1e-6f);
+    }
+    // The strip gets Mitsuba's smooth normals despite its flag: one at each shared vertex.
+    Vec3f a = s.cornerNormals[3 * 4 + 1], b = s.cornerNormals[3 * 5 + 0];
     EXPECT_NEAR(a.x, b.x, 1e-6f);
     EXPECT_NEAR(a.z, b.z, 1e-6f);
-    EXPECT_GT(dot(a, s.geometricNormal(2)), 0.8f);
-    EXPECT_LT(dot(a, s.geometricNormal(2)), 0.9999f);
-    EXPECT_EQ(lengthSquared(s.cornerNormals[3 * 4]), 0.f);  // mesh 2 has the face-normals flag
-    EXPECT_NEAR(s.vertex(5, 1).z, 1.f, 1e-6f);
+    EXPECT_GT(dot(a, s.geometricNormal(4)), 0.8f);
+    EXPECT_LT(dot(a, s.geometricNormal(4)), 0.9999f);
+    EXPECT_EQ(lengthSquared(s.cornerNormals[3 * 6]), 0.f);  // the shape's faceNormals
+    EXPECT_NEAR(s.vertex(7, 1).z, 1.f, 1e-6f);
+    // Mirrored in x: the triangle (0,0,0), (-1,0,0), (0,1,0) still faces +z, as before mirroring.
+    EXPECT_NEAR(s.geometricNormal(4).z, 1.f, 1e-6f);
+    EXPECT_NEAR(s.geometricNormal(8).z, 1.f, 1e-6f);
+    EXPECT_GT(dot(s.cornerNormals[3 * 8], s.geometricNormal(8)), 0.8f);
   }
+}
+
+// The film's reconstruction filter: Mitsuba's Gaussian (0.5, to 2 pixels) by default and by
+// name, box and tent as named, and a filter with negative lobes replaced by the Gaussian with
+// a warning.
+TEST(Mitsuba, ReconstructionFilters) {
+  test::TempDir dir;
+  auto sensor = [](const std::string& film) {
+    return R"(<sensor type="perspective"><float name="fov" value="90"/><film type="hdrfilm"><integer name="width" value="8"/>
+        <integer name="height" value="8"/>)" + film + "</film></sensor>";
+  };
+  const std::string mesh = R"(<shape type="obj"><string name="filename" value="t.obj"/></shape>)";
+  LoadedScene none = load(dir, sceneXml(mesh, sensor("")));
+  EXPECT_EQ(none.scene.camera.filter, PixelFilter::Gaussian);
+  EXPECT_FLOAT_EQ(none.scene.camera.filterParam, 0.5f);
+  EXPECT_FLOAT_EQ(none.scene.camera.filterRadius, 2.f);
+  EXPECT_TRUE(none.warnings.empty());
+  LoadedScene box = load(dir, sceneXml(mesh, sensor(R"(<rfilter type="box"/>)")));
+  EXPECT_EQ(box.scene.camera.filter, PixelFilter::Box);
+  LoadedScene tent = load(dir, sceneXml(mesh, sensor(R"(<rfilter type="tent"><float name="radius" value="1.5"/></rfilter>)")));
+  EXPECT_EQ(tent.scene.camera.filter, PixelFilter::Tent);
+  EXPECT_FLOAT_EQ(tent.scene.camera.filterRadius, 1.5f);
+  LoadedScene gauss = load(dir, sceneXml(mesh, sensor(R"(<rfilter type="gaussian"><float name="stddev" value="0.25"/></rfilter>)")));
+  EXPECT_EQ(gauss.scene.camera.filter, PixelFilter::Gaussian);
+  EXPECT_FLOAT_EQ(gauss.scene.camera.filterParam, 0.25f);
+  EXPECT_FLOAT_EQ(gauss.scene.camera.filterRadius, 1.f);
+  LoadedScene mitchell = load(dir, sceneXml(mesh, sensor(R"(<rfilter type="mitchell"/>)")));
+  EXPECT_EQ(mitchell.scene.camera.filter, PixelFilter::Gaussian);
+  ASSERT_EQ(mitchell.warnings.size(), 1u);
+  EXPECT_NE(mitchell.warnings[0].find("'mitchell' (negative lobes) is replaced by a Gaussian"), std::string::npos);
+  EXPECT_THROW(load(dir, sceneXml(mesh, sensor(R"(<rfilter type="gaussian"><float name="stddev" value="0"/></rfilter>)"))), Error);
 }
 
 // A broken serialized file is one error naming it.
@@ -317,21 +366,32 @@ TEST(Mitsuba, BrokenSerializedMeshesAreErrorsNamingTheFile) {
   const std::string good = serialized({tri});
   SerializedMesh outOfRange = tri;
   outOfRange.tri = {0, 1, 3};
+  SerializedMesh badUv = tri;
+  badUv.uv = {0, 0, 1, 0, std::nan(""), 1};
+  SerializedMesh bomb = tri;  // a billion vertices claimed in a file of 60 bytes
+  bomb.claimedVertices = uint64_t(1) << 29;
   std::string badHeader = good;
   badHeader[0] = 'x';
   std::string corrupt = good;
   corrupt[12] = char(corrupt[12] ^ 0x5a);
+  std::string farTable = serialized({tri, tri});  // mesh 1's start 4 bytes before the file
+  const uint64_t before = ~uint64_t(0) - 3;
+  std::memcpy(farTable.data() + farTable.size() - 12, &before, 8);
   const std::pair<std::string, std::string> cases[] = {
       {good.substr(0, 20), "ends early"},
       {badHeader, "not a Mitsuba serialized mesh"},
       {corrupt, ""},  // whatever zlib or the check that meets it first says
       {serialized({outOfRange}), "triangle 0 has vertex 3 of 3"},
+      {serialized({badUv}), "a texture coordinate is not finite"},
+      {serialized({bomb}), "far more than its"},
       {good, "shapeIndex 1 but the file holds 1 mesh"},
+      {farTable, "shapeIndex 1: does not start where its table says"},
   };
   for (const auto& [bytes, expect] : cases) {
     SCOPED_TRACE(expect);
     std::ofstream(dir.file("b.serialized"), std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
     const int index = expect.rfind("shapeIndex", 0) == 0 ? 1 : 0;
+    const std::string want = index ? expect.substr(expect.find(": ") + 2) : expect;
     try {
       load(dir, sceneXml(R"(<shape type="serialized"><string name="filename" value="b.serialized"/><integer name="shapeIndex" value=")" +
                          std::to_string(index) + "\"/></shape>"));
@@ -339,7 +399,7 @@ TEST(Mitsuba, BrokenSerializedMeshesAreErrorsNamingTheFile) {
     } catch (const Error& e) {
       std::string m = e.what();
       EXPECT_EQ(m.rfind(dir.file("b.serialized") + ": ", 0), 0u) << m;
-      EXPECT_NE(m.find(expect), std::string::npos) << m;
+      EXPECT_NE(m.find(want), std::string::npos) << m;
       EXPECT_EQ(m.find('\n'), std::string::npos) << m;
     }
   }

@@ -228,6 +228,41 @@ TEST(SceneLoader, ThinLensCameraFocusesOnTheTargetByDefault) {
   EXPECT_NE(loadError(dir, sceneJson("", bad)).find("needs aperture_radius"), std::string::npos);
 }
 
+// The camera's pixel filter: a box by default, a name or an object with its radius and
+// standard deviation; bad ones are errors naming the key.
+TEST(SceneLoader, CameraPixelFilters) {
+  test::TempDir dir;
+  test::writeFile(dir.file("t.obj"), kTriangleObj);
+  test::writeFile(dir.file("m.mtl"), kMtl);
+  auto cam = [](const std::string& filter) {
+    return R"("camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40, "width": 8, "height": 8)" +
+           (filter.empty() ? std::string() : ", \"filter\": " + filter) + "}";
+  };
+  auto camera = [&](const std::string& filter) {
+    test::writeFile(dir.file("t.json"), sceneJson("", cam(filter)));
+    return loadScene(dir.file("t.json")).scene.camera;
+  };
+  EXPECT_EQ(camera("").filter, PixelFilter::Box);
+  EXPECT_EQ(camera(R"("box")").filter, PixelFilter::Box);
+  Camera g = camera(R"("gaussian")");
+  EXPECT_EQ(g.filter, PixelFilter::Gaussian);
+  EXPECT_FLOAT_EQ(g.filterParam, 0.5f);
+  EXPECT_FLOAT_EQ(g.filterRadius, 2.f);
+  Camera pbrt = camera(R"({"type": "gaussian", "stddev": 0.5, "radius": 1.5})");
+  EXPECT_FLOAT_EQ(pbrt.filterRadius, 1.5f);
+  Camera t = camera(R"({"type": "tent", "radius": 2})");
+  EXPECT_EQ(t.filter, PixelFilter::Tent);
+  EXPECT_FLOAT_EQ(t.filterRadius, 2.f);
+  EXPECT_FLOAT_EQ(camera(R"("tent")").filterRadius, 1.f);
+  EXPECT_NE(loadError(dir, sceneJson("", cam(R"("mitchell")"))).find("unknown filter type 'mitchell'"), std::string::npos);
+  EXPECT_NE(loadError(dir, sceneJson("", cam(R"({"type": "gaussian", "stddev": -1})"))).find("camera.filter.stddev"),
+            std::string::npos);
+  EXPECT_NE(loadError(dir, sceneJson("", cam(R"({"type": "tent", "radius": 0})"))).find("camera.filter.radius"), std::string::npos);
+  EXPECT_NE(loadError(dir, sceneJson("", cam(R"({"type": "box", "radius": 1})"))).find("takes no radius"), std::string::npos);
+  EXPECT_NE(loadError(dir, sceneJson("", cam("3"))).find("camera.filter"), std::string::npos);
+  EXPECT_NE(loadError(dir, sceneJson("", cam(R"({"type": "tent", "width": 1})"))).find("width"), std::string::npos);
+}
+
 TEST(SceneLoader, RoughDielectricTakesAlphaAndDistribution) {
   test::TempDir dir;
   test::writeFile(dir.file("t.obj"), kTriangleObj);
