@@ -67,6 +67,13 @@ struct Reader {
   std::map<std::string, pugi::xml_node> namedBsdfs;
   std::map<std::string, Material> bsdfCache;  // a referenced bsdf, read once (its textures loaded once)
   std::map<std::string, int> materialOfId;    // its scene material, shared by the shapes without emission
+  // Shape groups by id, for the instances that place them: the node and the file it is in.
+  struct Group {
+    pugi::xml_node node;
+    std::string path, text;
+    fs::path dir;
+  };
+  std::map<std::string, Group> groups;
   std::vector<std::unique_ptr<pugi::xml_document>> docs;  // includes, kept alive
   // Where relative file names are looked up, as Mitsuba's file resolver does: the scene's
   // folder first, then the folders of the includes being read.
@@ -717,11 +724,39 @@ void smoothNormals(Scene& s, size_t firstTri) {
     }
 }
 
-void readShape(Reader& r, const pugi::xml_node& n) {
+void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullptr) {
   Scene& s = r.out->scene;
   std::string t = r.type(n);
   size_t firstVertex = s.positions.size(), firstTri = s.triangleCount(), firstMaterial = s.materials.size();
   Mat4d m = r.toWorld(n);
+  if (instance) m = *instance * m;  // a shape of a group, placed by an instance
+  if (t == "shapegroup" || t == "instance") {
+    if (instance) {
+      r.warn(n, "a " + t + " inside a shapegroup (nested instancing, which Mitsuba does not support either): skipped");
+      return;
+    }
+    if (t == "shapegroup") {
+      // Its shapes are not in the scene until an instance places them.
+      if (!n.attribute("id")) throw r.err(n, "a shapegroup needs an id");
+      r.groups[r.attr(n, "id")] = Reader::Group{n, r.path, r.text, r.dirs.back()};
+      return;
+    }
+    pugi::xml_node ref = n.child("ref");
+    if (!ref) throw r.err(n, "an instance needs a <ref id> to a shapegroup");
+    std::string id = r.attr(ref, "id");
+    auto g = r.groups.find(id);
+    if (g == r.groups.end()) throw r.err(ref, "no shapegroup with id '" + id + "' before this instance");
+    // The group's shapes, read where the group is (its file, for messages and relative paths).
+    Reader::Group group = g->second;
+    std::swap(r.path, group.path);
+    std::swap(r.text, group.text);
+    r.dirs.push_back(group.dir);
+    for (pugi::xml_node c : group.node.children("shape")) readShape(r, c, &m);
+    r.dirs.pop_back();
+    std::swap(r.path, group.path);
+    std::swap(r.text, group.text);
+    return;
+  }
   if (t == "obj") {
     std::string file = r.str(n, "filename", "");
     if (file.empty()) throw r.err(n, "an obj shape needs a filename");

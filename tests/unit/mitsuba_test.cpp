@@ -357,6 +357,41 @@ TEST(Mitsuba, ReconstructionFilters) {
   EXPECT_THROW(load(dir, sceneXml(mesh, sensor(R"(<rfilter type="gaussian"><float name="stddev" value="0"/></rfilter>)"))), Error);
 }
 
+// Shape groups and instances: a group's shapes are not in the scene by themselves; each
+// instance places them by its toWorld after theirs (here a triangle moved by 1 in the group,
+// then by 10 and by 20), with their materials; errors for an instance without a known group.
+TEST(Mitsuba, InstancesPlaceTheirGroupsShapes) {
+  test::TempDir dir;
+  const std::string group = R"(<shape type="shapegroup" id="g"><shape type="obj"><string name="filename" value="t.obj"/>
+      <transform name="toWorld"><translate x="1"/></transform><bsdf type="diffuse"><rgb name="reflectance" value="0.2"/></bsdf></shape>
+      <shape type="rectangle"><ref id="red"/></shape></shape>)";
+  const std::string red = R"(<bsdf type="diffuse" id="red"><rgb name="reflectance" value="0.8, 0.1, 0.1"/></bsdf>)";
+  auto instance = [](const std::string& move) {
+    return R"(<shape type="instance"><ref id="g"/><transform name="toWorld">)" + move + "</transform></shape>";
+  };
+  LoadedScene ls = load(dir, sceneXml(red + group + instance(R"(<translate x="10"/>)") + instance(R"(<translate y="20"/>)")));
+  EXPECT_TRUE(ls.warnings.empty());
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.triangleCount(), 2u * (1u + 2u));  // nothing of the group by itself
+  EXPECT_NEAR(s.vertex(0, 0).x, 11.f, 1e-5f);
+  EXPECT_NEAR(s.vertex(3, 0).x, 1.f, 1e-5f);
+  EXPECT_NEAR(s.vertex(3, 0).y, 20.f, 1e-5f);
+  EXPECT_NEAR(s.material(0).kd.r, 0.2f, 1e-6f);
+  EXPECT_NEAR(s.material(1).kd.r, 0.8f, 1e-6f);
+  EXPECT_EQ(s.triMaterial[1], s.triMaterial[4]);  // the named bsdf, one material for both
+  auto error = [&](const std::string& xml) {
+    try {
+      load(dir, sceneXml(xml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error(instance("")).find("no shapegroup with id 'g' before this instance"), std::string::npos);
+  EXPECT_NE(error(R"(<shape type="instance"/>)").find("needs a <ref id>"), std::string::npos);
+  EXPECT_NE(error(R"(<shape type="shapegroup"/>)").find("needs an id"), std::string::npos);
+}
+
 // A broken serialized file is one error naming it.
 TEST(Mitsuba, BrokenSerializedMeshesAreErrorsNamingTheFile) {
   test::TempDir dir;
@@ -410,11 +445,11 @@ TEST(Mitsuba, BrokenSerializedMeshesAreErrorsNamingTheFile) {
 TEST(Mitsuba, UnsupportedFeaturesWarnOrFailWithStrict) {
   test::TempDir dir;
   std::string xml = sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/>
-      <bsdf type="hair"/></shape><shape type="shapegroup"/>)");
+      <bsdf type="hair"/></shape><shape type="hair"/>)");
   LoadedScene ls = load(dir, xml);
   ASSERT_EQ(ls.warnings.size(), 2u);
   EXPECT_NE(ls.warnings[0].find("<bsdf type=\"hair\">: bsdf type 'hair' is not supported"), std::string::npos) << ls.warnings[0];
-  EXPECT_NE(ls.warnings[1].find("shape type 'shapegroup'"), std::string::npos) << ls.warnings[1];
+  EXPECT_NE(ls.warnings[1].find("shape type 'hair'"), std::string::npos) << ls.warnings[1];
   EXPECT_EQ(ls.scene.triangleCount(), 1u);
   try {
     load(dir, xml, true);
