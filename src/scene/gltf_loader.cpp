@@ -67,7 +67,7 @@ struct GltfReader {
   std::map<int, int> materials;             // glTF material -> plc material
   bool tangentWarned = false;
   // (image, kind, uv transform, nearest) -> plc texture
-  std::map<std::tuple<int, int, std::array<float, 6>, bool>, int> textures;
+  std::map<std::tuple<int, int, std::array<float, 6>, bool, int, int>, int> textures;
   bool cameraSet = false;
 
   void warn(const std::string& what) const {
@@ -175,9 +175,17 @@ struct GltfReader {
     int src = model.textures[size_t(gltfTexture)].source;
     if (src < 0 || size_t(src) >= model.images.size()) return -1;
     int sampler = model.textures[size_t(gltfTexture)].sampler;
-    bool nearest = sampler >= 0 && size_t(sampler) < model.samplers.size() &&
-                   model.samplers[size_t(sampler)].magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
-    auto key = std::make_tuple(src, kind, uv, nearest);
+    const bool hasSampler = sampler >= 0 && size_t(sampler) < model.samplers.size();
+    bool nearest = hasSampler && model.samplers[size_t(sampler)].magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    // The sampler's wrap modes: REPEAT (the default), MIRRORED_REPEAT, CLAMP_TO_EDGE.
+    auto wrapOf = [](int mode) {
+      return mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? Texture::Wrap::Clamp
+             : mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? Texture::Wrap::Mirror
+                                                             : Texture::Wrap::Repeat;
+    };
+    Texture::Wrap wrapS = hasSampler ? wrapOf(model.samplers[size_t(sampler)].wrapS) : Texture::Wrap::Repeat;
+    Texture::Wrap wrapT = hasSampler ? wrapOf(model.samplers[size_t(sampler)].wrapT) : Texture::Wrap::Repeat;
+    auto key = std::make_tuple(src, kind, uv, nearest, int(wrapS), int(wrapT));
     auto it = textures.find(key);
     if (it != textures.end()) return it->second;
     const tinygltf::Image& im = model.images[size_t(src)];
@@ -210,6 +218,8 @@ struct GltfReader {
     }
     std::copy(uv.begin(), uv.end(), t.uv);
     t.nearest = nearest;
+    t.wrapU = wrapS;
+    t.wrapV = wrapT;
     scene->textures.push_back(std::move(t));
     return textures[key] = int(scene->textures.size()) - 1;
   }

@@ -289,6 +289,20 @@ struct Reader {
     int index = addTexture(out->scene, path, full, &out->files, srgb);
     Texture& tex = out->scene.textures[size_t(index)];  // the lookup's own copy of the file
     tex.nearest = str(t, "filterType", "ewa") == "nearest";
+    // Mitsuba 0.6's wrapMode (or wrapModeU and wrapModeV): repeat, mirror, clamp, zero, one;
+    // Mitsuba 3's wrap_mode: repeat, mirror, clamp.
+    auto wrap = [&](const char* name, const std::string& def) {
+      std::string w = str(t, name, def);
+      if (w == "repeat") return Texture::Wrap::Repeat;
+      if (w == "mirror") return Texture::Wrap::Mirror;
+      if (w == "clamp") return Texture::Wrap::Clamp;
+      if (w == "zero") return Texture::Wrap::Zero;
+      if (w == "one") return Texture::Wrap::One;
+      throw err(t, std::string(name) + " must be repeat, mirror, clamp, zero or one, not '" + w + "'");
+    };
+    const Texture::Wrap both = wrap("wrapMode", "repeat");
+    tex.wrapU = prop(t, "wrapModeU") ? wrap("wrapModeU", "repeat") : both;
+    tex.wrapV = prop(t, "wrapModeV") ? wrap("wrapModeV", "repeat") : both;
     textureTransform(t, tex);
     return index;
   }

@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -14,6 +15,54 @@ RGB Texture::lookup(float u, float v) const {
   u = tu;
   v = tv;
   // Texel centers at half-integers; OBJ's v runs bottom to top, image rows top to bottom.
+  if (wrapU != Wrap::Repeat || wrapV != Wrap::Repeat) {
+    // A texel index of either axis, wrapped; false where zero or one wrap leaves the image.
+    auto wrap = [](int i, int n, Wrap w, int& out) {
+      if (i >= 0 && i < n) {
+        out = i;
+        return true;
+      }
+      switch (w) {
+        case Wrap::Repeat: out = ((i % n) + n) % n; return true;
+        case Wrap::Mirror: {
+          int m = ((i % (2 * n)) + 2 * n) % (2 * n);
+          out = m < n ? m : 2 * n - 1 - m;
+          return true;
+        }
+        case Wrap::Clamp: out = i < 0 ? 0 : n - 1; return true;
+        default: return false;
+      }
+    };
+    auto texel = [&](int xi, int yi) {
+      int x, y;
+      bool inU = wrap(xi, width, wrapU, x), inV = wrap(yi, height, wrapV, y);
+      if (!inU || !inV) return rgb((!inU ? wrapU : wrapV) == Wrap::One ? 1.f : 0.f);
+      return texels[size_t(y) * size_t(width) + size_t(x)];
+    };
+    if (!std::isfinite(u) || !std::isfinite(v)) return rgb(0.f);
+    // Into one period (repeat: 1, mirror: 2), or near the image (clamp, zero and one hold
+    // beyond it), so that indices stay small.
+    auto reduce = [](float t, Wrap w) {
+      if (w == Wrap::Repeat) return t - floorf(t);
+      if (w == Wrap::Mirror) return t - 2.f * floorf(0.5f * t);
+      return std::max(-1.f, std::min(2.f, t));
+    };
+    u = reduce(u, wrapU);
+    v = reduce(v, wrapV);
+    float x = u * float(width), y = (1.f - v) * float(height);
+    if (nearest) {  // u = 1 (v = 0) is the last column (row), as without wraps
+      int xi = int(floorf(x)), yi = int(floorf(y));
+      if (u >= 0.f && u <= 1.f) xi = std::min(xi, width - 1);
+      if (v >= 0.f && v <= 1.f) yi = std::min(yi, height - 1);
+      return texel(xi, yi);
+    }
+    x -= 0.5f;
+    y -= 0.5f;
+    int x0 = int(floorf(x)), y0 = int(floorf(y));
+    float fx = x - float(x0), fy = y - float(y0);
+    return (texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx) * (1 - fy) +
+           (texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx) * fy;
+  }
   if (nearest) {
     int xi = std::min(width - 1, int((u - floorf(u)) * float(width)));
     int yi = std::min(height - 1, int((1.f - (v - floorf(v))) * float(height)));

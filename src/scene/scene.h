@@ -120,7 +120,11 @@ struct Texture {
   // glTF's KHR_texture_transform), in plc's (u, v).
   float uv[6] = {1.f, 0.f, 0.f, 0.f, 1.f, 0.f};
   bool nearest = false;              // the nearest texel instead of bilinear (Mitsuba's filterType)
-  RGB lookup(float u, float v) const;  // bilinear, repeat wrap, v = 0 at the bottom (OBJ)
+  // Beyond [0, 1): repeat (the default), mirror every other repeat (glTF's MIRRORED_REPEAT),
+  // clamp to the edge texels (CLAMP_TO_EDGE), or black or white (Mitsuba 0.6's zero and one).
+  enum class Wrap : uint8_t { Repeat, Mirror, Clamp, Zero, One };
+  Wrap wrapU = Wrap::Repeat, wrapV = Wrap::Repeat;
+  RGB lookup(float u, float v) const;  // bilinear, v = 0 at the bottom (OBJ)
 };
 
 // One entry of the light-sampling distribution used by next-event estimation.

@@ -364,6 +364,29 @@ TEST(Gltf, TextureTransformsAndNearestSamplers) {
   EXPECT_TRUE(is(lookup(2, 0.25f, 0.75f), white));  // rotation: (v, -u) = (0.75, -0.25)
   EXPECT_TRUE(is(lookup(3, 0.3f, 0.3f), white));    // scale: (0.6, 0.6)
   EXPECT_TRUE(is(lookup(3, 0.1f, 0.3f), blue));     // (0.2, 0.6)
+  EXPECT_TRUE(is(lookup(0, 1.25f, 0.25f), red));    // REPEAT, the default
+}
+
+// A sampler's wrap modes: CLAMP_TO_EDGE and MIRRORED_REPEAT per axis (REPEAT by default).
+TEST(Gltf, SamplerWrapModes) {
+  test::TempDir dir;
+  unsigned char px[12] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255};  // 2x2: red green / blue white
+  ASSERT_NE(stbi_write_png(dir.file("q.png").c_str(), 2, 2, 3, px, 6), 0);
+  std::string mats = R"(, "images": [{"uri": "q.png"}], "samplers": [{"magFilter": 9728, "wrapS": 33071, "wrapT": 33648}],
+      "textures": [{"source": 0, "sampler": 0}], "extensionsUsed": ["KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "metallicFactor": 0}])";
+  std::string f = writeGltf(dir, "w.gltf", R"([{"mesh": 0, "children": [1]}, {"extensions": {"KHR_lights_punctual": {"light": 0}}}])",
+                            mats, 0);
+  LoadedScene ls = loadScene(f);
+  const Texture& t = ls.scene.textures[size_t(ls.scene.material(0).kdTexture)];
+  EXPECT_EQ(t.wrapU, Texture::Wrap::Clamp);
+  EXPECT_EQ(t.wrapV, Texture::Wrap::Mirror);
+  auto g = [&](float ug, float vg) { return t.lookup(ug, 1.f - vg); };  // glTF's (u, v) in plc's
+  EXPECT_FLOAT_EQ(g(3.f, 0.25f).g, 1.f);    // clamped to the right column: green
+  EXPECT_FLOAT_EQ(g(-2.f, 0.25f).r, 1.f);   // the left one: red
+  EXPECT_FLOAT_EQ(g(0.25f, 1.25f).b, 1.f);  // mirrored below the bottom: blue again
+  EXPECT_FLOAT_EQ(g(0.25f, 1.75f).r, 1.f);  // then red
 }
 
 }  // namespace

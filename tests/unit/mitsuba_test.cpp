@@ -502,6 +502,19 @@ TEST(Mitsuba, CheckerboardAndNearestBitmaps) {
           <string name="filterType" value="nearest"/><float name="vscale" value="0.5"/></texture></bsdf></shape>)"));
   const Texture& top = half.scene.textures[size_t(half.scene.material(0).kdTexture)];
   for (float v : {0.05f, 0.5f, 0.95f}) EXPECT_FLOAT_EQ(top.lookup(0.5f, v).r, 1.f) << v;
+  // Wrap modes: wrapMode for both axes, wrapModeU/V for one; a bad name is an error.
+  LoadedScene wrapped = load(dir, sceneXml(R"(
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value="tb.png"/>
+          <string name="wrapMode" value="clamp"/><string name="wrapModeV" value="zero"/></texture></bsdf></shape>)"));
+  const Texture& w = wrapped.scene.textures[size_t(wrapped.scene.material(0).kdTexture)];
+  EXPECT_EQ(w.wrapU, Texture::Wrap::Clamp);
+  EXPECT_EQ(w.wrapV, Texture::Wrap::Zero);
+  EXPECT_FLOAT_EQ(w.lookup(0.5f, 1.5f).r, 0.f);
+  EXPECT_THROW(load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <texture type="bitmap" name="reflectance"><string name="filename" value="tb.png"/>
+          <string name="wrapMode" value="wrap"/></texture></bsdf></shape>)")),
+               Error);
 }
 
 // Mitsuba's mixtures of BSDFs: the nested BSDF of the largest weight stands for them (with a

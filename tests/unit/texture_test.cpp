@@ -51,6 +51,48 @@ TEST(Texture, MapKdIsLoadedAsLinearAndLookedUpWithVUp) {
 
 // A JSON material's diffuse reflectance may be an image: textured plastic, say, whose base the
 // texture colours (the classroom's desks).
+// Wrap modes beyond [0, 1): repeat, mirror (every other repeat reversed), clamp (the edge
+// texels), zero and one (black, white); inside [0, 1] all five agree, bilinear and nearest;
+// the default repeat is unchanged.
+TEST(Texture, WrapModes) {
+  Texture t;
+  t.width = 4;
+  t.height = 1;
+  for (int i = 0; i < 4; ++i) t.texels.push_back(rgb(float(i + 1)));  // 1, 2, 3, 4 left to right
+  using W = Texture::Wrap;
+  auto at = [&](W w, float u, bool nearest = true) {
+    Texture c = t;
+    c.wrapU = c.wrapV = w;
+    c.nearest = nearest;
+    return c.lookup(u, 0.5f).r;
+  };
+  for (W w : {W::Repeat, W::Mirror, W::Clamp, W::Zero, W::One}) {
+    SCOPED_TRACE(int(w));
+    for (float u : {0.f, 0.1f, 0.3f, 0.6f, 0.875f, 0.999f}) EXPECT_FLOAT_EQ(at(w, u), at(W::Repeat, u)) << u;
+    if (w != W::Repeat) EXPECT_FLOAT_EQ(at(w, 1.f), 4.f);  // u = 1 is the last texel (repeat: the first)
+    for (float u : {0.2f, 0.5f, 0.8f}) EXPECT_FLOAT_EQ(at(w, u, false), at(W::Repeat, u, false)) << u;
+  }
+  EXPECT_FLOAT_EQ(at(W::Repeat, 1.125f), 1.f);
+  EXPECT_FLOAT_EQ(at(W::Repeat, -0.125f), 4.f);
+  EXPECT_FLOAT_EQ(at(W::Mirror, 1.125f), 4.f);   // just past the right edge: the edge, mirrored
+  EXPECT_FLOAT_EQ(at(W::Mirror, 1.875f), 1.f);
+  EXPECT_FLOAT_EQ(at(W::Mirror, 2.125f), 1.f);   // the next period runs forwards again
+  EXPECT_FLOAT_EQ(at(W::Mirror, -0.125f), 1.f);
+  EXPECT_FLOAT_EQ(at(W::Mirror, -1001.875f), 1.f);  // far away: -1001.875 mod 2 = 0.125
+  EXPECT_FLOAT_EQ(at(W::Mirror, 1001.875f), 1.f);   // 1.875, mirrored to 0.125
+  EXPECT_FLOAT_EQ(at(W::Clamp, 7.5f), 4.f);
+  EXPECT_FLOAT_EQ(at(W::Clamp, -3.f), 1.f);
+  EXPECT_FLOAT_EQ(at(W::Zero, 1.5f), 0.f);
+  EXPECT_FLOAT_EQ(at(W::One, -0.5f), 1.f);
+  EXPECT_FLOAT_EQ(at(W::One, 1.5f), 1.f);
+  // Bilinear at the edge: repeat blends the far edge in, clamp holds the edge texel.
+  EXPECT_FLOAT_EQ(at(W::Repeat, 0.f, false), 2.5f);  // halfway between texels 4 and 1
+  EXPECT_FLOAT_EQ(at(W::Clamp, 0.f, false), 1.f);
+  EXPECT_FLOAT_EQ(at(W::Mirror, 0.f, false), 1.f);
+  EXPECT_FLOAT_EQ(at(W::Zero, 0.f, false), 0.5f);
+  EXPECT_FLOAT_EQ(at(W::Clamp, std::nanf(""), false), 0.f);
+}
+
 TEST(Texture, JsonMaterialReflectanceMayBeAnImage) {
   test::TempDir dir;
   ASSERT_NO_FATAL_FAILURE(writeTexturedTriangle(dir, "wood.png", "desk", "newmtl desk\nKd 0.5 0.5 0.5\n"));
