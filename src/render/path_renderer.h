@@ -1,5 +1,5 @@
 #pragma once
-// Path-traced passes: spp jittered samples per pixel per pass, box filter.
+// Path-traced passes: spp jittered samples per pixel per pass, through the camera's pixel filter.
 #include "accel/tracer.h"
 #include "render/pass_renderer.h"
 #include "render/path_integrator.h"

@@ -31,6 +31,10 @@ struct Camera {
   // Not a box: the offset from the pixel's centre, per axis, at u = k / kFilterTable of the
   // filter's distribution (its inverse CDF; linear in between).
   float filterInverse[kFilterTable + 1] = {};
+  // Not a box: samples stay on the film, so that a pixel within the filter's radius of the
+  // image's edge takes its filter cut off there (Mitsuba's default); else they may leave it
+  // (pbrt's, whose film samples beyond its edge).
+  bool filterInFilm = false;
 
   static Camera lookAt(Vec3f eye, Vec3f target, Vec3f upHint, float fovYDegrees, int width, int height) {
     Camera c;
@@ -59,11 +63,34 @@ struct Camera {
     return filterInverse[k] + (filterInverse[k + 1] - filterInverse[k]) * (t - float(k));
   }
 
+  // The share of the filter's samples below an offset t: filterOffset's inverse.
+  PLC_HOST_DEVICE float filterCdf(float t) const {
+    if (!(t > filterInverse[0])) return 0.f;
+    if (!(t < filterInverse[kFilterTable])) return 1.f;
+    int lo = 0, hi = kFilterTable;
+    while (hi - lo > 1) {
+      int mid = (lo + hi) / 2;
+      if (filterInverse[mid] <= t) lo = mid;
+      else hi = mid;
+    }
+    float a = filterInverse[lo], b = filterInverse[lo + 1];
+    return (float(lo) + (b > a ? (t - a) / (b - a) : 0.f)) / float(kFilterTable);
+  }
+  // The offset for u of a pixel whose centre is at c on an axis of n pixels: where samples
+  // stay on the film and the filter reaches past its edge, drawn from the part on the film.
+  PLC_HOST_DEVICE float filterOffsetOnAxis(float u, float c, int n) const {
+    const float lo = -c, hi = float(n) - c;
+    if (!filterInFilm || (lo <= -filterRadius && hi >= filterRadius)) return filterOffset(u);
+    const float a = filterCdf(lo), b = filterCdf(hi);
+    return minf(hi, maxf(lo, filterOffset(a + u * (b - a))));
+  }
+
   // The camera ray of the point u in [0,1)^2 of pixel (x, y): the point itself with the box
   // filter, else the filter's sample for u around the pixel's centre.
   PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u) const {
     if (filter == PixelFilter::Box) return Ray{eye, direction(float(x) + u.x, float(y) + u.y), kInfinity};
-    return Ray{eye, direction(float(x) + 0.5f + filterOffset(u.x), float(y) + 0.5f + filterOffset(u.y)), kInfinity};
+    const float cx = float(x) + 0.5f, cy = float(y) + 0.5f;
+    return Ray{eye, direction(cx + filterOffsetOnAxis(u.x, cx, width), cy + filterOffsetOnAxis(u.y, cy, height)), kInfinity};
   }
   // The same from the point `lens` in [0,1)^2 of a thin lens's aperture (a pinhole ignores it).
   PLC_HOST_DEVICE Ray pixelRay(int x, int y, Vec2f u, Vec2f lens) const {

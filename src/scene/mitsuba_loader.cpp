@@ -948,13 +948,17 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
   // 0.5 pixels, to 4 of them).
   PixelFilter filter = PixelFilter::Gaussian;
   float stddev = 0.5f, filterRadius = 2.f;
+  bool inFilm = true;
   for (pugi::xml_node f : n.children("film")) {
     w = int(r.num(f, "width", 768));
     h = int(r.num(f, "height", 576));
+    // Mitsuba samples only the film unless highQualityEdges (0.6) or sample_border (3).
+    inFilm = !r.flag(f, "highQualityEdges", false) && !r.flag(f, "sampleBorder", false);
     for (pugi::xml_node rf : f.children("rfilter")) {
       std::string ft = r.type(rf);
       if (ft == "box") {
         filter = PixelFilter::Box;
+        if (r.prop(rf, "radius") && r.num(rf, "radius", 0.5) != 0.5) r.warn(rf, "a box filter's radius other than 0.5 is read as 0.5 (one pixel)");
       } else if (ft == "tent") {
         filter = PixelFilter::Tent;
         filterRadius = float(r.num(rf, "radius", 1.0));
@@ -995,6 +999,7 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
     throw r.err(n, "fovAxis must be x, y, diagonal, smaller or larger");
   r.out->scene.camera = Camera::lookAt(eye, eye + dir, up, float(fovY), w, h);
   setPixelFilter(r.out->scene.camera, filter, stddev, filterRadius);
+  r.out->scene.camera.filterInFilm = inFilm;
   if (t == "thinlens") {
     // Depth of field: both are required, as in Mitsuba.
     if (!r.prop(n, "apertureRadius") || !r.prop(n, "focusDistance"))
@@ -1068,6 +1073,7 @@ LoadedScene loadMitsubaScene(const std::string& path, bool strict) {
   out.scene.sourcePath = path;
   out.scene.camera = Camera::lookAt(Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, Vec3f{0, 1, 0}, 30.f, 768, 576);
   setPixelFilter(out.scene.camera, PixelFilter::Gaussian, 0.5f, 2.f);  // Mitsuba's default film's
+  out.scene.camera.filterInFilm = true;
   Reader r;
   r.path = path;
   r.dirs.push_back(fs::path(path).parent_path());

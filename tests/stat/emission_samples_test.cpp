@@ -56,10 +56,12 @@ struct PixelStats {
 };
 
 PixelStats iterate(const Scene& scene, int emissionSamples, int iterations, uint64_t seed,
-                   std::vector<uint8_t>* marked = nullptr) {
+                   std::vector<uint8_t>* marked = nullptr, int spp = 1) {
   Tracer tracer(scene);
   LightcutsSettings ls;
   ls.vpls = 200;
+  ls.spp = spp;
+  ls.adaptive = spp > 1;  // as plc render does
   ls.seed = seed;
   ls.emissionSamples = emissionSamples;
   LightcutsRenderer r(scene, tracer, ls);
@@ -198,8 +200,8 @@ double filteredCoverage(const Camera& cam, int x, int y) {
 }
 
 // A Gaussian (Mitsuba's: standard deviation 0.5, to 2 pixels) and a tent of radius 1.5 spread
-// the square's edges over the pixels their filters reach: progressive lightcuts (with its
-// emission samples) and the path tracer converge to the filtered coverage in every pixel near
+// the square's edges over the pixels their filters reach: progressive lightcuts (4 camera
+// samples a pixel, adaptive, with its emission samples) and the path tracer converge to the filtered coverage in every pixel near
 // an edge, and far from the box's coverage, which these images must tell apart.
 TEST(PixelFilter, EdgesConvergeToTheFilteredCoverage) {
   test::TempDir dir;
@@ -209,7 +211,7 @@ TEST(PixelFilter, EdgesConvergeToTheFilteredCoverage) {
     else setPixelFilter(scene.camera, f, 0.f, 1.5f);
     Tracer tracer(scene);
     const int passes = 256;
-    PixelStats lc = iterate(scene, -1, passes, 7), pt;
+    PixelStats lc = iterate(scene, -1, passes, 7, nullptr, 4), pt;  // 4 camera samples, adaptive
     PathRenderer path(scene, tracer, PathSettings{}, 4, 9);
     pt.sum.assign(kSize * kSize, 0.0);
     pt.sum2.assign(kSize * kSize, 0.0);

@@ -3,6 +3,8 @@
 #include "scene/camera.h"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 namespace plc {
 namespace {
@@ -91,6 +93,56 @@ TEST(Camera, PixelFilterSamplesFollowTheFilter) {
   // A Gaussian's u = 0.5 is the pixel's centre.
   setPixelFilter(c, PixelFilter::Gaussian, 0.5f, 2.f);
   EXPECT_NEAR(c.filterOffset(0.5f), 0.f, 1e-4f);
+}
+
+// The filters' formulas by value (Mitsuba's): the Gaussian exp(-x^2 / 2 s^2) less its value at
+// 4 s, the tent 1 - |x| / r; the Gaussian's samples spread with a standard deviation of 0.4986
+// (its continuous one, s = 0.5 windowed at 2).
+TEST(Camera, PixelFilterWeightsAndSpread) {
+  EXPECT_NEAR(pixelFilterWeight(PixelFilter::Gaussian, 0.5f, 2.f, 0.5f), std::exp(-0.5) - std::exp(-8.0), 1e-6);
+  EXPECT_NEAR(pixelFilterWeight(PixelFilter::Gaussian, 0.5f, 2.f, 0.f), 1.0 - std::exp(-8.0), 1e-6);
+  EXPECT_EQ(pixelFilterWeight(PixelFilter::Gaussian, 0.5f, 2.f, 2.1f), 0.f);
+  EXPECT_NEAR(pixelFilterWeight(PixelFilter::Tent, 0.f, 1.f, -0.25f), 0.75f, 1e-6f);
+  EXPECT_EQ(pixelFilterWeight(PixelFilter::Tent, 0.f, 1.f, 1.5f), 0.f);
+  Camera c = Camera::lookAt(Vec3f{0, -4, 0}, Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, 45.f, 200, 100);
+  setPixelFilter(c, PixelFilter::Gaussian, 0.5f, 2.f);
+  double m2 = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) m2 += double(sqr(c.filterOffset((float(i) + 0.5f) / float(n)))) / n;
+  EXPECT_NEAR(std::sqrt(m2), 0.4986, 0.006);
+}
+
+// With samples kept on the film (Mitsuba's default), a pixel near the image's edge draws its
+// filter cut off there: pixel 0's samples never leave the film and spread like the filter on
+// [-0.5, 2] (bins within 0.003); a pixel farther in than the radius is untouched.
+TEST(Camera, PixelFilterStaysOnTheFilmWhereAsked) {
+  Camera c = Camera::lookAt(Vec3f{0, -4, 0}, Vec3f{0, 0, 0}, Vec3f{0, 0, 1}, 45.f, 200, 100);
+  setPixelFilter(c, PixelFilter::Gaussian, 0.5f, 2.f);
+  c.filterInFilm = true;
+  const int bins = 25, n = 200000;
+  std::vector<double> got(bins, 0.0), want(bins, 0.0);
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) {
+    float x = c.filterOffsetOnAxis((float(i) + 0.5f) / float(n), 0.5f, 200);
+    ASSERT_GE(x, -0.5f);
+    ASSERT_LE(x, 2.f);
+    got[size_t(std::min(bins - 1, int((x + 0.5f) / 2.5f * bins)))] += 1.0 / n;
+  }
+  for (int b = 0; b < bins; ++b)
+    for (int j = 0; j < 100; ++j) {
+      double w = pixelFilterWeight(c.filter, c.filterParam, c.filterRadius, -0.5f + 2.5f * (float(b) + (float(j) + 0.5f) / 100.f) / bins);
+      want[size_t(b)] += w;
+      total += w;
+    }
+  for (int b = 0; b < bins; ++b) EXPECT_NEAR(got[size_t(b)], want[size_t(b)] / total, 0.003) << "bin " << b;
+  // The far edge too; inside, the same offsets as without the cut.
+  for (float u : {0.01f, 0.3f, 0.99f}) {
+    EXPECT_LE(c.filterOffsetOnAxis(u, 199.5f, 200), 0.5f);
+    EXPECT_EQ(c.filterOffsetOnAxis(u, 50.5f, 200), c.filterOffset(u));
+  }
+  c.filterInFilm = false;
+  EXPECT_EQ(c.filterOffsetOnAxis(0.01f, 0.5f, 200), c.filterOffset(0.01f));
+  EXPECT_LT(c.filterOffset(0.01f), -0.5f);  // leaves the film
 }
 
 }  // namespace

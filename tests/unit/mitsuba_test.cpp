@@ -341,6 +341,17 @@ TEST(Mitsuba, ReconstructionFilters) {
   EXPECT_FLOAT_EQ(none.scene.camera.filterParam, 0.5f);
   EXPECT_FLOAT_EQ(none.scene.camera.filterRadius, 2.f);
   EXPECT_TRUE(none.warnings.empty());
+  EXPECT_TRUE(none.scene.camera.filterInFilm);  // Mitsuba samples only the film
+  LoadedScene edges = load(dir, sceneXml(mesh, sensor(R"(<boolean name="highQualityEdges" value="true"/>)")));
+  EXPECT_FALSE(edges.scene.camera.filterInFilm);
+  LoadedScene border = load(dir, sceneXml(mesh, sensor(R"(<boolean name="sample_border" value="true"/>)")));
+  EXPECT_FALSE(border.scene.camera.filterInFilm);
+  // No sensor at all: Mitsuba's default film, its Gaussian.
+  test::writeFile(dir.file("nosensor.xml"), R"(<?xml version="1.0"?><scene version="0.6.0">)" + mesh +
+                                                R"(<emitter type="point"><point name="position" x="0" y="0" z="3"/></emitter></scene>)");
+  const Camera nc = loadScene(dir.file("nosensor.xml")).scene.camera;
+  EXPECT_EQ(nc.filter, PixelFilter::Gaussian);
+  EXPECT_FLOAT_EQ(nc.filterRadius, 2.f);
   LoadedScene box = load(dir, sceneXml(mesh, sensor(R"(<rfilter type="box"/>)")));
   EXPECT_EQ(box.scene.camera.filter, PixelFilter::Box);
   LoadedScene tent = load(dir, sceneXml(mesh, sensor(R"(<rfilter type="tent"><float name="radius" value="1.5"/></rfilter>)")));
