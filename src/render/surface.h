@@ -139,6 +139,14 @@ inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp
   return p;
 }
 
+// The specular reflectance at the point: ks times its texture's.
+inline RGB specularAt(const Scene& scene, const SurfacePoint& sp, const Hit& hit) {
+  const Material& m = *sp.material;
+  if (m.ksTexture < 0) return m.ks;
+  Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
+  return m.ks * scene.textures[size_t(m.ksTexture)].lookup(uv.x, uv.y);
+}
+
 // BSDF at the hit, with normals flipped toward wo (two-sided reflection, unless the material
 // is one-sided: then black from behind, except glass, which has two sides by nature).
 inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& hit, Vec3f wo) {
@@ -151,11 +159,16 @@ inline Bsdf surfaceBsdf(const Scene& scene, const SurfacePoint& sp, const Hit& h
     BsdfParams p = metallicRoughnessAt(scene, sp, hit, kd);
     return Bsdf::make(ns, p, kd, front);
   }
-  if (m.type == BsdfType::Phong) return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), m.ks, m.ns);
+  if (m.type == BsdfType::Phong) return Bsdf::make(ns, diffuseAlbedo(scene, sp, hit), specularAt(scene, sp, hit), m.ns);
   bool diffuse = m.type == BsdfType::Plastic || m.type == BsdfType::RoughDiffuse;
   Vec3f dpdu, dpdv;
   // An anisotropic roughness follows dp/du (Mitsuba's frame), where there are (u, v).
   bool tangent = m.anisotropic() && uvTangents(scene, sp.prim, dpdu, dpdv);
+  if (m.ksTexture >= 0) {
+    BsdfParams p = m;
+    p.ks = specularAt(scene, sp, hit);
+    return Bsdf::make(ns, p, diffuse ? diffuseAlbedo(scene, sp, hit) : RGB{}, front, tangent ? &dpdu : nullptr);
+  }
   return Bsdf::make(ns, m, diffuse ? diffuseAlbedo(scene, sp, hit) : RGB{}, front, tangent ? &dpdu : nullptr);
 }
 

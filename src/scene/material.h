@@ -10,6 +10,10 @@ namespace plc {
 struct Material : BsdfParams {
   RGB ke;               // emitted radiance, front face only
   int kdTexture = -1;   // index into Scene::textures; multiplies kd
+  // Multiplies ks (Phong, conductors, plastic: Mitsuba's specularReflectance). A glossy VPL's
+  // lobe does not depend on ks (its power does, from the point's BSDF): no per-point
+  // parameters are kept for it.
+  int ksTexture = -1;
   int keTexture = -1;   // multiplies ke
   // Opacity: the probability that a ray stops at the surface (every ray, shadow rays
   // included; Mitsuba's mask), the constant times the texture's channel average.

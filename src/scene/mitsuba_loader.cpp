@@ -74,6 +74,20 @@ struct Reader {
     fs::path dir;
   };
   std::map<std::string, Group> groups;
+  // Top-level textures by id, for the <ref name=".." id=".."> that use them (with the folder
+  // their file names are relative to), and what each reference loaded (index, scale).
+  struct NamedTexture {
+    pugi::xml_node node;
+    fs::path dir;
+  };
+  std::map<std::string, NamedTexture> namedTextures;
+  std::map<std::pair<std::string, bool>, std::pair<int, float>> loadedTextures;
+
+  // A property that is a texture: a <texture>, or a <ref> to a top-level one.
+  bool isTexture(const pugi::xml_node& p) const {
+    std::string tag = p.name();
+    return tag == "texture" || (tag == "ref" && namedTextures.count(attr(p, "id")));
+  }
   std::vector<std::unique_ptr<pugi::xml_document>> docs;  // includes, kept alive
   // Where relative file names are looked up, as Mitsuba's file resolver does: the scene's
   // folder first, then the folders of the includes being read.
@@ -199,6 +213,28 @@ struct Reader {
     }
     if (tag == "spectrum") {
       std::string s = attr(p, "value");
+      if (p.attribute("filename")) {
+        // A spectrum file (.spd): a wavelength and a value per line, '#' comments.
+        std::string file = resolve(attr(p, "filename"));
+        if (!fs::exists(file)) throw err(p, "spectrum file '" + file + "' not found");
+        std::string text = readWholeFile(file), pairs;
+        size_t lines = 0;
+        for (size_t at = 0; at < text.size();) {
+          size_t end = text.find('\n', at);
+          if (end == std::string::npos) end = text.size();
+          std::string line = text.substr(at, end - at);
+          at = end + 1;
+          if (size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+          if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+          auto v = numbers(p, line);
+          if (v.size() != 2) throw err(p, "spectrum file '" + file + "': expected a wavelength and a value per line");
+          pairs += fmt::format("{}:{}, ", v[0], v[1]);
+          if (++lines > 100000) throw err(p, "spectrum file '" + file + "' is too long");
+        }
+        if (pairs.empty()) throw err(p, "spectrum file '" + file + "' has no values");
+        out->files.push_back(file);
+        s = pairs.substr(0, pairs.size() - 2);
+      }
       if (s.find(':') == std::string::npos) {
         auto v = numbers(p, s);
         if (v.size() != 1) throw err(p, "expected one value or wavelength:value pairs");
@@ -239,19 +275,60 @@ struct Reader {
     }
     throw err(p, "expected a colour (rgb, srgb, spectrum or float)");
   }
-  RGB colorOr(const pugi::xml_node& n, const char* name, RGB def) const {
+  RGB colorOr(const pugi::xml_node& n, const char* name, RGB def) {
     pugi::xml_node p = prop(n, name);
     if (!p) return def;
-    if (std::string(p.name()) == "texture") {
-      warn(p, "a texture is not supported for this parameter: its default is used");
-      return def;
+    if (isTexture(p)) {
+      warn(p, "a texture is not supported for this parameter: its mean colour is used");
+      return textureMean(p);
     }
     return color(p);
+  }
+  // A number that may be given as a texture: then its mean (with a warning).
+  double numOr(const pugi::xml_node& n, const char* name, double def) {
+    pugi::xml_node p = prop(n, name);
+    if (!p) return def;
+    if (isTexture(p)) {
+      warn(p, "a texture is not supported for this parameter: its mean is used");
+      return average(textureMean(p));
+    }
+    return number(p);
+  }
+  // The mean texel of a texture property, times its scale; the texture is not kept.
+  RGB textureMean(const pugi::xml_node& p) {
+    float scale = 1.f;
+    size_t before = out->scene.textures.size();
+    int i = texture(p, scale);
+    if (i < 0) return rgb(scale);
+    const Texture& tex = out->scene.textures[size_t(i)];
+    RGB sum{};
+    for (const RGB& c : tex.texels) sum += c;
+    RGB mean = tex.texels.empty() ? rgb(1.f) : sum / float(tex.texels.size());
+    // Not looked up: dropped, unless it is a top-level texture (others may refer to it).
+    if (std::string(p.name()) == "texture" && out->scene.textures.size() > before) out->scene.textures.resize(before);
+    return mean * scale;
   }
 
   // A texture: bitmap (filename, gamma, uvscale / uscale, vscale) or scale (of a nested
   // texture): its index, and the scale factor, in `scale`.
   int texture(const pugi::xml_node& t, float& scale, bool linear = false) {
+    if (std::string(t.name()) == "ref") {  // a top-level texture, loaded once per use kind
+      std::string id = attr(t, "id");
+      auto known = loadedTextures.find({id, linear});
+      if (known != loadedTextures.end()) {
+        scale *= known->second.second;
+        return known->second.first;
+      }
+      auto it = namedTextures.find(id);
+      if (it == namedTextures.end()) throw err(t, "refers to no texture with id '" + id + "'");
+      float s = 1.f;
+      dirs.push_back(it->second.dir);
+      int index = texture(it->second.node, s, linear);
+      dirs.pop_back();
+      loadedTextures[{id, linear}] = {index, s};
+      scale *= s;
+      return index;
+    }
     std::string ty = type(t);
     if (ty == "scale") {
       float s = float(num(t, "scale", 1.0));
@@ -315,13 +392,33 @@ struct Reader {
     // Mitsuba's v' = v s + o with v = 1 - plc's v: plc's v' = s v + (1 - s - o).
     tex.uv[2] = float(num(t, "uoffset", 0.0));
     tex.uv[5] = 1.f - tex.vScale - float(num(t, "voffset", 0.0));
+    // Mitsuba 3's to_uv: any 2D transform (its x and y rows and translation) of Mitsuba's
+    // (u, v), applied after the above. In plc's v (1 - Mitsuba's): u' = a u - b v + (b + c),
+    // v' = -d u + e v + (1 - e - f) for Mitsuba's u' = a u + b v + c, v' = d u + e v + f.
+    pugi::xml_node tu = prop(t, "to_uv");
+    if (tu && std::string(tu.name()) == "transform") {
+      // The translation: the fourth column of a 4x4 transform, the third of a 3x3 matrix
+      // (a 2D one: Mitsuba 3's to_uv matrices are 3x3); a uv transform has nothing else there.
+      Mat4d m = transform(tu);
+      const double a = m.m[0][0], b = m.m[0][1], c = m.m[0][3] + m.m[0][2], d = m.m[1][0], e = m.m[1][1],
+                   f = m.m[1][3] + m.m[1][2];
+      const double A[6] = {a, -b, b + c, -d, e, 1.0 - e - f};
+      float old[6];
+      std::copy(tex.uv, tex.uv + 6, old);
+      for (int row = 0; row < 2; ++row) {
+        const double* r = A + 3 * row;
+        tex.uv[3 * row + 0] = float(r[0] * old[0] + r[1] * old[3]);
+        tex.uv[3 * row + 1] = float(r[0] * old[1] + r[1] * old[4]);
+        tex.uv[3 * row + 2] = float(r[0] * old[2] + r[1] * old[5] + r[2]);
+      }
+    }
   }
 
   // A reflectance: a colour or a texture (then kd = 1 times its scale, texture index set).
   RGB albedo(const pugi::xml_node& n, const char* name, RGB def, int& tex) {
     pugi::xml_node p = prop(n, name);
     if (!p) return def;
-    if (std::string(p.name()) == "texture") {
+    if (isTexture(p)) {
       float s = 1.f;
       tex = texture(p, s);
       return rgb(s);
@@ -332,6 +429,16 @@ struct Reader {
       c = rgbMin(c, 1.f);
     }
     return c;
+  }
+  // A specular reflectance: a colour or a texture (then ks = its scale, the texture index set).
+  RGB specular(const pugi::xml_node& n, RGB def, int& tex) {
+    pugi::xml_node p = prop(n, "specularReflectance");
+    if (p && isTexture(p)) {
+      float s = 1.f;
+      tex = texture(p, s);
+      return rgb(s);
+    }
+    return colorOr(n, "specularReflectance", def);
   }
   float ior(const pugi::xml_node& n, const char* name, float def) const {
     pugi::xml_node p = prop(n, name);
@@ -345,14 +452,14 @@ struct Reader {
     if (!(v > 0.f)) throw err(p, "must be positive");
     return v;
   }
-  void roughness(const pugi::xml_node& n, Material& m) const {
-    m.alpha = float(num(n, "alpha", 0.1));
+  void roughness(const pugi::xml_node& n, Material& m) {
+    m.alpha = float(numOr(n, "alpha", 0.1));
     m.alphaV = 0.f;
     if (prop(n, "alphaU") || prop(n, "alphaV")) {
       // Anisotropic: alphaU along dp/du, alphaV along dp/dv (plc's VPL integrators pass such
       // a surface through, as a very glossy one).
-      m.alpha = float(num(n, "alphaU", 0.1));
-      float v = float(num(n, "alphaV", 0.1));
+      m.alpha = float(numOr(n, "alphaU", 0.1));
+      float v = float(numOr(n, "alphaV", 0.1));
       if (!(v > 0.f) || v > 4.f) throw err(n, "alphaV must be in (0, 4]");
       if (v != m.alpha) m.alphaV = v;
     }
@@ -373,7 +480,7 @@ struct Reader {
     auto child = [&]() {
       for (pugi::xml_node c : n.children())
         if (std::string(c.name()) == "bsdf") return c;
-        else if (std::string(c.name()) == "ref") return resolve(c);
+        else if (std::string(c.name()) == "ref" && !isTexture(c)) return resolve(c);
       throw err(n, "needs a nested bsdf");
     };
     Material m;
@@ -381,10 +488,11 @@ struct Reader {
     if (t == "twosided") return bsdf(child(), true);
     if (t == "bumpmap") {
       Material inner = bsdf(child(), twoSided);
-      for (pugi::xml_node c : n.children("texture")) {
+      for (pugi::xml_node c : n.children()) {
+        if (!isTexture(c)) continue;
         float s = 1.f;
         inner.bumpTexture = texture(c, s);
-        inner.bumpScale = s;
+        inner.bumpScale = s * float(num(n, "scale", 1.0));  // Mitsuba 3's scale of the height
         break;
       }
       return inner;
@@ -392,7 +500,7 @@ struct Reader {
     if (t == "normalmap") {  // Mitsuba 3: tangent-space normals, always linear
       Material inner = bsdf(child(), twoSided);
       pugi::xml_node p = prop(n, "normalmap");
-      if (!p || std::string(p.name()) != "texture") throw err(n, "a normalmap needs a texture named 'normalmap'");
+      if (!p || !isTexture(p)) throw err(n, "a normalmap needs a texture named 'normalmap'");
       float s = 1.f;
       inner.normalTexture = texture(p, s, true);
       return inner;
@@ -400,7 +508,7 @@ struct Reader {
     if (t == "mask") {
       Material inner = bsdf(child(), twoSided);
       pugi::xml_node p = prop(n, "opacity");
-      if (p && std::string(p.name()) == "texture") {
+      if (p && isTexture(p)) {
         float s = 1.f;
         inner.opacityTexture = texture(p, s);
         inner.opacity = std::clamp(s, 0.f, 1.f);
@@ -417,13 +525,13 @@ struct Reader {
       std::vector<pugi::xml_node> nested;
       for (pugi::xml_node c : n.children())
         if (std::string(c.name()) == "bsdf") nested.push_back(c);
-        else if (std::string(c.name()) == "ref") nested.push_back(resolve(c));
+        else if (std::string(c.name()) == "ref" && !isTexture(c)) nested.push_back(resolve(c));
       std::vector<double> w;
       if (t == "blendbsdf") {
         if (nested.size() != 2) throw err(n, "a blendbsdf needs two nested bsdfs");
         double second = 0.5;
         pugi::xml_node p = prop(n, "weight");
-        if (p && std::string(p.name()) == "texture") {
+        if (p && isTexture(p)) {
           float scale = 1.f;
           int i = texture(p, scale);
           if (i >= 0) {
@@ -431,7 +539,8 @@ struct Reader {
             double sum = 0;
             for (const RGB& c : tex.texels) sum += average(c);
             second = tex.texels.empty() ? 0.5 : scale * sum / double(tex.texels.size());
-            if (i + 1 == int(out->scene.textures.size())) out->scene.textures.pop_back();  // not looked up
+            // Not looked up: dropped, unless a top-level texture (others may refer to it).
+            if (std::string(p.name()) == "texture" && i + 1 == int(out->scene.textures.size())) out->scene.textures.pop_back();
           }
         } else if (p) {
           second = number(p);
@@ -478,7 +587,7 @@ struct Reader {
       m.kd = albedo(n, "reflectance", rgb(0.5f), m.kdTexture);
       if (t == "roughdiffuse") {
         m.type = BsdfType::RoughDiffuse;
-        m.alpha = float(num(n, "alpha", 0.2));
+        m.alpha = float(numOr(n, "alpha", 0.2));
       }
     } else if (t == "conductor" || t == "roughconductor") {
       m.type = BsdfType::Conductor;
@@ -498,12 +607,12 @@ struct Reader {
       if (!(ext > 0.f)) throw err(n, "extEta must be positive");
       m.etaC = c.eta / ext;
       m.kC = c.k / ext;
-      m.ks = colorOr(n, "specularReflectance", rgb(1.f));
+      m.ks = specular(n, rgb(1.f), m.ksTexture);
       if (t == "roughconductor") roughness(n, m);
     } else if (t == "plastic" || t == "roughplastic") {
       m.type = BsdfType::Plastic;
       m.kd = albedo(n, "diffuseReflectance", rgb(0.5f), m.kdTexture);
-      m.ks = colorOr(n, "specularReflectance", rgb(1.f));
+      m.ks = specular(n, rgb(1.f), m.ksTexture);
       m.eta = ior(n, "intIOR", 1.49f) / ior(n, "extIOR", 1.000277f);
       m.nonlinear = flag(n, "nonlinear", false);
       if (t == "roughplastic") roughness(n, m);
@@ -519,7 +628,7 @@ struct Reader {
       m.kt = colorOr(n, "specularTransmittance", rgb(1.f));
     } else if (t == "phong") {
       m.kd = albedo(n, "diffuseReflectance", rgb(0.5f), m.kdTexture);
-      m.ks = colorOr(n, "specularReflectance", rgb(0.2f));
+      m.ks = specular(n, rgb(0.2f), m.ksTexture);
       m.ns = float(num(n, "exponent", 30.0));
     } else if (t == "null") {
       m.opacity = 0.f;
@@ -835,8 +944,18 @@ void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullp
   mat.twoSided = false;
   std::string key;
   bool given = false;
+  // A reference to a medium (its interior or exterior) and a nested medium: participating
+  // media are not supported.
+  auto medium = [&](const pugi::xml_node& c) {
+    std::string tag = c.name(), name = r.attr(c, "name");
+    return tag == "medium" || (tag == "ref" && (name == "interior" || name == "exterior"));
+  };
   for (pugi::xml_node c : n.children()) {
     std::string tag = c.name();
+    if (medium(c)) {
+      r.warn(c, "participating media are not supported: the shape has none");
+      continue;
+    }
     given |= tag == "bsdf" || tag == "ref" || tag == "emitter";
   }
   if (!given && t == "obj") return;
@@ -844,6 +963,7 @@ void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullp
   s.materialNames.resize(firstMaterial);
   for (pugi::xml_node c : n.children()) {
     std::string tag = c.name();
+    if (medium(c)) continue;
     if (tag == "bsdf") {
       mat = r.bsdf(c, false);
     } else if (tag == "ref") {
@@ -1055,7 +1175,9 @@ void readChildren(Reader& r, const pugi::xml_node& scene) {
     } else if (tag == "integrator" || tag == "sampler" || tag == "film" || tag == "rfilter") {
       // plc's own integrators and sampling: the command line chooses.
     } else if (tag == "texture") {
-      r.warn(n, "a top-level texture is not supported (nest it where it is used)");
+      // Used where a <ref name=".." id=".."> names it.
+      if (!n.attribute("id")) r.warn(n, "a top-level texture without an id is never used");
+      else r.namedTextures[r.attr(n, "id")] = Reader::NamedTexture{n, r.dirs.back()};
     } else {
       r.warn(n, "element <" + tag + "> is not supported: skipped");
     }

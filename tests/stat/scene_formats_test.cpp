@@ -4,6 +4,7 @@
 // and by progressive lightcuts.
 #include <gtest/gtest.h>
 
+#include "material/named.h"
 #include "scene/scene_loader.h"
 #include "stat/consistency.h"
 #include "test_util.h"
@@ -90,6 +91,39 @@ TEST(SceneFormats, GltfTexturedRoughnessRendersLikeThePathTracer) {
     expectAgreement(metal ? "textured metal, lightcuts" : "textured very glossy plastic, lightcuts",
                     lightcutsStats(s, smallLightcuts(59), 100), pt, 0.015);
   }
+}
+
+// A textured specular reflectance (Mitsuba's specularReflectance texture, Material::ksTexture)
+// on the Cornell box's white walls, a rough aluminium: the point's reflectance (0.3, 0.6, 0.9),
+// not the material's factor 1, in the path tracer and in the glossy VPLs' power (their lobe
+// does not depend on it); the image is clearly darker than with the factor alone.
+TEST(SceneFormats, TexturedSpecularReflectanceRendersLikeThePathTracer) {
+  Scene s = at32("scenes/cornell-box/cornell-box.json");
+  Texture t;
+  t.width = t.height = 1;
+  t.texels = {RGB{0.3f, 0.6f, 0.9f}};
+  s.textures.push_back(t);
+  int white = -1;
+  for (size_t i = 0; i < s.materials.size(); ++i)
+    if (s.materialNames[i] == "white") white = int(i);
+  ASSERT_GE(white, 0);
+  Material& m = s.materials[size_t(white)];
+  m.type = BsdfType::Conductor;
+  ComplexIor al = *namedConductor("Al");
+  m.etaC = al.eta;
+  m.kC = al.k;
+  m.ks = rgb(1.f);
+  m.alpha = 0.3f;
+  m.distribution = Microfacet::GGX;
+  Scene plain = s;  // the factor alone
+  plain.finalize();
+  m.ksTexture = int(s.textures.size()) - 1;
+  s.finalize();
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 7);
+  expectAgreement("textured specular reflectance, lightcuts", lightcutsStats(s, smallLightcuts(61), 100), pt, 0.015);
+  std::vector<MeanSe> untextured = pathStats(plain, 32, 24, 8);
+  ::testing::Test::RecordProperty("textured_over_factor", fmt::format("{:.3f}", pt[0].mean / untextured[0].mean));
+  EXPECT_LT(pt[0].mean, 0.9 * untextured[0].mean);
 }
 
 }  // namespace

@@ -528,6 +528,60 @@ TEST(Mitsuba, CheckerboardAndNearestBitmaps) {
                Error);
 }
 
+// What Mitsuba 3's own scenes use: to_uv on a texture (here a checkerboard scaled 8 x 4 and
+// moved by a quarter in u, checked against Mitsuba's formula in its own (u, v)); top-level
+// textures used through <ref name id> (loaded once); a textured alpha as its mean, with a
+// warning; a textured specular reflectance per point; a bumpmap's scale; media ignored with warnings; a spectrum
+// from a file.
+TEST(Mitsuba, TextureReferencesToUvMediaAndSpectrumFiles) {
+  test::TempDir dir;
+  unsigned char px[6] = {255, 0, 0, 0, 0, 255};  // 2x1: red, blue
+  ASSERT_NE(stbi_write_png(dir.file("rb.png").c_str(), 2, 1, 3, px, 6), 0);
+  test::writeFile(dir.file("flat.spd"), "# a flat spectrum\n400 0.5\n500 0.5\n\n600 0.5\n700 0.5 # end\n");
+  LoadedScene ls = load(dir, sceneXml(R"(
+      <texture type="checkerboard" id="checks"><rgb name="color0" value="0.9, 0.1, 0.1"/>
+        <transform name="to_uv"><scale x="8" y="4"/><translate x="0.25"/></transform></texture>
+      <texture type="bitmap" id="rb"><string name="filename" value="rb.png"/></texture>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse"><ref name="reflectance" id="checks"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughplastic">
+        <ref name="diffuse_reflectance" id="checks"/><ref name="alpha" id="rb"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughconductor">
+        <ref name="specular_reflectance" id="rb"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="bumpmap"><ref id="rb"/>
+        <float name="scale" value="0.5"/><bsdf type="diffuse"/></bsdf>
+        <ref name="interior" id="fog"/><medium type="homogeneous" name="exterior"/></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <spectrum name="reflectance" filename="flat.spd"/></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  const Texture& checker = s.textures[size_t(s.material(0).kdTexture)];
+  EXPECT_EQ(s.material(1).kdTexture, s.material(0).kdTexture);  // one texture for both references
+  for (float u = 0.01f; u < 1.f; u += 0.0731f)
+    for (float v = 0.01f; v < 1.f; v += 0.0637f) {
+      // Mitsuba's (u, 1 - v) through to_uv, then its checkerboard.
+      float um = 8.f * u + 0.25f, vm = 4.f * (1.f - v);
+      int cu = int(std::floor(2.f * um)), cv = int(std::floor(2.f * vm));
+      EXPECT_FLOAT_EQ(checker.lookup(u, v).r, (cu + cv) % 2 == 0 ? 0.9f : 0.2f) << u << " " << v;
+    }
+  // The red-blue image's mean: alpha 1/3 (its texels' mean: (1 + 0 + 0) / 3 and (0 + 0 + 1) / 3).
+  EXPECT_NEAR(s.material(1).alpha, 1.f / 3.f, 1e-5f);
+  // The conductor's specular reflectance is the texture (per point).
+  EXPECT_GE(s.material(2).ksTexture, 0);
+  EXPECT_FLOAT_EQ(s.material(2).ks.r, 1.f);
+  EXPECT_GE(s.material(3).bumpTexture, 0);
+  EXPECT_FLOAT_EQ(s.material(3).bumpScale, 0.5f);
+  // A flat spectrum of 0.5: Mitsuba's (1.20, 0.95, 0.91) times 0.5, about.
+  EXPECT_GT(s.material(4).kd.r, s.material(4).kd.b);
+  EXPECT_NEAR(s.material(4).kd.g, 0.5f * 0.95f, 0.05f);
+  int textured = 0, media = 0;
+  for (const std::string& w : ls.warnings) {
+    textured += w.find("a texture is not supported for this parameter") != std::string::npos;
+    media += w.find("participating media are not supported") != std::string::npos;
+  }
+  EXPECT_EQ(textured, 1) << ls.warnings.size();  // the alpha
+  EXPECT_EQ(media, 2);
+  EXPECT_EQ(ls.warnings.size(), 3u);
+}
+
 // Mitsuba's mixtures of BSDFs: the nested BSDF of the largest weight stands for them (with a
 // warning); a coating over a diffuse BSDF is plc's plastic.
 TEST(Mitsuba, BlendsTakeTheirHeaviestBsdfAndCoatingsOverDiffuseArePlastic) {
