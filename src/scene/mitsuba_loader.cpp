@@ -15,6 +15,7 @@
 #include <fmt/core.h>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "core/error.h"
@@ -63,17 +64,19 @@ struct Reader {
   bool strict = false;
   LoadedScene* out = nullptr;
   std::map<std::string, std::string> defaults;
-  std::string text;  // the file being read, for line numbers
+  std::shared_ptr<const std::string> text = std::make_shared<const std::string>();  // the file being read, for line numbers
   std::map<std::string, pugi::xml_node> namedBsdfs;
   std::map<std::string, Material> bsdfCache;  // a referenced bsdf, read once (its textures loaded once)
   std::map<std::string, int> materialOfId;    // its scene material, shared by the shapes without emission
   // Shape groups by id, for the instances that place them: the node and the file it is in.
   struct Group {
     pugi::xml_node node;
-    std::string path, text;
+    std::string path;
+    std::shared_ptr<const std::string> text;
     fs::path dir;
   };
   std::map<std::string, Group> groups;
+  std::map<const void*, int> materialOfNode;  // an instanced group's shape: its material
   // Top-level textures by id, for the <ref name=".." id=".."> that use them (with the folder
   // their file names are relative to), and what each reference loaded (index, scale).
   struct NamedTexture {
@@ -82,6 +85,18 @@ struct Reader {
   };
   std::map<std::string, NamedTexture> namedTextures;
   std::map<std::pair<std::string, bool>, std::pair<int, float>> loadedTextures;
+  // How deeply bsdfs and textures are nested (references followed); a loop is an error.
+  int depth = 0;
+  struct Depth {
+    int& d;
+    Depth(int& depth, const struct Reader& r, const pugi::xml_node& n) : d(depth) {
+      if (++d > 64) {
+        --d;
+        throw r.err(n, "bsdfs or textures nested more than 64 deep (does one refer to itself?)");
+      }
+    }
+    ~Depth() { --d; }
+  };
 
   // A property that is a texture: a <texture>, or a <ref> to a top-level one.
   bool isTexture(const pugi::xml_node& p) const {
@@ -106,7 +121,8 @@ struct Reader {
     if (n.attribute("id")) s += std::string(" id=\"") + n.attribute("id").value() + "\"";
     s += ">";
     ptrdiff_t off = n.offset_debug();
-    if (off >= 0 && size_t(off) <= text.size()) s = "line " + std::to_string(1 + std::count(text.begin(), text.begin() + off, '\n')) + ": " + s;
+    if (off >= 0 && size_t(off) <= text->size())
+      s = "line " + std::to_string(1 + std::count(text->begin(), text->begin() + off, '\n')) + ": " + s;
     return s;
   }
   Error err(const pugi::xml_node& n, const std::string& what) const { return fileError(path, where(n) + ": " + what); }
@@ -218,20 +234,35 @@ struct Reader {
         std::string file = resolve(attr(p, "filename"));
         if (!fs::exists(file)) throw err(p, "spectrum file '" + file + "' not found");
         std::string text = readWholeFile(file), pairs;
-        size_t lines = 0;
+        size_t lines = 0, lineNo = 0;
+        double last = -1.0;
         for (size_t at = 0; at < text.size();) {
           size_t end = text.find('\n', at);
           if (end == std::string::npos) end = text.size();
           std::string line = text.substr(at, end - at);
           at = end + 1;
+          ++lineNo;
           if (size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
           if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-          auto v = numbers(p, line);
-          if (v.size() != 2) throw err(p, "spectrum file '" + file + "': expected a wavelength and a value per line");
+          // Two finite numbers, wavelengths increasing; the file is named, its bytes not echoed.
+          double v[2];
+          const char* q = line.c_str();
+          bool ok = true;
+          for (double& x : v) {
+            char* e = nullptr;
+            x = std::strtod(q, &e);
+            ok &= e != q && std::isfinite(x) && std::fabs(x) < 1e30;
+            q = e;
+          }
+          while (ok && (*q == ' ' || *q == '\t' || *q == '\r')) ++q;
+          ok &= *q == '\0' && v[0] > last;
+          if (!ok)
+            throw fileError(file, "line " + std::to_string(lineNo) + ": expected a wavelength (increasing) and a value");
+          last = v[0];
           pairs += fmt::format("{}:{}, ", v[0], v[1]);
-          if (++lines > 100000) throw err(p, "spectrum file '" + file + "' is too long");
+          if (++lines > 100000) throw fileError(file, "more than 100000 lines: not a spectrum");
         }
-        if (pairs.empty()) throw err(p, "spectrum file '" + file + "' has no values");
+        if (pairs.empty()) throw fileError(file, "a spectrum file with no values");
         out->files.push_back(file);
         s = pairs.substr(0, pairs.size() - 2);
       }
@@ -305,13 +336,20 @@ struct Reader {
     for (const RGB& c : tex.texels) sum += c;
     RGB mean = tex.texels.empty() ? rgb(1.f) : sum / float(tex.texels.size());
     // Not looked up: dropped, unless it is a top-level texture (others may refer to it).
-    if (std::string(p.name()) == "texture" && out->scene.textures.size() > before) out->scene.textures.resize(before);
+    if (std::string(p.name()) == "texture" && out->scene.textures.size() > before) {
+      out->scene.textures.resize(before);
+      // Top-level textures it loaded went with it: they are loaded again where used.
+      for (auto it = loadedTextures.begin(); it != loadedTextures.end();)
+        it = it->second.first >= int(before) ? loadedTextures.erase(it) : std::next(it);
+    }
     return mean * scale;
   }
 
   // A texture: bitmap (filename, gamma, uvscale / uscale, vscale) or scale (of a nested
   // texture): its index, and the scale factor, in `scale`.
   int texture(const pugi::xml_node& t, float& scale, bool linear = false) {
+    // Nesting and references may not loop (a texture that refers to itself).
+    Depth guard(depth, *this, t);
     if (std::string(t.name()) == "ref") {  // a top-level texture, loaded once per use kind
       std::string id = attr(t, "id");
       auto known = loadedTextures.find({id, linear});
@@ -332,7 +370,8 @@ struct Reader {
     std::string ty = type(t);
     if (ty == "scale") {
       float s = float(num(t, "scale", 1.0));
-      for (pugi::xml_node c : t.children("texture")) {
+      for (pugi::xml_node c : t.children()) {
+        if (!isTexture(c)) continue;
         int i = texture(c, scale, linear);
         scale *= s;
         return i;
@@ -476,6 +515,7 @@ struct Reader {
   }
 
   Material bsdf(const pugi::xml_node& n, bool twoSided) {
+    Depth guard(depth, *this, n);  // a bsdf that refers to itself
     std::string t = type(n);
     auto child = [&]() {
       for (pugi::xml_node c : n.children())
@@ -540,7 +580,11 @@ struct Reader {
             for (const RGB& c : tex.texels) sum += average(c);
             second = tex.texels.empty() ? 0.5 : scale * sum / double(tex.texels.size());
             // Not looked up: dropped, unless a top-level texture (others may refer to it).
-            if (std::string(p.name()) == "texture" && i + 1 == int(out->scene.textures.size())) out->scene.textures.pop_back();
+            if (std::string(p.name()) == "texture" && i + 1 == int(out->scene.textures.size())) {
+              out->scene.textures.pop_back();
+              for (auto it = loadedTextures.begin(); it != loadedTextures.end();)
+                it = it->second.first >= i ? loadedTextures.erase(it) : std::next(it);
+            }
           }
         } else if (p) {
           second = number(p);
@@ -847,6 +891,9 @@ void smoothNormals(Scene& s, size_t firstTri) {
     }
 }
 
+// Instances are copied: a bound on what they may add up to (plc's indices are 32-bit).
+constexpr size_t kMaxTriangles = size_t(1) << 30;
+
 void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullptr) {
   Scene& s = r.out->scene;
   std::string t = r.type(n);
@@ -874,7 +921,16 @@ void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullp
     std::swap(r.path, group.path);
     std::swap(r.text, group.text);
     r.dirs.push_back(group.dir);
-    for (pugi::xml_node c : group.node.children("shape")) readShape(r, c, &m);
+    for (pugi::xml_node c : group.node.children()) {
+      if (c.type() != pugi::node_element) continue;
+      if (std::string(c.name()) != "shape") {
+        r.warn(c, "only shapes are instanced from a shapegroup: <" + std::string(c.name()) + "> skipped");
+        continue;
+      }
+      readShape(r, c, &m);
+      if (s.triangleCount() > kMaxTriangles)
+        throw r.err(n, "more than " + std::to_string(kMaxTriangles) + " triangles with the instances flattened");
+    }
     r.dirs.pop_back();
     std::swap(r.path, group.path);
     std::swap(r.text, group.text);
@@ -961,6 +1017,15 @@ void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullp
   if (!given && t == "obj") return;
   s.materials.resize(firstMaterial);  // the OBJ's own, which this shape's replaces
   s.materialNames.resize(firstMaterial);
+  // An instanced group's shape: its material once, for every instance.
+  if (instance) {
+    auto known = r.materialOfNode.find(n.internal_object());
+    if (known != r.materialOfNode.end()) {
+      for (size_t tr = firstTri; tr < s.triangleCount(); ++tr) s.triMaterial[tr] = known->second;
+      return;
+    }
+  }
+  RGB ke{};  // the emitter's, whether it comes before the bsdf or after
   for (pugi::xml_node c : n.children()) {
     std::string tag = c.name();
     if (medium(c)) continue;
@@ -977,9 +1042,11 @@ void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullp
         r.warn(c, "only area emitters attach to shapes: ignored");
         continue;
       }
-      mat.ke = r.colorOr(c, "radiance", rgb(1.f));
+      ke = r.colorOr(c, "radiance", rgb(1.f));
+      if (instance) r.warn(c, "an emitter in an instanced shapegroup (which Mitsuba refuses): emits from every instance");
     }
   }
+  mat.ke = ke;
   bool shared = !key.empty() && isBlack(mat.ke);  // shapes that share a named bsdf share one material
   auto known = shared ? r.materialOfId.find(key) : r.materialOfId.end();
   int index;
@@ -992,6 +1059,7 @@ void readShape(Reader& r, const pugi::xml_node& n, const Mat4d* instance = nullp
     if (shared) r.materialOfId[key] = index;
   }
   for (size_t tr = firstTri; tr < s.triangleCount(); ++tr) s.triMaterial[tr] = index;
+  if (instance) r.materialOfNode[n.internal_object()] = index;
 }
 
 void readEmitter(Reader& r, const pugi::xml_node& n) {
@@ -1160,8 +1228,9 @@ void readChildren(Reader& r, const pugi::xml_node& scene) {
       if (!fs::exists(file)) throw r.err(n, "included file '" + file + "' not found");
       if (r.docs.size() >= kMaxIncludes) throw r.err(n, "more than " + std::to_string(kMaxIncludes) + " includes (does a file include itself?)");
       auto doc = std::make_unique<pugi::xml_document>();
-      std::string text;
-      pugi::xml_node root = parseXml(file, *doc, text);
+      std::string raw;
+      pugi::xml_node root = parseXml(file, *doc, raw);
+      std::shared_ptr<const std::string> text = std::make_shared<const std::string>(std::move(raw));
       r.out->files.push_back(file);
       r.docs.push_back(std::move(doc));
       // Messages from the included file name it and its lines.
@@ -1201,7 +1270,7 @@ LoadedScene loadMitsubaScene(const std::string& path, bool strict) {
   r.dirs.push_back(fs::path(path).parent_path());
   r.strict = strict;
   r.out = &out;
-  r.text = text;
+  r.text = std::make_shared<const std::string>(std::move(text));
   readChildren(r, root);
   if (out.scene.triangleCount() == 0) throw fileError(path, "no shapes with triangles");
   out.scene.finalize();

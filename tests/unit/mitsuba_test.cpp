@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "image/image_io.h"
+#include "render/surface.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
 
@@ -398,6 +399,31 @@ TEST(Mitsuba, InstancesPlaceTheirGroupsShapes) {
     }
     return std::string("no error");
   };
+  // The instance's transform after the shape's: the triangle moved by 1 in x, then turned 90
+  // degrees about z, puts its first vertex at (0, 1, 0) (the other order: (1, 0, 0)); a
+  // mirroring instance keeps the rectangle's front (+z); one material for every instance; an
+  // emitter in the group and a non-shape child are warnings.
+  const std::string group2 = R"(<shape type="shapegroup" id="h"><shape type="obj"><string name="filename" value="t.obj"/>
+      <transform name="toWorld"><translate x="1"/></transform></shape>
+      <shape type="rectangle"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>
+      <emitter type="point"/></shape>)";
+  auto place = [](const std::string& move) {
+    return R"(<shape type="instance"><ref id="h"/><transform name="toWorld">)" + move + "</transform></shape>";
+  };
+  LoadedScene turned = load(dir, sceneXml(group2 + place(R"(<rotate z="1" angle="90"/>)") + place(R"(<scale x="-1"/>)")));
+  const Scene& ts = turned.scene;
+  ASSERT_EQ(ts.triangleCount(), 2u * (1u + 2u));
+  EXPECT_NEAR(ts.vertex(0, 0).x, 0.f, 1e-5f);
+  EXPECT_NEAR(ts.vertex(0, 0).y, 1.f, 1e-5f);
+  EXPECT_NEAR(ts.geometricNormal(4).z, 1.f, 1e-5f);  // the mirrored rectangle
+  EXPECT_EQ(ts.triMaterial[1], ts.triMaterial[4]);
+  int emitterWarnings = 0, childWarnings = 0;
+  for (const std::string& w : turned.warnings) {
+    emitterWarnings += w.find("an emitter in an instanced shapegroup") != std::string::npos;
+    childWarnings += w.find("only shapes are instanced") != std::string::npos;
+  }
+  EXPECT_EQ(emitterWarnings, 1);  // once: the second instance reuses the material
+  EXPECT_EQ(childWarnings, 2);
   EXPECT_NE(error(instance("")).find("no shapegroup with id 'g' before this instance"), std::string::npos);
   EXPECT_NE(error(R"(<shape type="instance"/>)").find("needs a <ref id>"), std::string::npos);
   EXPECT_NE(error(R"(<shape type="shapegroup"/>)").find("needs an id"), std::string::npos);
@@ -555,6 +581,25 @@ TEST(Mitsuba, TextureReferencesToUvMediaAndSpectrumFiles) {
   const Scene& s = ls.scene;
   const Texture& checker = s.textures[size_t(s.material(0).kdTexture)];
   EXPECT_EQ(s.material(1).kdTexture, s.material(0).kdTexture);  // one texture for both references
+  // A general to_uv (a turn, a stretch and a move in v too) against Mitsuba's formula.
+  LoadedScene turned = load(dir, sceneXml(R"(
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse">
+        <texture type="checkerboard" name="reflectance"><rgb name="color0" value="0.9, 0.1, 0.1"/>
+          <transform name="to_uv"><rotate z="1" angle="30"/><scale x="3" y="5"/><translate x="0.1" y="0.35"/></transform>
+        </texture></bsdf></shape>)"));
+  const Texture& general = turned.scene.textures[size_t(turned.scene.material(0).kdTexture)];
+  const float c30 = std::cos(kPi / 6.f), s30 = std::sin(kPi / 6.f);
+  for (float u = 0.01f; u < 1.f; u += 0.0731f)
+    for (float v = 0.01f; v < 1.f; v += 0.0637f) {
+      float mu = u, mv = 1.f - v;  // Mitsuba's (u, v): turned, stretched, moved
+      float um = 3.f * (c30 * mu - s30 * mv) + 0.1f, vm = 5.f * (s30 * mu + c30 * mv) + 0.35f;
+      int cu = int(std::floor(2.f * um)), cv = int(std::floor(2.f * vm));
+      float expect = ((cu + cv) % 2 + 2) % 2 == 0 ? 0.9f : 0.2f;
+      // Away from the checks' edges (float rounding may fall either side).
+      float du = 2.f * um - std::floor(2.f * um), dv = 2.f * vm - std::floor(2.f * vm);
+      if (du < 0.01f || du > 0.99f || dv < 0.01f || dv > 0.99f) continue;
+      EXPECT_FLOAT_EQ(general.lookup(u, v).r, expect) << u << " " << v;
+    }
   for (float u = 0.01f; u < 1.f; u += 0.0731f)
     for (float v = 0.01f; v < 1.f; v += 0.0637f) {
       // Mitsuba's (u, 1 - v) through to_uv, then its checkerboard.
@@ -580,6 +625,74 @@ TEST(Mitsuba, TextureReferencesToUvMediaAndSpectrumFiles) {
   EXPECT_EQ(textured, 1) << ls.warnings.size();  // the alpha
   EXPECT_EQ(media, 2);
   EXPECT_EQ(ls.warnings.size(), 3u);
+}
+
+// A textured specular reflectance at a point: the factor (a scale texture's 0.5) times the
+// texel at the point's (u, v), in the BSDF the renderers build there (surfaceBsdf).
+TEST(Mitsuba, TexturedSpecularReflectanceAtAPoint) {
+  test::TempDir dir;
+  unsigned char px[12] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255};  // 2x2: red green / blue white
+  ASSERT_NE(stbi_write_png(dir.file("q.png").c_str(), 2, 2, 3, px, 6), 0);
+  LoadedScene ls = load(dir, sceneXml(R"(<shape type="rectangle"><bsdf type="roughconductor">
+      <texture type="scale" name="specularReflectance"><float name="scale" value="0.5"/>
+        <texture type="bitmap" name="texture"><string name="filename" value="q.png"/>
+          <string name="filterType" value="nearest"/></texture></texture></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  ASSERT_GE(s.material(0).ksTexture, 0);
+  for (size_t t = 0; t < s.triangleCount(); ++t)
+    for (Vec2f b : {Vec2f{0.1f, 0.1f}, Vec2f{0.8f, 0.1f}, Vec2f{0.1f, 0.8f}}) {
+      SurfacePoint sp{};
+      sp.material = &s.material(t);
+      sp.prim = uint32_t(t);
+      sp.ng = sp.ns = s.geometricNormal(t);
+      Hit hit;
+      hit.prim = uint32_t(t);
+      hit.b1 = b.x;
+      hit.b2 = b.y;
+      Vec2f uv = s.uvAt(t, b.x, b.y);
+      RGB want = s.textures[size_t(s.material(0).ksTexture)].lookup(uv.x, uv.y) * 0.5f;
+      RGB got = specularAt(s, sp, hit);
+      EXPECT_FLOAT_EQ(got.r, want.r);
+      EXPECT_FLOAT_EQ(got.g, want.g);
+      EXPECT_FLOAT_EQ(got.b, want.b);
+      EXPECT_NEAR(std::max(got.r, std::max(got.g, got.b)), 0.5f, 1e-6f);  // one texel, not a blend
+      Bsdf bsdf = surfaceBsdf(s, sp, hit, sp.ng);
+      EXPECT_FLOAT_EQ(bsdf.ks.g, want.g);
+    }
+}
+
+// References that loop (a texture or a bsdf that refers to itself, two that refer to each
+// other) are one error, not a crash; a top-level texture first loaded inside a texture reduced
+// to its mean (and so dropped) is loaded again where it is used later.
+TEST(Mitsuba, LoopingReferencesAreErrorsAndMeansKeepTheirReferencesValid) {
+  test::TempDir dir;
+  auto error = [&](const std::string& xml) {
+    try {
+      load(dir, sceneXml(xml));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string mesh = R"(<shape type="obj"><string name="filename" value="t.obj"/>)";
+  EXPECT_NE(error(R"(<texture type="checkerboard" id="a"><ref name="color0" id="a"/></texture>)" + mesh +
+                  R"(<bsdf type="diffuse"><ref name="reflectance" id="a"/></bsdf></shape>)")
+                .find("nested more than 64 deep"),
+            std::string::npos);
+  EXPECT_NE(error(R"(<bsdf type="twosided" id="x"><ref id="x"/></bsdf>)" + mesh + R"(<ref id="x"/></shape>)")
+                .find("nested more than 64 deep"),
+            std::string::npos);
+  unsigned char px[6] = {255, 0, 0, 0, 0, 255};
+  ASSERT_NE(stbi_write_png(dir.file("rb.png").c_str(), 2, 1, 3, px, 6), 0);
+  LoadedScene ls = load(dir, sceneXml(R"(<texture type="bitmap" id="rb"><string name="filename" value="rb.png"/></texture>)" +
+                                      mesh + R"(<bsdf type="roughconductor"><texture type="scale" name="alpha">
+        <float name="scale" value="0.5"/><ref name="texture" id="rb"/></texture></bsdf></shape>)" +
+                                      mesh + R"(<bsdf type="diffuse"><ref name="reflectance" id="rb"/></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  ASSERT_GE(s.material(1).kdTexture, 0);
+  ASSERT_LT(size_t(s.material(1).kdTexture), s.textures.size());
+  EXPECT_EQ(s.textures[size_t(s.material(1).kdTexture)].width, 2);
+  EXPECT_NEAR(s.material(0).alpha, 0.5f / 3.f, 1e-5f);
 }
 
 // Mitsuba's mixtures of BSDFs: the nested BSDF of the largest weight stands for them (with a

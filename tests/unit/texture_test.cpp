@@ -49,8 +49,6 @@ TEST(Texture, MapKdIsLoadedAsLinearAndLookedUpWithVUp) {
   EXPECT_NEAR(s.cornerUVs[2].y, 1.f, 1e-6f);
 }
 
-// A JSON material's diffuse reflectance may be an image: textured plastic, say, whose base the
-// texture colours (the classroom's desks).
 // Wrap modes beyond [0, 1): repeat, mirror (every other repeat reversed), clamp (the edge
 // texels), zero and one (black, white); inside [0, 1] all five agree, bilinear and nearest;
 // the default repeat is unchanged.
@@ -93,6 +91,8 @@ TEST(Texture, WrapModes) {
   EXPECT_FLOAT_EQ(at(W::Clamp, std::nanf(""), false), 0.f);
 }
 
+// A JSON material's diffuse reflectance may be an image: textured plastic, say, whose base the
+// texture colours (the classroom's desks).
 TEST(Texture, JsonMaterialReflectanceMayBeAnImage) {
   test::TempDir dir;
   ASSERT_NO_FATAL_FAILURE(writeTexturedTriangle(dir, "wood.png", "desk", "newmtl desk\nKd 0.5 0.5 0.5\n"));
