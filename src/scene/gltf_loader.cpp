@@ -241,6 +241,15 @@ struct GltfReader {
     m.ks = rgb(1.f);
     m.alpha = 1.f;
     std::string name = "(glTF default)";
+    if (index < 0 || size_t(index) >= model.materials.size()) {
+      // glTF's default material: base colour 1, metallic 1, roughness 1 (a rough white metal).
+      m.type = BsdfType::Conductor;
+      m.etaC = etaForReflectance(rgb(1.f));
+      m.kC = RGB{};
+      m.ks = rgb(1.f);
+      m.kd = RGB{};
+      m.alpha = alphaFromRoughness(1.f);
+    }
     if (index >= 0 && size_t(index) < model.materials.size()) {
       const tinygltf::Material& g = model.materials[size_t(index)];
       name = g.name.empty() ? "(glTF material " + std::to_string(index) + ")" : g.name;
@@ -295,13 +304,35 @@ struct GltfReader {
         if (transmission > 0.f && transmission < 1.f)
           warn("material '" + name + "': transmission " + std::to_string(transmission) + " is read as " + (transmission >= 0.5f ? "1" : "0"));
       }
+      // A transmitting material with a metallic-roughness texture: glass or not by the
+      // texture's mean metallic, and its roughness the mean's (plc's glass has one of each).
+      bool glassMeans = false;
+      if (transmission >= 0.5f && mrTex >= 0) {
+        int mr = texture(pbr.metallicRoughnessTexture, 1);
+        if (mr >= 0) {
+          const Texture& t = scene->textures[size_t(mr)];
+          double b = 0.0, gr = 0.0;
+          for (const RGB& c : t.texels) {
+            b += c.b;
+            gr += c.g;
+          }
+          const double n = double(std::max<size_t>(1, t.texels.size()));
+          metal = metallic * float(b / n) >= 0.5f;
+          if (!metal) {
+            m.alpha = alphaFromRoughness(rough * float(gr / n));
+            glassMeans = true;
+          }
+        }
+      }
       auto volExt = g.extensions.find("KHR_materials_volume");
       bool solid = volExt != g.extensions.end() && volExt->second.Has("thicknessFactor") &&
                    volExt->second.Get("thicknessFactor").GetNumberAsDouble() > 0.0;
       if (solid && (volExt->second.Has("attenuationDistance") || volExt->second.Has("attenuationColor")))
         warn("material '" + name + "': KHR_materials_volume's attenuation is ignored (no absorption inside)");
       if (!metal && transmission >= 0.5f) {
-        if (mrTex >= 0) warn("material '" + name + "': glass ignores its metallic-roughness texture (the factors are used)");
+        if (mrTex >= 0)
+          warn("material '" + name + "': glass takes its metallic-roughness texture's means" +
+               std::string(glassMeans ? "" : " (the texture could not be read: the factors)"));
         m.kt = base;
         m.kdTexture = -1;
         if (baseTex >= 0) warn("material '" + name + "': glass ignores its base colour texture (the factor tints it)");
@@ -453,6 +484,21 @@ struct GltfReader {
 void readGltf(GltfReader& r, bool all) {
   std::string err, warn;
   tinygltf::TinyGLTF loader;
+  // An image stb cannot decode (WebP, KTX2: often an optional extension's, beside a PNG
+  // fallback that the texture's source names) is left empty, with a warning, instead of
+  // failing the whole file: a texture that uses it is white ("could not be decoded").
+  loader.SetImageLoader(
+      [](tinygltf::Image* image, const int index, std::string* err, std::string* warn, int w, int h,
+         const unsigned char* bytes, int size, void* user) {
+        std::string e;
+        if (tinygltf::LoadImageData(image, index, &e, warn, w, h, bytes, size, user)) return true;
+        if (warn) *warn += "image " + std::to_string(index) + " could not be decoded (" + (image->mimeType.empty() ? "unknown format" : image->mimeType) + ")\n";
+        image->width = image->height = 0;
+        image->image.clear();
+        (void)err;
+        return true;
+      },
+      nullptr);
   bool ok = lowerExtension(r.path) == ".glb" ? loader.LoadBinaryFromFile(&r.model, &err, &warn, r.path)
                                               : loader.LoadASCIIFromFile(&r.model, &err, &warn, r.path);
   if (!ok) throw fileError(r.path, "invalid glTF: " + oneLine(err.empty() ? warn : err));
@@ -492,10 +538,27 @@ LoadedScene loadGltfScene(const std::string& path, bool strict) {
   r.scene = &s;
   r.warnings = &out.warnings;
   readGltf(r, true);
-  if (!r.cameraSet) out.warnings.push_back(path + ": no perspective camera: one at (0, 0, 5) looking at the origin");
   if (s.triangleCount() == 0) throw fileError(path, "no triangles");
+  if (!r.cameraSet) {
+    // As glTF viewers do: from +z (glTF's front), toward the centre of the bounds, far enough
+    // that their sphere fits the 40-degree vertical field (the narrower of a 16:9 film's).
+    Bounds3f b;
+    for (const Vec3f& p : s.positions) b.expand(p);
+    Vec3f c = (b.lo + b.hi) * 0.5f;
+    float radius = std::max(0.5f * b.diagonal(), 1e-6f);
+    float d = radius / std::sin(20.f * kPi / 180.f);
+    s.camera = Camera::lookAt(c + Vec3f{0, 0, d}, c, Vec3f{0, 1, 0}, 40.f, 960, 540);
+    out.warnings.push_back(path + ": no perspective camera: one on +z framing the scene's bounds");
+  }
   s.finalize();
-  if (s.lights.empty()) throw fileError(path, "scene has no lights (no emissive material or KHR_lights_punctual light)");
+  if (s.lights.empty()) {
+    // Most models come without lights (viewers light them with an environment): a uniform
+    // white sky of radiance 1, as a studio's.
+    s.hasEnvironment = true;
+    s.environment.radiance = rgb(1.f);
+    s.finalize();
+    out.warnings.push_back(path + ": no lights (no emissive material or KHR_lights_punctual light): a uniform sky of radiance 1");
+  }
   return out;
 }
 

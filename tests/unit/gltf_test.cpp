@@ -367,6 +367,56 @@ TEST(Gltf, TextureTransformsAndNearestSamplers) {
   EXPECT_TRUE(is(lookup(0, 1.25f, 0.25f), red));    // REPEAT, the default
 }
 
+// What sample models often lack: lights (then a uniform sky of radiance 1, with a warning),
+// a camera (one on +z framing the bounds), a material (glTF's default: a rough white metal).
+TEST(Gltf, ModelsWithoutLightsCameraOrMaterial) {
+  test::TempDir dir;
+  std::string f = writeGltf(dir, "bare.gltf", R"([{"mesh": 0}])", "", -1);
+  LoadedScene ls = loadScene(f);
+  const Scene& s = ls.scene;
+  ASSERT_EQ(ls.warnings.size(), 2u);
+  EXPECT_NE(ls.warnings[0].find("framing the scene's bounds"), std::string::npos);
+  EXPECT_NE(ls.warnings[1].find("a uniform sky of radiance 1"), std::string::npos);
+  EXPECT_TRUE(s.hasEnvironment);
+  EXPECT_FLOAT_EQ(s.environment.radiance.g, 1.f);
+  EXPECT_FALSE(s.lights.empty());
+  // The triangle's bounds are [0,1]^2 x {0}: centre (0.5, 0.5, 0), looked at from +z.
+  EXPECT_NEAR(s.camera.eye.x, 0.5f, 1e-5f);
+  EXPECT_NEAR(s.camera.eye.y, 0.5f, 1e-5f);
+  EXPECT_GT(s.camera.eye.z, 1.f);
+  EXPECT_NEAR(s.camera.forward.z, -1.f, 1e-5f);
+  EXPECT_EQ(s.material(0).type, BsdfType::Conductor);
+  EXPECT_GT(s.material(0).alpha, 0.5f);
+}
+
+// An image stb cannot decode (here a WebP's header and garbage) leaves its texture white with a
+// warning, and the file loads (tinygltf decodes every image, even an optional extension's).
+// A transmitting material whose metallic-roughness texture says "not metal" is glass despite
+// its metallicFactor 1, rough by the texture's mean roughness.
+TEST(Gltf, UndecodableImagesAndGlassByItsTexture) {
+  test::TempDir dir;
+  test::writeFile(dir.file("x.webp"), std::string("RIFF\x10\x00\x00\x00WEBPVP8 garbage", 24));
+  unsigned char mr[3] = {0, 128, 0};  // metallic (blue) 0, roughness (green) 128/255
+  ASSERT_NE(stbi_write_png(dir.file("mr.png").c_str(), 1, 1, 3, mr, 3), 0);
+  std::string extra = R"(, "images": [{"uri": "x.webp"}, {"uri": "mr.png"}], "textures": [{"source": 0}, {"source": 1}],
+      "extensionsUsed": ["KHR_materials_transmission", "KHR_materials_volume", "KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}},
+                    {"pbrMetallicRoughness": {"metallicRoughnessTexture": {"index": 1}},
+                     "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1},
+                                    "KHR_materials_volume": {"thicknessFactor": 1}}}])";
+  const std::string nodes = R"([{"mesh": 0, "children": [1]}, {"extensions": {"KHR_lights_punctual": {"light": 0}}}])";
+  LoadedScene image = loadScene(writeGltf(dir, "img.gltf", nodes, extra, 0));
+  bool warned = false;
+  for (const std::string& w : image.warnings) warned |= w.find("could not be decoded") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_LT(image.scene.material(0).kdTexture, 0);  // white: no texture
+  LoadedScene glass = loadScene(writeGltf(dir, "glass.gltf", nodes, extra, 1));
+  const Material& g = glass.scene.material(0);
+  EXPECT_EQ(g.type, BsdfType::RoughDielectric);
+  EXPECT_NEAR(g.alpha, (128.f / 255.f) * (128.f / 255.f), 1e-4f);
+}
+
 // A sampler's wrap modes: CLAMP_TO_EDGE and MIRRORED_REPEAT per axis (REPEAT by default).
 TEST(Gltf, SamplerWrapModes) {
   test::TempDir dir;
