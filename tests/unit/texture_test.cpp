@@ -67,7 +67,9 @@ TEST(Texture, WrapModes) {
   for (W w : {W::Repeat, W::Mirror, W::Clamp, W::Zero, W::One}) {
     SCOPED_TRACE(int(w));
     for (float u : {0.f, 0.1f, 0.3f, 0.6f, 0.875f, 0.999f}) EXPECT_FLOAT_EQ(at(w, u), at(W::Repeat, u)) << u;
-    if (w != W::Repeat) EXPECT_FLOAT_EQ(at(w, 1.f), 4.f);  // u = 1 is the last texel (repeat: the first)
+    if (w != W::Repeat) {
+      EXPECT_FLOAT_EQ(at(w, 1.f), 4.f);  // u = 1 is the last texel (repeat: the first)
+    }
     for (float u : {0.2f, 0.5f, 0.8f}) EXPECT_FLOAT_EQ(at(w, u, false), at(W::Repeat, u, false)) << u;
   }
   EXPECT_FLOAT_EQ(at(W::Repeat, 1.125f), 1.f);
