@@ -21,6 +21,20 @@ Scene at32(const std::string& file) {
   return s;
 }
 
+// A 1x1 texture of `texel`, the scene's last.
+void addTexel(Scene& s, RGB texel) {
+  Texture t;
+  t.width = t.height = 1;
+  t.texels = {texel};
+  s.textures.push_back(t);
+}
+
+Material* materialNamed(Scene& s, const std::string& name) {
+  for (size_t i = 0; i < s.materials.size(); ++i)
+    if (s.materialNames[i] == name) return &s.materials[i];
+  return nullptr;
+}
+
 // Progressive lightcuts at the sizes these 32x32 scenes need (2000 VPLs, max cut 50).
 LightcutsSettings smallLightcuts(uint64_t seed) {
   LightcutsSettings ls;
@@ -69,15 +83,11 @@ TEST(SceneFormats, CornellBoxExportsRenderLikeTheJson) {
 TEST(SceneFormats, GltfTexturedRoughnessRendersLikeThePathTracer) {
   for (bool metal : {true, false}) {
     Scene s = at32("scenes/cornell-box/gltf/cornell-box.gltf");
-    Texture t;  // blue: metallic, green: roughness, as glTF packs them
-    t.width = t.height = 1;
-    t.texels = {RGB{0.f, metal ? 0.6f : 90.f / 255.f, metal ? 1.f : 0.f}};
-    s.textures.push_back(t);
-    int white = -1;
-    for (size_t i = 0; i < s.materials.size(); ++i)
-      if (s.materialNames[i] == "white") white = int(i);
-    ASSERT_GE(white, 0);
-    Material& m = s.materials[size_t(white)];
+    // Blue: metallic, green: roughness, as glTF packs them.
+    addTexel(s, RGB{0.f, metal ? 0.6f : 90.f / 255.f, metal ? 1.f : 0.f});
+    Material* white = materialNamed(s, "white");
+    ASSERT_NE(white, nullptr);
+    Material& m = *white;
     m.type = BsdfType::Plastic;  // the non-metal: rough plastic over the base colour
     m.ks = rgb(1.f);
     m.eta = 1.5f;
@@ -99,15 +109,10 @@ TEST(SceneFormats, GltfTexturedRoughnessRendersLikeThePathTracer) {
 // does not depend on it); the image is clearly darker than with the factor alone.
 TEST(SceneFormats, TexturedSpecularReflectanceRendersLikeThePathTracer) {
   Scene s = at32("scenes/cornell-box/cornell-box.json");
-  Texture t;
-  t.width = t.height = 1;
-  t.texels = {RGB{0.3f, 0.6f, 0.9f}};
-  s.textures.push_back(t);
-  int white = -1;
-  for (size_t i = 0; i < s.materials.size(); ++i)
-    if (s.materialNames[i] == "white") white = int(i);
-  ASSERT_GE(white, 0);
-  Material& m = s.materials[size_t(white)];
+  addTexel(s, RGB{0.3f, 0.6f, 0.9f});
+  Material* white = materialNamed(s, "white");
+  ASSERT_NE(white, nullptr);
+  Material& m = *white;
   m.type = BsdfType::Conductor;
   ComplexIor al = *namedConductor("Al");
   m.etaC = al.eta;

@@ -38,6 +38,16 @@ LoadedScene load(const test::TempDir& dir, const std::string& xml, bool strict =
   return loadScene(dir.file("s.xml"), strict);
 }
 
+// The error that loading `xml` gives ("no error" if it loads).
+std::string loadError(const test::TempDir& dir, const std::string& xml) {
+  try {
+    load(dir, xml);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(Mitsuba, TransformsComposeInOrder) {
   test::TempDir dir;
   // A rectangle ([-1,1]^2 at z = 0) scaled by 2, turned 90 degrees about x, then moved.
@@ -391,14 +401,7 @@ TEST(Mitsuba, InstancesPlaceTheirGroupsShapes) {
   EXPECT_NEAR(s.material(0).kd.r, 0.2f, 1e-6f);
   EXPECT_NEAR(s.material(1).kd.r, 0.8f, 1e-6f);
   EXPECT_EQ(s.triMaterial[1], s.triMaterial[4]);  // the named bsdf, one material for both
-  auto error = [&](const std::string& xml) {
-    try {
-      load(dir, sceneXml(xml));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& xml) { return loadError(dir, sceneXml(xml)); };
   // The instance's transform after the shape's: the triangle moved by 1 in x, then turned 90
   // degrees about z, puts its first vertex at (0, 1, 0) (the other order: (1, 0, 0)); a
   // mirroring instance keeps the rectangle's front (+z); one material for every instance; an
@@ -666,14 +669,7 @@ TEST(Mitsuba, TexturedSpecularReflectanceAtAPoint) {
 // to its mean (and so dropped) is loaded again where it is used later.
 TEST(Mitsuba, LoopingReferencesAreErrorsAndMeansKeepTheirReferencesValid) {
   test::TempDir dir;
-  auto error = [&](const std::string& xml) {
-    try {
-      load(dir, sceneXml(xml));
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = [&](const std::string& xml) { return loadError(dir, sceneXml(xml)); };
   const std::string mesh = R"(<shape type="obj"><string name="filename" value="t.obj"/>)";
   EXPECT_NE(error(R"(<texture type="checkerboard" id="a"><ref name="color0" id="a"/></texture>)" + mesh +
                   R"(<bsdf type="diffuse"><ref name="reflectance" id="a"/></bsdf></shape>)")
