@@ -308,7 +308,15 @@ struct GltfReader {
       // texture's mean metallic, and its roughness the mean's (plc's glass has one of each).
       bool glassMeans = false;
       if (transmission >= 0.5f && mrTex >= 0) {
+        const size_t before = scene->textures.size();
         int mr = texture(pbr.metallicRoughnessTexture, 1);
+        // Read for its means only if the material is glass: then not kept.
+        auto dropIfGlass = [&] {
+          if (metal || scene->textures.size() <= before) return;
+          scene->textures.resize(before);
+          for (auto it = textures.begin(); it != textures.end();)
+            it = it->second >= int(before) ? textures.erase(it) : std::next(it);
+        };
         if (mr >= 0) {
           const Texture& t = scene->textures[size_t(mr)];
           double b = 0.0, gr = 0.0;
@@ -322,6 +330,7 @@ struct GltfReader {
             m.alpha = alphaFromRoughness(rough * float(gr / n));
             glassMeans = true;
           }
+          dropIfGlass();
         }
       }
       auto volExt = g.extensions.find("KHR_materials_volume");
@@ -492,8 +501,7 @@ void readGltf(GltfReader& r, bool all) {
          const unsigned char* bytes, int size, void* user) {
         std::string e;
         if (tinygltf::LoadImageData(image, index, &e, warn, w, h, bytes, size, user)) return true;
-        if (warn) *warn += "image " + std::to_string(index) + " could not be decoded (" + (image->mimeType.empty() ? "unknown format" : image->mimeType) + ")\n";
-        image->width = image->height = 0;
+        image->width = image->height = 0;  // texture() warns where it is used
         image->image.clear();
         (void)err;
         return true;
@@ -547,11 +555,16 @@ LoadedScene loadGltfScene(const std::string& path, bool strict) {
     Vec3f c = (b.lo + b.hi) * 0.5f;
     float radius = std::max(0.5f * b.diagonal(), 1e-6f);
     float d = radius / std::sin(20.f * kPi / 180.f);
-    s.camera = Camera::lookAt(c + Vec3f{0, 0, d}, c, Vec3f{0, 1, 0}, 40.f, 960, 540);
-    out.warnings.push_back(path + ": no perspective camera: one on +z framing the scene's bounds");
+    if (isFinite(c) && std::isfinite(d) && std::isfinite(c.z + d)) {
+      s.camera = Camera::lookAt(c + Vec3f{0, 0, d}, c, Vec3f{0, 1, 0}, 40.f, 960, 540);
+      out.warnings.push_back(path + ": no perspective camera: one on +z framing the scene's bounds");
+    } else {
+      out.warnings.push_back(path + ": no perspective camera, and bounds too large to frame: one at (0, 0, 5) looking at the origin");
+    }
   }
   s.finalize();
   if (s.lights.empty()) {
+    if (strict) throw fileError(path, "scene has no lights (no emissive material or KHR_lights_punctual light; --strict)");
     // Most models come without lights (viewers light them with an environment): a uniform
     // white sky of radiance 1, as a studio's.
     s.hasEnvironment = true;

@@ -387,6 +387,7 @@ TEST(Gltf, ModelsWithoutLightsCameraOrMaterial) {
   EXPECT_NEAR(s.camera.forward.z, -1.f, 1e-5f);
   EXPECT_EQ(s.material(0).type, BsdfType::Conductor);
   EXPECT_GT(s.material(0).alpha, 0.5f);
+  EXPECT_THROW(loadScene(f, true), Error);  // --strict: no lights is an error, as before
 }
 
 // An image stb cannot decode (here a WebP's header and garbage) leaves its texture white with a
@@ -415,6 +416,7 @@ TEST(Gltf, UndecodableImagesAndGlassByItsTexture) {
   const Material& g = glass.scene.material(0);
   EXPECT_EQ(g.type, BsdfType::RoughDielectric);
   EXPECT_NEAR(g.alpha, (128.f / 255.f) * (128.f / 255.f), 1e-4f);
+  EXPECT_TRUE(glass.scene.textures.empty());  // read for its means, not kept
 }
 
 // A sampler's wrap modes: CLAMP_TO_EDGE and MIRRORED_REPEAT per axis (REPEAT by default).
