@@ -267,10 +267,19 @@ struct GltfReader {
       m.kd = base;
       m.kdTexture = baseTex;
       auto spec = g.extensions.find("KHR_materials_specular");
-      if (spec != g.extensions.end() && spec->second.Has("specularFactor")) {
-        float k = std::clamp(float(spec->second.Get("specularFactor").GetNumberAsDouble()), 0.f, 1.f);
-        m.ks = rgb(k);
-        if (k == 0.f) {
+      if (spec != g.extensions.end() && (spec->second.Has("specularFactor") || spec->second.Has("specularColorFactor"))) {
+        // The factor and the colour factor (each 1 by default) scale the coat; 0 leaves the base.
+        float k = spec->second.Has("specularFactor")
+                      ? std::clamp(float(spec->second.Get("specularFactor").GetNumberAsDouble()), 0.f, 1.f)
+                      : 1.f;
+        RGB color = rgb(1.f);
+        if (spec->second.Has("specularColorFactor")) {
+          const tinygltf::Value& c = spec->second.Get("specularColorFactor");
+          if (!c.IsArray() || c.ArrayLen() != 3) throw fileError(path, "material '" + name + "': specularColorFactor needs 3 numbers");
+          for (int i = 0; i < 3; ++i) color[i] = std::clamp(float(c.Get(i).GetNumberAsDouble()), 0.f, 1.f);
+        }
+        m.ks = color * k;
+        if (isBlack(m.ks)) {
           m.type = BsdfType::Phong;
           m.ks = RGB{};
         }

@@ -419,6 +419,32 @@ TEST(Gltf, UndecodableImagesAndGlassByItsTexture) {
   EXPECT_TRUE(glass.scene.textures.empty());  // read for its means, not kept
 }
 
+// KHR_materials_specular: specularFactor times specularColorFactor scales the plastic's coat;
+// zero (either) leaves a Lambertian base.
+TEST(Gltf, SpecularFactorAndColourScaleTheCoat) {
+  test::TempDir dir;
+  auto material = [&](const std::string& spec) {
+    std::string extra = R"(, "extensionsUsed": ["KHR_materials_specular", "KHR_lights_punctual"],
+        "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+        "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0.5},
+                       "extensions": {"KHR_materials_specular": )" + spec + "}}]";
+    LoadedScene ls = loadScene(writeGltf(dir, "spec.gltf", R"([{"mesh": 0, "children": [1]},
+        {"extensions": {"KHR_lights_punctual": {"light": 0}}}])", extra, 0));
+    return ls.scene.material(0);
+  };
+  Material tinted = material(R"({"specularFactor": 0.5, "specularColorFactor": [1, 0.5, 0]})");
+  EXPECT_EQ(tinted.type, BsdfType::Plastic);
+  EXPECT_FLOAT_EQ(tinted.ks.r, 0.5f);
+  EXPECT_FLOAT_EQ(tinted.ks.g, 0.25f);
+  EXPECT_FLOAT_EQ(tinted.ks.b, 0.f);
+  Material none = material(R"({"specularColorFactor": [0, 0, 0]})");
+  EXPECT_EQ(none.type, BsdfType::Phong);
+  EXPECT_TRUE(isBlack(none.ks));
+  Material factor = material(R"({"specularFactor": 0})");
+  EXPECT_EQ(factor.type, BsdfType::Phong);
+  EXPECT_TRUE(isBlack(factor.ks));
+}
+
 // A sampler's wrap modes: CLAMP_TO_EDGE and MIRRORED_REPEAT per axis (REPEAT by default).
 TEST(Gltf, SamplerWrapModes) {
   test::TempDir dir;
