@@ -109,9 +109,11 @@ inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& 
 
 inline RGB diffuseAlbedo(const Scene& scene, const SurfacePoint& sp, const Hit& hit) {
   const Material& m = *sp.material;
-  if (m.kdTexture < 0) return m.kd;
+  // Vertex colours (glTF's COLOR_0) multiply it, where the scene has them.
+  RGB kd = scene.cornerColors.empty() ? m.kd : m.kd * scene.colorAt(sp.prim, hit.b1, hit.b2);
+  if (m.kdTexture < 0) return kd;
   Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
-  return m.kd * scene.textures[m.kdTexture].lookup(uv.x, uv.y);
+  return kd * scene.textures[m.kdTexture].lookup(uv.x, uv.y);
 }
 
 // glTF's metallic-roughness textures at the point (Material::metallicRoughness): the BSDF

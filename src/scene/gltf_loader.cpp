@@ -247,8 +247,9 @@ struct GltfReader {
       m.etaC = etaForReflectance(rgb(1.f));
       m.kC = RGB{};
       m.ks = rgb(1.f);
-      m.kd = RGB{};
+      m.kd = rgb(1.f);  // the base colour (a metal's reflectance where it is read per point)
       m.alpha = alphaFromRoughness(1.f);
+      m.roughness = 1.f;
     }
     if (index >= 0 && size_t(index) < model.materials.size()) {
       const tinygltf::Material& g = model.materials[size_t(index)];
@@ -262,6 +263,7 @@ struct GltfReader {
       float metallic = float(pbr.metallicFactor), rough = float(pbr.roughnessFactor);
       int mrTex = pbr.metallicRoughnessTexture.index;
       m.alpha = alphaFromRoughness(rough);
+      m.roughness = rough;  // for a per-point material (textures, or vertex colours on a metal)
       // The non-metal: rough plastic over the base colour; KHR_materials_specular's factor
       // scales the coat, and 0 leaves a Lambertian base.
       m.kd = base;
@@ -421,6 +423,20 @@ struct GltfReader {
       std::vector<std::array<float, 2>> T;
       if (auto it = p.attributes.find("NORMAL"); it != p.attributes.end()) N = read<3>(it->second, "NORMAL");
       if (auto it = p.attributes.find("TEXCOORD_0"); it != p.attributes.end()) T = read<2>(it->second, "TEXCOORD_0");
+      // COLOR_0: RGB or RGBA (the alpha is not used), multiplying the base colour.
+      std::vector<std::array<float, 3>> C;
+      if (auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
+        const tinygltf::Accessor& a = at(model.accessors, it->second, "accessor");
+        if (a.type == TINYGLTF_TYPE_VEC4) {
+          for (const auto& c : read<4>(it->second, "COLOR_0")) C.push_back({c[0], c[1], c[2]});
+        } else {
+          C = read<3>(it->second, "COLOR_0");
+        }
+        if (C.size() != P.size()) throw fileError(path, "mesh '" + mesh.name + "': COLOR_0 has " + std::to_string(C.size()) +
+                                                                " values for " + std::to_string(P.size()) + " vertices");
+        // The corners before this primitive's are white.
+        scene->cornerColors.resize(3 * scene->triangleCount(), rgb(1.f));
+      }
       std::vector<uint32_t> idx;
       if (p.indices >= 0) {
         idx = indices(p.indices);
@@ -429,6 +445,15 @@ struct GltfReader {
         for (size_t i = 0; i < idx.size(); ++i) idx[i] = uint32_t(i);
       }
       int mat = material(p.material);
+      if (!C.empty()) {
+        // A metal's reflectance is its base colour, which the vertex colours vary: read per point.
+        Material& m = scene->materials[size_t(mat)];
+        if (m.type == BsdfType::Conductor && !m.metallicRoughness) {
+          m.metallicRoughness = true;
+          m.metallic = 1.f;
+          m.metallicTexture = m.roughnessTexture = -1;
+        }
+      }
       if (p.attributes.count("TANGENT") && scene->materials[size_t(mat)].normalTexture >= 0 && !tangentWarned) {
         warn("mesh '" + mesh.name + "': TANGENT is not read: normal maps use tangents from the texture coordinates");
         tangentWarned = true;
@@ -449,6 +474,7 @@ struct GltfReader {
           scene->cornerNormals.push_back(N.size() == P.size() ? w.normal(Vec3f{N[k][0], N[k][1], N[k][2]}) : Vec3f{});
           // glTF's v runs down the image; plc's (OBJ's) up.
           scene->cornerUVs.push_back(T.size() == P.size() ? Vec2f{T[k][0], 1.f - T[k][1]} : Vec2f{});
+          if (!C.empty()) scene->cornerColors.push_back(rgbMin(RGB{C[k][0], C[k][1], C[k][2]}, 1.f));
         }
         scene->triMaterial.push_back(mat);
       }

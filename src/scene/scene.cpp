@@ -118,6 +118,7 @@ float Scene::portalCrossSection(Vec3f d) const {
 }
 
 void Scene::finalize() {
+  if (!cornerColors.empty()) cornerColors.resize(3 * triangleCount(), rgb(1.f));
   bsdfParams.clear();
   for (Material& m : materials) {
     m.finalize();

@@ -141,6 +141,9 @@ struct Scene {
   // Per-corner attributes, 3 per triangle.
   std::vector<Vec3f> cornerNormals;  // zero vector = use the geometric normal (flat)
   std::vector<Vec2f> cornerUVs;
+  // glTF's vertex colours (COLOR_0), which multiply the base colour: empty, or 3 per triangle
+  // (white where a mesh has none; finalize() pads the end).
+  std::vector<RGB> cornerColors;
 
   std::vector<Material> materials;
   std::vector<std::string> materialNames;
@@ -178,6 +181,12 @@ struct Scene {
     const Vec2f* uv = &cornerUVs[3 * tri];
     float b0 = 1.f - b1 - b2;
     return Vec2f{uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2, uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2};
+  }
+  // The vertex colour at barycentrics (b1, b2): white without vertex colours.
+  RGB colorAt(size_t tri, float b1, float b2) const {
+    if (cornerColors.empty()) return rgb(1.f);
+    const RGB* c = &cornerColors[3 * tri];
+    return c[0] * (1.f - b1 - b2) + c[1] * b1 + c[2] * b2;
   }
   // What a ray travelling along d sees of the suns with a disk once it leaves the scene (the
   // environment apart): for camera rays and rays that left a delta bounce, where no light

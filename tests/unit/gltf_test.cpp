@@ -445,6 +445,90 @@ TEST(Gltf, SpecularFactorAndColourScaleTheCoat) {
   EXPECT_TRUE(isBlack(factor.ks));
 }
 
+// COLOR_0 (float RGB, or normalized unsigned bytes RGBA) multiplies the base colour, per
+// corner and interpolated; meshes without it are white; a count that does not match is an error.
+TEST(Gltf, VertexColoursMultiplyTheBaseColour) {
+  test::TempDir dir;
+  auto write = [&](const std::string& name, bool bytes, int colorCount, float metallic = 0.f) {
+    float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::string data(reinterpret_cast<const char*>(p), sizeof p);
+    std::string colorAccessor;
+    if (bytes) {
+      unsigned char c[12] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255};
+      data.append(reinterpret_cast<const char*>(c), sizeof c);
+      colorAccessor = R"({"bufferView": 1, "componentType": 5121, "normalized": true, "count": )" + std::to_string(colorCount) +
+                      R"(, "type": "VEC4"})";
+    } else {
+      float c[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+      data.append(reinterpret_cast<const char*>(c), sizeof c);
+      colorAccessor = R"({"bufferView": 1, "componentType": 5126, "count": )" + std::to_string(colorCount) + R"(, "type": "VEC3"})";
+    }
+    const size_t colorBytes = data.size() - 36;
+    std::string j = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+      "nodes": [{"mesh": 0}, {"mesh": 1, "translation": [0, 0, 1]}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1}, "material": 0}]},
+                 {"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}, )" +
+                    colorAccessor + R"(],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 36, "byteLength": )" + std::to_string(colorBytes) + R"(}],
+      "buffers": [{"byteLength": )" + std::to_string(data.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+                    base64(data) + R"("}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1], "metallicFactor": )" +
+                    std::to_string(metallic) + R"(}, "emissiveFactor": [0, 0, 0]}],
+      "extensionsUsed": ["KHR_lights_punctual"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}}})";
+    test::writeFile(dir.file(name), j);
+    return dir.file(name);
+  };
+  for (bool bytes : {false, true}) {
+    SCOPED_TRACE(bytes);
+    LoadedScene ls = loadScene(write(bytes ? "b.gltf" : "f.gltf", bytes, 3));
+    const Scene& s = ls.scene;
+    ASSERT_EQ(s.triangleCount(), 2u);
+    ASSERT_EQ(s.cornerColors.size(), 6u);
+    SurfacePoint sp{};
+    sp.material = &s.material(0);
+    Hit hit;
+    auto albedo = [&](uint32_t tri, float b1, float b2) {
+      sp.prim = tri;
+      hit.prim = tri;
+      hit.b1 = b1;
+      hit.b2 = b2;
+      return diffuseAlbedo(s, sp, hit);
+    };
+    RGB c0 = albedo(0, 0.f, 0.f), c1 = albedo(0, 1.f, 0.f), mid = albedo(0, 1.f / 3.f, 1.f / 3.f);
+    EXPECT_NEAR(c0.r, 0.5f, 1e-6f);  // red corner
+    EXPECT_NEAR(c0.g, 0.f, 1e-6f);
+    EXPECT_NEAR(c1.g, 0.5f, 1e-6f);  // green corner
+    EXPECT_NEAR(mid.b, 0.5f / 3.f, 1e-6f);
+    RGB plain = albedo(1, 0.2f, 0.2f);  // the mesh without COLOR_0: white
+    EXPECT_NEAR(plain.r, 0.5f, 1e-6f);
+    EXPECT_NEAR(plain.b, 0.5f, 1e-6f);
+  }
+  // A metal's reflectance is the coloured base: read per point (its F0 at the red corner is
+  // 0.5 in red and 0 in green).
+  LoadedScene metal = loadScene(write("m.gltf", false, 3, 1.f));
+  const Material& mm = metal.scene.material(0);
+  EXPECT_TRUE(mm.metallicRoughness);
+  SurfacePoint sp{};
+  sp.material = &mm;
+  sp.prim = 0;
+  Hit hit;
+  hit.prim = 0;
+  RGB kd;
+  BsdfParams at = metallicRoughnessAt(metal.scene, sp, hit, kd);
+  EXPECT_EQ(at.type, BsdfType::Conductor);
+  EXPECT_NEAR(at.etaC.r, etaForReflectance(0.5f), 1e-4f);
+  EXPECT_NEAR(at.etaC.g, etaForReflectance(0.f), 1e-4f);
+  try {
+    loadScene(write("bad.gltf", false, 2));
+    FAIL() << "must fail";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("COLOR_0 has 2 values for 3 vertices"), std::string::npos) << e.what();
+  }
+}
+
 // A sampler's wrap modes: CLAMP_TO_EDGE and MIRRORED_REPEAT per axis (REPEAT by default).
 TEST(Gltf, SamplerWrapModes) {
   test::TempDir dir;
