@@ -250,8 +250,7 @@ struct GltfReader {
       m.kd = rgb(1.f);  // the base colour (a metal's reflectance where it is read per point)
       m.alpha = alphaFromRoughness(1.f);
       m.roughness = 1.f;
-    }
-    if (index >= 0 && size_t(index) < model.materials.size()) {
+    } else {
       const tinygltf::Material& g = model.materials[size_t(index)];
       name = g.name.empty() ? "(glTF material " + std::to_string(index) + ")" : g.name;
       const auto& pbr = g.pbrMetallicRoughness;
@@ -321,13 +320,6 @@ struct GltfReader {
       if (transmission >= 0.5f && mrTex >= 0) {
         const size_t before = scene->textures.size();
         int mr = texture(pbr.metallicRoughnessTexture, 1);
-        // Read for its means only if the material is glass: then not kept.
-        auto dropIfGlass = [&] {
-          if (metal || scene->textures.size() <= before) return;
-          scene->textures.resize(before);
-          for (auto it = textures.begin(); it != textures.end();)
-            it = it->second >= int(before) ? textures.erase(it) : std::next(it);
-        };
         if (mr >= 0) {
           const Texture& t = scene->textures[size_t(mr)];
           double b = 0.0, gr = 0.0;
@@ -341,7 +333,12 @@ struct GltfReader {
             m.alpha = alphaFromRoughness(rough * float(gr / n));
             glassMeans = true;
           }
-          dropIfGlass();
+          // Read for its means only if the material is glass: then not kept.
+          if (!metal && scene->textures.size() > before) {
+            scene->textures.resize(before);
+            for (auto it = textures.begin(); it != textures.end();)
+              it = it->second >= int(before) ? textures.erase(it) : std::next(it);
+          }
         }
       }
       auto volExt = g.extensions.find("KHR_materials_volume");

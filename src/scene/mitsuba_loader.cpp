@@ -335,14 +335,17 @@ struct Reader {
     RGB sum{};
     for (const RGB& c : tex.texels) sum += c;
     RGB mean = tex.texels.empty() ? rgb(1.f) : sum / float(tex.texels.size());
-    // Not looked up: dropped, unless it is a top-level texture (others may refer to it).
-    if (std::string(p.name()) == "texture" && out->scene.textures.size() > before) {
-      out->scene.textures.resize(before);
-      // Top-level textures it loaded went with it: they are loaded again where used.
-      for (auto it = loadedTextures.begin(); it != loadedTextures.end();)
-        it = it->second.first >= int(before) ? loadedTextures.erase(it) : std::next(it);
-    }
+    dropTexturesFrom(p, before);
     return mean * scale;
+  }
+  // The textures a property `p` added from index `before` on, read only for a number and not
+  // looked up: dropped, unless `p` is a top-level texture (others may refer to it). Top-level
+  // textures that went with them are loaded again where used.
+  void dropTexturesFrom(const pugi::xml_node& p, size_t before) {
+    if (std::string(p.name()) != "texture" || out->scene.textures.size() <= before) return;
+    out->scene.textures.resize(before);
+    for (auto it = loadedTextures.begin(); it != loadedTextures.end();)
+      it = it->second.first >= int(before) ? loadedTextures.erase(it) : std::next(it);
   }
 
   // A texture: bitmap (filename, gamma, uvscale / uscale, vscale) or scale (of a nested
@@ -472,12 +475,13 @@ struct Reader {
   // A specular reflectance: a colour or a texture (then ks = its scale, the texture index set).
   RGB specular(const pugi::xml_node& n, RGB def, int& tex) {
     pugi::xml_node p = prop(n, "specularReflectance");
-    if (p && isTexture(p)) {
+    if (!p) return def;
+    if (isTexture(p)) {
       float s = 1.f;
       tex = texture(p, s);
       return rgb(s);
     }
-    return colorOr(n, "specularReflectance", def);
+    return color(p);
   }
   float ior(const pugi::xml_node& n, const char* name, float def) const {
     pugi::xml_node p = prop(n, name);
@@ -573,18 +577,14 @@ struct Reader {
         pugi::xml_node p = prop(n, "weight");
         if (p && isTexture(p)) {
           float scale = 1.f;
+          const size_t before = out->scene.textures.size();
           int i = texture(p, scale);
           if (i >= 0) {
             const Texture& tex = out->scene.textures[size_t(i)];
             double sum = 0;
             for (const RGB& c : tex.texels) sum += average(c);
             second = tex.texels.empty() ? 0.5 : scale * sum / double(tex.texels.size());
-            // Not looked up: dropped, unless a top-level texture (others may refer to it).
-            if (std::string(p.name()) == "texture" && i + 1 == int(out->scene.textures.size())) {
-              out->scene.textures.pop_back();
-              for (auto it = loadedTextures.begin(); it != loadedTextures.end();)
-                it = it->second.first >= i ? loadedTextures.erase(it) : std::next(it);
-            }
+            dropTexturesFrom(p, before);
           }
         } else if (p) {
           second = number(p);

@@ -7,6 +7,20 @@
 
 namespace plc {
 
+namespace {
+
+// Bilinear between the four texels around (x, y), in texels with their centres at integers;
+// texel(xi, yi) gives each (wrapped as the texture says).
+template <typename Texel>
+RGB bilinear(float x, float y, const Texel& texel) {
+  int x0 = int(floorf(x)), y0 = int(floorf(y));
+  float fx = x - float(x0), fy = y - float(y0);
+  return (texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx) * (1 - fy) +
+         (texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx) * fy;
+}
+
+}  // namespace
+
 RGB Texture::lookup(float u, float v) const {
   if (width <= 0 || height <= 0) return rgb(1.f);
   u *= uScale;
@@ -56,12 +70,7 @@ RGB Texture::lookup(float u, float v) const {
       if (v >= 0.f && v <= 1.f) yi = std::min(yi, height - 1);
       return texel(xi, yi);
     }
-    x -= 0.5f;
-    y -= 0.5f;
-    int x0 = int(floorf(x)), y0 = int(floorf(y));
-    float fx = x - float(x0), fy = y - float(y0);
-    return (texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx) * (1 - fy) +
-           (texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx) * fy;
+    return bilinear(x - 0.5f, y - 0.5f, texel);
   }
   if (nearest) {
     int xi = std::min(width - 1, int((u - floorf(u)) * float(width)));
@@ -70,15 +79,11 @@ RGB Texture::lookup(float u, float v) const {
   }
   float x = (u - floorf(u)) * float(width) - 0.5f;
   float y = (1.f - (v - floorf(v))) * float(height) - 0.5f;
-  int x0 = int(floorf(x)), y0 = int(floorf(y));
-  float fx = x - float(x0), fy = y - float(y0);
-  auto texel = [&](int xi, int yi) {
+  return bilinear(x, y, [&](int xi, int yi) {
     xi = ((xi % width) + width) % width;
     yi = ((yi % height) + height) % height;
     return texels[size_t(yi) * size_t(width) + size_t(xi)];
-  };
-  return (texel(x0, y0) * (1 - fx) + texel(x0 + 1, y0) * fx) * (1 - fy) +
-         (texel(x0, y0 + 1) * (1 - fx) + texel(x0 + 1, y0 + 1) * fx) * fy;
+  });
 }
 
 float Scene::triangleArea(size_t tri) const {
