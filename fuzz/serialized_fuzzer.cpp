@@ -6,10 +6,8 @@
 // last 8 bytes replace mesh 1's table entry. Any input must load or throw plc::Error.
 #include <zlib.h>
 
-#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <string>
 
 #include "core/error.h"
@@ -53,13 +51,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       body.resize(body.size() - 8);
     }
     const size_t split = body.size() * data[1] / 255;
-    const uint64_t second = [&] {
-      std::string first;
-      if (!appendMesh(first, version, body.substr(0, split))) return uint64_t(0);
-      file = first;
-      return uint64_t(first.size());
-    }();
-    if (second == 0 || !appendMesh(file, version, body.substr(split))) return 0;
+    if (!appendMesh(file, version, body.substr(0, split))) return 0;
+    const uint64_t second = file.size();  // where mesh 1 starts
+    if (!appendMesh(file, version, body.substr(split))) return 0;
     const uint64_t zero = 0;
     file.append(reinterpret_cast<const char*>(&zero), version == 4 ? 8 : 4);
     if (entry.empty()) file.append(reinterpret_cast<const char*>(&second), version == 4 ? 8 : 4);

@@ -62,6 +62,12 @@ def split_obj(path):
     return v, vn, vt, faces, mtllib
 
 
+def obj_index(text, src):
+    """An OBJ index (1-based, or negative from the end of src) as a 0-based one."""
+    i = int(text)
+    return i - 1 if i > 0 else len(src) + i
+
+
 def write_obj(path, v, vn, vt, faces):
     maps = [{}, {}, {}]
     out_v, out_vt, out_vn, out_f = [], [], [], []
@@ -74,8 +80,7 @@ def write_obj(path, v, vn, vt, faces):
                 if parts[k] == "":
                     idx.append("")
                     continue
-                i = int(parts[k])
-                i = i - 1 if i > 0 else len(src) + i
+                i = obj_index(parts[k], src)
                 if i not in maps[k]:
                     maps[k][i] = len(dst) + 1
                     dst.append(src[i])
@@ -99,8 +104,7 @@ def serialized_mesh(v, vn, vt, faces):
     for f in faces:
         corner = []
         for c in f:
-            parts = [(int(x) - 1 if int(x) > 0 else len(src) + int(x)) if x else None
-                     for x, src in zip((c.split("/") + ["", ""])[:3], (v, vt, vn))]
+            parts = [obj_index(x, src) if x else None for x, src in zip((c.split("/") + ["", ""])[:3], (v, vt, vn))]
             key = tuple(parts)
             if key not in key_of:
                 key_of[key] = len(verts)

@@ -160,10 +160,10 @@ void appendSerialized(Scene& s, const std::string& file, int shapeIndex) {
     if (!isFinite(q)) throw fileError(file, "a vertex is not finite");
     s.positions.push_back(q);
   }
-  const bool wide = nv > 0xffffffffull;
+  // Indices are uint32 (uint64 only past 2^32 vertices, which kMaxCount refuses).
   for (uint64_t t = 0; t < nt; ++t) {
     uint64_t idx[3];
-    for (uint64_t& i : idx) i = wide ? z.get<uint64_t>() : z.get<uint32_t>();
+    for (uint64_t& i : idx) i = z.get<uint32_t>();
     for (uint64_t i : idx)
       if (i >= nv)
         throw fileError(file, "triangle " + std::to_string(t) + " has vertex " + std::to_string(i) + " of " + std::to_string(nv));
