@@ -647,7 +647,7 @@ bool mayHaveSpecularLobe(const Scene& scene, size_t i) {
     rough *= std::max(g, 0.f);
   }
   if (!(alphaFromRoughness(rough) < kVeryGlossyAlpha)) return false;
-  // A point is a metal where metallic (times the texture's blue) reaches 0.5, else the
+  // A point is a metal with probability metallic (times the texture's blue), else the
   // material's own type (plastic, or Lambertian Phong with KHR_materials_specular 0).
   float metallic = m.metallic;
   if (m.metallicTexture >= 0) {
@@ -655,7 +655,7 @@ bool mayHaveSpecularLobe(const Scene& scene, size_t i) {
     for (const RGB& t : scene.textures[size_t(m.metallicTexture)].texels) b = std::max(b, t.b);
     metallic *= b;
   }
-  return metallic >= 0.5f || m.type == BsdfType::Plastic;
+  return metallic > 0.f || m.type == BsdfType::Plastic;
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ RGB pathRadianceImpl(const Scene& scene, const Tracer& tracer, const PathSetting
       break;
     }
     SurfacePoint sp = surfacePoint(scene, ray, hit);
-    const Material& m = *sp.material;
+    const Material& m = scene.material(hit.prim);  // the shape's emission (a mixture's own)
     if (sp.frontFace && !isBlack(m.ke) && (depth > 0 || emission) && (depth == 0 || s.bsdfSampling || prevDelta)) {
       float w = 1.f;
       if (depth > 0 && s.lightSampling && !prevDelta) {

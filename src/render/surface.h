@@ -1,6 +1,9 @@
 #pragma once
 // The shading point at a ray hit: position, normals, material and BSDF.
+#include <cstring>
+
 #include "accel/ray.h"
+#include "core/rng.h"
 #include "lightcuts/vpl_shading.h"
 #include "scene/scene.h"
 
@@ -12,9 +15,12 @@ struct SurfacePoint {
   Vec3f ns;        // shading normal on the same side as ng
   bool smooth;     // ns is interpolated from vertex normals (else ns == ng)
   bool frontFace;  // the ray arrived at the front side
-  const Material* material;
+  const Material* material;  // a mixture's drawn component (Material::mixA, mixB)
   uint32_t prim;
   float b1, b2;  // barycentrics of the hit
+  // A uniform number in [0, 1) for choices made at the point: a fractional glTF metallic's
+  // (metallicRoughnessAt). 0 where the material makes none.
+  float choice = 0.f;
   // Emitted radiance toward the ray (front face only, else black).
   RGB emitted(const Scene& scene) const { return frontFace ? scene.emission(prim, b1, b2) : RGB{}; }
 };
@@ -80,6 +86,35 @@ inline void applyNormalMap(const Scene& scene, const Hit& hit, SurfacePoint& sp)
   setShadingNormal(sp, normalize(t * x + b * y + n * z));
 }
 
+// The hash behind a point's choices (SurfacePoint::choice, a mixture's component): of the
+// ray and its hit, so the same ray finds the same choice wherever its surface point is
+// rebuilt, and every other ray, being random, an independent one. The expectation over the
+// rays is then the mixture, as with any stochastic choice of a lobe.
+inline uint64_t surfaceHash(const Ray& ray, const Hit& hit) {
+  auto bits = [](float f) {
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return uint64_t(u);
+  };
+  uint64_t h = hashCombine(bits(ray.o.x) | bits(ray.o.y) << 32, bits(ray.o.z) | bits(ray.d.x) << 32);
+  h = hashCombine(h, bits(ray.d.y) | bits(ray.d.z) << 32);
+  return hashCombine(h, (bits(hit.b1) | bits(hit.b2) << 32) ^ (uint64_t(hit.prim) * 0x9e3779b97f4a7c15ull));
+}
+
+// The uniform number in [0, 1) of a hash's top 24 bits, and the hash moved on.
+inline float nextChoice(uint64_t& h) {
+  float u = float(h >> 40) * 0x1p-24f;
+  h = mix64(h);
+  return u;
+}
+
+// A mixture's weight at the hit: the probability of its second component.
+inline float mixWeightAt(const Scene& scene, const Material& m, const Hit& hit) {
+  if (m.mixWeightTexture < 0) return m.mixWeight;
+  Vec2f uv = scene.uvAt(hit.prim, hit.b1, hit.b2);
+  return m.mixWeight * average(scene.textures[size_t(m.mixWeightTexture)].lookup(uv.x, uv.y));
+}
+
 inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& hit) {
   SurfacePoint sp;
   size_t t = hit.prim;
@@ -99,6 +134,15 @@ inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& 
   }
   sp.frontFace = dot(ray.d, sp.ng) < 0.f;
   sp.material = &scene.materials[scene.triMaterial[t]];
+  if (sp.material->mixed() || sp.material->metallicRoughness) {
+    // A mixture draws its component (mixtures nest: the loaders keep them acyclic).
+    uint64_t h = surfaceHash(ray, hit);
+    for (int depth = 0; sp.material->mixed() && depth < 64; ++depth) {
+      const Material& m = *sp.material;
+      sp.material = &scene.materials[size_t(nextChoice(h) < mixWeightAt(scene, m, hit) ? m.mixB : m.mixA)];
+    }
+    sp.choice = nextChoice(h);
+  }
   sp.prim = hit.prim;
   sp.b1 = hit.b1;
   sp.b2 = hit.b2;
@@ -131,7 +175,7 @@ inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp
   p.alpha = alphaFromRoughness(rough);
   p.alphaV = 0.f;  // glTF's roughness is isotropic
   kd = base;
-  if (metallic >= 0.5f) {
+  if (metallic > sp.choice) {  // a conductor with probability metallic
     p.type = BsdfType::Conductor;
     p.etaC = etaForReflectance(base);
     p.kC = RGB{};

@@ -224,12 +224,13 @@ struct GltfReader {
     return textures[key] = int(scene->textures.size()) - 1;
   }
 
-  // glTF's metallic-roughness material on plc's BSDFs: metallic >= 0.5 a rough conductor
-  // whose normal-incidence reflectance is the base colour (a real index giving that F0),
-  // otherwise rough plastic (index 1.5: glTF's F0 of 0.04) over the base colour, its coat
-  // scaled by KHR_materials_specular (0: Lambertian); alpha = roughness^2 (GGX). With a
-  // metallic-roughness texture, or a metal's base colour texture, the choice and the roughness
-  // are made per point (Material::metallicRoughness). Normal maps; MASK is a cutoff.
+  // glTF's metallic-roughness material on plc's BSDFs: metallic 1 a rough conductor whose
+  // normal-incidence reflectance is the base colour (a real index giving that F0), metallic 0
+  // rough plastic (index 1.5: glTF's F0 of 0.04) over the base colour, its coat scaled by
+  // KHR_materials_specular (0: Lambertian); alpha = roughness^2 (GGX). Between, glTF's mix of
+  // the two: each point is the metal with probability metallic. With a metallic-roughness
+  // texture, a metal's base colour texture or a fractional metallic, the choice and the
+  // roughness are made per point (Material::metallicRoughness). Normal maps; MASK is a cutoff.
   int material(int index) {
     auto it = materials.find(index);
     if (it != materials.end()) return it->second;
@@ -285,11 +286,10 @@ struct GltfReader {
           m.ks = RGB{};
         }
       }
+      // Glass or not is decided by metallic rounded; otherwise a metallic between 0 and 1 is
+      // the probability of a metal, drawn per point (Material::metallicRoughness).
       bool metal = metallic >= 0.5f;
-      // A textured metallic is rounded per point too (docs/scene-format.md); textures hold 0
-      // or 1 almost always, so only a constant fraction is worth a warning.
-      if (metallic > 0.f && metallic < 1.f && mrTex < 0)
-        warn("material '" + name + "': metallic " + std::to_string(metallic) + " is read as " + (metal ? "1" : "0"));
+      const bool fractional = metallic > 0.f && metallic < 1.f;
       // KHR_materials_ior: the non-metal's index (its coat's Fresnel, glass's refraction).
       auto iorExt = g.extensions.find("KHR_materials_ior");
       if (iorExt != g.extensions.end() && iorExt->second.Has("ior")) {
@@ -363,8 +363,8 @@ struct GltfReader {
           m.type = m.alpha > 0.f && m.eta > 1.f ? BsdfType::RoughDielectric : BsdfType::Dielectric;
           if (m.type == BsdfType::Dielectric) m.alpha = 0.f;
         }
-      } else if (mrTex >= 0 || (metal && baseTex >= 0)) {
-        // Textures: metal or not, and the roughness, are read per point.
+      } else if (mrTex >= 0 || (metal && baseTex >= 0) || fractional) {
+        // Textures or a fractional metallic: metal or not, and the roughness, are read per point.
         m.metallicRoughness = true;
         m.metallic = metallic;
         m.roughness = rough;

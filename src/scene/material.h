@@ -30,15 +30,25 @@ struct Material : BsdfParams {
   float normalScale = 1.f;
   // glTF's metallic-roughness textures, resolved per point (render/surface.h). Set only when a
   // texture needs them; otherwise the loader maps the factors onto the material once.
-  // metallic x the texture's blue channel >= 0.5 makes the point a conductor whose
-  // normal-incidence reflectance is the base colour (kd x kdTexture); below, it is the
-  // material as given (plastic or Lambertian over the base colour). roughness x the green
-  // channel, squared, is alpha.
+  // metallic x the texture's blue channel is the probability that the point is a conductor
+  // whose normal-incidence reflectance is the base colour (kd x kdTexture), drawn per point as
+  // a mixture's component is (SurfacePoint::choice); otherwise it is the material as given
+  // (plastic or Lambertian over the base colour). roughness x the green channel, squared, is
+  // alpha.
   bool metallicRoughness = false;
   float metallic = 0.f, roughness = 1.f;
   int metallicTexture = -1, roughnessTexture = -1;
   // glTF's alphaMode MASK: opacity below the cutoff is 0, else 1 (negative: no cutoff).
   float opacityCutoff = -1.f;
+  // A mixture of two materials (Mitsuba's blendbsdf and mixturebsdf): (1 - w) A + w B, w the
+  // weight times its texture's channel average at the point. Each surface point draws one of
+  // the two, B with probability w (render/surface.h, surfacePoint): an unbiased estimate of the
+  // mixture, in every integrator alike. Its own BSDF fields are unused; its emission and
+  // opacity are the shape's, and its components' are not read.
+  int mixA = -1, mixB = -1;  // indices into Scene::materials
+  float mixWeight = 0.f;
+  int mixWeightTexture = -1;
+  bool mixed() const { return mixA >= 0; }
   bool masked() const {
     if (opacityTexture >= 0) return true;
     return opacityCutoff >= 0.f ? opacity < opacityCutoff : opacity < 1.f;

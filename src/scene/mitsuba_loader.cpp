@@ -518,6 +518,28 @@ struct Reader {
     }
   }
 
+  // A mixture's component, added to the scene's materials: its index.
+  int component(const Material& c, const pugi::xml_node& n) {
+    if (c.masked()) warn(n, "an opacity mask inside a mixture is ignored (the shape's opacity is the mixture's)");
+    out->scene.materials.push_back(c);
+    std::string id = n.attribute("id").value();
+    out->scene.materialNames.push_back(id.empty() ? "(mixture component)" : "(a component of " + id + ")");
+    return int(out->scene.materials.size()) - 1;
+  }
+
+  // A wrapper's change (a bump or normal map) on a material, and on every component of a
+  // mixture, which is what the points see.
+  template <typename F>
+  void toLeaves(Material& m, const F& f) {
+    f(m);
+    if (!m.mixed()) return;
+    for (int i : {m.mixA, m.mixB}) {
+      Material c = out->scene.materials[size_t(i)];
+      toLeaves(c, f);
+      out->scene.materials[size_t(i)] = c;
+    }
+  }
+
   Material bsdf(const pugi::xml_node& n, bool twoSided) {
     Depth guard(depth, *this, n);  // a bsdf that refers to itself
     std::string t = type(n);
@@ -535,8 +557,12 @@ struct Reader {
       for (pugi::xml_node c : n.children()) {
         if (!isTexture(c)) continue;
         float s = 1.f;
-        inner.bumpTexture = texture(c, s);
-        inner.bumpScale = s * float(num(n, "scale", 1.0));  // Mitsuba 3's scale of the height
+        int tex = texture(c, s);
+        float scale = s * float(num(n, "scale", 1.0));  // Mitsuba 3's scale of the height
+        toLeaves(inner, [&](Material& x) {
+          x.bumpTexture = tex;
+          x.bumpScale = scale;
+        });
         break;
       }
       return inner;
@@ -546,7 +572,8 @@ struct Reader {
       pugi::xml_node p = prop(n, "normalmap");
       if (!p || !isTexture(p)) throw err(n, "a normalmap needs a texture named 'normalmap'");
       float s = 1.f;
-      inner.normalTexture = texture(p, s, true);
+      int tex = texture(p, s, true);
+      toLeaves(inner, [&](Material& x) { x.normalTexture = tex; });
       return inner;
     }
     if (t == "mask") {
@@ -564,51 +591,71 @@ struct Reader {
       return inner;
     }
     if (t == "blendbsdf" || t == "mixturebsdf") {
-      // plc has no mixture of BSDFs: the nested BSDF of the largest weight stands for all (a
-      // textured blend weight by its mean), with a warning unless that weight is 1.
+      // A mixture (Material::mixA, mixB): each point draws one nested BSDF by its weight.
       std::vector<pugi::xml_node> nested;
       for (pugi::xml_node c : n.children())
         if (std::string(c.name()) == "bsdf") nested.push_back(c);
         else if (std::string(c.name()) == "ref" && !isTexture(c)) nested.push_back(resolve(c));
-      std::vector<double> w;
       if (t == "blendbsdf") {
+        // (1 - weight) first + weight second; a textured weight is its channel average.
         if (nested.size() != 2) throw err(n, "a blendbsdf needs two nested bsdfs");
-        double second = 0.5;
+        Material mix = m;
+        mix.mixWeight = 0.5f;
         pugi::xml_node p = prop(n, "weight");
         if (p && isTexture(p)) {
           float scale = 1.f;
-          const size_t before = out->scene.textures.size();
-          int i = texture(p, scale);
-          if (i >= 0) {
-            const Texture& tex = out->scene.textures[size_t(i)];
-            double sum = 0;
-            for (const RGB& c : tex.texels) sum += average(c);
-            second = tex.texels.empty() ? 0.5 : scale * sum / double(tex.texels.size());
-            dropTexturesFrom(p, before);
-          }
+          mix.mixWeightTexture = texture(p, scale);
+          mix.mixWeight = std::clamp(scale, 0.f, 1.f);
         } else if (p) {
-          second = number(p);
+          mix.mixWeight = float(std::clamp(number(p), 0.0, 1.0));
         }
-        second = std::clamp(second, 0.0, 1.0);
-        w = {1.0 - second, second};
-      } else {
-        w = numbers(n, str(n, "weights", ""));
-        if (w.size() != nested.size() || w.empty()) throw err(n, "a mixturebsdf needs one weight per nested bsdf");
+        Material a = bsdf(nested[0], twoSided), b = bsdf(nested[1], twoSided);
+        if (mix.mixWeightTexture < 0 && mix.mixWeight == 0.f) return a;
+        if (mix.mixWeightTexture < 0 && mix.mixWeight == 1.f) return b;
+        mix.mixA = component(a, n);
+        mix.mixB = component(b, n);
+        return mix;
       }
-      size_t best = size_t(std::max_element(w.begin(), w.end()) - w.begin());
+      // Mitsuba 0.6's mixturebsdf: sum_i w_i f_i, weights summing above 1 scaled to 1, and
+      // below 1 the rest absorbed (a black component). A chain of two-way mixtures: the k-th
+      // is component k against the mixture of the ones after it.
+      std::vector<double> w = numbers(n, str(n, "weights", ""));
+      if (w.size() != nested.size() || w.empty()) throw err(n, "a mixturebsdf needs one weight per nested bsdf");
       double total = 0;
-      for (double x : w) total += x;
-      if (!(w[best] >= total))
-        warn(n, fmt::format("a {} is not supported: its nested bsdf of the largest weight ({:.3g} of {:.3g}) stands for it", t,
-                            w[best], total));
-      return bsdf(nested[best], twoSided);
+      for (double x : w) {
+        if (!(x >= 0)) throw err(n, "a mixturebsdf's weights must not be negative");
+        total += x;
+      }
+      if (!(total > 0)) throw err(n, "a mixturebsdf needs a weight above 0");
+      if (total > 1 + 1e-6) warn(n, fmt::format("a mixturebsdf's weights sum to {:.4g}: scaled to 1", total));
+      std::vector<Material> parts;
+      for (const pugi::xml_node& c : nested) parts.push_back(bsdf(c, twoSided));
+      if (total < 1) {
+        Material black = m;  // Phong of zero albedo
+        parts.push_back(black);
+        w.push_back(1 - total);
+        total = 1;
+      }
+      // From the last: rest = the mixture of components k.. , with weight sum `after`.
+      int rest = component(parts.back(), n);
+      double after = w.back();
+      for (size_t k = parts.size() - 1; k-- > 0;) {
+        Material mix = m;
+        mix.mixA = component(parts[k], n);
+        mix.mixB = rest;
+        after += w[k];
+        mix.mixWeight = after > 0 ? float(1.0 - w[k] / after) : 0.f;
+        if (k == 0) return mix;
+        rest = component(mix, n);
+      }
+      return parts[0];  // one nested bsdf
     }
     if (t == "coating" || t == "roughcoating") {
       // A dielectric coat: over a diffuse BSDF it is plc's plastic (smooth or rough), the
       // coat's internal reflections summed as plastic's are; over anything else it is not
       // supported, and the nested BSDF stands alone.
       Material inner = bsdf(child(), twoSided);
-      if (inner.type != BsdfType::Phong || !isBlack(inner.ks)) {
+      if (inner.mixed() || inner.type != BsdfType::Phong || !isBlack(inner.ks)) {
         warn(n, "a " + t + " over a non-diffuse bsdf is not supported: the nested bsdf alone");
         return inner;
       }

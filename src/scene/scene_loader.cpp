@@ -251,8 +251,11 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, 
 // A material of the "materials" block (docs/scene-format.md, "Materials (JSON)"): Mitsuba's
 // BSDF names and parameters.
 // `texture(file, where)` loads an image named by a reflectance key and returns its index.
+// A blend's components go to `parts`, its mixA and mixB their indices there (addMaterial
+// moves them into the scene); `component`: this is one (no emission or opacity of its own).
 Material parseMaterial(const JsonReader& r, const json& j, const std::string& name,
-                       const std::function<int(const std::string&, const std::string&)>& texture) {
+                       const std::function<int(const std::string&, const std::string&)>& texture,
+                       std::vector<Material>& parts, bool component = false) {
   std::string where = "materials." + name;
   if (!j.is_object()) throw r.err(where, "expected an object");
   const json& type = r.need(j, where, "type");
@@ -395,10 +398,36 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
       throw r.err(where, "the indices inside and outside must differ (rough glass of index 1 refracts nothing)");
     m.ks = albedo("specular_reflectance", rgb(1.f));
     m.kt = albedo("specular_transmittance", rgb(1.f));
+  } else if (t == "blend") {
+    // Mitsuba's blendbsdf: (1 - weight) the first + weight the second, each point drawing one.
+    keys({"weight", "bsdfs"});
+    m.mixWeight = 0.5f;
+    if (j.contains("weight")) {
+      if (j["weight"].is_string()) {
+        m.mixWeightTexture = texture(j["weight"].get<std::string>(), where + ".weight");
+        m.mixWeight = 1.f;
+      } else {
+        m.mixWeight = r.number(j["weight"], where + ".weight");
+        if (!(m.mixWeight >= 0.f && m.mixWeight <= 1.f)) throw r.err(where + ".weight", "must be between 0 and 1");
+      }
+    }
+    const json& b = r.need(j, where, "bsdfs");
+    if (!b.is_array() || b.size() != 2) throw r.err(where + ".bsdfs", "expected two materials (objects)");
+    int index[2];
+    for (size_t k = 0; k < 2; ++k) {
+      Material c = parseMaterial(r, b[k], name + ".bsdfs[" + std::to_string(k) + "]", texture, parts, true);
+      parts.push_back(c);
+      index[k] = int(parts.size()) - 1;
+    }
+    m.mixA = index[0];
+    m.mixB = index[1];
   } else {
     throw r.err(where + ".type", "unknown material type '" + t +
-                                     "' (use diffuse, roughdiffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric, roughdielectric or thindielectric)");
+                                     "' (use diffuse, roughdiffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric, roughdielectric, thindielectric or blend)");
   }
+  if (component)
+    for (const char* k : {"emission", "emission_scale", "opacity"})
+      if (j.contains(k)) throw r.err(where + "." + k, "a blend's component takes none (give it to the blend)");
   m.twoSided = flag("twosided", true);
   // Emission: a color, or an image (its texels times emission_scale, default 1).
   if (j.contains("emission")) {
@@ -432,7 +461,48 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
   } else if (j.contains("bump_scale")) {
     throw r.err(where + ".bump_scale", "scales a bump map (give \"bump\" a file)");
   }
+  // A blend's bump map bumps its components (the points see theirs) that have none.
+  if (m.mixed() && m.bumpTexture >= 0) {
+    std::vector<int> todo{m.mixA, m.mixB};
+    while (!todo.empty()) {
+      Material& c = parts[size_t(todo.back())];
+      todo.pop_back();
+      if (c.mixed()) {
+        todo.push_back(c.mixA);
+        todo.push_back(c.mixB);
+      }
+      if (c.bumpTexture < 0) {
+        c.bumpTexture = m.bumpTexture;
+        c.bumpScale = m.bumpScale;
+      }
+    }
+  }
   return m;
+}
+
+// A named material and its blend's components into the scene: the components at its end,
+// their indices moved there; the material itself at `at` (-1: after them). Its index.
+int addMaterial(Scene& scene, Material m, const std::vector<Material>& parts, const std::string& name, int at = -1) {
+  const int offset = int(scene.materials.size());
+  auto move = [&](Material& x) {
+    if (!x.mixed()) return;
+    x.mixA += offset;
+    x.mixB += offset;
+  };
+  for (size_t k = 0; k < parts.size(); ++k) {
+    Material c = parts[k];
+    move(c);
+    scene.materials.push_back(c);
+    scene.materialNames.push_back(name + " (component " + std::to_string(k) + ")");
+  }
+  move(m);
+  if (at >= 0) {
+    scene.materials[size_t(at)] = m;
+    return at;
+  }
+  scene.materials.push_back(m);
+  scene.materialNames.push_back(name);
+  return int(scene.materials.size()) - 1;
 }
 
 void parsePortal(const JsonReader& r, const json& j, size_t index, Scene& scene) {
@@ -501,6 +571,7 @@ LoadedScene loadScene(const std::string& path, bool strict) {
   parseCamera(r, r.need(root, "scene", "camera"), scene);
 
   std::map<std::string, Material> named;
+  std::map<std::string, std::vector<Material>> namedParts;  // a blend's components
   if (root.contains("materials")) {
     const json& mats = root["materials"];
     if (!mats.is_object()) throw r.err("materials", "expected an object of named materials");
@@ -510,7 +581,8 @@ LoadedScene loadScene(const std::string& path, bool strict) {
       if (!fs::exists(texPath)) throw r.err(where, "texture '" + texPath + "' not found");
       return addTexture(scene, path, texPath, &out.files);
     };
-    for (auto it = mats.begin(); it != mats.end(); ++it) named[it.key()] = parseMaterial(r, it.value(), it.key(), texture);
+    for (auto it = mats.begin(); it != mats.end(); ++it)
+      named[it.key()] = parseMaterial(r, it.value(), it.key(), texture, namedParts[it.key()]);
   }
   const json& meshes = r.need(root, "scene", "meshes");
   if (!meshes.is_array()) throw r.err("meshes", "expected an array");
@@ -538,19 +610,17 @@ LoadedScene loadScene(const std::string& path, bool strict) {
       auto it = named.find(mn);
       if (it == named.end()) throw r.err(where + ".material", "names no material of the \"materials\" block ('" + mn + "')");
       auto idx = namedIndex.find(mn);
-      if (idx == namedIndex.end()) {
-        idx = namedIndex.emplace(mn, int(scene.materials.size())).first;
-        scene.materials.push_back(it->second);
-        scene.materialNames.push_back(mn);
-      }
+      if (idx == namedIndex.end()) idx = namedIndex.emplace(mn, addMaterial(scene, it->second, namedParts[mn], mn)).first;
       for (size_t t = firstTri; t < scene.triangleCount(); ++t) scene.triMaterial[t] = idx->second;
     }
   }
   // A named material replaces the MTL material of the same name (its Ke and map_Kd kept
   // unless it gives its own emission).
-  for (size_t i = 0; i < scene.materials.size(); ++i) {
+  std::set<int> given;  // the meshes' "material"s, already the named ones
+  for (const auto& [n, i] : namedIndex) given.insert(i);
+  for (size_t i = 0, count = scene.materials.size(); i < count; ++i) {
     auto it = named.find(scene.materialNames[i]);
-    if (it == named.end()) continue;
+    if (it == named.end() || given.count(int(i))) continue;
     Material m = it->second;
     if (!root["materials"][scene.materialNames[i]].contains("emission")) m.ke = scene.materials[i].ke;
     if (m.kdTexture < 0) m.kdTexture = scene.materials[i].kdTexture;
@@ -563,7 +633,8 @@ LoadedScene loadScene(const std::string& path, bool strict) {
       m.bumpTexture = scene.materials[i].bumpTexture;
       m.bumpScale = scene.materials[i].bumpScale;
     }
-    scene.materials[i] = m;
+    const std::string name = scene.materialNames[i];  // a copy: addMaterial adds names
+    addMaterial(scene, m, namedParts[name], name, int(i));
   }
 
   if (root.contains("lights")) {

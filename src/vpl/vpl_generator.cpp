@@ -270,7 +270,7 @@ void traceLightPath(const Scene& scene, const Tracer& tracer, Pcg32& rng, float 
       // One glossy VPL per non-delta lobe, its power the lobe's scale (vpl/emission.h). Its
       // lobe is evaluated with the material's parameters, or the point's where textures set
       // them (metallicRoughnessAt), as the camera's paths see them.
-      uint32_t material = uint32_t(scene.triMaterial[hit.prim]);
+      uint32_t material = uint32_t(sp.material - scene.materials.data());  // a mixture's drawn component
       if (sp.material->metallicRoughness && out.glossy) {
         RGB kd;
         BsdfParams p = metallicRoughnessAt(scene, sp, hit, kd);  // finalized: its eta is the material's

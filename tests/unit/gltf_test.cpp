@@ -217,8 +217,8 @@ TEST(Gltf, TexturedMetalLeavesTheVplsOfTheSameUntexturedMetal) {
   EXPECT_GT(lit, 100);
 }
 
-// With a texture that varies over the surface (metal or plastic, roughness 0.3 to 0.9), every
-// glossy VPL there names the parameters of its own point, across the generator's chunks (which
+// With a texture that varies over the surface (a metal with probability 0 to 1, roughness 0.3
+// to 0.9), every glossy VPL there names the parameters of its own point, across the generator's chunks (which
 // renumber them when they are joined): found again by a ray back to the VPL's point.
 TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
   test::TempDir dir;
@@ -244,8 +244,10 @@ TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
   const uint32_t materials = uint32_t(scene.bsdfParams.size());
   ASSERT_GT(set.ownParams.size(), materials + 100) << "the texture varies: many points' parameters";
   int checked = 0, agree = 0, metals = 0;
+  double expectedMetals = 0;
   for (const GlossyVpl& v : set.glossy) {
-    if (lobeMaterial(v.lobe) < materials) continue;
+    // One microfacet VPL a point, metal or not (a plastic's base leaves another).
+    if (lobeMaterial(v.lobe) < materials || lobeKind(v.lobe) != EmissionLobe::Microfacet) continue;
     ASSERT_LT(lobeMaterial(v.lobe), set.ownParams.size());
     const BsdfParams& got = set.materials()[lobeMaterial(v.lobe)];
     Ray back = spawnRay(v.p + v.n * 1e-3f, v.n, -v.n);
@@ -254,16 +256,28 @@ TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
     ASSERT_TRUE(tracer.intersect(back, hit));
     SurfacePoint sp = surfacePoint(scene, back, hit);
     ASSERT_TRUE(sp.material->metallicRoughness);
+    // The point is a metal with probability metallic (the light path drew it): the VPL's
+    // parameters are the metal's or the non-metal's there, as drawn.
+    Vec2f uv = scene.uvAt(hit.prim, hit.b1, hit.b2);
+    const float metallic = scene.textures[size_t(sp.material->metallicTexture)].lookup(uv.x, uv.y).b;
     RGB kd;
-    BsdfParams want = metallicRoughnessAt(scene, sp, hit, kd);
+    sp.choice = 0.f;
+    BsdfParams metal = metallicRoughnessAt(scene, sp, hit, kd);
+    sp.choice = 1.f;
+    BsdfParams other = metallicRoughnessAt(scene, sp, hit, kd);
+    const BsdfParams& want = got.type == BsdfType::Conductor ? metal : other;
     ++checked;
-    metals += want.type == BsdfType::Conductor;
+    metals += got.type == BsdfType::Conductor;
+    expectedMetals += metallic;
     agree += got.type == want.type && std::fabs(got.alpha - want.alpha) <= 1e-3f * want.alpha &&
-             std::fabs(got.etaC.g - want.etaC.g) <= 1e-3f * std::max(1.f, want.etaC.g);
+             std::fabs(got.etaC.g - want.etaC.g) <= 1e-3f * std::max(1.f, want.etaC.g) &&
+             (got.type == BsdfType::Conductor ? metallic > 0.f : metallic < 1.f);
   }
   ASSERT_GT(checked, 300);
   EXPECT_GT(metals, checked / 5);
   EXPECT_LT(metals, checked * 4 / 5);
+  // As many metals as the points' metallic says (a binomial count's spread is under sqrt(n) / 2).
+  EXPECT_NEAR(metals, expectedMetals, 2.0 * std::sqrt(double(checked)));
   EXPECT_GE(agree, checked * 99 / 100) << agree << " of " << checked;
 }
 
@@ -443,6 +457,46 @@ TEST(Gltf, SpecularFactorAndColourScaleTheCoat) {
   Material factor = material(R"({"specularFactor": 0})");
   EXPECT_EQ(factor.type, BsdfType::Phong);
   EXPECT_TRUE(isBlack(factor.ks));
+}
+
+// A metallic between 0 and 1 is glTF's mix of the metal and the non-metal: each point is the
+// metal (a conductor of the base colour's reflectance) with probability metallic, the same
+// for the same ray (SurfacePoint::choice), whatever the rounding would have said.
+TEST(Gltf, FractionalMetallicIsTheMetalWithThatProbability) {
+  test::TempDir dir;
+  for (float metallic : {0.3f, 0.8f}) {
+    std::string extra = R"(, "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.5, 0.2, 1], "metallicFactor": )" +
+                        std::to_string(metallic) + R"(, "roughnessFactor": 0.5}}])";
+    LoadedScene ls = loadScene(writeGltf(dir, "mix.gltf", R"([{"mesh": 0, "children": [1]},
+        {"translation": [0, 0, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}])", extra, 0));
+    const Scene& s = ls.scene;
+    ASSERT_TRUE(s.material(0).metallicRoughness);
+    for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("metallic"), std::string::npos) << w;
+    Pcg32 rng;
+    rng.seed(3, 5);
+    const int n = 20000;
+    int metals = 0;
+    Vec3f p = s.pointAt(0, 0.3f, 0.3f);
+    for (int i = 0; i < n; ++i) {
+      Vec3f o{rng.next(), rng.next(), 1.f + rng.next()};
+      Ray ray{o, normalize(p - o)};
+      Hit hit{length(p - o), 0, 0.3f, 0.3f};
+      SurfacePoint sp = surfacePoint(s, ray, hit);
+      RGB kd;
+      BsdfParams b = metallicRoughnessAt(s, sp, hit, kd);
+      if (b.type == BsdfType::Conductor) {
+        ++metals;
+        EXPECT_TRUE(isBlack(kd));
+      } else {
+        EXPECT_EQ(b.type, BsdfType::Plastic);
+        EXPECT_FLOAT_EQ(kd.r, 0.9f);
+      }
+      EXPECT_EQ(metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd).type, b.type);
+    }
+    EXPECT_NEAR(double(metals) / n, metallic, 0.015) << metallic;  // standard error under 0.0035
+  }
 }
 
 // COLOR_0 (float RGB, or normalized unsigned bytes RGBA) multiplies the base colour, per

@@ -10,8 +10,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "core/error.h"
+#include "core/rng.h"
 #include "image/image_io.h"
 #include "render/surface.h"
 #include "scene/scene_loader.h"
@@ -691,9 +693,11 @@ TEST(Mitsuba, LoopingReferencesAreErrorsAndMeansKeepTheirReferencesValid) {
   EXPECT_NEAR(s.material(0).alpha, 0.5f / 3.f, 1e-5f);
 }
 
-// Mitsuba's mixtures of BSDFs: the nested BSDF of the largest weight stands for them (with a
-// warning); a coating over a diffuse BSDF is plc's plastic.
-TEST(Mitsuba, BlendsTakeTheirHeaviestBsdfAndCoatingsOverDiffuseArePlastic) {
+// Mitsuba's mixtures of BSDFs are mixtures (Material::mixA, mixB: each point draws one
+// component by its weight): blendbsdf's (1 - w) first + w second, mixturebsdf's weights as a
+// chain of two-way mixtures, the rest of weights below 1 absorbed. A coating over a diffuse
+// BSDF is plc's plastic.
+TEST(Mitsuba, BlendsAreMixturesAndCoatingsOverDiffuseArePlastic) {
   test::TempDir dir;
   LoadedScene ls = load(dir, sceneXml(R"(
       <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="blendbsdf">
@@ -706,10 +710,30 @@ TEST(Mitsuba, BlendsTakeTheirHeaviestBsdfAndCoatingsOverDiffuseArePlastic) {
       <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughcoating">
         <float name="alpha" value="0.3"/><bsdf type="diffuse"/></bsdf></shape>
       <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="blendbsdf">
-        <float name="weight" value="0"/><bsdf type="plastic"/><bsdf type="diffuse"/></bsdf></shape>)"));
+        <float name="weight" value="0"/><bsdf type="plastic"/><bsdf type="diffuse"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="mixturebsdf">
+        <string name="weights" value="0.25, 0.25"/><bsdf type="diffuse"/><bsdf type="conductor"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="bumpmap">
+        <texture type="checkerboard"/><bsdf type="blendbsdf"><bsdf type="diffuse"/><bsdf type="plastic"/></bsdf></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="coating">
+        <bsdf type="blendbsdf"><bsdf type="diffuse"/><bsdf type="plastic"/></bsdf></bsdf></shape>)"));
   const Scene& s = ls.scene;
-  EXPECT_EQ(s.material(0).type, BsdfType::Conductor);
-  EXPECT_EQ(s.material(1).type, BsdfType::Dielectric);
+  auto part = [&](int i) -> const Material& { return s.materials[size_t(i)]; };
+  // The probability that a point of material m is of type t.
+  std::function<double(const Material&, BsdfType)> chance = [&](const Material& m, BsdfType t) -> double {
+    if (!m.mixed()) return m.type == t ? 1.0 : 0.0;
+    return (1.0 - m.mixWeight) * chance(part(m.mixA), t) + m.mixWeight * chance(part(m.mixB), t);
+  };
+  const Material& blend = s.material(0);
+  ASSERT_TRUE(blend.mixed());
+  EXPECT_FLOAT_EQ(blend.mixWeight, 0.8f);
+  EXPECT_EQ(part(blend.mixA).type, BsdfType::Phong);
+  EXPECT_EQ(part(blend.mixB).type, BsdfType::Conductor);
+  const Material& mixture = s.material(1);
+  ASSERT_TRUE(mixture.mixed());
+  EXPECT_NEAR(chance(mixture, BsdfType::Phong), 0.2, 1e-6);
+  EXPECT_NEAR(chance(mixture, BsdfType::Dielectric), 0.5, 1e-6);
+  EXPECT_NEAR(chance(mixture, BsdfType::Conductor), 0.3, 1e-6);
   const Material& coat = s.material(2);
   EXPECT_EQ(coat.type, BsdfType::Plastic);
   EXPECT_NEAR(coat.eta, 1.6f / 1.000277f, 1e-5f);
@@ -718,11 +742,71 @@ TEST(Mitsuba, BlendsTakeTheirHeaviestBsdfAndCoatingsOverDiffuseArePlastic) {
   EXPECT_FLOAT_EQ(coat.alpha, 0.f);
   EXPECT_EQ(s.material(3).type, BsdfType::Plastic);
   EXPECT_FLOAT_EQ(s.material(3).alpha, 0.3f);
+  EXPECT_FALSE(s.material(4).mixed());  // weight 0: the first alone
   EXPECT_EQ(s.material(4).type, BsdfType::Plastic);
-  // The two partial mixtures warn; the coatings and the blend of weight 0 do not.
-  ASSERT_EQ(ls.warnings.size(), 2u);
-  EXPECT_NE(ls.warnings[0].find("blendbsdf is not supported"), std::string::npos) << ls.warnings[0];
-  EXPECT_NE(ls.warnings[1].find("mixturebsdf is not supported"), std::string::npos) << ls.warnings[1];
+  // Weights summing to 0.5: half the points absorb (black Phong).
+  const Material& half = s.material(5);
+  EXPECT_NEAR(chance(half, BsdfType::Conductor), 0.25, 1e-6);
+  std::function<double(const Material&)> black = [&](const Material& m) -> double {
+    if (!m.mixed()) return m.type == BsdfType::Phong && isBlack(m.kd) && isBlack(m.ks) ? 1.0 : 0.0;
+    return (1.0 - m.mixWeight) * black(part(m.mixA)) + m.mixWeight * black(part(m.mixB));
+  };
+  EXPECT_NEAR(black(half), 0.5, 1e-6);
+  // A bump map over a mixture bumps both components; a coating over one is not supported.
+  const Material& bumped = s.material(6);
+  ASSERT_TRUE(bumped.mixed());
+  EXPECT_GE(part(bumped.mixA).bumpTexture, 0);
+  EXPECT_EQ(part(bumped.mixA).bumpTexture, part(bumped.mixB).bumpTexture);
+  EXPECT_TRUE(s.material(7).mixed());
+  // The coating over a mixture warns; no mixture does.
+  std::vector<std::string> coating;
+  for (const std::string& w : ls.warnings)
+    if (w.find("coating over a non-diffuse") != std::string::npos) coating.push_back(w);
+  EXPECT_EQ(coating.size(), 1u);
+  for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("not supported: its nested"), std::string::npos) << w;
+}
+
+// How often surface points of `s`'s triangle 0 at barycentrics (b1, b2), reached by n random
+// rays, draw a material whose type is t (SurfacePoint::material, a mixture's component).
+double drawnShare(const Scene& s, float b1, float b2, BsdfType t, int n) {
+  Pcg32 rng;
+  rng.seed(7, 11);
+  Vec3f p = s.pointAt(0, b1, b2);
+  int hits = 0;
+  for (int i = 0; i < n; ++i) {
+    Vec3f o{p.x + rng.next() - 0.5f, p.y + rng.next() - 0.5f, 1.f + rng.next()};
+    Ray ray{o, normalize(p - o)};
+    Hit hit{length(p - o), 0, b1, b2};
+    SurfacePoint a = surfacePoint(s, ray, hit), again = surfacePoint(s, ray, hit);
+    EXPECT_EQ(a.material, again.material);  // the same ray draws the same component
+    hits += a.material->type == t;
+  }
+  return double(hits) / n;
+}
+
+// A mixture's points draw its components by the weight at the point: a textured blend weight
+// (a bitmap of 0 and 1, scaled by 0.4) gives the second component at 40% of the draws on the
+// texture's bright half and never on its dark half.
+TEST(Mitsuba, MixturesDrawTheirComponentsByTheWeightAtThePoint) {
+  test::TempDir dir;
+  unsigned char px[2] = {0, 255};
+  ASSERT_NE(stbi_write_png(dir.file("w.png").c_str(), 2, 1, 1, px, 2), 0);
+  LoadedScene ls = load(dir, sceneXml(R"(
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="blendbsdf">
+        <texture type="scale" name="weight"><float name="scale" value="0.4"/>
+          <texture type="bitmap"><string name="filename" value="w.png"/></texture></texture>
+        <bsdf type="diffuse"/><bsdf type="roughconductor"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="blendbsdf">
+        <float name="weight" value="0.7"/><bsdf type="diffuse"/><bsdf type="roughconductor"/></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  ASSERT_TRUE(s.material(0).mixed());
+  ASSERT_GE(s.material(0).mixWeightTexture, 0);
+  const int n = 20000;  // a share's standard error at most 0.0035
+  EXPECT_NEAR(drawnShare(s, 0.75f, 0.2f, BsdfType::Conductor, n), 0.4, 0.015);  // u = 0.75: texel 1
+  EXPECT_EQ(drawnShare(s, 0.25f, 0.5f, BsdfType::Conductor, n), 0.0);           // u = 0.25: texel 0
+  Scene flat = s;
+  flat.triMaterial[0] = flat.triMaterial[1];  // the constant weight 0.7
+  EXPECT_NEAR(drawnShare(flat, 0.3f, 0.3f, BsdfType::Conductor, n), 0.7, 0.015);
 }
 
 // Mitsuba's thinlens: depth of field, its two parameters required.

@@ -290,5 +290,51 @@ TEST(SceneLoader, RoughDielectricTakesAlphaAndDistribution) {
   EXPECT_NE(e.find("must differ"), std::string::npos) << e;
 }
 
+// "blend" (Mitsuba's blendbsdf): two component materials and a weight, a number or an image;
+// the components go into the scene's materials, nested blends too; a blend's bump map bumps
+// its components; a component has no emission or opacity of its own.
+TEST(SceneLoader, BlendMaterials) {
+  test::TempDir dir;
+  test::writeFile(dir.file("t.obj"), kTriangleObj);
+  test::writeFile(dir.file("m.mtl"), kMtl + std::string("Ke 2 2 2\n"));
+  unsigned char px[4] = {0, 64, 128, 255};
+  test::writeFile(dir.file("w.pgm"), std::string("P5 2 2 255\n") + std::string(reinterpret_cast<char*>(px), 4));
+  test::writeFile(dir.file("t.json"), sceneJson(R"(, "materials": {"white": {"type": "blend", "weight": 0.25, "bump": "w.pgm",
+    "bsdfs": [{"type": "diffuse", "reflectance": [0.8, 0.8, 0.8]},
+              {"type": "blend", "weight": "w.pgm", "bsdfs": [{"type": "roughconductor", "material": "Au"},
+                                                            {"type": "plastic", "twosided": false}]}]}})"));
+  Scene s = loadScene(dir.file("t.json")).scene;
+  const Material& m = s.material(0);
+  ASSERT_TRUE(m.mixed());
+  EXPECT_FLOAT_EQ(m.mixWeight, 0.25f);
+  EXPECT_FLOAT_EQ(m.ke.r, 2.f);  // the MTL's emission, the blend's own
+  const Material& a = s.materials[size_t(m.mixA)];
+  const Material& b = s.materials[size_t(m.mixB)];
+  EXPECT_EQ(a.type, BsdfType::Phong);
+  EXPECT_FLOAT_EQ(a.kd.g, 0.8f);
+  ASSERT_TRUE(b.mixed());
+  ASSERT_GE(b.mixWeightTexture, 0);
+  EXPECT_EQ(s.materials[size_t(b.mixA)].type, BsdfType::Conductor);
+  EXPECT_EQ(s.materials[size_t(b.mixB)].type, BsdfType::Plastic);
+  EXPECT_FALSE(s.materials[size_t(b.mixB)].twoSided);
+  for (int i : {m.mixA, b.mixA, b.mixB}) EXPECT_EQ(s.materials[size_t(i)].bumpTexture, m.bumpTexture) << i;
+  EXPECT_GE(m.bumpTexture, 0);
+  EXPECT_EQ(s.materials.size(), s.materialNames.size());
+  // Bad blends.
+  auto blend = [&](const std::string& body) {
+    return loadError(dir, sceneJson(R"(, "materials": {"white": {"type": "blend", )" + body + "}}"));
+  };
+  std::string e = blend(R"("bsdfs": [{"type": "diffuse"}])");
+  EXPECT_NE(e.find("expected two materials"), std::string::npos) << e;
+  e = blend(R"("weight": 1.5, "bsdfs": [{"type": "diffuse"}, {"type": "diffuse"}])");
+  EXPECT_NE(e.find("between 0 and 1"), std::string::npos) << e;
+  e = blend(R"("bsdfs": [{"type": "diffuse", "emission": [1, 1, 1]}, {"type": "diffuse"}])");
+  EXPECT_NE(e.find("white.bsdfs[0].emission"), std::string::npos) << e;
+  e = blend(R"("bsdfs": [{"type": "diffuse"}, {"type": "velvet"}])");
+  EXPECT_NE(e.find("unknown material type 'velvet'"), std::string::npos) << e;
+  e = blend(R"("weight": 0.5)");
+  EXPECT_NE(e.find("bsdfs"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace plc
