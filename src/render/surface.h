@@ -135,9 +135,10 @@ inline SurfacePoint surfacePoint(const Scene& scene, const Ray& ray, const Hit& 
   sp.frontFace = dot(ray.d, sp.ng) < 0.f;
   sp.material = &scene.materials[scene.triMaterial[t]];
   if (sp.material->mixed() || sp.material->metallicRoughness) {
-    // A mixture draws its component (mixtures nest: the loaders keep them acyclic).
+    // A mixture draws its component (mixtures nest, at most kMaxMixDepth deep: the loaders
+    // keep them so, and acyclic).
     uint64_t h = surfaceHash(ray, hit);
-    for (int depth = 0; sp.material->mixed() && depth < 64; ++depth) {
+    for (int depth = 0; sp.material->mixed() && depth < Material::kMaxMixDepth; ++depth) {
       const Material& m = *sp.material;
       sp.material = &scene.materials[size_t(nextChoice(h) < mixWeightAt(scene, m, hit) ? m.mixB : m.mixA)];
     }

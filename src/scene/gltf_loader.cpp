@@ -70,7 +70,9 @@ struct GltfReader {
   std::map<std::tuple<int, int, std::array<float, 6>, bool, int, int>, int> textures;
   bool cameraSet = false;
 
+  bool muted = false;  // a material built a second time (a partial transmission's glass) warns once
   void warn(const std::string& what) const {
+    if (muted) return;
     if (strict) throw fileError(path, what + " (--strict)");
     if (warnings) warnings->push_back(path + ": " + what);
   }
@@ -231,9 +233,48 @@ struct GltfReader {
   // the two: each point is the metal with probability metallic. With a metallic-roughness
   // texture, a metal's base colour texture or a fractional metallic, the choice and the
   // roughness are made per point (Material::metallicRoughness). Normal maps; MASK is a cutoff.
+  // The scene material of glTF material `index`. A non-metal whose transmission is between 0
+  // and 1 is a mixture (Material::mixA, mixB) of itself opaque and itself as glass, the glass
+  // drawn with probability transmission, as glTF mixes the two.
   int material(int index) {
     auto it = materials.find(index);
     if (it != materials.end()) return it->second;
+    std::string name;
+    float partial = 0.f;
+    if (index >= 0 && size_t(index) < model.materials.size()) {
+      const tinygltf::Material& g = model.materials[size_t(index)];
+      auto tr = g.extensions.find("KHR_materials_transmission");
+      if (tr != g.extensions.end() && tr->second.Has("transmissionFactor") && g.pbrMetallicRoughness.metallicFactor < 0.5) {
+        float t = float(tr->second.Get("transmissionFactor").GetNumberAsDouble());
+        if (t > 0.f && t < 1.f) partial = t;
+      }
+    }
+    Material m = build(index, name, partial > 0.f ? 0 : -1);
+    if (partial > 0.f) {
+      std::string same;
+      muted = true;
+      Material glass = build(index, same, 1);
+      muted = false;
+      Material mix = m;  // the shape's emission and opacity
+      const int opaque = int(scene->materials.size());
+      scene->materials.push_back(m);
+      scene->materialNames.push_back(name + " (opaque)");
+      scene->materials.push_back(glass);
+      scene->materialNames.push_back(name + " (transmitting)");
+      mix.mixOf(opaque, m, opaque + 1, glass, partial);  // one level deep
+      m = mix;
+    }
+    int idx = int(scene->materials.size());
+    scene->materials.push_back(m);
+    scene->materialNames.push_back(name);
+    materials[index] = idx;
+    return idx;
+  }
+
+  // glTF material `index` (glTF's default where there is none) on plc's BSDFs, its name in
+  // `name`; `transmission` 0 or 1 overrides KHR_materials_transmission's factor (-1: the
+  // factor, rounded at 0.5).
+  Material build(int index, std::string& name, int transmissionOverride) {
     Material m;
     m.kd = rgb(1.f);
     m.type = BsdfType::Plastic;
@@ -241,7 +282,7 @@ struct GltfReader {
     m.eta = 1.5f;
     m.ks = rgb(1.f);
     m.alpha = 1.f;
-    std::string name = "(glTF default)";
+    name = "(glTF default)";
     if (index < 0 || size_t(index) >= model.materials.size()) {
       // glTF's default material: base colour 1, metallic 1, roughness 1 (a rough white metal).
       m.type = BsdfType::Conductor;
@@ -286,8 +327,9 @@ struct GltfReader {
           m.ks = RGB{};
         }
       }
-      // Glass or not is decided by metallic rounded; otherwise a metallic between 0 and 1 is
-      // the probability of a metal, drawn per point (Material::metallicRoughness).
+      // Glass or not is decided by metallic rounded (a transmitting material's metallic is
+      // rounded); otherwise a metallic between 0 and 1 is the probability of a metal, drawn per
+      // point (Material::metallicRoughness).
       bool metal = metallic >= 0.5f;
       const bool fractional = metallic > 0.f && metallic < 1.f;
       // KHR_materials_ior: the non-metal's index (its coat's Fresnel, glass's refraction).
@@ -311,9 +353,10 @@ struct GltfReader {
         if (trExt->second.Has("transmissionFactor"))
           transmission = std::clamp(float(trExt->second.Get("transmissionFactor").GetNumberAsDouble()), 0.f, 1.f);
         if (trExt->second.Has("transmissionTexture")) warn("material '" + name + "': transmissionTexture is ignored (the factor is used)");
-        if (transmission > 0.f && transmission < 1.f)
+        if (transmission > 0.f && transmission < 1.f && transmissionOverride < 0)
           warn("material '" + name + "': transmission " + std::to_string(transmission) + " is read as " + (transmission >= 0.5f ? "1" : "0"));
       }
+      if (transmissionOverride >= 0) transmission = float(transmissionOverride);
       // A transmitting material with a metallic-roughness texture: glass or not by the
       // texture's mean metallic, and its roughness the mean's (plc's glass has one of each).
       bool glassMeans = false;
@@ -363,7 +406,7 @@ struct GltfReader {
           m.type = m.alpha > 0.f && m.eta > 1.f ? BsdfType::RoughDielectric : BsdfType::Dielectric;
           if (m.type == BsdfType::Dielectric) m.alpha = 0.f;
         }
-      } else if (mrTex >= 0 || (metal && baseTex >= 0) || fractional) {
+      } else if (mrTex >= 0 || (metal && baseTex >= 0) || (fractional && transmission < 0.5f)) {
         // Textures or a fractional metallic: metal or not, and the roughness, are read per point.
         m.metallicRoughness = true;
         m.metallic = metallic;
@@ -400,11 +443,7 @@ struct GltfReader {
       for (const auto& [k, v] : g.extensions)
         if (!supportedExtension(k)) warn("material '" + name + "': extension " + k + " is not supported");
     }
-    int idx = int(scene->materials.size());
-    scene->materials.push_back(m);
-    scene->materialNames.push_back(name);
-    materials[index] = idx;
-    return idx;
+    return m;
   }
 
   void mesh(const tinygltf::Mesh& mesh, const Mat4d& w) {

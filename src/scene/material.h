@@ -48,7 +48,20 @@ struct Material : BsdfParams {
   int mixA = -1, mixB = -1;  // indices into Scene::materials
   float mixWeight = 0.f;
   int mixWeightTexture = -1;
+  // Mixtures nest: the most draws a point makes here (0: not a mixture). The loaders refuse
+  // more than kMaxMixDepth, which surfacePoint's draws then always reach the bottom of.
+  int mixDepth = 0;
   bool mixed() const { return mixA >= 0; }
+  // Makes this a mixture of materials a and b (their indices ia, ib); false if that would nest
+  // deeper than kMaxMixDepth.
+  bool mixOf(int ia, const Material& a, int ib, const Material& b, float weight) {
+    mixA = ia;
+    mixB = ib;
+    mixWeight = weight;
+    mixDepth = 1 + (a.mixDepth > b.mixDepth ? a.mixDepth : b.mixDepth);
+    return mixDepth <= kMaxMixDepth;
+  }
+  static constexpr int kMaxMixDepth = 64;
   bool masked() const {
     if (opacityTexture >= 0) return true;
     return opacityCutoff >= 0.f ? opacity < opacityCutoff : opacity < 1.f;

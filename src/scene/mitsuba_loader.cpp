@@ -599,26 +599,27 @@ struct Reader {
       if (t == "blendbsdf") {
         // (1 - weight) first + weight second; a textured weight is its channel average.
         if (nested.size() != 2) throw err(n, "a blendbsdf needs two nested bsdfs");
-        Material mix = m;
-        mix.mixWeight = 0.5f;
+        float weight = 0.5f;
+        int weightTexture = -1;
         pugi::xml_node p = prop(n, "weight");
         if (p && isTexture(p)) {
           float scale = 1.f;
-          mix.mixWeightTexture = texture(p, scale);
-          mix.mixWeight = std::clamp(scale, 0.f, 1.f);
+          weightTexture = texture(p, scale);
+          weight = std::max(scale, 0.f);  // the weight is the scale times the texel
         } else if (p) {
-          mix.mixWeight = float(std::clamp(number(p), 0.0, 1.0));
+          weight = float(std::clamp(number(p), 0.0, 1.0));
         }
         Material a = bsdf(nested[0], twoSided), b = bsdf(nested[1], twoSided);
-        if (mix.mixWeightTexture < 0 && mix.mixWeight == 0.f) return a;
-        if (mix.mixWeightTexture < 0 && mix.mixWeight == 1.f) return b;
-        mix.mixA = component(a, n);
-        mix.mixB = component(b, n);
+        if (weightTexture < 0 && weight == 0.f) return a;
+        if (weightTexture < 0 && weight == 1.f) return b;
+        Material mix = m;
+        mix.mixWeightTexture = weightTexture;
+        if (!mix.mixOf(component(a, n), a, component(b, n), b, weight)) throw err(n, "mixtures nest too deep (more than 64)");
         return mix;
       }
       // Mitsuba 0.6's mixturebsdf: sum_i w_i f_i, weights summing above 1 scaled to 1, and
-      // below 1 the rest absorbed (a black component). A chain of two-way mixtures: the k-th
-      // is component k against the mixture of the ones after it.
+      // below 1 the rest absorbed (a black component). A balanced tree of two-way mixtures,
+      // each weighing its halves by their weights' sums (so log2 of the count deep).
       std::vector<double> w = numbers(n, str(n, "weights", ""));
       if (w.size() != nested.size() || w.empty()) throw err(n, "a mixturebsdf needs one weight per nested bsdf");
       double total = 0;
@@ -631,24 +632,28 @@ struct Reader {
       std::vector<Material> parts;
       for (const pugi::xml_node& c : nested) parts.push_back(bsdf(c, twoSided));
       if (total < 1) {
-        Material black = m;  // Phong of zero albedo
-        parts.push_back(black);
+        parts.push_back(m);  // Phong of zero albedo
         w.push_back(1 - total);
-        total = 1;
       }
-      // From the last: rest = the mixture of components k.. , with weight sum `after`.
-      int rest = component(parts.back(), n);
-      double after = w.back();
-      for (size_t k = parts.size() - 1; k-- > 0;) {
+      // The mixture of parts [lo, hi), its weights' sum in `sum`; parts of weight 0 left out.
+      std::function<Material(size_t, size_t, double&)> tree = [&](size_t lo, size_t hi, double& sum) -> Material {
+        if (hi - lo == 1) {
+          sum = w[lo];
+          return parts[lo];
+        }
+        size_t mid = lo + (hi - lo) / 2;
+        double sa = 0, sb = 0;
+        Material a = tree(lo, mid, sa), b = tree(mid, hi, sb);
+        sum = sa + sb;
+        if (!(sb > 0)) return a;
+        if (!(sa > 0)) return b;
         Material mix = m;
-        mix.mixA = component(parts[k], n);
-        mix.mixB = rest;
-        after += w[k];
-        mix.mixWeight = after > 0 ? float(1.0 - w[k] / after) : 0.f;
-        if (k == 0) return mix;
-        rest = component(mix, n);
-      }
-      return parts[0];  // one nested bsdf
+        if (!mix.mixOf(component(a, n), a, component(b, n), b, float(sb / sum)))
+          throw err(n, "mixtures nest too deep (more than 64)");
+        return mix;
+      };
+      double sum = 0;
+      return tree(0, parts.size(), sum);
     }
     if (t == "coating" || t == "roughcoating") {
       // A dielectric coat: over a diffuse BSDF it is plc's plastic (smooth or rough), the

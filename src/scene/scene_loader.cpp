@@ -255,8 +255,10 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, 
 // moves them into the scene); `component`: this is one (no emission or opacity of its own).
 Material parseMaterial(const JsonReader& r, const json& j, const std::string& name,
                        const std::function<int(const std::string&, const std::string&)>& texture,
-                       std::vector<Material>& parts, bool component = false) {
+                       std::vector<Material>& parts, int depth = 0) {
   std::string where = "materials." + name;
+  if (depth > Material::kMaxMixDepth) throw r.err(where, "blends nest too deep (more than 64)");
+  const bool component = depth > 0;
   if (!j.is_object()) throw r.err(where, "expected an object");
   const json& type = r.need(j, where, "type");
   if (!type.is_string()) throw r.err(where + ".type", "expected a string");
@@ -401,26 +403,27 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
   } else if (t == "blend") {
     // Mitsuba's blendbsdf: (1 - weight) the first + weight the second, each point drawing one.
     keys({"weight", "bsdfs"});
-    m.mixWeight = 0.5f;
+    if (j.contains("twosided")) throw r.err(where + ".twosided", "belongs to a blend's components, not to the blend");
+    float weight = 0.5f;
     if (j.contains("weight")) {
       if (j["weight"].is_string()) {
         m.mixWeightTexture = texture(j["weight"].get<std::string>(), where + ".weight");
-        m.mixWeight = 1.f;
+        weight = 1.f;
       } else {
-        m.mixWeight = r.number(j["weight"], where + ".weight");
-        if (!(m.mixWeight >= 0.f && m.mixWeight <= 1.f)) throw r.err(where + ".weight", "must be between 0 and 1");
+        weight = r.number(j["weight"], where + ".weight");
+        if (!(weight >= 0.f && weight <= 1.f)) throw r.err(where + ".weight", "must be between 0 and 1");
       }
     }
     const json& b = r.need(j, where, "bsdfs");
     if (!b.is_array() || b.size() != 2) throw r.err(where + ".bsdfs", "expected two materials (objects)");
     int index[2];
     for (size_t k = 0; k < 2; ++k) {
-      Material c = parseMaterial(r, b[k], name + ".bsdfs[" + std::to_string(k) + "]", texture, parts, true);
+      Material c = parseMaterial(r, b[k], name + ".bsdfs[" + std::to_string(k) + "]", texture, parts, depth + 1);
       parts.push_back(c);
       index[k] = int(parts.size()) - 1;
     }
-    m.mixA = index[0];
-    m.mixB = index[1];
+    // Depth: the components are at most kMaxMixDepth - 1 deep (checked as they were parsed).
+    m.mixOf(index[0], parts[size_t(index[0])], index[1], parts[size_t(index[1])], weight);
   } else {
     throw r.err(where + ".type", "unknown material type '" + t +
                                      "' (use diffuse, roughdiffuse, phong, conductor, roughconductor, plastic, roughplastic, dielectric, roughdielectric, thindielectric or blend)");
@@ -588,6 +591,7 @@ LoadedScene loadScene(const std::string& path, bool strict) {
   if (!meshes.is_array()) throw r.err("meshes", "expected an array");
   fs::path dir = fs::path(path).parent_path();
   std::map<std::string, int> namedIndex;  // named material -> scene material, for meshes' "material"
+  std::set<int> given;  // the scene materials they added (a blend's components too)
   for (size_t i = 0; i < meshes.size(); ++i) {
     std::string where = "meshes[" + std::to_string(i) + "]";
     r.onlyKeys(meshes[i], where, {"obj", "material"});
@@ -610,14 +614,16 @@ LoadedScene loadScene(const std::string& path, bool strict) {
       auto it = named.find(mn);
       if (it == named.end()) throw r.err(where + ".material", "names no material of the \"materials\" block ('" + mn + "')");
       auto idx = namedIndex.find(mn);
-      if (idx == namedIndex.end()) idx = namedIndex.emplace(mn, addMaterial(scene, it->second, namedParts[mn], mn)).first;
+      if (idx == namedIndex.end()) {
+        const int first = int(scene.materials.size());
+        idx = namedIndex.emplace(mn, addMaterial(scene, it->second, namedParts[mn], mn)).first;
+        for (int k = first; k < int(scene.materials.size()); ++k) given.insert(k);  // a blend's components too
+      }
       for (size_t t = firstTri; t < scene.triangleCount(); ++t) scene.triMaterial[t] = idx->second;
     }
   }
   // A named material replaces the MTL material of the same name (its Ke and map_Kd kept
   // unless it gives its own emission).
-  std::set<int> given;  // the meshes' "material"s, already the named ones
-  for (const auto& [n, i] : namedIndex) given.insert(i);
   for (size_t i = 0, count = scene.materials.size(); i < count; ++i) {
     auto it = named.find(scene.materialNames[i]);
     if (it == named.end() || given.count(int(i))) continue;
@@ -634,7 +640,20 @@ LoadedScene loadScene(const std::string& path, bool strict) {
       m.bumpScale = scene.materials[i].bumpScale;
     }
     const std::string name = scene.materialNames[i];  // a copy: addMaterial adds names
-    addMaterial(scene, m, namedParts[name], name, int(i));
+    std::vector<Material> parts = namedParts[name];
+    if (m.mixed()) {
+      // A blend: the MTL's diffuse texture and bump map go to its components that have none.
+      const Material& mtl = scene.materials[i];
+      for (Material& c : parts) {
+        if (c.mixed()) continue;
+        if (c.kdTexture < 0) c.kdTexture = mtl.kdTexture;
+        if (c.bumpTexture < 0) {
+          c.bumpTexture = mtl.bumpTexture;
+          c.bumpScale = mtl.bumpScale;
+        }
+      }
+    }
+    addMaterial(scene, m, parts, name, int(i));
   }
 
   if (root.contains("lights")) {

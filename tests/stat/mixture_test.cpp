@@ -119,8 +119,9 @@ TEST(Mixture, CornellBoxMixtureRendersLikeThePathTracer) {
   EXPECT_LT(pt[0].mean, hi - 0.2 * (hi - lo));
 }
 
-// glTF's metallic 0.5 on the exported Cornell box's white surfaces (roughness 0.6): half
-// metal, half rough plastic at every point, in progressive lightcuts as in the path tracer.
+// glTF's metallic 0.3 on the exported Cornell box's white surfaces (roughness 0.6): a metal at
+// 30% of the points, rough plastic at the rest, in progressive lightcuts as in the path tracer
+// (Gltf.FractionalMetallicIsTheMetalWithThatProbability checks the 30%).
 TEST(Mixture, GltfFractionalMetallicRendersLikeThePathTracer) {
   Scene s = at32("scenes/cornell-box/gltf/cornell-box.gltf");
   const int white = materialNamed(s, "white");
@@ -131,13 +132,13 @@ TEST(Mixture, GltfFractionalMetallicRendersLikeThePathTracer) {
   m.eta = 1.5f;
   m.distribution = Microfacet::GGX;
   m.metallicRoughness = true;
-  m.metallic = 0.5f;
+  m.metallic = 0.3f;
   m.roughness = 0.6f;
   m.alpha = alphaFromRoughness(0.6f);
   m.metallicTexture = m.roughnessTexture = -1;
   s.finalize();
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 12);
-  expectAgreement("glTF metallic 0.5, lightcuts", lightcutsStats(s, smallLightcuts(71), 100), pt, 0.015);
+  expectAgreement("glTF metallic 0.3, lightcuts", lightcutsStats(s, smallLightcuts(71), 100), pt, 0.015);
 }
 
 }  // namespace

@@ -244,7 +244,8 @@ TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
   const uint32_t materials = uint32_t(scene.bsdfParams.size());
   ASSERT_GT(set.ownParams.size(), materials + 100) << "the texture varies: many points' parameters";
   int checked = 0, agree = 0, metals = 0;
-  double expectedMetals = 0;
+  double expectedMetals = 0, lowExpected = 0;
+  int low = 0, lowMetals = 0;
   for (const GlossyVpl& v : set.glossy) {
     // One microfacet VPL a point, metal or not (a plastic's base leaves another).
     if (lobeMaterial(v.lobe) < materials || lobeKind(v.lobe) != EmissionLobe::Microfacet) continue;
@@ -269,6 +270,11 @@ TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
     ++checked;
     metals += got.type == BsdfType::Conductor;
     expectedMetals += metallic;
+    if (metallic > 0.1f && metallic < 0.4f) {  // where rounding said "never a metal"
+      ++low;
+      lowMetals += got.type == BsdfType::Conductor;
+      lowExpected += metallic;
+    }
     agree += got.type == want.type && std::fabs(got.alpha - want.alpha) <= 1e-3f * want.alpha &&
              std::fabs(got.etaC.g - want.etaC.g) <= 1e-3f * std::max(1.f, want.etaC.g) &&
              (got.type == BsdfType::Conductor ? metallic > 0.f : metallic < 1.f);
@@ -278,6 +284,10 @@ TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
   EXPECT_LT(metals, checked * 4 / 5);
   // As many metals as the points' metallic says (a binomial count's spread is under sqrt(n) / 2).
   EXPECT_NEAR(metals, expectedMetals, 2.0 * std::sqrt(double(checked)));
+  // And where metallic is 0.1 to 0.4, metals at that rate, not none.
+  ASSERT_GT(low, 40);
+  EXPECT_NEAR(lowMetals, lowExpected, 2.0 * std::sqrt(double(low))) << lowMetals << " of " << low;
+  EXPECT_GT(lowMetals, low / 20);
   EXPECT_GE(agree, checked * 99 / 100) << agree << " of " << checked;
 }
 
@@ -295,8 +305,9 @@ TEST(Gltf, BrokenFilesAreOneLineErrors) {
 }
 
 // KHR_materials_transmission, _volume and _ior: a transmitting non-metal is glass tinted by the
-// base colour, solid (a volume with a thickness) rough or smooth, thin-walled a thin sheet; the
-// index is KHR_materials_ior's, also for a plastic's coat.
+// base colour, solid (a volume with a thickness) rough or smooth, thin-walled a thin sheet,
+// and a partial transmission a mixture of the glass and the opaque material; the index is
+// KHR_materials_ior's, also for a plastic's coat.
 TEST(Gltf, TransmissionVolumeAndIorMakeGlass) {
   test::TempDir dir;
   const char* mats = R"(, "extensionsUsed": ["KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_ior",
@@ -334,11 +345,17 @@ TEST(Gltf, TransmissionVolumeAndIorMakeGlass) {
   EXPECT_FLOAT_EQ(a.kt.b, 0.7f);
   EXPECT_TRUE(isBlack(a.kd));
   EXPECT_EQ(load(1).scene.material(0).type, BsdfType::ThinDielectric);
+  // Transmission 0.9: a mixture of the opaque material (rough plastic) and its glass, the
+  // glass at 90% of the points; no warning (it was read as 1).
   LoadedScene clear = load(2);
-  EXPECT_EQ(clear.scene.material(0).type, BsdfType::Dielectric);
-  EXPECT_FLOAT_EQ(clear.scene.material(0).eta, 1.5f);  // glTF's default index
-  ASSERT_EQ(materialWarnings(clear).size(), 1u);  // 0.9 is read as 1
-  EXPECT_NE(materialWarnings(clear)[0].find("transmission 0.9"), std::string::npos) << materialWarnings(clear)[0];
+  const Scene& cs = clear.scene;
+  ASSERT_TRUE(cs.material(0).mixed());
+  EXPECT_FLOAT_EQ(cs.material(0).mixWeight, 0.9f);
+  const Material& glass = cs.materials[size_t(cs.material(0).mixB)];
+  EXPECT_EQ(glass.type, BsdfType::Dielectric);
+  EXPECT_FLOAT_EQ(glass.eta, 1.5f);  // glTF's default index
+  EXPECT_EQ(cs.materials[size_t(cs.material(0).mixA)].type, BsdfType::Plastic);
+  EXPECT_TRUE(materialWarnings(clear).empty()) << materialWarnings(clear)[0];
   LoadedScene coated = load(3);
   const Material& coat = coated.scene.material(0);
   EXPECT_EQ(coat.type, BsdfType::Plastic);

@@ -807,6 +807,30 @@ TEST(Mitsuba, MixturesDrawTheirComponentsByTheWeightAtThePoint) {
   Scene flat = s;
   flat.triMaterial[0] = flat.triMaterial[1];  // the constant weight 0.7
   EXPECT_NEAR(drawnShare(flat, 0.3f, 0.3f, BsdfType::Conductor, n), 0.7, 0.015);
+  // A weight's scale is not clamped: 2 x 0.3 is 0.6. A mixturebsdf of 100 bsdfs (one conductor
+  // of weight 0.3, the rest diffuse) is a balanced tree: every draw ends on a bsdf.
+  std::string many;
+  for (int i = 0; i < 99; ++i) many += R"(<bsdf type="diffuse"/>)";
+  std::string weights = "0.3";
+  for (int i = 0; i < 99; ++i) weights += ", " + std::to_string(0.7 / 99);
+  LoadedScene more = load(dir, sceneXml(R"(
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="blendbsdf">
+        <texture type="scale" name="weight"><float name="scale" value="2"/>
+          <texture type="checkerboard"><float name="color0" value="0.3"/><float name="color1" value="0.3"/></texture></texture>
+        <bsdf type="diffuse"/><bsdf type="roughconductor"/></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="mixturebsdf">
+        <string name="weights" value=")" + weights + R"("/><bsdf type="conductor"/>)" + many + "</bsdf></shape>"));
+  EXPECT_NEAR(drawnShare(more.scene, 0.3f, 0.3f, BsdfType::Conductor, n), 0.6, 0.015);
+  Scene hundred = more.scene;
+  hundred.triMaterial[0] = hundred.triMaterial[1];
+  EXPECT_LE(hundred.material(0).mixDepth, 7);
+  EXPECT_NEAR(drawnShare(hundred, 0.3f, 0.3f, BsdfType::Conductor, n), 0.3, 0.015);
+  EXPECT_NEAR(drawnShare(hundred, 0.3f, 0.3f, BsdfType::Phong, n), 0.7, 0.015);  // none stays on a mixture
+  // Blends nested deeper than 64 are an error (Mitsuba's nesting limit says so first).
+  std::string deep = R"(<bsdf type="diffuse"/>)";
+  for (int i = 0; i < 70; ++i) deep = R"(<bsdf type="blendbsdf"><bsdf type="diffuse"/>)" + deep + "</bsdf>";
+  std::string e = loadError(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/>)" + deep + "</shape>"));
+  EXPECT_NE(e.find("deep"), std::string::npos) << e;
 }
 
 // Mitsuba's thinlens: depth of field, its two parameters required.

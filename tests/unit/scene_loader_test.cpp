@@ -334,6 +334,32 @@ TEST(SceneLoader, BlendMaterials) {
   EXPECT_NE(e.find("unknown material type 'velvet'"), std::string::npos) << e;
   e = blend(R"("weight": 0.5)");
   EXPECT_NE(e.find("bsdfs"), std::string::npos) << e;
+  e = blend(R"("twosided": false, "bsdfs": [{"type": "diffuse"}, {"type": "diffuse"}])");
+  EXPECT_NE(e.find("white.twosided"), std::string::npos) << e;
+  std::string deep = R"({"type": "diffuse"})";
+  for (int i = 0; i < 70; ++i) deep = R"({"type": "blend", "bsdfs": [{"type": "diffuse"}, )" + deep + "]}";
+  e = loadError(dir, sceneJson(R"(, "materials": {"white": )" + deep + "}"));
+  EXPECT_NE(e.find("too deep"), std::string::npos) << e;
+  // An MTL's map_Kd goes to the components of the blend that replaces it; a mesh's "material"
+  // may be a blend.
+  unsigned char rgb[3] = {10, 20, 30};
+  std::string ppm = std::string("P6 1 1 255\n") + std::string(reinterpret_cast<char*>(rgb), 3);
+  test::writeFile(dir.file("k.ppm"), ppm);
+  test::writeFile(dir.file("m.mtl"), kMtl + std::string("map_Kd k.ppm\n"));
+  test::writeFile(dir.file("t.json"), "{" + std::string(kCamera) + R"(, "meshes": [{"obj": "t.obj"}, {"obj": "t.obj", "material": "b"}],
+    "lights": [{"type": "point", "position": [0, 0, 1], "intensity": [1, 1, 1]}],
+    "materials": {"white": {"type": "blend", "bsdfs": [{"type": "diffuse"}, {"type": "roughconductor"}]},
+                  "b": {"type": "blend", "weight": 0.1, "bsdfs": [{"type": "diffuse"}, {"type": "plastic"}]}}})");
+  Scene k = loadScene(dir.file("t.json")).scene;
+  ASSERT_EQ(k.triangleCount(), 2u);
+  const Material& replaced = k.material(0);
+  ASSERT_TRUE(replaced.mixed());
+  EXPECT_GE(k.materials[size_t(replaced.mixA)].kdTexture, 0);
+  const Material& meshBlend = k.material(1);
+  ASSERT_TRUE(meshBlend.mixed());
+  EXPECT_FLOAT_EQ(meshBlend.mixWeight, 0.1f);
+  EXPECT_EQ(k.materials[size_t(meshBlend.mixB)].type, BsdfType::Plastic);
+  EXPECT_EQ(k.materials.size(), k.materialNames.size());
 }
 
 }  // namespace
