@@ -11,6 +11,7 @@
 #include "accel/tracer.h"
 #include "render/lightcuts_renderer.h"
 #include "render/path_renderer.h"
+#include "scene/scene_loader.h"
 #include "test_util.h"
 
 namespace plc::test::consistency {
@@ -45,6 +46,24 @@ inline std::vector<MeanSe> summarize(const std::vector<BlockMeans>& samples) {
     out.push_back(meanAndStandardError(v));
   }
   return out;
+}
+
+// A bundled scene at 32x32 pixels.
+inline Scene at32(const std::string& file) {
+  Scene s = loadScene(sourcePath(file)).scene;
+  s.camera.width = s.camera.height = 32;
+  return s;
+}
+
+// Progressive lightcuts at the sizes the 32x32 scenes of these tests need (2000 VPLs, max
+// cut 50, compensation).
+inline LightcutsSettings smallLightcuts(uint64_t seed) {
+  LightcutsSettings ls;
+  ls.vpls = 2000;
+  ls.seed = seed;
+  ls.maxCut = 50;
+  ls.compensate = true;
+  return ls;
 }
 
 inline std::vector<MeanSe> lightcutsStats(const Scene& scene, const LightcutsSettings& ls, int iterations) {

@@ -58,21 +58,6 @@ TEST(Mixture, FurnaceGivesTheMixedAlbedosRadiance) {
   EXPECT_LT(lc.se, 0.005 * expected);
 }
 
-Scene at32(const std::string& file) {
-  Scene s = loadScene(test::sourcePath(file)).scene;
-  s.camera.width = s.camera.height = 32;
-  return s;
-}
-
-LightcutsSettings smallLightcuts(uint64_t seed) {
-  LightcutsSettings ls;
-  ls.vpls = 2000;
-  ls.seed = seed;
-  ls.maxCut = 50;
-  ls.compensate = true;
-  return ls;
-}
-
 int materialNamed(const Scene& s, const std::string& name) {
   for (size_t i = 0; i < s.materials.size(); ++i)
     if (s.materialNames[i] == name) return int(i);

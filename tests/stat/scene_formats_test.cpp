@@ -15,12 +15,6 @@ namespace {
 using test::MeanSe;
 using namespace test::consistency;
 
-Scene at32(const std::string& file) {
-  Scene s = loadScene(test::sourcePath(file)).scene;
-  s.camera.width = s.camera.height = 32;
-  return s;
-}
-
 // A 1x1 texture of `texel`, the scene's last.
 void addTexel(Scene& s, RGB texel) {
   Texture t;
@@ -33,16 +27,6 @@ Material* materialNamed(Scene& s, const std::string& name) {
   for (size_t i = 0; i < s.materials.size(); ++i)
     if (s.materialNames[i] == name) return &s.materials[i];
   return nullptr;
-}
-
-// Progressive lightcuts at the sizes these 32x32 scenes need (2000 VPLs, max cut 50).
-LightcutsSettings smallLightcuts(uint64_t seed) {
-  LightcutsSettings ls;
-  ls.vpls = 2000;
-  ls.seed = seed;
-  ls.maxCut = 50;
-  ls.compensate = true;
-  return ls;
 }
 
 void expectSameScene(const Scene& other, const Scene& json) {
