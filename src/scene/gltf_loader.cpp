@@ -226,13 +226,13 @@ struct GltfReader {
     return textures[key] = int(scene->textures.size()) - 1;
   }
 
-  // glTF's metallic-roughness material on plc's BSDFs: metallic 1 a rough conductor whose
-  // normal-incidence reflectance is the base colour (a real index giving that F0), metallic 0
-  // rough plastic (index 1.5: glTF's F0 of 0.04) over the base colour, its coat scaled by
-  // KHR_materials_specular (0: Lambertian); alpha = roughness^2 (GGX). Between, glTF's mix of
-  // the two: each point is the metal with probability metallic. With a metallic-roughness
-  // texture, a metal's base colour texture or a fractional metallic, the choice and the
-  // roughness are made per point (Material::metallicRoughness). Normal maps; MASK is a cutoff.
+  // KHR_materials_transmission's factor, in [0, 1] (0 without the extension).
+  static float transmissionFactor(const tinygltf::Material& g) {
+    auto tr = g.extensions.find("KHR_materials_transmission");
+    if (tr == g.extensions.end() || !tr->second.Has("transmissionFactor")) return 0.f;
+    return std::clamp(float(tr->second.Get("transmissionFactor").GetNumberAsDouble()), 0.f, 1.f);
+  }
+
   // The scene material of glTF material `index`. A non-metal whose transmission is between 0
   // and 1 is a mixture (Material::mixA, mixB) of itself opaque and itself as glass, the glass
   // drawn with probability transmission, as glTF mixes the two.
@@ -243,11 +243,8 @@ struct GltfReader {
     float partial = 0.f;
     if (index >= 0 && size_t(index) < model.materials.size()) {
       const tinygltf::Material& g = model.materials[size_t(index)];
-      auto tr = g.extensions.find("KHR_materials_transmission");
-      if (tr != g.extensions.end() && tr->second.Has("transmissionFactor") && g.pbrMetallicRoughness.metallicFactor < 0.5) {
-        float t = float(tr->second.Get("transmissionFactor").GetNumberAsDouble());
-        if (t > 0.f && t < 1.f) partial = t;
-      }
+      float t = transmissionFactor(g);
+      if (t > 0.f && t < 1.f && g.pbrMetallicRoughness.metallicFactor < 0.5) partial = t;
     }
     Material m = build(index, name, partial > 0.f ? 0 : -1);
     if (partial > 0.f) {
@@ -271,8 +268,15 @@ struct GltfReader {
     return idx;
   }
 
-  // glTF material `index` (glTF's default where there is none) on plc's BSDFs, its name in
-  // `name`; `transmission` 0 or 1 overrides KHR_materials_transmission's factor (-1: the
+  // glTF's metallic-roughness material on plc's BSDFs: metallic 1 a rough conductor whose
+  // normal-incidence reflectance is the base colour (a real index giving that F0), metallic 0
+  // rough plastic (index 1.5: glTF's F0 of 0.04) over the base colour, its coat scaled by
+  // KHR_materials_specular (0: Lambertian); alpha = roughness^2 (GGX). Between, glTF's mix of
+  // the two: each point is the metal with probability metallic. With a metallic-roughness
+  // texture, a metal's base colour texture or a fractional metallic, the choice and the
+  // roughness are made per point (Material::metallicRoughness). Normal maps; MASK is a cutoff.
+  // This for glTF material `index` (glTF's default where there is none), its name in `name`;
+  // `transmissionOverride` 0 or 1 overrides KHR_materials_transmission's factor (-1: the
   // factor, rounded at 0.5).
   Material build(int index, std::string& name, int transmissionOverride) {
     Material m;
@@ -347,11 +351,9 @@ struct GltfReader {
       // KHR_materials_transmission: a non-metal that transmits is glass, its transmission
       // tinted by the base colour; solid (KHR_materials_volume with a thickness) it refracts,
       // smooth or rough; thin-walled (the extension's default) a thin sheet.
-      float transmission = 0.f;
+      float transmission = transmissionFactor(g);
       auto trExt = g.extensions.find("KHR_materials_transmission");
       if (trExt != g.extensions.end()) {
-        if (trExt->second.Has("transmissionFactor"))
-          transmission = std::clamp(float(trExt->second.Get("transmissionFactor").GetNumberAsDouble()), 0.f, 1.f);
         if (trExt->second.Has("transmissionTexture")) warn("material '" + name + "': transmissionTexture is ignored (the factor is used)");
         if (transmission > 0.f && transmission < 1.f && transmissionOverride < 0)
           warn("material '" + name + "': transmission " + std::to_string(transmission) + " is read as " + (transmission >= 0.5f ? "1" : "0"));

@@ -2,6 +2,8 @@
 // Materials: the BSDF parameters (material/bsdf.h: Phong, conductor, plastic, dielectric,
 // thin dielectric), emission, and textures: diffuse reflectance, emission, opacity (a mask)
 // height (a bump map), normal maps and glTF's metallic-roughness maps. Emission is front-side only.
+#include <vector>
+
 #include "core/rgb.h"
 #include "material/bsdf.h"
 
@@ -67,6 +69,24 @@ struct Material : BsdfParams {
     return opacityCutoff >= 0.f ? opacity < opacityCutoff : opacity < 1.f;
   }
 };
+
+// f on every component that a point of material m can end up as (a mixture's leaves; nothing
+// for a material that is not a mixture), `pool` the materials that m's indices refer to.
+template <typename F>
+void forEachComponent(std::vector<Material>& pool, const Material& m, const F& f) {
+  if (!m.mixed()) return;
+  std::vector<int> todo{m.mixA, m.mixB};
+  while (!todo.empty()) {
+    Material& c = pool[size_t(todo.back())];
+    todo.pop_back();
+    if (c.mixed()) {
+      todo.push_back(c.mixA);
+      todo.push_back(c.mixB);
+    } else {
+      f(c);
+    }
+  }
+}
 
 // glTF's roughness as plc's alpha: squared, at least 1e-4 unless 0 (smooth: a mirror, a clear
 // coat).

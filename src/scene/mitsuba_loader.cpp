@@ -532,12 +532,7 @@ struct Reader {
   template <typename F>
   void toLeaves(Material& m, const F& f) {
     f(m);
-    if (!m.mixed()) return;
-    for (int i : {m.mixA, m.mixB}) {
-      Material c = out->scene.materials[size_t(i)];
-      toLeaves(c, f);
-      out->scene.materials[size_t(i)] = c;
-    }
+    forEachComponent(out->scene.materials, m, f);
   }
 
   Material bsdf(const pugi::xml_node& n, bool twoSided) {

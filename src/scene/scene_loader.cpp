@@ -248,6 +248,13 @@ void parseLight(const JsonReader& r, const json& j, size_t index, Scene& scene, 
   }
 }
 
+// A blend's component without a bump map of its own takes `from`'s.
+void bumpIfNone(Material& c, const Material& from) {
+  if (c.bumpTexture >= 0) return;
+  c.bumpTexture = from.bumpTexture;
+  c.bumpScale = from.bumpScale;
+}
+
 // A material of the "materials" block (docs/scene-format.md, "Materials (JSON)"): Mitsuba's
 // BSDF names and parameters.
 // `texture(file, where)` loads an image named by a reflectance key and returns its index.
@@ -465,21 +472,7 @@ Material parseMaterial(const JsonReader& r, const json& j, const std::string& na
     throw r.err(where + ".bump_scale", "scales a bump map (give \"bump\" a file)");
   }
   // A blend's bump map bumps its components (the points see theirs) that have none.
-  if (m.mixed() && m.bumpTexture >= 0) {
-    std::vector<int> todo{m.mixA, m.mixB};
-    while (!todo.empty()) {
-      Material& c = parts[size_t(todo.back())];
-      todo.pop_back();
-      if (c.mixed()) {
-        todo.push_back(c.mixA);
-        todo.push_back(c.mixB);
-      }
-      if (c.bumpTexture < 0) {
-        c.bumpTexture = m.bumpTexture;
-        c.bumpScale = m.bumpScale;
-      }
-    }
-  }
+  if (m.bumpTexture >= 0) forEachComponent(parts, m, [&](Material& c) { bumpIfNone(c, m); });
   return m;
 }
 
@@ -640,19 +633,13 @@ LoadedScene loadScene(const std::string& path, bool strict) {
       m.bumpScale = scene.materials[i].bumpScale;
     }
     const std::string name = scene.materialNames[i];  // a copy: addMaterial adds names
+    // A blend: what it took from the MTL (its diffuse texture, bump map) goes on to its
+    // components that have none.
     std::vector<Material> parts = namedParts[name];
-    if (m.mixed()) {
-      // A blend: the MTL's diffuse texture and bump map go to its components that have none.
-      const Material& mtl = scene.materials[i];
-      for (Material& c : parts) {
-        if (c.mixed()) continue;
-        if (c.kdTexture < 0) c.kdTexture = mtl.kdTexture;
-        if (c.bumpTexture < 0) {
-          c.bumpTexture = mtl.bumpTexture;
-          c.bumpScale = mtl.bumpScale;
-        }
-      }
-    }
+    forEachComponent(parts, m, [&](Material& c) {
+      if (c.kdTexture < 0) c.kdTexture = m.kdTexture;
+      bumpIfNone(c, m);
+    });
     addMaterial(scene, m, parts, name, int(i));
   }
 

@@ -55,6 +55,13 @@ inline Scene at32(const std::string& file) {
   return s;
 }
 
+// The index of the scene's material called `name`, or -1.
+inline int materialIndex(const Scene& s, const std::string& name) {
+  for (size_t i = 0; i < s.materials.size(); ++i)
+    if (s.materialNames[i] == name) return int(i);
+  return -1;
+}
+
 // Progressive lightcuts at the sizes the 32x32 scenes of these tests need (2000 VPLs, max
 // cut 50, compensation).
 inline LightcutsSettings smallLightcuts(uint64_t seed) {

@@ -58,17 +58,11 @@ TEST(Mixture, FurnaceGivesTheMixedAlbedosRadiance) {
   EXPECT_LT(lc.se, 0.005 * expected);
 }
 
-int materialNamed(const Scene& s, const std::string& name) {
-  for (size_t i = 0; i < s.materials.size(); ++i)
-    if (s.materialNames[i] == name) return int(i);
-  return -1;
-}
-
 // The Cornell box's white surfaces as (1 - w) their diffuse white + w dark rough aluminium: the
 // mixture's image against the path tracer's, and the path tracer's against the components'.
 TEST(Mixture, CornellBoxMixtureRendersLikeThePathTracer) {
   Scene s = at32("scenes/cornell-box/cornell-box.json");
-  const int white = materialNamed(s, "white");
+  const int white = materialIndex(s, "white");
   ASSERT_GE(white, 0);
   Material metal = s.materials[size_t(white)];
   metal.type = BsdfType::Conductor;
@@ -109,7 +103,7 @@ TEST(Mixture, CornellBoxMixtureRendersLikeThePathTracer) {
 // (Gltf.FractionalMetallicIsTheMetalWithThatProbability checks the 30%).
 TEST(Mixture, GltfFractionalMetallicRendersLikeThePathTracer) {
   Scene s = at32("scenes/cornell-box/gltf/cornell-box.gltf");
-  const int white = materialNamed(s, "white");
+  const int white = materialIndex(s, "white");
   ASSERT_GE(white, 0);
   Material& m = s.materials[size_t(white)];
   m.type = BsdfType::Plastic;  // the non-metal: rough plastic over the base colour

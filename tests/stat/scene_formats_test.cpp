@@ -24,9 +24,8 @@ void addTexel(Scene& s, RGB texel) {
 }
 
 Material* materialNamed(Scene& s, const std::string& name) {
-  for (size_t i = 0; i < s.materials.size(); ++i)
-    if (s.materialNames[i] == name) return &s.materials[i];
-  return nullptr;
+  int i = materialIndex(s, name);
+  return i < 0 ? nullptr : &s.materials[size_t(i)];
 }
 
 void expectSameScene(const Scene& other, const Scene& json) {

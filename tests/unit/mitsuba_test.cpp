@@ -719,11 +719,13 @@ TEST(Mitsuba, BlendsAreMixturesAndCoatingsOverDiffuseArePlastic) {
         <bsdf type="blendbsdf"><bsdf type="diffuse"/><bsdf type="plastic"/></bsdf></bsdf></shape>)"));
   const Scene& s = ls.scene;
   auto part = [&](int i) -> const Material& { return s.materials[size_t(i)]; };
-  // The probability that a point of material m is of type t.
-  std::function<double(const Material&, BsdfType)> chance = [&](const Material& m, BsdfType t) -> double {
-    if (!m.mixed()) return m.type == t ? 1.0 : 0.0;
-    return (1.0 - m.mixWeight) * chance(part(m.mixA), t) + m.mixWeight * chance(part(m.mixB), t);
+  // The probability that a point of material m draws a component for which `is` holds.
+  using Pred = std::function<bool(const Material&)>;
+  std::function<double(const Material&, const Pred&)> share = [&](const Material& m, const Pred& is) -> double {
+    if (!m.mixed()) return is(m) ? 1.0 : 0.0;
+    return (1.0 - m.mixWeight) * share(part(m.mixA), is) + m.mixWeight * share(part(m.mixB), is);
   };
+  auto chance = [&](const Material& m, BsdfType t) { return share(m, [t](const Material& c) { return c.type == t; }); };
   const Material& blend = s.material(0);
   ASSERT_TRUE(blend.mixed());
   EXPECT_FLOAT_EQ(blend.mixWeight, 0.8f);
@@ -747,11 +749,8 @@ TEST(Mitsuba, BlendsAreMixturesAndCoatingsOverDiffuseArePlastic) {
   // Weights summing to 0.5: half the points absorb (black Phong).
   const Material& half = s.material(5);
   EXPECT_NEAR(chance(half, BsdfType::Conductor), 0.25, 1e-6);
-  std::function<double(const Material&)> black = [&](const Material& m) -> double {
-    if (!m.mixed()) return m.type == BsdfType::Phong && isBlack(m.kd) && isBlack(m.ks) ? 1.0 : 0.0;
-    return (1.0 - m.mixWeight) * black(part(m.mixA)) + m.mixWeight * black(part(m.mixB));
-  };
-  EXPECT_NEAR(black(half), 0.5, 1e-6);
+  EXPECT_NEAR(share(half, [](const Material& c) { return c.type == BsdfType::Phong && isBlack(c.kd) && isBlack(c.ks); }), 0.5,
+              1e-6);
   // A bump map over a mixture bumps both components; a coating over one is not supported.
   const Material& bumped = s.material(6);
   ASSERT_TRUE(bumped.mixed());
