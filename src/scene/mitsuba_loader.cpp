@@ -535,6 +535,128 @@ struct Reader {
     forEachComponent(out->scene.materials, m, f);
   }
 
+  // A number in [0, 1] or a texture (then its index in `tex`, and the scale returned).
+  // Outside [0, 1] a number is clamped, with a warning.
+  float unitOr(const pugi::xml_node& n, const char* name, float def, int* tex) {
+    pugi::xml_node p = prop(n, name);
+    if (!p) return def;
+    if (isTexture(p) && tex) {
+      float s = 1.f;
+      *tex = texture(p, s);
+      return std::max(s, 0.f);
+    }
+    double v = isTexture(p) ? numOr(n, name, def) : number(p);
+    if (!(v >= 0.0 && v <= 1.0)) {
+      warn(p, std::string(name) + " must be in [0, 1]: clamped");
+      v = std::isnan(v) ? def : std::clamp(v, 0.0, 1.0);
+    }
+    return float(v);
+  }
+  // The mean of channel c of texture `tex` (an index into the scene's), times `scale`.
+  float channelMean(int tex, int c, float scale) const {
+    const Texture& t = out->scene.textures[size_t(tex)];
+    double sum = 0.0;
+    for (const RGB& x : t.texels) sum += x[c];
+    return t.texels.empty() ? scale : float(sum / double(t.texels.size())) * scale;
+  }
+
+  // Mitsuba 3's principled BSDF (Disney's), read as plc reads glTF's metallic-roughness
+  // material: a rough plastic of index `eta` (or `specular`'s) over `base_color` with GGX
+  // alpha roughness^2, and with probability `metallic` at each point (drawn per point, as a
+  // mixture's component is) a conductor whose normal-incidence reflectance is the base
+  // colour. `spec_trans` makes the non-metal glass (a rough dielectric transmitting
+  // sqrt(base_color), as Mitsuba's does) with that probability. `anisotropic` stretches alpha
+  // as Mitsuba does where roughness and metallic are constant. The base's shape is plastic's,
+  // not Disney's diffuse with its retro-reflection; sheen, clearcoat, spec_tint and flatness
+  // are not modelled (warned).
+  Material principled(const pugi::xml_node& n, const Material& like) {
+    Material m = like;  // its sidedness
+    m.type = BsdfType::Plastic;
+    m.distribution = Microfacet::GGX;
+    m.ks = rgb(1.f);
+    m.nonlinear = false;
+    m.kd = albedo(n, "base_color", rgb(0.5f), m.kdTexture);
+    // eta, or specular's Schlick reflectance 0.08 specular at normal incidence.
+    if (prop(n, "eta") && prop(n, "specular")) throw err(n, "a principled bsdf takes eta or specular, not both");
+    float eta = 1.5f;
+    if (pugi::xml_node p = prop(n, "eta")) {
+      eta = float(number(p));
+      if (!(eta > 0.f) || !std::isfinite(eta)) throw err(p, "eta must be a positive number");
+      if (eta < 1.f) {
+        warn(p, "eta below 1 is read as 1 / eta");
+        eta = 1.f / eta;
+      }
+    } else {
+      double s = num(n, "specular", 0.5);
+      if (!(s >= 0.0 && s < 12.5)) throw err(prop(n, "specular"), "specular must be in [0, 12.5)");
+      eta = float(2.0 / (1.0 - std::sqrt(0.08 * s)) - 1.0);
+    }
+    m.eta = eta;
+    int roughTex = -1, metalTex = -1;
+    const float rough = unitOr(n, "roughness", 0.5f, &roughTex);
+    const float metallic = unitOr(n, "metallic", 0.f, &metalTex);
+    const float specTrans = unitOr(n, "spec_trans", 0.f, nullptr);
+    const float aniso = unitOr(n, "anisotropic", 0.f, nullptr);
+    for (const char* k : {"sheen", "clearcoat", "spec_tint", "flatness"})
+      if (pugi::xml_node p = prop(n, k); p && (isTexture(p) || number(p) != 0.0))
+        warn(p, std::string(k) + " is not supported: ignored");
+    // Mitsuba's alphas: roughness^2 stretched by the anisotropy along dp/du, squeezed along dp/dv.
+    auto alphas = [&](Material& x, float r) {
+      x.alpha = alphaFromRoughness(r);
+      x.alphaV = 0.f;
+      if (aniso > 0.f && x.alpha > 0.f) {
+        const float aspect = std::sqrt(1.f - 0.9f * aniso);
+        x.alpha = std::max(1e-3f, r * r / aspect);
+        x.alphaV = std::max(1e-3f, r * r * aspect);
+      }
+    };
+    const bool perPoint = roughTex >= 0 || metalTex >= 0 || (metallic > 0.f && metallic < 1.f) ||
+                          (metallic >= 1.f && m.kdTexture >= 0);
+    if (perPoint && aniso > 0.f) warn(prop(n, "anisotropic"), "anisotropic is ignored where metallic or roughness vary over the surface");
+    // The glass's share: the non-metal's, times spec_trans.
+    const float metalMean = metalTex >= 0 ? std::min(1.f, channelMean(metalTex, 2, metallic)) : metallic;
+    const float glass = specTrans * (1.f - metalMean);
+    Material a = m;
+    alphas(a, rough);
+    // The opaque part's metal share, so that a point is metal with probability metallic.
+    const float metalA = glass < 1.f ? metallic / (1.f - glass) : 0.f;
+    if (perPoint) {
+      a.metallicRoughness = true;
+      a.metallic = metalA;
+      a.roughness = rough;
+      a.metallicTexture = metalA > 0.f ? metalTex : -1;
+      a.roughnessTexture = rough > 0.f ? roughTex : -1;
+    } else if (metalA >= 1.f) {
+      a.type = BsdfType::Conductor;
+      a.etaC = etaForReflectance(m.kd);
+      a.kC = RGB{};
+    }
+    if (!(glass > 0.f)) return a;
+    if (metalTex >= 0) warn(prop(n, "metallic"), "spec_trans with a textured metallic: the glass's share is taken at its mean");
+    Material g = like;
+    RGB base = m.kd;
+    if (m.kdTexture >= 0) {
+      warn(prop(n, "base_color"), "a principled glass takes its base colour texture's mean");
+      base = rgbMin(RGB{channelMean(m.kdTexture, 0, m.kd.r), channelMean(m.kdTexture, 1, m.kd.g),
+                        channelMean(m.kdTexture, 2, m.kd.b)}, 1.f);
+    }
+    float r = rough;
+    if (roughTex >= 0) {
+      warn(prop(n, "roughness"), "a principled glass takes its roughness texture's mean");
+      r = std::min(1.f, channelMean(roughTex, 1, rough));
+    }
+    alphas(g, r);
+    g.type = g.alpha > 0.f ? BsdfType::RoughDielectric : BsdfType::Dielectric;
+    g.eta = eta == 1.f ? 1.001f : eta;  // as Mitsuba's: an index of 1 does not transmit
+    g.ks = rgb(1.f);
+    g.kt = RGB{std::sqrt(base.r), std::sqrt(base.g), std::sqrt(base.b)};
+    g.kd = RGB{};
+    if (glass >= 1.f) return g;
+    Material mix = like;
+    if (!mix.mixOf(component(a, n), a, component(g, n), g, glass)) throw err(n, "mixtures nest too deep (more than 64)");
+    return mix;
+  }
+
   Material bsdf(const pugi::xml_node& n, bool twoSided) {
     Depth guard(depth, *this, n);  // a bsdf that refers to itself
     std::string t = type(n);
@@ -721,6 +843,8 @@ struct Reader {
       m.kd = albedo(n, "diffuseReflectance", rgb(0.5f), m.kdTexture);
       m.ks = specular(n, rgb(0.2f), m.ksTexture);
       m.ns = float(num(n, "exponent", 30.0));
+    } else if (t == "principled") {
+      return principled(n, m);
     } else if (t == "null") {
       m.opacity = 0.f;
     } else {

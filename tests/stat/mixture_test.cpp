@@ -6,6 +6,8 @@
 // images of its two components.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "material/named.h"
 #include "scene/scene_loader.h"
 #include "stat/consistency.h"
@@ -118,6 +120,30 @@ TEST(Mixture, GltfFractionalMetallicRendersLikeThePathTracer) {
   s.finalize();
   std::vector<MeanSe> pt = pathStats(s, 32, 24, 12);
   expectAgreement("glTF metallic 0.3, lightcuts", lightcutsStats(s, smallLightcuts(71), 100), pt, 0.015);
+}
+
+// Mitsuba 3's principled BSDF on the exported Cornell box's white surfaces: metal at 30% of the
+// points, glass (rough, transmitting sqrt(base_color)) at 14%, rough plastic at the rest
+// (Mitsuba.PrincipledIsTheMetallicRoughnessModel checks the shares), in progressive lightcuts
+// as in the path tracer.
+TEST(Mixture, MitsubaPrincipledRendersLikeThePathTracer) {
+  test::TempDir dir;
+  const std::string from = test::sourcePath("scenes/cornell-box/mitsuba");
+  for (const char* f : {"mesh0_white.obj", "mesh0_green.obj", "mesh0_red.obj", "mesh0_light.obj"})
+    std::filesystem::copy_file(from + "/" + f, dir.file(f));
+  std::string xml = test::readFile(from + "/cornell-box.xml");
+  const std::string white = R"(<bsdf type="diffuse"><rgb name="reflectance" value="0.803922, 0.803922, 0.803922"/></bsdf>)";
+  const size_t at = xml.find(white);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, white.size(), R"(<bsdf type="principled"><rgb name="base_color" value="0.8, 0.75, 0.7"/>
+      <float name="metallic" value="0.3"/><float name="spec_trans" value="0.2"/><float name="roughness" value="0.5"/></bsdf>)");
+  test::writeFile(dir.file("cornell-box.xml"), xml);
+  LoadedScene ls = loadScene(dir.file("cornell-box.xml"));
+  EXPECT_TRUE(ls.warnings.empty());
+  Scene& s = ls.scene;
+  s.camera.width = s.camera.height = 32;
+  std::vector<MeanSe> pt = pathStats(s, 32, 24, 13);
+  expectAgreement("Mitsuba principled, lightcuts", lightcutsStats(s, smallLightcuts(73), 100), pt, 0.015);
 }
 
 }  // namespace

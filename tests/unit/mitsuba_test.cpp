@@ -778,7 +778,12 @@ double drawnShare(const Scene& s, float b1, float b2, BsdfType t, int n) {
     Hit hit{length(p - o), 0, b1, b2};
     SurfacePoint a = surfacePoint(s, ray, hit), again = surfacePoint(s, ray, hit);
     EXPECT_EQ(a.material, again.material);  // the same ray draws the same component
-    hits += a.material->type == t;
+    BsdfType at = a.material->type;
+    if (a.material->metallicRoughness) {  // metal or not is drawn where the BSDF is made
+      RGB kd;
+      at = metallicRoughnessAt(s, a, hit, kd).type;
+    }
+    hits += at == t;
   }
   return double(hits) / n;
 }
@@ -830,6 +835,80 @@ TEST(Mitsuba, MixturesDrawTheirComponentsByTheWeightAtThePoint) {
   for (int i = 0; i < 70; ++i) deep = R"(<bsdf type="blendbsdf"><bsdf type="diffuse"/>)" + deep + "</bsdf>";
   std::string e = loadError(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/>)" + deep + "</shape>"));
   EXPECT_NE(e.find("deep"), std::string::npos) << e;
+}
+
+// Mitsuba 3's principled BSDF is read as glTF's metallic-roughness material: rough plastic
+// (GGX, alpha roughness^2) of index eta, or specular's, over base_color; a point is a
+// conductor of F0 base_color with probability metallic, and glass transmitting
+// sqrt(base_color) with probability (1 - metallic) spec_trans.
+TEST(Mitsuba, PrincipledIsTheMetallicRoughnessModel) {
+  test::TempDir dir;
+  auto shape = [](const std::string& params) {
+    return R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="principled">)" + params + "</bsdf></shape>";
+  };
+  {
+    LoadedScene ls = load(dir, sceneXml(shape("")));  // Mitsuba's defaults
+    const Material& m = ls.scene.material(0);
+    EXPECT_EQ(m.type, BsdfType::Plastic);
+    EXPECT_EQ(m.distribution, Microfacet::GGX);
+    EXPECT_FLOAT_EQ(m.eta, 1.5f);  // specular 0.5: F0 0.04
+    EXPECT_FLOAT_EQ(m.kd.g, 0.5f);
+    EXPECT_FLOAT_EQ(m.alpha, 0.25f);
+    EXPECT_FALSE(m.metallicRoughness);
+    EXPECT_FALSE(m.twoSided);
+    EXPECT_TRUE(ls.warnings.empty());
+  }
+  {
+    LoadedScene ls = load(dir, sceneXml(shape(R"(<float name="specular" value="0.8"/><float name="roughness" value="0.3"/>
+        <float name="anisotropic" value="0.5"/>)")));
+    const Material& m = ls.scene.material(0);
+    EXPECT_NEAR(m.eta, 2.0 / (1.0 - std::sqrt(0.064)) - 1.0, 1e-5);
+    const float aspect = std::sqrt(1.f - 0.45f);  // Mitsuba's alphas along dp/du and dp/dv
+    EXPECT_NEAR(m.alpha, 0.09f / aspect, 1e-6f);
+    EXPECT_NEAR(m.alphaV, 0.09f * aspect, 1e-6f);
+  }
+  {
+    LoadedScene ls = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="twosided">
+        <bsdf type="principled"><rgb name="base_color" value="0.9, 0.6, 0.3"/><float name="metallic" value="1"/></bsdf></bsdf></shape>)"));
+    const Material& m = ls.scene.material(0);
+    EXPECT_EQ(m.type, BsdfType::Conductor);
+    EXPECT_TRUE(m.twoSided);
+    EXPECT_NEAR(m.etaC.r, etaForReflectance(0.9f), 1e-6f);
+    EXPECT_NEAR(m.etaC.b, etaForReflectance(0.3f), 1e-6f);
+  }
+  {
+    LoadedScene ls = load(dir, sceneXml(shape(R"(<rgb name="base_color" value="0.81, 0.64, 0.25"/><float name="spec_trans" value="1"/>
+        <float name="eta" value="1.33"/><float name="roughness" value="0"/>)")));
+    const Material& m = ls.scene.material(0);
+    EXPECT_EQ(m.type, BsdfType::Dielectric);
+    EXPECT_FLOAT_EQ(m.eta, 1.33f);
+    EXPECT_NEAR(m.kt.r, 0.9f, 1e-6f);
+    EXPECT_NEAR(m.kt.b, 0.5f, 1e-6f);
+  }
+  // Per point: metallic 0.2 and spec_trans 0.5 are metal at 20% of the points, glass at 40%
+  // and plastic at 40%.
+  LoadedScene ls = load(dir, sceneXml(shape(R"(<float name="metallic" value="0.2"/><float name="spec_trans" value="0.5"/>)")));
+  ASSERT_TRUE(ls.scene.material(0).mixed());
+  const int n = 20000;  // a share's standard error at most 0.0035
+  EXPECT_NEAR(drawnShare(ls.scene, 0.3f, 0.3f, BsdfType::Conductor, n), 0.2, 0.015);
+  EXPECT_NEAR(drawnShare(ls.scene, 0.3f, 0.3f, BsdfType::RoughDielectric, n), 0.4, 0.015);
+  EXPECT_NEAR(drawnShare(ls.scene, 0.3f, 0.3f, BsdfType::Plastic, n), 0.4, 0.015);
+  // A textured metallic (a bitmap of 0 and 1, scaled by 0.5) is read per point.
+  unsigned char px[2] = {0, 255};
+  ASSERT_NE(stbi_write_png(dir.file("m.png").c_str(), 2, 1, 1, px, 2), 0);
+  LoadedScene tex = load(dir, sceneXml(shape(R"(<texture type="scale" name="metallic"><float name="scale" value="0.5"/>
+      <texture type="bitmap"><string name="filename" value="m.png"/></texture></texture>)")));
+  ASSERT_TRUE(tex.scene.material(0).metallicRoughness);
+  EXPECT_NEAR(drawnShare(tex.scene, 0.75f, 0.2f, BsdfType::Conductor, n), 0.5, 0.015);
+  EXPECT_EQ(drawnShare(tex.scene, 0.25f, 0.5f, BsdfType::Conductor, n), 0.0);
+  // What plc does not model is a warning (--strict: an error); eta and specular together, as
+  // in Mitsuba, an error.
+  LoadedScene sheen = load(dir, sceneXml(shape(R"(<float name="sheen" value="0.3"/><float name="clearcoat" value="0"/>)")));
+  ASSERT_EQ(sheen.warnings.size(), 1u);
+  EXPECT_NE(sheen.warnings[0].find("sheen"), std::string::npos) << sheen.warnings[0];
+  EXPECT_THROW(load(dir, sceneXml(shape(R"(<float name="sheen" value="0.3"/>)")), true), Error);
+  std::string e = loadError(dir, sceneXml(shape(R"(<float name="eta" value="1.4"/><float name="specular" value="0.5"/>)")));
+  EXPECT_NE(e.find("not both"), std::string::npos) << e;
 }
 
 // Mitsuba's thinlens: depth of field, its two parameters required.
