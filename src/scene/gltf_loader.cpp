@@ -233,24 +233,33 @@ struct GltfReader {
     return std::clamp(float(tr->second.Get("transmissionFactor").GetNumberAsDouble()), 0.f, 1.f);
   }
 
-  // The scene material of glTF material `index`. A non-metal whose transmission is between 0
-  // and 1 is a mixture (Material::mixA, mixB) of itself opaque and itself as glass, the glass
-  // drawn with probability transmission, as glTF mixes the two.
+  // The scene material of glTF material `index`. A material that transmits is a mixture
+  // (Material::mixA, mixB) of itself opaque and itself as glass, the glass drawn with
+  // probability (1 - metallic) transmission, as glTF mixes the metal, the dielectric and the
+  // dielectric's transmission; the opaque part is a metal with probability metallic over one
+  // minus that (so metallic in all). With a metallic-roughness texture, the factor's metallic
+  // is rounded (a non-metal's transmission between 0 and 1 still a mixture).
   int material(int index) {
     auto it = materials.find(index);
     if (it != materials.end()) return it->second;
     std::string name;
-    float partial = 0.f;
+    float partial = 0.f, opaqueMetallic = -1.f;
     if (index >= 0 && size_t(index) < model.materials.size()) {
       const tinygltf::Material& g = model.materials[size_t(index)];
-      float t = transmissionFactor(g);
-      if (t > 0.f && t < 1.f && g.pbrMetallicRoughness.metallicFactor < 0.5) partial = t;
+      const float t = transmissionFactor(g);
+      const float metallic = std::clamp(float(g.pbrMetallicRoughness.metallicFactor), 0.f, 1.f);
+      if (g.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0 || metallic == 0.f) {
+        if (t > 0.f && t < 1.f && metallic < 0.5f) partial = t;
+      } else if (t > 0.f && metallic < 1.f) {
+        partial = (1.f - metallic) * t;
+        opaqueMetallic = metallic / (1.f - partial);
+      }
     }
-    Material m = build(index, name, partial > 0.f ? 0 : -1);
+    Material m = build(index, name, partial > 0.f ? 0 : -1, opaqueMetallic);
     if (partial > 0.f) {
       std::string same;
       muted = true;
-      Material glass = build(index, same, 1);
+      Material glass = build(index, same, 1, 0.f);
       muted = false;
       Material mix = m;  // the shape's emission and opacity
       const int opaque = int(scene->materials.size());
@@ -277,8 +286,9 @@ struct GltfReader {
   // roughness are made per point (Material::metallicRoughness). Normal maps; MASK is a cutoff.
   // This for glTF material `index` (glTF's default where there is none), its name in `name`;
   // `transmissionOverride` 0 or 1 overrides KHR_materials_transmission's factor (-1: the
-  // factor, rounded at 0.5).
-  Material build(int index, std::string& name, int transmissionOverride) {
+  // factor, rounded at 0.5), and `metallicOverride` in [0, 1] the metallic factor (negative:
+  // the factor).
+  Material build(int index, std::string& name, int transmissionOverride, float metallicOverride = -1.f) {
     Material m;
     m.kd = rgb(1.f);
     m.type = BsdfType::Plastic;
@@ -305,7 +315,7 @@ struct GltfReader {
       RGB base{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])};
       base = rgbMin(base, 1.f);
       int baseTex = texture(pbr.baseColorTexture, 0);
-      float metallic = float(pbr.metallicFactor), rough = float(pbr.roughnessFactor);
+      float metallic = metallicOverride >= 0.f ? metallicOverride : float(pbr.metallicFactor), rough = float(pbr.roughnessFactor);
       int mrTex = pbr.metallicRoughnessTexture.index;
       m.alpha = alphaFromRoughness(rough);
       m.roughness = rough;  // for a per-point material (textures, or vertex colours on a metal)

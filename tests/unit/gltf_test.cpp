@@ -514,6 +514,40 @@ TEST(Gltf, FractionalMetallicIsTheMetalWithThatProbability) {
     }
     EXPECT_NEAR(double(metals) / n, metallic, 0.015) << metallic;  // standard error under 0.0035
   }
+  // With KHR_materials_transmission, the glass is a share of the non-metal: metallic 0.3 and
+  // transmission 0.5 are metal at 30% of the points, glass at 35% and plastic at 35%; metallic
+  // 0.7 and transmission 1, metal at 70% and glass at 30%.
+  for (auto [metallic, transmission] : {std::pair{0.3f, 0.5f}, std::pair{0.7f, 1.f}}) {
+    std::string extra = R"(, "extensionsUsed": ["KHR_lights_punctual", "KHR_materials_transmission"],
+        "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+        "materials": [{"pbrMetallicRoughness": {"metallicFactor": )" + std::to_string(metallic) +
+                        R"(, "roughnessFactor": 0.5}, "extensions": {"KHR_materials_transmission": {"transmissionFactor": )" +
+                        std::to_string(transmission) + "}}}]";
+    LoadedScene ls = loadScene(writeGltf(dir, "glassmix.gltf", R"([{"mesh": 0, "children": [1]},
+        {"translation": [0, 0, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}])", extra, 0));
+    const Scene& s = ls.scene;
+    ASSERT_TRUE(s.material(0).mixed());
+    for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("transmission"), std::string::npos) << w;
+    Pcg32 rng;
+    rng.seed(4, 6);
+    const int n = 20000;
+    int metals = 0, glass = 0, plastic = 0;
+    Vec3f p = s.pointAt(0, 0.3f, 0.3f);
+    for (int i = 0; i < n; ++i) {
+      Vec3f o{rng.next(), rng.next(), 1.f + rng.next()};
+      Ray ray{o, normalize(p - o)};
+      Hit hit{length(p - o), 0, 0.3f, 0.3f};
+      SurfacePoint sp = surfacePoint(s, ray, hit);
+      RGB kd;
+      BsdfType t = sp.material->metallicRoughness ? metallicRoughnessAt(s, sp, hit, kd).type : sp.material->type;
+      metals += t == BsdfType::Conductor;
+      glass += t == BsdfType::ThinDielectric;
+      plastic += t == BsdfType::Plastic;
+    }
+    EXPECT_EQ(metals + glass + plastic, n);
+    EXPECT_NEAR(double(metals) / n, metallic, 0.015) << metallic;
+    EXPECT_NEAR(double(glass) / n, (1 - metallic) * transmission, 0.015) << metallic;
+  }
 }
 
 // COLOR_0 (float RGB, or normalized unsigned bytes RGBA) multiplies the base colour, per
