@@ -27,7 +27,8 @@ namespace {
 // uses another gets a warning).
 bool supportedExtension(const std::string& e) {
   for (const char* k : {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
-                        "KHR_materials_ior", "KHR_materials_transmission", "KHR_materials_volume", "KHR_texture_transform"})
+                        "KHR_materials_ior", "KHR_materials_transmission", "KHR_materials_volume", "KHR_texture_transform",
+                        "KHR_mesh_quantization"})
     if (e == k) return true;
   return false;
 }
@@ -87,40 +88,93 @@ struct GltfReader {
 
   // Element `i` of a float accessor of `n` components (normalized integers too).
   template <int N>
-  std::vector<std::array<float, N>> read(int accessor, const char* what) const {
+  std::vector<std::array<float, N>> read(int accessor, const char* what, bool alwaysNormalized = false) const {
     if (accessor < 0 || size_t(accessor) >= model.accessors.size()) throw fileError(path, std::string(what) + ": no such accessor");
     const tinygltf::Accessor& a = model.accessors[size_t(accessor)];
     int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
     if (comps != N) throw fileError(path, std::string(what) + ": expected " + std::to_string(N) + " components");
-    std::vector<std::array<float, N>> out(a.count);
-    if (a.bufferView < 0) return out;  // all zeros (sparse accessors are not supported)
-    const tinygltf::BufferView& bv = at(model.bufferViews, a.bufferView, "buffer view");
-    const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
-    int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+    const int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
     if (csize <= 0) throw fileError(path, std::string(what) + ": bad component type");
-    size_t stride = bv.byteStride ? bv.byteStride : size_t(csize * N);
-    size_t base = bv.byteOffset + a.byteOffset;
-    if (a.count > 0 && base + stride * (a.count - 1) + size_t(csize * N) > buf.data.size())
-      throw fileError(path, std::string(what) + ": accessor runs past its buffer");
-    for (size_t i = 0; i < a.count; ++i)
+    const bool normalized = a.normalized || alwaysNormalized;
+    // Elements [0, count) of a buffer view from `offset`, `stride` bytes apart (0: packed),
+    // each through `f(i, bytes)`.
+    auto elements = [&](int view, size_t offset, size_t stride, size_t count, size_t size, const auto& f) {
+      const tinygltf::BufferView& bv = at(model.bufferViews, view, "buffer view");
+      const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
+      if (!stride) stride = bv.byteStride ? bv.byteStride : size;
+      const size_t base = bv.byteOffset + offset;
+      if (count > 0 && base + stride * (count - 1) + size > buf.data.size())
+        throw fileError(path, std::string(what) + ": accessor runs past its buffer");
+      for (size_t i = 0; i < count; ++i) f(i, buf.data.data() + base + stride * i);
+    };
+    auto element = [&](const unsigned char* p) {
+      std::array<float, N> e{};
       for (int k = 0; k < N; ++k) {
-        const unsigned char* p = buf.data.data() + base + stride * i + size_t(csize * k);
-        float v = 0.f;
-        switch (a.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = float(*p) / 255.f; break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t u;
-            std::memcpy(&u, p, 2);
-            v = float(u) / 65535.f;
-            break;
-          }
-          default: throw fileError(path, std::string(what) + ": unsupported component type");
-        }
+        const float v = component(p + size_t(csize * k), a.componentType, normalized, what);
         if (!std::isfinite(v)) throw fileError(path, std::string(what) + ": a value is not finite");
-        out[i][size_t(k)] = v;
+        e[size_t(k)] = v;
       }
+      return e;
+    };
+    // Sizes are checked before anything is allocated for them.
+    if (a.bufferView >= 0) {
+      elements(a.bufferView, a.byteOffset, 0, a.count, size_t(csize * N), [](size_t, const unsigned char*) {});
+    } else if (a.count > (size_t(1) << 26)) {
+      throw fileError(path, std::string(what) + ": an accessor without a buffer view of " + std::to_string(a.count) + " elements");
+    }
+    if (a.sparse.isSparse && (a.sparse.count < 0 || size_t(a.sparse.count) > a.count))
+      throw fileError(path, std::string(what) + ": a sparse accessor's count is past the accessor's");
+    std::vector<std::array<float, N>> out(a.count);  // all zeros without a buffer view
+    if (a.bufferView >= 0)
+      elements(a.bufferView, a.byteOffset, 0, a.count, size_t(csize * N), [&](size_t i, const unsigned char* p) { out[i] = element(p); });
+    if (a.sparse.isSparse) {
+      // Sparse substitution: `count` indices into the accessor, and as many packed values.
+      const size_t n = size_t(a.sparse.count);
+      const int itype = a.sparse.indices.componentType;
+      const int isize = tinygltf::GetComponentSizeInBytes(uint32_t(itype));
+      if (isize <= 0) throw fileError(path, std::string(what) + ": bad sparse index type");
+      std::vector<size_t> slot(n);
+      elements(a.sparse.indices.bufferView, size_t(std::max(0, a.sparse.indices.byteOffset)), size_t(isize), n, size_t(isize),
+               [&](size_t i, const unsigned char* p) {
+                 uint32_t k = 0;
+                 if (itype == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) k = *p;
+                 else if (itype == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) { uint16_t u; std::memcpy(&u, p, 2); k = u; }
+                 else if (itype == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) std::memcpy(&k, p, 4);
+                 else throw fileError(path, std::string(what) + ": bad sparse index type");
+                 if (k >= a.count) throw fileError(path, std::string(what) + ": a sparse index is past the accessor's count");
+                 slot[i] = k;
+               });
+      elements(a.sparse.values.bufferView, size_t(std::max(0, a.sparse.values.byteOffset)), size_t(csize * N), n,
+               size_t(csize * N), [&](size_t i, const unsigned char* p) { out[slot[i]] = element(p); });
+    }
     return out;
+  }
+  // One component of an accessor: a float as it is; an integer normalized (unsigned c / max,
+  // signed max(c / max, -1)) where the accessor says so, else its value (KHR_mesh_quantization).
+  float component(const unsigned char* p, int type, bool normalized, const char* what) const {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? float(*p) / 255.f : float(*p);
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const auto c = int8_t(*p);
+        return normalized ? std::max(float(c) / 127.f, -1.f) : float(c);
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t u;
+        std::memcpy(&u, p, 2);
+        return normalized ? float(u) / 65535.f : float(u);
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t c;
+        std::memcpy(&c, p, 2);
+        return normalized ? std::max(float(c) / 32767.f, -1.f) : float(c);
+      }
+      default: throw fileError(path, std::string(what) + ": unsupported component type");
+    }
   }
   std::vector<uint32_t> indices(int accessor) const {
     const tinygltf::Accessor& a = at(model.accessors, accessor, "accessor");
@@ -476,9 +530,9 @@ struct GltfReader {
       if (auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
         const tinygltf::Accessor& a = at(model.accessors, it->second, "accessor");
         if (a.type == TINYGLTF_TYPE_VEC4) {
-          for (const auto& c : read<4>(it->second, "COLOR_0")) C.push_back({c[0], c[1], c[2]});
+          for (const auto& c : read<4>(it->second, "COLOR_0", true)) C.push_back({c[0], c[1], c[2]});
         } else {
-          C = read<3>(it->second, "COLOR_0");
+          C = read<3>(it->second, "COLOR_0", true);  // colours are normalized
         }
         if (C.size() != P.size()) throw fileError(path, "mesh '" + mesh.name + "': COLOR_0 has " + std::to_string(C.size()) +
                                                                 " values for " + std::to_string(P.size()) + " vertices");

@@ -291,6 +291,67 @@ TEST(Gltf, TexturedVplsNameTheirOwnPointsParameters) {
   EXPECT_GE(agree, checked * 99 / 100) << agree << " of " << checked;
 }
 
+// KHR_mesh_quantization (gltfpack's default output): integer positions as their values (the
+// node's scale dequantizes them), normals as normalized bytes, texture coordinates as
+// normalized shorts; and a sparse accessor's substitutions.
+TEST(Gltf, QuantizedAndSparseAccessors) {
+  test::TempDir dir;
+  std::string bytes;
+  auto put = [&](const void* p, size_t n) { bytes.append(static_cast<const char*>(p), n); };
+  const int16_t pos[3][4] = {{0, 0, 0, 0}, {1000, 0, 0, 0}, {0, 1000, 0, 0}};  // 8-byte elements
+  put(pos, sizeof pos);                                                      // 0..24
+  const int8_t nrm[3][4] = {{0, 0, 127, 0}, {0, 0, 127, 0}, {0, -128, 0, 0}};
+  put(nrm, sizeof nrm);  // 24..36
+  const uint16_t uv[3][2] = {{0, 0}, {65535, 0}, {0, 65535}};
+  put(uv, sizeof uv);  // 36..48
+  const uint8_t sparseIndex[4] = {2, 0, 0, 0};
+  put(sparseIndex, sizeof sparseIndex);  // 48..52
+  const int16_t sparseValue[4] = {0, 2000, 0, 0};
+  put(sparseValue, sizeof sparseValue);  // 52..60
+  auto gltf = [&](const std::string& required, const std::string& sparse) {
+    std::string j = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0, "scale": [0.001, 0.001, 0.001], "children": [1]}, {"translation": [0, 0, 1000], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+      "extensionsUsed": ["KHR_lights_punctual", "KHR_mesh_quantization"], "extensionsRequired": [)" + required + R"(],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}}]}],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5122, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1000, 1000, 0])" + sparse + R"(},
+        {"bufferView": 1, "componentType": 5120, "normalized": true, "count": 3, "type": "VEC3"},
+        {"bufferView": 2, "componentType": 5123, "normalized": true, "count": 3, "type": "VEC2"}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 24, "byteStride": 8},
+                      {"buffer": 0, "byteOffset": 24, "byteLength": 12, "byteStride": 4},
+                      {"buffer": 0, "byteOffset": 36, "byteLength": 12},
+                      {"buffer": 0, "byteOffset": 48, "byteLength": 4}, {"buffer": 0, "byteOffset": 52, "byteLength": 8}],
+      "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" + base64(bytes) + R"("}]})";
+    test::writeFile(dir.file("q.gltf"), j);
+    return dir.file("q.gltf");
+  };
+  LoadedScene ls = loadScene(gltf(R"("KHR_mesh_quantization")", ""));
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.triangleCount(), 1u);
+  EXPECT_NEAR(s.vertex(0, 1).x, 1.f, 1e-6f);
+  EXPECT_NEAR(s.vertex(0, 2).y, 1.f, 1e-6f);
+  EXPECT_NEAR(s.cornerNormals[0].z, 1.f, 1e-6f);
+  EXPECT_NEAR(s.cornerNormals[2].y, -1.f, 1e-6f);  // -128 is -1, as -127
+  EXPECT_NEAR(s.cornerUVs[1].x, 1.f, 1e-6f);
+  EXPECT_NEAR(s.cornerUVs[2].y, 0.f, 1e-6f);  // glTF's v = 1 is plc's 0
+  for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("quantization"), std::string::npos) << w;
+  // Sparse: vertex 2's position replaced by (0, 2000, 0).
+  LoadedScene sp = loadScene(gltf("", R"(, "sparse": {"count": 1, "indices": {"bufferView": 3, "componentType": 5121},
+      "values": {"bufferView": 4}})"));
+  ASSERT_EQ(sp.scene.triangleCount(), 1u);
+  EXPECT_NEAR(sp.scene.vertex(0, 2).y, 2.f, 1e-6f);
+  EXPECT_NEAR(sp.scene.vertex(0, 1).x, 1.f, 1e-6f);
+  // A sparse index past the accessor's count is a one-line error.
+  bytes[48] = 7;
+  try {
+    loadScene(gltf("", R"(, "sparse": {"count": 1, "indices": {"bufferView": 3, "componentType": 5121}, "values": {"bufferView": 4}})"));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sparse index"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Gltf, BrokenFilesAreOneLineErrors) {
   test::TempDir dir;
   test::writeFile(dir.file("bad.gltf"), "{ not json");
