@@ -49,6 +49,7 @@ find_package(fmt REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(assimp REQUIRED)  # PLY meshes of Mitsuba scenes
 find_package(ZLIB REQUIRED)  # Mitsuba's serialized meshes
+find_package(draco REQUIRED)  # glTF's KHR_draco_mesh_compression
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # header-only (Debian's libtinygltf-dev)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
@@ -67,7 +68,8 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
                               PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloader::tinyobjloader
-                      nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB pugixml::pugixml assimp::assimp ZLIB::ZLIB)
+                      nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB pugixml::pugixml assimp::assimp ZLIB::ZLIB
+                      draco::draco)
 
 file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp ${CMAKE_SOURCE_DIR}/src/dist/*.cpp)
 add_executable(plc ${PLC_CLI_SOURCES})

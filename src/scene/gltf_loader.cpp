@@ -9,6 +9,8 @@
 #include "scene/scene_loader.h"
 #include "scene/transform.h"
 
+#include <draco/compression/decode.h>
+
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #include <tiny_gltf.h>
@@ -16,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <array>
 #include <map>
 #include <tuple>
@@ -28,7 +31,7 @@ namespace {
 bool supportedExtension(const std::string& e) {
   for (const char* k : {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
                         "KHR_materials_ior", "KHR_materials_transmission", "KHR_materials_volume", "KHR_texture_transform",
-                        "KHR_mesh_quantization"})
+                        "KHR_mesh_quantization", "KHR_draco_mesh_compression"})
     if (e == k) return true;
   return false;
 }
@@ -84,6 +87,105 @@ struct GltfReader {
   const T& at(const std::vector<T>& v, int i, const char* what) const {
     if (i < 0 || size_t(i) >= v.size()) throw fileError(path, "refers to " + std::string(what) + " " + std::to_string(i) + ", which does not exist");
     return v[size_t(i)];
+  }
+
+  // KHR_draco_mesh_compression: each compressed primitive's Draco mesh (draco's decoder) is
+  // decoded into new buffers, and the primitive's accessors are pointed at them: its indices as
+  // 32-bit integers, its attributes in their accessors' component types, packed.
+  void decodeDraco() {
+    std::map<int, std::unique_ptr<draco::Mesh>> decoded;  // by buffer view
+    for (tinygltf::Mesh& mesh : model.meshes)
+      for (tinygltf::Primitive& prim : mesh.primitives) {
+        auto ext = prim.extensions.find("KHR_draco_mesh_compression");
+        if (ext == prim.extensions.end()) continue;
+        const tinygltf::Value& e = ext->second;
+        const std::string where = "mesh '" + mesh.name + "': KHR_draco_mesh_compression: ";
+        if (!e.Has("bufferView") || !e.Get("bufferView").IsInt() || !e.Has("attributes") || !e.Get("attributes").IsObject())
+          throw fileError(path, where + "needs a bufferView and attributes");
+        const int view = e.Get("bufferView").GetNumberAsInt();
+        auto& dm = decoded[view];
+        if (!dm) {
+          const tinygltf::BufferView& bv = at(model.bufferViews, view, "buffer view");
+          const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
+          if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset)
+            throw fileError(path, where + "its buffer view runs past its buffer");
+          draco::DecoderBuffer in;
+          in.Init(reinterpret_cast<const char*>(buf.data.data() + bv.byteOffset), bv.byteLength);
+          draco::Decoder decoder;
+          auto result = decoder.DecodeMeshFromBuffer(&in);
+          if (!result.ok()) throw fileError(path, where + "the mesh does not decode (" + oneLine(result.status().error_msg_string()) + ")");
+          dm = std::move(result).value();
+        }
+        const draco::Mesh& d = *dm;
+        // A new packed buffer and its view: the view's index.
+        auto addView = [&](std::vector<unsigned char> bytes) {
+          tinygltf::Buffer b;
+          b.data = std::move(bytes);
+          tinygltf::BufferView v;
+          v.buffer = int(model.buffers.size());
+          v.byteLength = b.data.size();
+          model.buffers.push_back(std::move(b));
+          model.bufferViews.push_back(v);
+          return int(model.bufferViews.size()) - 1;
+        };
+        auto repoint = [&](tinygltf::Accessor& a, int v, size_t count) {
+          a.bufferView = v;
+          a.byteOffset = 0;
+          a.count = count;
+          a.sparse.isSparse = false;
+        };
+        std::vector<unsigned char> idx(size_t(d.num_faces()) * 3 * 4);
+        for (draco::FaceIndex f(0); f < d.num_faces(); ++f)
+          for (int k = 0; k < 3; ++k) {
+            const uint32_t i = d.face(f)[k].value();
+            std::memcpy(idx.data() + (size_t(f.value()) * 3 + size_t(k)) * 4, &i, 4);
+          }
+        if (e.Has("plcIndices")) {  // stashed before tinygltf read the file
+          if (!e.Get("plcIndices").IsInt()) throw fileError(path, where + "the primitive's indices are not an accessor");
+          prim.indices = e.Get("plcIndices").GetNumberAsInt();
+        }
+        if (prim.indices < 0) {
+          model.accessors.emplace_back();
+          prim.indices = int(model.accessors.size()) - 1;
+        }
+        at(model.accessors, prim.indices, "accessor");
+        tinygltf::Accessor& ia = model.accessors[size_t(prim.indices)];
+        ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+        ia.type = TINYGLTF_TYPE_SCALAR;
+        repoint(ia, addView(std::move(idx)), size_t(d.num_faces()) * 3);
+        for (const std::string& name : e.Get("attributes").Keys()) {
+          const tinygltf::Value& id = e.Get("attributes").Get(name);
+          auto it = prim.attributes.find(name);
+          if (!id.IsInt() || it == prim.attributes.end()) throw fileError(path, where + "attribute " + name + " is not the primitive's");
+          const draco::PointAttribute* pa = d.GetAttributeByUniqueId(uint32_t(id.GetNumberAsInt()));
+          if (!pa) throw fileError(path, where + "the mesh has no attribute " + std::to_string(id.GetNumberAsInt()) + " (" + name + ")");
+          at(model.accessors, it->second, "accessor");
+          tinygltf::Accessor& a = model.accessors[size_t(it->second)];
+          const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+          const int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+          if (comps <= 0 || comps > 4 || csize <= 0 || pa->num_components() != comps)
+            throw fileError(path, where + "attribute " + name + " has " + std::to_string(int(pa->num_components())) + " components, its accessor another number");
+          std::vector<unsigned char> bytes(size_t(d.num_points()) * size_t(comps * csize));
+          auto put = [&](auto zero) {
+            using T = decltype(zero);
+            T v[4] = {};
+            for (draco::PointIndex i(0); i < d.num_points(); ++i) {
+              if (!pa->ConvertValue<T>(pa->mapped_index(i), int8_t(comps), v))
+                throw fileError(path, where + "attribute " + name + " does not convert to its accessor's type");
+              std::memcpy(bytes.data() + size_t(i.value()) * size_t(comps * csize), v, size_t(comps * csize));
+            }
+          };
+          switch (a.componentType) {
+            case TINYGLTF_COMPONENT_TYPE_FLOAT: put(float{}); break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: put(uint8_t{}); break;
+            case TINYGLTF_COMPONENT_TYPE_BYTE: put(int8_t{}); break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: put(uint16_t{}); break;
+            case TINYGLTF_COMPONENT_TYPE_SHORT: put(int16_t{}); break;
+            default: throw fileError(path, where + "attribute " + name + ": unsupported component type");
+          }
+          repoint(a, addView(std::move(bytes)), size_t(d.num_points()));
+        }
+      }
   }
 
   // Element `i` of a float accessor of `n` components (normalized integers too).
@@ -627,6 +729,57 @@ struct GltfReader {
   }
 };
 
+// tinygltf (built without its Draco decoder) refuses a Draco primitive's indices, whose
+// accessor has no buffer view until the mesh is decoded: they are moved into the extension's
+// object ("plcIndices") before tinygltf reads the file, and decodeDraco takes them from there.
+// False where the file has no such primitive.
+bool stashDracoIndices(nlohmann::json& j) {
+  bool any = false;
+  if (!j.is_object() || !j.contains("meshes") || !j["meshes"].is_array()) return false;
+  for (auto& m : j["meshes"]) {
+    if (!m.is_object() || !m.contains("primitives") || !m["primitives"].is_array()) continue;
+    for (auto& p : m["primitives"]) {
+      if (!p.is_object() || !p.contains("indices") || !p.contains("extensions") || !p["extensions"].is_object()) continue;
+      auto& e = p["extensions"];
+      if (!e.contains("KHR_draco_mesh_compression") || !e["KHR_draco_mesh_compression"].is_object()) continue;
+      e["KHR_draco_mesh_compression"]["plcIndices"] = p["indices"];
+      p.erase("indices");
+      any = true;
+    }
+  }
+  return any;
+}
+
+// The file's bytes with its Draco primitives' indices stashed (stashDracoIndices), or empty
+// where nothing needs it: a .gltf's JSON, or a .glb with its JSON chunk rewritten.
+std::string withDracoIndicesStashed(const std::string& path, bool binary) {
+  std::ifstream f(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (bytes.find("KHR_draco_mesh_compression") == std::string::npos) return {};
+  size_t begin = 0, length = bytes.size();
+  if (binary) {  // header (magic, version, length), then the JSON chunk (length, type, data)
+    if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0 || bytes.compare(16, 4, "JSON") != 0) return {};
+    uint32_t n;
+    std::memcpy(&n, bytes.data() + 12, 4);
+    if (n > bytes.size() - 20) return {};
+    begin = 20;
+    length = n;
+  }
+  nlohmann::json j = nlohmann::json::parse(bytes.begin() + long(begin), bytes.begin() + long(begin + length), nullptr, false);
+  if (j.is_discarded() || !stashDracoIndices(j)) return {};
+  std::string text = j.dump();
+  if (!binary) return text;
+  while (text.size() % 4) text += ' ';
+  std::string out = bytes.substr(0, 12);
+  const uint32_t n = uint32_t(text.size()), total = uint32_t(20 + text.size() + (bytes.size() - begin - length));
+  std::memcpy(out.data() + 8, &total, 4);
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  out += "JSON";
+  out += text;
+  out += bytes.substr(begin + length);
+  return out;
+}
+
 void readGltf(GltfReader& r, bool all) {
   std::string err, warn;
   tinygltf::TinyGLTF loader;
@@ -644,13 +797,21 @@ void readGltf(GltfReader& r, bool all) {
         return true;
       },
       nullptr);
-  bool ok = lowerExtension(r.path) == ".glb" ? loader.LoadBinaryFromFile(&r.model, &err, &warn, r.path)
-                                              : loader.LoadASCIIFromFile(&r.model, &err, &warn, r.path);
+  const bool binary = lowerExtension(r.path) == ".glb";
+  const std::string stashed = withDracoIndicesStashed(r.path, binary);
+  const std::string dir = fs::path(r.path).parent_path().string();
+  bool ok = !stashed.empty()
+                ? (binary ? loader.LoadBinaryFromMemory(&r.model, &err, &warn, reinterpret_cast<const unsigned char*>(stashed.data()),
+                                                        unsigned(stashed.size()), dir)
+                          : loader.LoadASCIIFromString(&r.model, &err, &warn, stashed.data(), unsigned(stashed.size()), dir))
+            : binary ? loader.LoadBinaryFromFile(&r.model, &err, &warn, r.path)
+                     : loader.LoadASCIIFromFile(&r.model, &err, &warn, r.path);
   if (!ok) throw fileError(r.path, "invalid glTF: " + oneLine(err.empty() ? warn : err));
   if (!warn.empty()) r.warn(oneLine(warn));
   for (const std::string& e : r.model.extensionsRequired)
     if (!supportedExtension(e))
       throw fileError(r.path, "requires extension " + e + ", which plc does not support");
+  r.decodeDraco();
   int sceneIndex = r.model.defaultScene >= 0 ? r.model.defaultScene : 0;
   if (r.model.scenes.empty()) {
     for (size_t i = 0; i < r.model.nodes.size(); ++i) r.node(int(i), Mat4d{}, all, 0);

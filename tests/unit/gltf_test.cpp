@@ -2,6 +2,8 @@
 // camera, KHR_lights_punctual, and a glTF mesh inside a JSON scene. Files are written here
 // (one triangle in an embedded base64 buffer); tests/stat/mitsuba_test.cpp renders the
 // exported Cornell box.
+#include <draco/compression/encode.h>
+#include <draco/mesh/triangle_soup_mesh_builder.h>
 #include <gtest/gtest.h>
 #include <stb_image_write.h>
 
@@ -350,6 +352,93 @@ TEST(Gltf, QuantizedAndSparseAccessors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("sparse index"), std::string::npos) << e.what();
   }
+}
+
+// KHR_draco_mesh_compression: a unit square of two triangles, encoded by draco's encoder
+// (positions quantized to 16 bits, normals to 10, texture coordinates to 12), decodes to the
+// same square; a cut-off stream or an attribute the stream lacks is a one-line error.
+TEST(Gltf, DracoCompressedMeshes) {
+  draco::TriangleSoupMeshBuilder b;
+  b.Start(2);
+  const int pos = b.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+  const int nrm = b.AddAttribute(draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32);
+  const int tex = b.AddAttribute(draco::GeometryAttribute::TEX_COORD, 2, draco::DT_FLOAT32);
+  const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, n[3] = {0, 0, 1};
+  const float t[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
+  for (int f = 0; f < 2; ++f) {
+    const int* c = faces[f];
+    b.SetAttributeValuesForFace(pos, draco::FaceIndex(uint32_t(f)), p[c[0]], p[c[1]], p[c[2]]);
+    b.SetAttributeValuesForFace(nrm, draco::FaceIndex(uint32_t(f)), n, n, n);
+    b.SetAttributeValuesForFace(tex, draco::FaceIndex(uint32_t(f)), t[c[0]], t[c[1]], t[c[2]]);
+  }
+  std::unique_ptr<draco::Mesh> mesh = b.Finalize();
+  ASSERT_TRUE(mesh);
+  draco::Encoder enc;
+  enc.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 16);
+  enc.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, 10);
+  enc.SetAttributeQuantization(draco::GeometryAttribute::TEX_COORD, 12);
+  draco::EncoderBuffer out;
+  ASSERT_TRUE(enc.EncodeMeshToBuffer(*mesh, &out).ok());
+  const std::string bytes(out.data(), out.size());
+  auto id = [&](int att) { return std::to_string(mesh->attribute(att)->unique_id()); };
+  test::TempDir dir;
+  auto gltf = [&](size_t length, const std::string& normalId) {
+    std::string j = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0, "children": [1]}, {"translation": [0, 0, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+      "extensionsUsed": ["KHR_lights_punctual", "KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+      "meshes": [{"name": "square", "primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "indices": 3,
+        "extensions": {"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": )" + id(pos) +
+                    R"(, "NORMAL": )" + normalId + R"(, "TEXCOORD_0": )" + id(tex) + R"(}}}}]}],
+      "accessors": [{"componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+        {"componentType": 5126, "count": 4, "type": "VEC3"}, {"componentType": 5126, "count": 4, "type": "VEC2"},
+        {"componentType": 5123, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" + std::to_string(length) + R"(}],
+      "buffers": [{"byteLength": )" + std::to_string(bytes.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+                    base64(bytes) + R"("}]})";
+    test::writeFile(dir.file("d.gltf"), j);
+    return dir.file("d.gltf");
+  };
+  LoadedScene ls = loadScene(gltf(bytes.size(), id(nrm)));
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.triangleCount(), 2u);
+  double area = 0;
+  for (size_t f = 0; f < 2; ++f) {
+    area += 0.5 * double(length(cross(s.vertex(f, 1) - s.vertex(f, 0), s.vertex(f, 2) - s.vertex(f, 0))));
+    for (int k = 0; k < 3; ++k) {
+      const Vec3f v = s.vertex(f, k);
+      const Vec2f uv = s.cornerUVs[3 * f + size_t(k)];
+      EXPECT_NEAR(std::min(std::abs(v.x), std::abs(v.x - 1.f)), 0.f, 1e-4f);  // a corner of the square
+      EXPECT_NEAR(v.z, 0.f, 1e-4f);
+      EXPECT_NEAR(uv.x, v.x, 1e-3f);  // its texture coordinates, v flipped as glTF's
+      EXPECT_NEAR(uv.y, 1.f - v.y, 1e-3f);
+      EXPECT_NEAR(s.cornerNormals[3 * f + size_t(k)].z, 1.f, 1e-3f);
+    }
+  }
+  EXPECT_NEAR(area, 1.0, 1e-3);
+  // The same as a .glb (its JSON chunk, whose buffer is the data URI).
+  std::string json = test::readFile(gltf(bytes.size(), id(nrm)));
+  while (json.size() % 4) json += ' ';
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  test::writeFile(dir.file("d.glb"), "glTF" + u32(2) + u32(uint32_t(20 + json.size())) + u32(uint32_t(json.size())) + "JSON" + json);
+  LoadedScene glb = loadScene(dir.file("d.glb"));
+  ASSERT_EQ(glb.scene.triangleCount(), 2u);
+  ASSERT_EQ(glb.scene.positions.size(), s.positions.size());
+  for (size_t i = 0; i < s.positions.size(); ++i) EXPECT_EQ(length(glb.scene.positions[i] - s.positions[i]), 0.f);
+  auto error = [&](const std::string& f) {
+    try {
+      loadScene(f);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string cut = error(gltf(bytes.size() / 2, id(nrm)));
+  EXPECT_NE(cut.find("does not decode"), std::string::npos) << cut;
+  EXPECT_EQ(cut.find('\n'), std::string::npos);
+  std::string lacks = error(gltf(bytes.size(), "77"));
+  EXPECT_NE(lacks.find("no attribute 77"), std::string::npos) << lacks;
 }
 
 TEST(Gltf, BrokenFilesAreOneLineErrors) {
