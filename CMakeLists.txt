@@ -50,6 +50,7 @@ find_package(pugixml REQUIRED)
 find_package(assimp REQUIRED)  # PLY meshes of Mitsuba scenes
 find_package(ZLIB REQUIRED)  # Mitsuba's serialized meshes
 find_package(draco REQUIRED)  # glTF's KHR_draco_mesh_compression
+find_package(meshoptimizer REQUIRED)  # glTF's EXT_meshopt_compression
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # header-only (Debian's libtinygltf-dev)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
@@ -69,7 +70,7 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 target_link_libraries(plc_lib PUBLIC embree TBB::tbb OpenEXR::OpenEXR tinyobjloader::tinyobjloader
                       nlohmann_json::nlohmann_json fmt::fmt PkgConfig::STB pugixml::pugixml assimp::assimp ZLIB::ZLIB
-                      draco::draco)
+                      draco::draco meshoptimizer::meshoptimizer)
 
 file(GLOB PLC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp ${CMAKE_SOURCE_DIR}/src/dist/*.cpp)
 add_executable(plc ${PLC_CLI_SOURCES})

@@ -4,7 +4,7 @@
 set -euo pipefail
 PKGS=(cmake g++ make ninja-build pkg-config libembree-dev libtbb-dev libopenexr-dev libstb-dev
       libtinyobjloader-dev nlohmann-json3-dev libcli11-dev libfmt-dev libpugixml-dev libtinygltf-dev
-      libassimp-dev zlib1g-dev libdraco-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin)
+      libassimp-dev zlib1g-dev libdraco-dev libmeshoptimizer-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin)
 # --plot: also what tools/plot_convergence.py needs (Debian's matplotlib for /usr/bin/python3).
 if [ "${1:-}" = "--plot" ]; then PKGS+=(python3 python3-matplotlib); fi
 missing=()

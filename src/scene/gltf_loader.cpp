@@ -10,6 +10,7 @@
 #include "scene/transform.h"
 
 #include <draco/compression/decode.h>
+#include <meshoptimizer.h>
 
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -31,7 +32,7 @@ namespace {
 bool supportedExtension(const std::string& e) {
   for (const char* k : {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
                         "KHR_materials_ior", "KHR_materials_transmission", "KHR_materials_volume", "KHR_texture_transform",
-                        "KHR_mesh_quantization", "KHR_draco_mesh_compression"})
+                        "KHR_mesh_quantization", "KHR_draco_mesh_compression", "EXT_meshopt_compression"})
     if (e == k) return true;
   return false;
 }
@@ -87,6 +88,68 @@ struct GltfReader {
   const T& at(const std::vector<T>& v, int i, const char* what) const {
     if (i < 0 || size_t(i) >= v.size()) throw fileError(path, "refers to " + std::string(what) + " " + std::to_string(i) + ", which does not exist");
     return v[size_t(i)];
+  }
+
+  // EXT_meshopt_compression: each compressed buffer view is decoded (meshoptimizer's decoders
+  // and filters) into a new buffer, and the view pointed at it.
+  void decodeMeshopt() {
+    for (size_t v = 0; v < model.bufferViews.size(); ++v) {
+      auto ext = model.bufferViews[v].extensions.find("EXT_meshopt_compression");
+      if (ext == model.bufferViews[v].extensions.end()) continue;
+      const tinygltf::Value& e = ext->second;
+      const std::string where = "buffer view " + std::to_string(v) + ": EXT_meshopt_compression: ";
+      auto integer = [&](const char* k, double def) {
+        if (!e.Has(k)) {
+          if (def < 0) throw fileError(path, where + "needs " + k);
+          return def;
+        }
+        const tinygltf::Value& x = e.Get(k);
+        if (!x.IsNumber() || !(x.GetNumberAsDouble() >= 0.0) || x.GetNumberAsDouble() > 9e15)
+          throw fileError(path, where + k + " must be a non-negative integer");
+        return x.GetNumberAsDouble();
+      };
+      const int buffer = int(integer("buffer", -1));
+      const size_t offset = size_t(integer("byteOffset", 0)), length = size_t(integer("byteLength", -1));
+      const size_t stride = size_t(integer("byteStride", -1)), count = size_t(integer("count", -1));
+      auto text = [&](const char* k, const char* def) {
+        return e.Has(k) && e.Get(k).IsString() ? e.Get(k).Get<std::string>() : std::string(def);
+      };
+      const std::string mode = text("mode", ""), filter = text("filter", "NONE");
+      const tinygltf::Buffer& src = at(model.buffers, buffer, "buffer");
+      if (offset > src.data.size() || length > src.data.size() - offset) throw fileError(path, where + "runs past its buffer");
+      const bool attributes = mode == "ATTRIBUTES";
+      if (attributes ? (stride == 0 || stride > 256 || stride % 4) : (stride != 2 && stride != 4))
+        throw fileError(path, where + "byteStride " + std::to_string(stride) + " does not suit mode " + mode);
+      if (count > (size_t(1) << 30) / stride) throw fileError(path, where + "decodes to more than 1 GiB");
+      std::vector<unsigned char> out(count * stride);
+      const unsigned char* in = src.data.data() + offset;
+      int rc = 0;
+      if (attributes)
+        rc = meshopt_decodeVertexBuffer(out.data(), count, stride, in, length);
+      else if (mode == "TRIANGLES")
+        rc = count % 3 ? -1 : meshopt_decodeIndexBuffer(out.data(), count, stride, in, length);
+      else if (mode == "INDICES")
+        rc = meshopt_decodeIndexSequence(out.data(), count, stride, in, length);
+      else
+        throw fileError(path, where + "unknown mode '" + mode + "'");
+      if (rc != 0) throw fileError(path, where + "the data does not decode");
+      if (filter == "OCTAHEDRAL" && attributes && (stride == 4 || stride == 8))
+        meshopt_decodeFilterOct(out.data(), count, stride);
+      else if (filter == "QUATERNION" && attributes && stride == 8)
+        meshopt_decodeFilterQuat(out.data(), count, stride);
+      else if (filter == "EXPONENTIAL" && attributes)
+        meshopt_decodeFilterExp(out.data(), count, stride);
+      else if (filter != "NONE")
+        throw fileError(path, where + "filter '" + filter + "' does not suit byteStride " + std::to_string(stride));
+      tinygltf::Buffer b;
+      b.data = std::move(out);
+      model.buffers.push_back(std::move(b));
+      tinygltf::BufferView& bv = model.bufferViews[v];
+      bv.buffer = int(model.buffers.size()) - 1;
+      bv.byteOffset = 0;
+      bv.byteLength = count * stride;
+      if (attributes) bv.byteStride = stride;
+    }
   }
 
   // KHR_draco_mesh_compression: each compressed primitive's Draco mesh (draco's decoder) is
@@ -729,13 +792,26 @@ struct GltfReader {
   }
 };
 
-// tinygltf (built without its Draco decoder) refuses a Draco primitive's indices, whose
-// accessor has no buffer view until the mesh is decoded: they are moved into the extension's
-// object ("plcIndices") before tinygltf reads the file, and decodeDraco takes them from there.
-// False where the file has no such primitive.
-bool stashDracoIndices(nlohmann::json& j) {
+// What tinygltf refuses in compressed files, changed before it reads them (false where there
+// is nothing to change):
+// - a Draco primitive's indices, whose accessor has no buffer view until the mesh is decoded
+//   (tinygltf is built without its Draco decoder): moved into the extension's object
+//   ("plcIndices"), where decodeDraco takes them from;
+// - EXT_meshopt_compression's fallback buffers, which have no data: given one byte (their
+//   views are decoded into new buffers).
+bool stashForTinygltf(nlohmann::json& j) {
   bool any = false;
-  if (!j.is_object() || !j.contains("meshes") || !j["meshes"].is_array()) return false;
+  if (!j.is_object()) return false;
+  if (j.contains("buffers") && j["buffers"].is_array())
+    for (auto& b : j["buffers"]) {
+      if (!b.is_object() || b.contains("uri") || !b.contains("extensions") || !b["extensions"].is_object()) continue;
+      auto& e = b["extensions"];
+      if (!e.contains("EXT_meshopt_compression")) continue;
+      b["uri"] = "data:application/octet-stream;base64,AA==";  // one byte: tinygltf refuses none
+      b["byteLength"] = 1;
+      any = true;
+    }
+  if (!j.contains("meshes") || !j["meshes"].is_array()) return any;
   for (auto& m : j["meshes"]) {
     if (!m.is_object() || !m.contains("primitives") || !m["primitives"].is_array()) continue;
     for (auto& p : m["primitives"]) {
@@ -750,12 +826,13 @@ bool stashDracoIndices(nlohmann::json& j) {
   return any;
 }
 
-// The file's bytes with its Draco primitives' indices stashed (stashDracoIndices), or empty
-// where nothing needs it: a .gltf's JSON, or a .glb with its JSON chunk rewritten.
-std::string withDracoIndicesStashed(const std::string& path, bool binary) {
+// The file's bytes changed as stashForTinygltf says, or empty where nothing needs it: a .gltf's
+// JSON, or a .glb with its JSON chunk rewritten.
+std::string stashedForTinygltf(const std::string& path, bool binary) {
   std::ifstream f(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (bytes.find("KHR_draco_mesh_compression") == std::string::npos) return {};
+  if (bytes.find("KHR_draco_mesh_compression") == std::string::npos && bytes.find("EXT_meshopt_compression") == std::string::npos)
+    return {};
   size_t begin = 0, length = bytes.size();
   if (binary) {  // header (magic, version, length), then the JSON chunk (length, type, data)
     if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0 || bytes.compare(16, 4, "JSON") != 0) return {};
@@ -766,7 +843,7 @@ std::string withDracoIndicesStashed(const std::string& path, bool binary) {
     length = n;
   }
   nlohmann::json j = nlohmann::json::parse(bytes.begin() + long(begin), bytes.begin() + long(begin + length), nullptr, false);
-  if (j.is_discarded() || !stashDracoIndices(j)) return {};
+  if (j.is_discarded() || !stashForTinygltf(j)) return {};
   std::string text = j.dump();
   if (!binary) return text;
   while (text.size() % 4) text += ' ';
@@ -798,7 +875,7 @@ void readGltf(GltfReader& r, bool all) {
       },
       nullptr);
   const bool binary = lowerExtension(r.path) == ".glb";
-  const std::string stashed = withDracoIndicesStashed(r.path, binary);
+  const std::string stashed = stashedForTinygltf(r.path, binary);
   const std::string dir = fs::path(r.path).parent_path().string();
   bool ok = !stashed.empty()
                 ? (binary ? loader.LoadBinaryFromMemory(&r.model, &err, &warn, reinterpret_cast<const unsigned char*>(stashed.data()),
@@ -811,6 +888,7 @@ void readGltf(GltfReader& r, bool all) {
   for (const std::string& e : r.model.extensionsRequired)
     if (!supportedExtension(e))
       throw fileError(r.path, "requires extension " + e + ", which plc does not support");
+  r.decodeMeshopt();
   r.decodeDraco();
   int sceneIndex = r.model.defaultScene >= 0 ? r.model.defaultScene : 0;
   if (r.model.scenes.empty()) {

@@ -5,6 +5,8 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 #include <gtest/gtest.h>
+#include <meshoptimizer.h>
+#include <fmt/core.h>
 #include <stb_image_write.h>
 
 #include <cmath>
@@ -439,6 +441,70 @@ TEST(Gltf, DracoCompressedMeshes) {
   EXPECT_EQ(cut.find('\n'), std::string::npos);
   std::string lacks = error(gltf(bytes.size(), "77"));
   EXPECT_NE(lacks.find("no attribute 77"), std::string::npos) << lacks;
+}
+
+// EXT_meshopt_compression (gltfpack -c): a unit square's positions (floats), normals
+// (octahedral bytes, the OCTAHEDRAL filter) and indices (TRIANGLES), encoded by
+// meshoptimizer, decode to the same square; their fallback buffer has no data. Data that does
+// not decode is a one-line error.
+TEST(Gltf, MeshoptCompressedBuffers) {
+  const float pos[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const unsigned int idx[6] = {0, 1, 2, 0, 2, 3};
+  int8_t oct[4][4];
+  const float n[4][4] = {{0, 0, 1, 0}, {0, 0, 1, 0}, {0, 0, 1, 0}, {0, 0, 1, 0}};
+  meshopt_encodeFilterOct(oct, 4, 4, 8, &n[0][0]);
+  std::vector<unsigned char> vp(meshopt_encodeVertexBufferBound(4, 12)), vn(meshopt_encodeVertexBufferBound(4, 4)),
+      vi(meshopt_encodeIndexBufferBound(6, 4));
+  vp.resize(meshopt_encodeVertexBuffer(vp.data(), vp.size(), pos, 4, 12));
+  vn.resize(meshopt_encodeVertexBuffer(vn.data(), vn.size(), oct, 4, 4));
+  vi.resize(meshopt_encodeIndexBuffer(vi.data(), vi.size(), idx, 6));
+  std::string bytes(vp.begin(), vp.end());
+  const size_t onormals = bytes.size();
+  bytes.append(vn.begin(), vn.end());
+  const size_t oindices = bytes.size();
+  bytes.append(vi.begin(), vi.end());
+  test::TempDir dir;
+  auto gltf = [&](const std::string& data) {
+    auto view = [&](size_t at, size_t fallbackAt, size_t length, int stride, int count, const char* mode, const char* filter) {
+      return fmt::format(R"({{"buffer": 1, "byteOffset": {}, "byteLength": {},{} "extensions": {{"EXT_meshopt_compression":
+          {{"buffer": 0, "byteOffset": {}, "byteLength": {}, "byteStride": {}, "count": {}, "mode": "{}", "filter": "{}"}}}}}})",
+                         fallbackAt, stride * count, std::string(mode) == "ATTRIBUTES" ? fmt::format(R"( "byteStride": {},)", stride) : "",
+                         at, length, stride, count, mode, filter);
+    };
+    std::string j = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0, "children": [1]}, {"translation": [0, 0, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+      "extensionsUsed": ["KHR_lights_punctual", "EXT_meshopt_compression"], "extensionsRequired": ["EXT_meshopt_compression"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+        {"bufferView": 1, "componentType": 5120, "normalized": true, "count": 4, "type": "VEC3"},
+        {"bufferView": 2, "componentType": 5125, "count": 6, "type": "SCALAR"}],
+      "bufferViews": [)" + view(0, 0, onormals, 12, 4, "ATTRIBUTES", "NONE") + ", " +
+                    view(onormals, 48, oindices - onormals, 4, 4, "ATTRIBUTES", "OCTAHEDRAL") + ", " +
+                    view(oindices, 64, bytes.size() - oindices, 4, 6, "TRIANGLES", "NONE") + R"(],
+      "buffers": [{"byteLength": )" + std::to_string(data.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + base64(data) +
+                    R"("}, {"byteLength": 88, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}]})";
+    test::writeFile(dir.file("m.gltf"), j);
+    return dir.file("m.gltf");
+  };
+  LoadedScene ls = loadScene(gltf(bytes));
+  const Scene& s = ls.scene;
+  ASSERT_EQ(s.triangleCount(), 2u);
+  for (size_t t = 0; t < 2; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const float* want = pos[idx[3 * t + size_t(k)]];
+      EXPECT_EQ(s.vertex(t, k).x, want[0]);
+      EXPECT_EQ(s.vertex(t, k).y, want[1]);
+      EXPECT_NEAR(s.cornerNormals[3 * t + size_t(k)].z, 1.f, 1e-6f);
+    }
+  std::string broken = bytes;
+  for (size_t i = 0; i < broken.size(); ++i) broken[i] = char(0xff);
+  try {
+    loadScene(gltf(broken));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not decode"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Gltf, BrokenFilesAreOneLineErrors) {
