@@ -75,9 +75,11 @@ struct GltfReader {
   std::map<std::tuple<int, int, std::array<float, 6>, bool, int, int>, int> textures;
   bool cameraSet = false;
 
-  bool muted = false;  // a material built a second time (a partial transmission's glass) warns once
+  // A material built a second time (a partial transmission's glass) does not repeat what the
+  // first build said.
+  bool muted = false;
   void warn(const std::string& what) const {
-    if (muted) return;
+    if (muted && warnings && std::find(warnings->begin(), warnings->end(), path + ": " + what) != warnings->end()) return;
     if (strict) throw fileError(path, what + " (--strict)");
     if (warnings) warnings->push_back(path + ": " + what);
   }
@@ -157,10 +159,12 @@ struct GltfReader {
   // 32-bit integers, its attributes in their accessors' component types, packed.
   void decodeDraco() {
     std::map<int, std::unique_ptr<draco::Mesh>> decoded;  // by buffer view
+    std::map<int, int> filled;                             // accessor -> the buffer view it was decoded from
     for (tinygltf::Mesh& mesh : model.meshes)
       for (tinygltf::Primitive& prim : mesh.primitives) {
         auto ext = prim.extensions.find("KHR_draco_mesh_compression");
         if (ext == prim.extensions.end()) continue;
+        if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // skipped, with a warning, by mesh()
         const tinygltf::Value& e = ext->second;
         const std::string where = "mesh '" + mesh.name + "': KHR_draco_mesh_compression: ";
         if (!e.Has("bufferView") || !e.Get("bufferView").IsInt() || !e.Has("attributes") || !e.Get("attributes").IsObject())
@@ -191,6 +195,18 @@ struct GltfReader {
           model.bufferViews.push_back(v);
           return int(model.bufferViews.size()) - 1;
         };
+        // The accessor `i` to fill from this stream: a copy where another stream filled it
+        // (primitives may share accessors, each with its own stream).
+        auto own = [&](int i) {
+          at(model.accessors, i, "accessor");
+          auto f = filled.find(i);
+          if (f != filled.end() && f->second != view) {
+            model.accessors.push_back(model.accessors[size_t(i)]);
+            i = int(model.accessors.size()) - 1;
+          }
+          filled[i] = view;
+          return i;
+        };
         auto repoint = [&](tinygltf::Accessor& a, int v, size_t count) {
           a.bufferView = v;
           a.byteOffset = 0;
@@ -211,7 +227,7 @@ struct GltfReader {
           model.accessors.emplace_back();
           prim.indices = int(model.accessors.size()) - 1;
         }
-        at(model.accessors, prim.indices, "accessor");
+        prim.indices = own(prim.indices);
         tinygltf::Accessor& ia = model.accessors[size_t(prim.indices)];
         ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
         ia.type = TINYGLTF_TYPE_SCALAR;
@@ -222,7 +238,7 @@ struct GltfReader {
           if (!id.IsInt() || it == prim.attributes.end()) throw fileError(path, where + "attribute " + name + " is not the primitive's");
           const draco::PointAttribute* pa = d.GetAttributeByUniqueId(uint32_t(id.GetNumberAsInt()));
           if (!pa) throw fileError(path, where + "the mesh has no attribute " + std::to_string(id.GetNumberAsInt()) + " (" + name + ")");
-          at(model.accessors, it->second, "accessor");
+          it->second = own(it->second);
           tinygltf::Accessor& a = model.accessors[size_t(it->second)];
           const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
           const int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
@@ -251,6 +267,14 @@ struct GltfReader {
       }
   }
 
+  // Whether `count` elements of `size` bytes, `stride` apart, from `offset` in a buffer of
+  // `bytes` bytes fit in it: without wrapping, whatever the file's numbers.
+  static bool fits(size_t bytes, size_t offset, size_t stride, size_t count, size_t size) {
+    if (count == 0) return offset <= bytes;
+    if (offset > bytes || size > bytes - offset) return false;
+    return stride == 0 || count - 1 <= (bytes - offset - size) / stride;
+  }
+
   // Element `i` of a float accessor of `n` components (normalized integers too).
   template <int N>
   std::vector<std::array<float, N>> read(int accessor, const char* what, bool alwaysNormalized = false) const {
@@ -267,9 +291,9 @@ struct GltfReader {
       const tinygltf::BufferView& bv = at(model.bufferViews, view, "buffer view");
       const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
       if (!stride) stride = bv.byteStride ? bv.byteStride : size;
-      const size_t base = bv.byteOffset + offset;
-      if (count > 0 && base + stride * (count - 1) + size > buf.data.size())
+      if (bv.byteOffset > buf.data.size() || !fits(buf.data.size() - bv.byteOffset, offset, stride, count, size))
         throw fileError(path, std::string(what) + ": accessor runs past its buffer");
+      const size_t base = bv.byteOffset + offset;
       for (size_t i = 0; i < count; ++i) f(i, buf.data.data() + base + stride * i);
     };
     auto element = [&](const unsigned char* p) {
@@ -281,10 +305,15 @@ struct GltfReader {
       }
       return e;
     };
-    // Sizes are checked before anything is allocated for them.
+    // Sizes are checked before anything is allocated for them (the check loops over nothing:
+    // f is not called for count 0).
     if (a.bufferView >= 0) {
-      elements(a.bufferView, a.byteOffset, 0, a.count, size_t(csize * N), [](size_t, const unsigned char*) {});
-    } else if (a.count > (size_t(1) << 26)) {
+      const tinygltf::BufferView& bv = at(model.bufferViews, a.bufferView, "buffer view");
+      const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
+      const size_t stride = bv.byteStride ? bv.byteStride : size_t(csize * N);
+      if (bv.byteOffset > buf.data.size() || !fits(buf.data.size() - bv.byteOffset, a.byteOffset, stride, a.count, size_t(csize * N)))
+        throw fileError(path, std::string(what) + ": accessor runs past its buffer");
+    } else if (a.count > (size_t(1) << 24)) {
       throw fileError(path, std::string(what) + ": an accessor without a buffer view of " + std::to_string(a.count) + " elements");
     }
     if (a.sparse.isSparse && (a.sparse.count < 0 || size_t(a.sparse.count) > a.count))
@@ -346,10 +375,11 @@ struct GltfReader {
     const tinygltf::BufferView& bv = at(model.bufferViews, a.bufferView, "buffer view");
     const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
     int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+    if (csize <= 0) throw fileError(path, "indices of an unsupported type");
     size_t stride = bv.byteStride ? bv.byteStride : size_t(csize);
-    size_t base = bv.byteOffset + a.byteOffset;
-    if (a.count > 0 && base + stride * (a.count - 1) + size_t(csize) > buf.data.size())
+    if (bv.byteOffset > buf.data.size() || !fits(buf.data.size() - bv.byteOffset, a.byteOffset, stride, a.count, size_t(csize)))
       throw fileError(path, "indices run past their buffer");
+    size_t base = bv.byteOffset + a.byteOffset;
     std::vector<uint32_t> out(a.count);
     for (size_t i = 0; i < a.count; ++i) {
       const unsigned char* p = buf.data.data() + base + stride * i;
@@ -714,12 +744,16 @@ struct GltfReader {
       int mat = material(p.material);
       if (!C.empty()) {
         // A metal's reflectance is its base colour, which the vertex colours vary: read per point.
-        Material& m = scene->materials[size_t(mat)];
-        if (m.type == BsdfType::Conductor && !m.metallicRoughness) {
-          m.metallicRoughness = true;
-          m.metallic = 1.f;
-          m.metallicTexture = m.roughnessTexture = -1;
-        }
+        // On a mixture (a partial transmission), its metal component's.
+        auto perPoint = [](Material& m) {
+          if (m.type == BsdfType::Conductor && !m.metallicRoughness) {
+            m.metallicRoughness = true;
+            m.metallic = 1.f;
+            m.metallicTexture = m.roughnessTexture = -1;
+          }
+        };
+        perPoint(scene->materials[size_t(mat)]);
+        forEachComponent(scene->materials, scene->materials[size_t(mat)], perPoint);
       }
       if (p.attributes.count("TANGENT") && scene->materials[size_t(mat)].normalTexture >= 0 && !tangentWarned) {
         warn("mesh '" + mesh.name + "': TANGENT is not read: normal maps use tangents from the texture coordinates");
@@ -741,7 +775,8 @@ struct GltfReader {
           scene->cornerNormals.push_back(N.size() == P.size() ? w.normal(Vec3f{N[k][0], N[k][1], N[k][2]}) : Vec3f{});
           // glTF's v runs down the image; plc's (OBJ's) up.
           scene->cornerUVs.push_back(T.size() == P.size() ? Vec2f{T[k][0], 1.f - T[k][1]} : Vec2f{});
-          if (!C.empty()) scene->cornerColors.push_back(rgbMin(RGB{C[k][0], C[k][1], C[k][2]}, 1.f));
+          if (!C.empty())
+            scene->cornerColors.push_back(RGB{std::clamp(C[k][0], 0.f, 1.f), std::clamp(C[k][1], 0.f, 1.f), std::clamp(C[k][2], 0.f, 1.f)});
         }
         scene->triMaterial.push_back(mat);
       }

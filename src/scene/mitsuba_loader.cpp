@@ -560,6 +560,20 @@ struct Reader {
     return t.texels.empty() ? scale : float(sum / double(t.texels.size())) * scale;
   }
 
+  // Texture `tex` with its channels each its luminance (-1 for -1): a top-level texture (which
+  // other properties may read) copied, another changed where it is.
+  int greyCopy(int tex) {
+    if (tex < 0) return -1;
+    bool shared = false;
+    for (const auto& [key, loaded] : loadedTextures) shared |= loaded.first == tex;
+    if (shared) {
+      out->scene.textures.push_back(out->scene.textures[size_t(tex)]);
+      tex = int(out->scene.textures.size()) - 1;
+    }
+    for (RGB& x : out->scene.textures[size_t(tex)].texels) x = rgb(luminance(x));
+    return tex;
+  }
+
   // Mitsuba 3's principled BSDF (Disney's), read as plc reads glTF's metallic-roughness
   // material: a rough plastic of index `eta` (or `specular`'s) over `base_color` with GGX
   // alpha roughness^2, and with probability `metallic` at each point (drawn per point, as a
@@ -576,7 +590,18 @@ struct Reader {
     m.ks = rgb(1.f);
     m.nonlinear = false;
     m.kd = albedo(n, "base_color", rgb(0.5f), m.kdTexture);
-    // eta, or specular's Schlick reflectance 0.08 specular at normal incidence.
+    // Mitsuba's float textures give their luminance (eval_1): plc reads a grey copy of the
+    // image, whose every channel is it.
+    int roughTex = -1, metalTex = -1;
+    const float rough = unitOr(n, "roughness", 0.5f, &roughTex);
+    const float metallic = unitOr(n, "metallic", 0.f, &metalTex);
+    roughTex = greyCopy(roughTex);
+    metalTex = greyCopy(metalTex);
+    const float specTrans = unitOr(n, "spec_trans", 0.f, nullptr);
+    const float aniso = unitOr(n, "anisotropic", 0.f, nullptr);
+    // eta, or specular's Schlick reflectance 0.08 specular at normal incidence. As in
+    // Mitsuba, a transmitting one is never of index 1 (specular 0 is read as 1e-3, eta 1 as
+    // 1.001).
     if (prop(n, "eta") && prop(n, "specular")) throw err(n, "a principled bsdf takes eta or specular, not both");
     float eta = 1.5f;
     if (pugi::xml_node p = prop(n, "eta")) {
@@ -586,17 +611,14 @@ struct Reader {
         warn(p, "eta below 1 is read as 1 / eta");
         eta = 1.f / eta;
       }
+      if (eta == 1.f && specTrans > 0.f) eta = 1.001f;
     } else {
       double s = num(n, "specular", 0.5);
       if (!(s >= 0.0 && s < 12.5)) throw err(prop(n, "specular"), "specular must be in [0, 12.5)");
+      if (s == 0.0 && specTrans > 0.f) s = 1e-3;
       eta = float(2.0 / (1.0 - std::sqrt(0.08 * s)) - 1.0);
     }
     m.eta = eta;
-    int roughTex = -1, metalTex = -1;
-    const float rough = unitOr(n, "roughness", 0.5f, &roughTex);
-    const float metallic = unitOr(n, "metallic", 0.f, &metalTex);
-    const float specTrans = unitOr(n, "spec_trans", 0.f, nullptr);
-    const float aniso = unitOr(n, "anisotropic", 0.f, nullptr);
     for (const char* k : {"sheen", "clearcoat", "spec_tint", "flatness"})
       if (pugi::xml_node p = prop(n, k); p && (isTexture(p) || number(p) != 0.0))
         warn(p, std::string(k) + " is not supported: ignored");
@@ -610,11 +632,14 @@ struct Reader {
         x.alphaV = std::max(1e-3f, r * r * aspect);
       }
     };
-    const bool perPoint = roughTex >= 0 || metalTex >= 0 || (metallic > 0.f && metallic < 1.f) ||
-                          (metallic >= 1.f && m.kdTexture >= 0);
-    if (perPoint && aniso > 0.f) warn(prop(n, "anisotropic"), "anisotropic is ignored where metallic or roughness vary over the surface");
+    // Metal or not, and the roughness, are read per point (Material::metallicRoughness) where
+    // a texture gives them, or the metal's reflectance (its base colour); otherwise a constant
+    // metallic between 0 and 1 is a mixture of the plastic and the metal.
+    const bool perPoint = roughTex >= 0 || metalTex >= 0 || (metallic > 0.f && m.kdTexture >= 0);
+    if (perPoint && aniso > 0.f)
+      warn(prop(n, "anisotropic"), "anisotropic is ignored with a textured roughness or metallic, or a metal's textured base_color");
     // The glass's share: the non-metal's, times spec_trans.
-    const float metalMean = metalTex >= 0 ? std::min(1.f, channelMean(metalTex, 2, metallic)) : metallic;
+    const float metalMean = metalTex >= 0 ? std::min(1.f, channelMean(metalTex, 0, metallic)) : metallic;
     const float glass = specTrans * (1.f - metalMean);
     Material a = m;
     alphas(a, rough);
@@ -626,10 +651,18 @@ struct Reader {
       a.roughness = rough;
       a.metallicTexture = metalA > 0.f ? metalTex : -1;
       a.roughnessTexture = rough > 0.f ? roughTex : -1;
-    } else if (metalA >= 1.f) {
-      a.type = BsdfType::Conductor;
-      a.etaC = etaForReflectance(m.kd);
-      a.kC = RGB{};
+    } else if (metalA > 0.f) {
+      Material metal = a;
+      metal.type = BsdfType::Conductor;
+      metal.etaC = etaForReflectance(m.kd);
+      metal.kC = RGB{};
+      if (metalA >= 1.f) {
+        a = metal;
+      } else {
+        Material plastic = a;
+        a = like;
+        if (!a.mixOf(component(plastic, n), plastic, component(metal, n), metal, metalA)) throw err(n, "mixtures nest too deep (more than 64)");
+      }
     }
     if (!(glass > 0.f)) return a;
     if (metalTex >= 0) warn(prop(n, "metallic"), "spec_trans with a textured metallic: the glass's share is taken at its mean");
@@ -643,7 +676,7 @@ struct Reader {
     float r = rough;
     if (roughTex >= 0) {
       warn(prop(n, "roughness"), "a principled glass takes its roughness texture's mean");
-      r = std::min(1.f, channelMean(roughTex, 1, rough));
+      r = std::min(1.f, channelMean(roughTex, 0, rough));
     }
     alphas(g, r);
     g.type = g.alpha > 0.f ? BsdfType::RoughDielectric : BsdfType::Dielectric;

@@ -507,6 +507,36 @@ TEST(Gltf, MeshoptCompressedBuffers) {
   }
 }
 
+// Offsets and counts whose sums wrap around 2^64 are one-line errors, at once, not reads
+// outside the buffer or a loop over 2^62 elements.
+TEST(Gltf, AccessorSizesThatWrapAreErrors) {
+  test::TempDir dir;
+  float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const std::string data = base64(std::string(reinterpret_cast<const char*>(p), sizeof p));
+  auto error = [&](const std::string& view, const std::string& accessor) {
+    const std::string j = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0], )" + accessor + R"(}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36, )" + view + R"(}],
+      "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" + data + R"("}]})";
+    test::writeFile(dir.file("w.gltf"), j);
+    try {
+      loadScene(dir.file("w.gltf"));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (auto [view, accessor] : {std::pair<std::string, std::string>{R"("byteOffset": 18446744073708503040)", R"("count": 87384)"},
+                                {R"("byteOffset": 18446744073709551604)", R"("count": 3)"},
+                                {R"("byteOffset": 0)", R"("count": 3, "byteOffset": 18446744073709551604)"},
+                                {R"("byteOffset": 0, "byteStride": 4)", R"("count": 4611686018427387905)"}}) {
+    std::string e = error(view, accessor);
+    EXPECT_NE(e.find("runs past its buffer"), std::string::npos) << view << " " << accessor << ": " << e;
+  }
+  EXPECT_EQ(error(R"("byteOffset": 0)", R"("count": 3)"), "no error");
+}
+
 TEST(Gltf, BrokenFilesAreOneLineErrors) {
   test::TempDir dir;
   test::writeFile(dir.file("bad.gltf"), "{ not json");
@@ -763,6 +793,51 @@ TEST(Gltf, FractionalMetallicIsTheMetalWithThatProbability) {
     EXPECT_EQ(metals + glass + plastic, n);
     EXPECT_NEAR(double(metals) / n, metallic, 0.015) << metallic;
     EXPECT_NEAR(double(glass) / n, (1 - metallic) * transmission, 0.015) << metallic;
+  }
+}
+
+// Vertex colours reach a mixture's metal (metallic 0.5, transmission 1: half metal, half
+// glass), which then reads its reflectance per point; signed normalized colours below 0 are 0.
+TEST(Gltf, VertexColoursReachAMixturesMetal) {
+  test::TempDir dir;
+  const float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, c[9] = {1, 0, 0, 1, 0, 0, 1, 0, 0};
+  const int8_t sc[12] = {127, -127, -128, 0, 127, -127, -128, 0, 127, -127, -128, 0};
+  std::string bytes(reinterpret_cast<const char*>(p), sizeof p);
+  bytes.append(reinterpret_cast<const char*>(c), sizeof c);
+  bytes.append(reinterpret_cast<const char*>(sc), sizeof sc);
+  auto scene = [&](int colours) {
+    const std::string j = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+      "nodes": [{"mesh": 0}, {"translation": [0, 0, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+      "extensionsUsed": ["KHR_lights_punctual", "KHR_materials_transmission"],
+      "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+      "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0.5, "roughnessFactor": 0.5},
+                     "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}}}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": )" + std::to_string(colours) + R"(}, "material": 0}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                    {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
+                    {"bufferView": 2, "componentType": 5120, "normalized": true, "count": 3, "type": "VEC3"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 72, "byteLength": 12, "byteStride": 4}],
+      "buffers": [{"byteLength": 84, "uri": "data:application/octet-stream;base64,)" + base64(bytes) + R"("}]})";
+    test::writeFile(dir.file("c.gltf"), j);
+    return loadScene(dir.file("c.gltf")).scene;
+  };
+  Scene s = scene(1);
+  const Material& mix = s.material(0);
+  ASSERT_TRUE(mix.mixed());
+  int metals = 0;
+  for (int i : {mix.mixA, mix.mixB}) {
+    const Material& m = s.materials[size_t(i)];
+    if (m.type != BsdfType::Conductor) continue;
+    ++metals;
+    EXPECT_TRUE(m.metallicRoughness);  // its base colour, times the vertex colour, per point
+  }
+  EXPECT_EQ(metals, 1);
+  Scene n = scene(2);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_FLOAT_EQ(n.cornerColors[k].r, 1.f);
+    EXPECT_FLOAT_EQ(n.cornerColors[k].g, 0.f);
+    EXPECT_FLOAT_EQ(n.cornerColors[k].b, 0.f);
   }
 }
 

@@ -909,6 +909,54 @@ TEST(Mitsuba, PrincipledIsTheMetallicRoughnessModel) {
   EXPECT_THROW(load(dir, sceneXml(shape(R"(<float name="sheen" value="0.3"/>)")), true), Error);
   std::string e = loadError(dir, sceneXml(shape(R"(<float name="eta" value="1.4"/><float name="specular" value="0.5"/>)")));
   EXPECT_NE(e.find("not both"), std::string::npos) << e;
+  // A transmitting principled of specular 0 is of Mitsuba's specular 1e-3.
+  LoadedScene clear = load(dir, sceneXml(shape(R"(<float name="specular" value="0"/><float name="spec_trans" value="1"/>)")));
+  EXPECT_NEAR(clear.scene.material(0).eta, 2.0 / (1.0 - std::sqrt(0.08e-3)) - 1.0, 1e-5);
+}
+
+// A principled's float textures give their luminance, as Mitsuba's eval_1 does (a pure green
+// image's metallic is 0.7152, a pure blue one's roughness 0.0722), and the colour texture that
+// they refer to is left as it is. A constant metallic between 0 and 1 keeps Mitsuba's
+// anisotropic alphas (a mixture of the plastic and the metal).
+TEST(Mitsuba, PrincipledTexturesAreReadAsTheirLuminance) {
+  test::TempDir dir;
+  unsigned char green[3] = {0, 255, 0}, blue[3] = {0, 0, 255};
+  ASSERT_NE(stbi_write_png(dir.file("g.png").c_str(), 1, 1, 3, green, 3), 0);
+  ASSERT_NE(stbi_write_png(dir.file("b.png").c_str(), 1, 1, 3, blue, 3), 0);
+  LoadedScene ls = load(dir, sceneXml(R"(<texture type="bitmap" id="g"><string name="filename" value="g.png"/><boolean name="raw" value="true"/></texture>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="principled"><ref name="metallic" id="g"/>
+        <texture type="bitmap" name="roughness"><string name="filename" value="b.png"/><boolean name="raw" value="true"/></texture></bsdf></shape>
+      <shape type="obj"><string name="filename" value="t.obj"/><bsdf type="diffuse"><ref name="reflectance" id="g"/></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  ASSERT_TRUE(s.material(0).metallicRoughness);
+  EXPECT_NEAR(drawnShare(s, 0.3f, 0.3f, BsdfType::Conductor, 20000), 0.7152, 0.015);
+  Vec3f p = s.pointAt(0, 0.3f, 0.3f);
+  Ray ray{Vec3f{p.x, p.y, 1.f}, Vec3f{0, 0, -1}};
+  Hit hit{1.f, 0, 0.3f, 0.3f};
+  RGB kd;
+  EXPECT_NEAR(metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd).alpha, alphaFromRoughness(0.0722f), 1e-4f);
+  const Material& diffuse = s.material(1);  // the shared texture is still green
+  ASSERT_GE(diffuse.kdTexture, 0);
+  EXPECT_FLOAT_EQ(s.textures[size_t(diffuse.kdTexture)].texels[0].g, 1.f);
+  EXPECT_FLOAT_EQ(s.textures[size_t(diffuse.kdTexture)].texels[0].r, 0.f);
+  // Anisotropy with a constant metallic: both components keep Mitsuba's alphas.
+  LoadedScene an = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="principled">
+      <float name="metallic" value="0.5"/><float name="anisotropic" value="0.8"/><float name="roughness" value="0.5"/></bsdf></shape>)"));
+  const Material& mix = an.scene.material(0);
+  ASSERT_TRUE(mix.mixed());
+  const float aspect = std::sqrt(1.f - 0.72f);
+  for (int c : {mix.mixA, mix.mixB}) {
+    EXPECT_NEAR(an.scene.materials[size_t(c)].alpha, 0.25f / aspect, 1e-6f);
+    EXPECT_NEAR(an.scene.materials[size_t(c)].alphaV, 0.25f * aspect, 1e-6f);
+  }
+  EXPECT_TRUE(an.warnings.empty());
+  EXPECT_NEAR(drawnShare(an.scene, 0.3f, 0.3f, BsdfType::Conductor, 20000), 0.5, 0.015);
+  // Where metal or not is read per point (a metal's textured base colour), anisotropy is warned.
+  LoadedScene per = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="principled">
+      <float name="metallic" value="1"/><float name="anisotropic" value="0.8"/>
+      <texture type="bitmap" name="base_color"><string name="filename" value="g.png"/></texture></bsdf></shape>)"));
+  ASSERT_EQ(per.warnings.size(), 1u);
+  EXPECT_NE(per.warnings[0].find("anisotropic"), std::string::npos) << per.warnings[0];
 }
 
 // Mitsuba's thinlens: depth of field, its two parameters required.
