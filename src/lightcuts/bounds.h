@@ -124,8 +124,9 @@ struct Receiver {
   PLC_HOST_DEVICE PLC_NOINLINE void setupOther(const ShadingPoint& sp) {
     const Bsdf& b = sp.bsdf;
     cosO = dot(sp.wo, b.frame.n);
-    if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1
-      constant = maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(cosO, b.eta));
+    if (b.type == BsdfType::Plastic)  // the base, with 1 - F(cos_i) <= 1 (Disney's: its peak)
+      constant = b.disney >= 0.f ? maxComponent(b.kd) * kInvPi * disneyDiffusePeak(b.disney, cosO)
+                                 : maxComponent(b.plasticBase()) * (1.f - fresnelDielectric(cosO, b.eta));
     if (b.type == BsdfType::RoughDiffuse) {  // Kd/pi (A + B tan theta_o)
       constant = maxComponent(b.kd) * kInvPi * orenNayarPeak(b.alpha, cosO);
       return;

@@ -14,6 +14,10 @@
 //                  F Ks (smooth: a mirror; rough: microfacet), the base gives
 //                  Kd' (1 - F(cos_i)) (1 - F(cos_o)) / (pi eta^2), Kd' = Kd / (1 - Fdr) or,
 //                  `nonlinear`, Kd / (1 - Kd Fdr), Fdr the coat's internal diffuse reflectance.
+//                  With disneyRoughness r >= 0 (Mitsuba's principled) the base is instead
+//                  Disney's diffuse, added to the coat undimmed (Burley 2012):
+//                  Kd/pi ((1 - F_i/2)(1 - F_o/2) + R (F_i + F_o + F_i F_o (R - 1))),
+//                  F = (1 - cos)^5, R = 2 r (wi.h)^2 (disneyDiffuseShape).
 //   Dielectric     smooth glass: Fresnel reflection (Ks) and refraction (Kt); radiance
 //                  crossing it scales by 1/eta^2 (importance, on light paths, does not).
 //   ThinDielectric a thin sheet: reflection 2F/(1+F) and straight transmission 1 - that.
@@ -109,6 +113,7 @@ struct BsdfParams {
   float eta = 1.5f;        // dielectric and plastic: interior index over exterior index
   RGB etaC = RGB{0, 0, 0}, kC = RGB{1, 1, 1};  // conductor: complex index (0 + 1i: a perfect mirror)
   float fdrInternal = 0.f;  // plastic: the coat's internal diffuse Fresnel reflectance (finalize)
+  float disneyRoughness = -1.f;  // plastic: >= 0, Disney's diffuse base of that roughness
 
   // Two microfacet roughnesses (alpha along dp/du, alphaV along dp/dv).
   PLC_HOST_DEVICE bool anisotropic() const {
@@ -152,6 +157,28 @@ PLC_HOST_DEVICE PLC_INLINE float orenNayarPeak(float alpha, float c) {
   return a + b * safeSqrt(1.f - c * c) / c;
 }
 
+// Disney's diffuse shape (Burley 2012, as Mitsuba 3's principled evaluates it) for roughness
+// r, local directions, both up: (1 - F_o/2)(1 - F_i/2) + R (F_o + F_i + F_o F_i (R - 1)) with
+// F = (1 - cos)^5 and R = 2 r (h.wi)^2, h the half vector; symmetric in the two.
+PLC_HOST_DEVICE PLC_INLINE float schlickWeight(float c) {
+  float m = clampf(1.f - c, 0.f, 1.f), m2 = m * m;
+  return m2 * m2 * m;
+}
+PLC_HOST_DEVICE PLC_INLINE float disneyDiffuseShape(float r, Vec3f lo, Vec3f li) {
+  float fo = schlickWeight(lo.z), fi = schlickWeight(li.z);
+  Vec3f h = lo + li;
+  float l2 = lengthSquared(h);
+  float cd = l2 > 0.f ? dot(h, li) / sqrtf(l2) : 0.f;
+  float rr = 2.f * r * cd * cd;
+  return (1.f - 0.5f * fo) * (1.f - 0.5f * fi) + rr * (fo + fi + fo * fi * (rr - 1.f));
+}
+// The largest disneyDiffuseShape with one direction fixed at polar cosine c: linear in the
+// other's F (in [0, 1]) and growing in R (at most 2r), so the larger of its ends at R = 2r.
+PLC_HOST_DEVICE PLC_INLINE float disneyDiffusePeak(float r, float c) {
+  float f = schlickWeight(c), rr = 2.f * r;
+  return maxf((1.f - 0.5f * f) + rr * f, 0.5f * (1.f - 0.5f * f) + rr * (1.f + f * rr));
+}
+
 struct BsdfSample {
   Vec3f wi;
   RGB weight;          // f |cos_i| / pdf, or a delta lobe's weight
@@ -175,6 +202,7 @@ struct Bsdf {
   RGB etaC, kC;
   float specWeight = 0.f;  // plastic: Mitsuba's specular sampling weight
   float fdr = 0.f;         // plastic: internal diffuse Fresnel reflectance
+  float disney = -1.f;     // plastic: Disney's diffuse base of this roughness (>= 0), or none
 
   // The Phong BSDF (the type of every material before the microfacet types).
   PLC_HOST_DEVICE static Bsdf make(Vec3f shadingNormal, RGB kd, RGB ks, float ns) {
@@ -224,6 +252,7 @@ struct Bsdf {
       b.kd = kd;
       b.eta = p.eta;
       b.fdr = p.fdrInternal;
+      b.disney = p.disneyRoughness;
       float wd = average(kd), ws = average(p.ks);
       b.specWeight = wd + ws > 0.f ? ws / (wd + ws) : 0.f;
     } else if (p.type == BsdfType::Dielectric || p.type == BsdfType::RoughDielectric) {
@@ -382,8 +411,13 @@ struct Bsdf {
         return m > 0.f ? ks * fresnelConductor(cosOH, etaC, kC) * m : RGB{};
       }
       case BsdfType::Plastic: {
-        float fo = fresnelDielectric(cosO, eta), fi = fresnelDielectric(cosI, eta);
-        RGB f = plasticBase() * ((1.f - fo) * (1.f - fi));
+        RGB f;
+        if (disney >= 0.f) {
+          f = kd * (kInvPi * disneyDiffuseShape(disney, frame.toLocal(wo), frame.toLocal(wi)));
+        } else {
+          float fo = fresnelDielectric(cosO, eta), fi = fresnelDielectric(cosI, eta);
+          f = plasticBase() * ((1.f - fo) * (1.f - fi));
+        }
         if (!smooth()) {
           float cosOH;
           float m = microfacetReflection(frame.toLocal(wo), frame.toLocal(wi), cosOH);

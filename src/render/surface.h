@@ -175,6 +175,7 @@ inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp
   float metallic = m.metallic * mt.b, rough = m.roughness * rt.g;
   p.alpha = alphaFromRoughness(rough);
   p.alphaV = 0.f;  // glTF's roughness is isotropic
+  if (m.disneyRoughness >= 0.f) p.disneyRoughness = rough;  // Mitsuba's principled base
   kd = base;
   if (metallic > sp.choice) {  // a conductor with probability metallic
     p.type = BsdfType::Conductor;

@@ -574,15 +574,15 @@ struct Reader {
     return tex;
   }
 
-  // Mitsuba 3's principled BSDF (Disney's), read as plc reads glTF's metallic-roughness
-  // material: a rough plastic of index `eta` (or `specular`'s) over `base_color` with GGX
-  // alpha roughness^2, and with probability `metallic` at each point (drawn per point, as a
-  // mixture's component is) a conductor whose normal-incidence reflectance is the base
-  // colour. `spec_trans` makes the non-metal glass (a rough dielectric transmitting
+  // Mitsuba 3's principled BSDF (Disney's), read much as plc reads glTF's metallic-roughness
+  // material: a rough dielectric coat of index `eta` (or `specular`'s) with GGX alpha
+  // roughness^2 over Disney's diffuse base of `base_color`, added undimmed as Mitsuba adds it
+  // (Material::disneyRoughness), and with probability `metallic` at each point (drawn per
+  // point, as a mixture's component is) a conductor whose normal-incidence reflectance is the
+  // base colour. `spec_trans` makes the non-metal glass (a rough dielectric transmitting
   // sqrt(base_color), as Mitsuba's does) with that probability. `anisotropic` stretches alpha
-  // as Mitsuba does where roughness and metallic are constant. The base's shape is plastic's,
-  // not Disney's diffuse with its retro-reflection; sheen, clearcoat, spec_tint and flatness
-  // are not modelled (warned).
+  // as Mitsuba does where roughness and metallic are not textured. Sheen, clearcoat, spec_tint
+  // and flatness are not modelled (warned).
   Material principled(const pugi::xml_node& n, const Material& like) {
     Material m = like;  // its sidedness
     m.type = BsdfType::Plastic;
@@ -643,6 +643,7 @@ struct Reader {
     const float glass = specTrans * (1.f - metalMean);
     Material a = m;
     alphas(a, rough);
+    a.disneyRoughness = rough;  // Disney's diffuse base, undimmed by the coat (material/bsdf.h)
     // The opaque part's metal share, so that a point is metal with probability metallic.
     const float metalA = glass < 1.f ? metallic / (1.f - glass) : 0.f;
     if (perPoint) {

@@ -6,6 +6,8 @@
 // light tree's bound for it is the power alone (exponent 0):
 //   plastic's base   f = B (1 - F(cos_in)) (1 - F(cos_w)), B = Kd' / (pi eta^2):
 //                    power = flux adjoint B (1 - F(cos_in)), lobe = 1 - F(cos_w);
+//                    Disney's base f = Kd/pi S(wIn, w), S <= disneyDiffusePeak(cos_in) = P:
+//                    power = flux adjoint Kd/pi P, lobe = S / P;
 //   Oren-Nayar       f = Kd/pi S(wIn, w), S <= A + B tan(theta_in) = P:
 //                    power = flux adjoint Kd/pi P, lobe = S / P;
 //   microfacet       f = Ks F(wIn.h) D(h) G1(wIn) G1(w) / (4 cos_in cos_w), with D <= Dmax
@@ -27,6 +29,7 @@ PLC_HOST_DEVICE PLC_INLINE float microfacetPeak(Microfacet type, float alpha) {
 PLC_HOST_DEVICE PLC_INLINE RGB plasticBaseEmissionScale(const Bsdf& b, Vec3f wIn) {
   float ci = dot(wIn, b.frame.n);
   if (!(ci > 0.f)) return RGB{};
+  if (b.disney >= 0.f) return b.kd * (kInvPi * disneyDiffusePeak(b.disney, ci));
   return b.plasticBase() * (1.f - fresnelDielectric(ci, b.eta));
 }
 PLC_HOST_DEVICE PLC_INLINE RGB microfacetEmissionScale(const Bsdf& b, Vec3f wIn) {
@@ -56,10 +59,12 @@ PLC_HOST_DEVICE PLC_INLINE RGB glossyVplLobe(const GlossyVpl& v, const BsdfParam
   Vec3f ns = vplShadingNormal(v.shadingNormal, v.n);
   float cw = dot(w, ns);
   if (!(cw > 0.f)) return RGB{};
-  if (kind == EmissionLobe::PlasticBase) return rgb(1.f - fresnelDielectric(cw, p.eta));
+  if (kind == EmissionLobe::PlasticBase && !(p.disneyRoughness >= 0.f)) return rgb(1.f - fresnelDielectric(cw, p.eta));
   Frame f = Frame::fromNormal(ns);
   Vec3f li = f.toLocal(v.axis), lw = f.toLocal(w);
   if (!(li.z > 0.f)) return RGB{};
+  if (kind == EmissionLobe::PlasticBase)
+    return rgb(disneyDiffuseShape(p.disneyRoughness, li, lw) / disneyDiffusePeak(p.disneyRoughness, li.z));
   if (kind == EmissionLobe::OrenNayar) return rgb(orenNayarShape(p.alpha, li, lw) / orenNayarPeak(p.alpha, li.z));
   Vec3f h = normalize(li + lw);
   float cosH = dot(li, h);

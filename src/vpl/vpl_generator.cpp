@@ -37,7 +37,8 @@ bool same(RGB a, RGB b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
 bool sameParams(const BsdfParams& a, const BsdfParams& b) {
   return a.type == b.type && a.distribution == b.distribution && a.nonlinear == b.nonlinear &&
          a.twoSided == b.twoSided && same(a.kd, b.kd) && same(a.ks, b.ks) && same(a.kt, b.kt) && a.ns == b.ns &&
-         a.alpha == b.alpha && a.alphaV == b.alphaV && a.eta == b.eta && same(a.etaC, b.etaC) && same(a.kC, b.kC);
+         a.alpha == b.alpha && a.alphaV == b.alphaV && a.eta == b.eta && same(a.etaC, b.etaC) && same(a.kC, b.kC) &&
+         a.disneyRoughness == b.disneyRoughness;
 }
 
 template <typename V>

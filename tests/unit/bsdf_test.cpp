@@ -45,6 +45,14 @@ BsdfParams plastic(Microfacet d, float alpha, RGB kd, bool nonlinear = false, fl
   return p;
 }
 
+// Mitsuba's principled non-metal as plc reads it: a GGX coat of alpha roughness^2 over
+// Disney's diffuse base of that roughness.
+BsdfParams disneyPlastic(float rough, RGB kd, float eta = 1.5f) {
+  BsdfParams p = plastic(Microfacet::GGX, rough * rough, kd, false, eta);
+  p.disneyRoughness = rough;
+  return p;
+}
+
 BsdfParams glass(BsdfType type, float eta) {
   BsdfParams p;
   p.type = type;
@@ -506,6 +514,47 @@ TEST(BsdfFurnace, SmoothConductorIsAMirrorOfFresnelReflectance) {
   EXPECT_TRUE(isBlack(b.eval(wo, s.wi)));
 }
 
+// The Disney base is Mitsuba 3's principled (metallic 0, no tint, sheen or clearcoat),
+// written out here apart from plc's code: its coat F D G1 G1 / (4 cos_i) and Disney's diffuse
+// base/pi ((1 - F_i/2)(1 - F_o/2) + R (F_i + F_o + F_i F_o (R - 1))) integrate to the albedo
+// of plc's BSDF at three angles, by evaluation and by sampling alike.
+TEST(BsdfFurnace, DisneyBaseIsMitsubasPrincipled) {
+  auto schlick = [](double c) { return std::pow(1.0 - c, 5.0); };
+  auto fresnel = [](double ci, double eta) {
+    double s2 = (1 - ci * ci) / (eta * eta);
+    if (s2 >= 1) return 1.0;
+    double ct = std::sqrt(1 - s2), rs = (ci - eta * ct) / (ci + eta * ct), rp = (eta * ci - ct) / (eta * ci + ct);
+    return 0.5 * (rs * rs + rp * rp);
+  };
+  for (auto [rough, base] : {std::pair{0.5, 0.8}, std::pair{0.8, 0.5}}) {
+    const double a = rough * rough;
+    auto g1 = [&](double c) { return 2.0 / (1.0 + std::sqrt(1.0 + a * a * (1 - c * c) / (c * c))); };
+    auto principled = [&](Vec3f wi, Vec3f wo) {  // Mitsuba's eval: f cos_o
+      Vec3f h = normalize(wi + wo);
+      double c = h.z, t = c * c * (a * a - 1) + 1, d = a * a / (M_PI * t * t);
+      double spec = fresnel(dot(wi, h), 1.5) * d * g1(wi.z) * g1(wo.z) / (4 * wi.z);
+      double fo = schlick(wo.z), fi = schlick(wi.z), cd = dot(h, wo), rr = 2 * rough * cd * cd;
+      return spec + wo.z * base / M_PI * ((1 - 0.5 * fi) * (1 - 0.5 * fo) + rr * (fo + fi + fo * fi * (rr - 1)));
+    };
+    Bsdf b = makeLocal(disneyPlastic(float(rough), rgb(float(base))));
+    for (float c : {1.f, 0.7f, 0.3f}) {
+      Vec3f wo{std::sqrt(1.f - c * c), 0.f, c};
+      Pcg32 rng = makeRng(23, 7);
+      const int n = 400000;
+      double ref = 0;
+      for (int i = 0; i < n; ++i) {
+        Vec3f w = sampleUniformSphere(rng.next(), rng.next());
+        if (w.z < 0.f) w.z = -w.z;
+        if (w.z > 0.f) ref += principled(wo, w) * 2 * M_PI;
+      }
+      ref /= n;
+      const double ev = evaluatedAlbedo(b, wo, n), sa = sampledAlbedo(b, wo, n);
+      EXPECT_NEAR(ev, ref, 0.01 * ref) << "roughness " << rough << " cos " << c;
+      EXPECT_NEAR(sa, ref, 0.01 * ref) << "roughness " << rough << " cos " << c;
+    }
+  }
+}
+
 // A glossy VPL's lobe reproduces the BSDF exactly: power * lobe(w) = f(wIn, w) (times the
 // flux and adjoint the generator multiplies in), and the lobe stays at or below 1.
 TEST(BsdfEmission, NonPhongVplLobesAreTheBsdfAndAtMostOne) {
@@ -513,7 +562,8 @@ TEST(BsdfEmission, NonPhongVplLobesAreTheBsdfAndAtMostOne) {
   std::vector<BsdfParams> params = {conductor(Microfacet::GGX, 0.2f), conductor(Microfacet::Beckmann, 0.5f, "Al"),
                                     plastic(Microfacet::GGX, 0.15f, RGB{0.5f, 0.2f, 0.1f}),
                                     plastic(Microfacet::Beckmann, 0.f, rgb(0.7f), true), conductor(Microfacet::GGX, 1.4f),
-                                    roughDiffuse(0.6f, RGB{0.6f, 0.5f, 0.3f})};
+                                    roughDiffuse(0.6f, RGB{0.6f, 0.5f, 0.3f}), disneyPlastic(0.5f, RGB{0.8f, 0.6f, 0.2f}),
+                                    disneyPlastic(1.f, rgb(0.9f)), disneyPlastic(0.f, rgb(0.5f))};
   for (uint32_t m = 0; m < params.size(); ++m) {
     Bsdf b = makeLocal(params[m]);
     for (int i = 0; i < 2000; ++i) {

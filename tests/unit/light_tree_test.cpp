@@ -267,7 +267,7 @@ TEST(Bounds, NeverBelowTheTrueContributionOfAnyLightInTheCluster) {
 }
 
 // Random parameters of every non-delta BSDF type that a cut shades (microfacet conductors
-// and plastics of both distributions, rough and smooth; the very glossy range included, which
+// and plastics of both distributions, rough and smooth, with plastic's or Disney's base; the very glossy range included, which
 // the renderer passes through but which the bound must still cover).
 BsdfParams randomMaterial(Pcg32& rng) {
   BsdfParams p;
@@ -290,6 +290,7 @@ BsdfParams randomMaterial(Pcg32& rng) {
     p.eta = 1.1f + rng.next();
     p.nonlinear = rng.next() < 0.5f;
     if (rng.next() < 0.3f) p.alpha = 0.f;
+    if (rng.next() < 0.3f) p.disneyRoughness = rng.next();  // Mitsuba's principled base
   }
   p.finalize();
   return p;
