@@ -94,10 +94,19 @@ struct GltfReader {
 
   // EXT_meshopt_compression: each compressed buffer view is decoded (meshoptimizer's decoders
   // and filters) into a new buffer, and the view pointed at it.
+  // Only the views that accessors read are decoded, and all of them together to at most 64
+  // times the file's buffers (and 64 MiB): a decompression bomb is a one-line error.
   void decodeMeshopt() {
+    std::vector<bool> used(model.bufferViews.size(), false);
+    for (const tinygltf::Accessor& a : model.accessors)
+      for (int v : {a.bufferView, a.sparse.isSparse ? a.sparse.indices.bufferView : -1, a.sparse.isSparse ? a.sparse.values.bufferView : -1})
+        if (v >= 0 && size_t(v) < used.size()) used[size_t(v)] = true;
+    size_t sourceBytes = 0, decodedBytes = 0;
+    for (const tinygltf::Buffer& b : model.buffers) sourceBytes += b.data.size();
+    const size_t budget = std::max(size_t(64) << 20, sourceBytes > (size_t(1) << 40) ? sourceBytes : 64 * sourceBytes);
     for (size_t v = 0; v < model.bufferViews.size(); ++v) {
       auto ext = model.bufferViews[v].extensions.find("EXT_meshopt_compression");
-      if (ext == model.bufferViews[v].extensions.end()) continue;
+      if (ext == model.bufferViews[v].extensions.end() || !used[v]) continue;
       const tinygltf::Value& e = ext->second;
       const std::string where = "buffer view " + std::to_string(v) + ": EXT_meshopt_compression: ";
       auto integer = [&](const char* k, double def) {
@@ -106,11 +115,12 @@ struct GltfReader {
           return def;
         }
         const tinygltf::Value& x = e.Get(k);
-        if (!x.IsNumber() || !(x.GetNumberAsDouble() >= 0.0) || x.GetNumberAsDouble() > 9e15)
-          throw fileError(path, where + k + " must be a non-negative integer");
-        return x.GetNumberAsDouble();
+        const double d = x.IsNumber() ? x.GetNumberAsDouble() : -1.0;
+        if (!(d >= 0.0) || d > 9e15 || d != std::floor(d)) throw fileError(path, where + k + " must be a non-negative integer");
+        return d;
       };
-      const int buffer = int(integer("buffer", -1));
+      const double bufferIndex = integer("buffer", -1);
+      const int buffer = bufferIndex < double(model.buffers.size()) ? int(bufferIndex) : -1;  // -1: at() says it is none
       const size_t offset = size_t(integer("byteOffset", 0)), length = size_t(integer("byteLength", -1));
       const size_t stride = size_t(integer("byteStride", -1)), count = size_t(integer("count", -1));
       auto text = [&](const char* k, const char* def) {
@@ -122,7 +132,11 @@ struct GltfReader {
       const bool attributes = mode == "ATTRIBUTES";
       if (attributes ? (stride == 0 || stride > 256 || stride % 4) : (stride != 2 && stride != 4))
         throw fileError(path, where + "byteStride " + std::to_string(stride) + " does not suit mode " + mode);
+      if (!attributes && mode != "TRIANGLES" && mode != "INDICES") throw fileError(path, where + "unknown mode '" + mode + "'");
       if (count > (size_t(1) << 30) / stride) throw fileError(path, where + "decodes to more than 1 GiB");
+      decodedBytes += count * stride;
+      if (decodedBytes > budget)
+        throw fileError(path, where + "the compressed views decode to more than 64 times the file's buffers");
       std::vector<unsigned char> out(count * stride);
       const unsigned char* in = src.data.data() + offset;
       int rc = 0;
@@ -130,10 +144,8 @@ struct GltfReader {
         rc = meshopt_decodeVertexBuffer(out.data(), count, stride, in, length);
       else if (mode == "TRIANGLES")
         rc = count % 3 ? -1 : meshopt_decodeIndexBuffer(out.data(), count, stride, in, length);
-      else if (mode == "INDICES")
-        rc = meshopt_decodeIndexSequence(out.data(), count, stride, in, length);
       else
-        throw fileError(path, where + "unknown mode '" + mode + "'");
+        rc = meshopt_decodeIndexSequence(out.data(), count, stride, in, length);
       if (rc != 0) throw fileError(path, where + "the data does not decode");
       if (filter == "OCTAHEDRAL" && attributes && (stride == 4 || stride == 8))
         meshopt_decodeFilterOct(out.data(), count, stride);
@@ -832,16 +844,18 @@ struct GltfReader {
 // - a Draco primitive's indices, whose accessor has no buffer view until the mesh is decoded
 //   (tinygltf is built without its Draco decoder): moved into the extension's object
 //   ("plcIndices"), where decodeDraco takes them from;
-// - EXT_meshopt_compression's fallback buffers, which have no data: given one byte (their
-//   views are decoded into new buffers).
+// - EXT_meshopt_compression's fallback buffers, which may have no data and are never read:
+//   given one byte (their views are decoded into new buffers).
 bool stashForTinygltf(nlohmann::json& j) {
   bool any = false;
   if (!j.is_object()) return false;
   if (j.contains("buffers") && j["buffers"].is_array())
     for (auto& b : j["buffers"]) {
-      if (!b.is_object() || b.contains("uri") || !b.contains("extensions") || !b["extensions"].is_object()) continue;
+      if (!b.is_object() || !b.contains("extensions") || !b["extensions"].is_object()) continue;
       auto& e = b["extensions"];
-      if (!e.contains("EXT_meshopt_compression")) continue;
+      if (!e.contains("EXT_meshopt_compression") || !e["EXT_meshopt_compression"].is_object()) continue;
+      const auto& x = e["EXT_meshopt_compression"];
+      if (!x.contains("fallback") || x["fallback"] != true) continue;  // only compressed views read it
       b["uri"] = "data:application/octet-stream;base64,AA==";  // one byte: tinygltf refuses none
       b["byteLength"] = 1;
       any = true;

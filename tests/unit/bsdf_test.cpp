@@ -537,6 +537,13 @@ TEST(BsdfFurnace, DisneyBaseIsMitsubasPrincipled) {
       return spec + wo.z * base / M_PI * ((1 - 0.5 * fi) * (1 - 0.5 * fo) + rr * (fo + fi + fo * fi * (rr - 1)));
     };
     Bsdf b = makeLocal(disneyPlastic(float(rough), rgb(float(base))));
+    Pcg32 pairs = makeRng(29, 3);  // f itself, at random pairs of directions
+    for (int i = 0; i < 1000; ++i) {
+      Vec3f wo = sampleCosineHemisphere(pairs.next(), pairs.next()), wi = sampleCosineHemisphere(pairs.next(), pairs.next());
+      if (!(wo.z > 1e-3f && wi.z > 1e-3f)) continue;
+      const double want = principled(wo, wi) / wi.z;
+      EXPECT_NEAR(b.eval(wo, wi).g, want, 1e-4 * std::max(1.0, want)) << wo.z << " " << wi.z;
+    }
     for (float c : {1.f, 0.7f, 0.3f}) {
       Vec3f wo{std::sqrt(1.f - c * c), 0.f, c};
       Pcg32 rng = makeRng(23, 7);

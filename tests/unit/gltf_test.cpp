@@ -497,6 +497,22 @@ TEST(Gltf, MeshoptCompressedBuffers) {
       EXPECT_EQ(s.vertex(t, k).y, want[1]);
       EXPECT_NEAR(s.cornerNormals[3 * t + size_t(k)].z, 1.f, 1e-6f);
     }
+  // A view that claims far more than its bytes can hold (a decompression bomb) is refused
+  // before anything is decoded or allocated: 2^24 vertices of 16 bytes from a few bytes.
+  {
+    std::string j = test::readFile(gltf(bytes));
+    const std::string from = R"("byteStride": 12, "count": 4, "mode": "ATTRIBUTES")";
+    const size_t at = j.find(from);
+    ASSERT_NE(at, std::string::npos);
+    j.replace(at, from.size(), R"("byteStride": 16, "count": 16777216, "mode": "ATTRIBUTES")");
+    test::writeFile(dir.file("bomb.gltf"), j);
+    try {
+      loadScene(dir.file("bomb.gltf"));
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("64 times"), std::string::npos) << e.what();
+    }
+  }
   std::string broken = bytes;
   for (size_t i = 0; i < broken.size(); ++i) broken[i] = char(0xff);
   try {

@@ -854,6 +854,7 @@ TEST(Mitsuba, PrincipledIsTheMetallicRoughnessModel) {
     EXPECT_FLOAT_EQ(m.eta, 1.5f);  // specular 0.5: F0 0.04
     EXPECT_FLOAT_EQ(m.kd.g, 0.5f);
     EXPECT_FLOAT_EQ(m.alpha, 0.25f);
+    EXPECT_FLOAT_EQ(m.disneyRoughness, 0.5f);  // Disney's diffuse base, of the roughness
     EXPECT_FALSE(m.metallicRoughness);
     EXPECT_FALSE(m.twoSided);
     EXPECT_TRUE(ls.warnings.empty());
@@ -934,7 +935,9 @@ TEST(Mitsuba, PrincipledTexturesAreReadAsTheirLuminance) {
   Ray ray{Vec3f{p.x, p.y, 1.f}, Vec3f{0, 0, -1}};
   Hit hit{1.f, 0, 0.3f, 0.3f};
   RGB kd;
-  EXPECT_NEAR(metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd).alpha, alphaFromRoughness(0.0722f), 1e-4f);
+  BsdfParams at = metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd);
+  EXPECT_NEAR(at.alpha, alphaFromRoughness(0.0722f), 1e-4f);
+  if (at.type == BsdfType::Plastic) EXPECT_NEAR(at.disneyRoughness, 0.0722f, 1e-4f);  // the base's roughness per point
   const Material& diffuse = s.material(1);  // the shared texture is still green
   ASSERT_GE(diffuse.kdTexture, 0);
   EXPECT_FLOAT_EQ(s.textures[size_t(diffuse.kdTexture)].texels[0].g, 1.f);
