@@ -738,6 +738,19 @@ TEST(Gltf, SpecularFactorAndColourScaleTheCoat) {
   EXPECT_TRUE(isBlack(factor.ks));
 }
 
+// f(ray, hit) for n rays from random points above triangle 0 to its point at barycentrics
+// (0.3, 0.3), each a new draw of what the point is.
+template <typename F>
+void drawAtPoint(const Scene& s, int n, uint64_t seed, uint64_t stream, const F& f) {
+  Pcg32 rng;
+  rng.seed(seed, stream);
+  Vec3f p = s.pointAt(0, 0.3f, 0.3f);
+  for (int i = 0; i < n; ++i) {
+    Vec3f o{rng.next(), rng.next(), 1.f + rng.next()};
+    f(Ray{o, normalize(p - o)}, Hit{length(p - o), 0, 0.3f, 0.3f});
+  }
+}
+
 // A metallic between 0 and 1 is glTF's mix of the metal and the non-metal: each point is the
 // metal (a conductor of the base colour's reflectance) with probability metallic, the same
 // for the same ray (SurfacePoint::choice), whatever the rounding would have said.
@@ -753,15 +766,9 @@ TEST(Gltf, FractionalMetallicIsTheMetalWithThatProbability) {
     const Scene& s = ls.scene;
     ASSERT_TRUE(s.material(0).metallicRoughness);
     for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("metallic"), std::string::npos) << w;
-    Pcg32 rng;
-    rng.seed(3, 5);
     const int n = 20000;
     int metals = 0;
-    Vec3f p = s.pointAt(0, 0.3f, 0.3f);
-    for (int i = 0; i < n; ++i) {
-      Vec3f o{rng.next(), rng.next(), 1.f + rng.next()};
-      Ray ray{o, normalize(p - o)};
-      Hit hit{length(p - o), 0, 0.3f, 0.3f};
+    drawAtPoint(s, n, 3, 5, [&](const Ray& ray, const Hit& hit) {
       SurfacePoint sp = surfacePoint(s, ray, hit);
       RGB kd;
       BsdfParams b = metallicRoughnessAt(s, sp, hit, kd);
@@ -773,7 +780,7 @@ TEST(Gltf, FractionalMetallicIsTheMetalWithThatProbability) {
         EXPECT_FLOAT_EQ(kd.r, 0.9f);
       }
       EXPECT_EQ(metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd).type, b.type);
-    }
+    });
     EXPECT_NEAR(double(metals) / n, metallic, 0.015) << metallic;  // standard error under 0.0035
   }
   // With KHR_materials_transmission, the glass is a share of the non-metal: metallic 0.3 and
@@ -790,22 +797,16 @@ TEST(Gltf, FractionalMetallicIsTheMetalWithThatProbability) {
     const Scene& s = ls.scene;
     ASSERT_TRUE(s.material(0).mixed());
     for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("transmission"), std::string::npos) << w;
-    Pcg32 rng;
-    rng.seed(4, 6);
     const int n = 20000;
     int metals = 0, glass = 0, plastic = 0;
-    Vec3f p = s.pointAt(0, 0.3f, 0.3f);
-    for (int i = 0; i < n; ++i) {
-      Vec3f o{rng.next(), rng.next(), 1.f + rng.next()};
-      Ray ray{o, normalize(p - o)};
-      Hit hit{length(p - o), 0, 0.3f, 0.3f};
+    drawAtPoint(s, n, 4, 6, [&](const Ray& ray, const Hit& hit) {
       SurfacePoint sp = surfacePoint(s, ray, hit);
       RGB kd;
       BsdfType t = sp.material->metallicRoughness ? metallicRoughnessAt(s, sp, hit, kd).type : sp.material->type;
       metals += t == BsdfType::Conductor;
       glass += t == BsdfType::ThinDielectric;
       plastic += t == BsdfType::Plastic;
-    }
+    });
     EXPECT_EQ(metals + glass + plastic, n);
     EXPECT_NEAR(double(metals) / n, metallic, 0.015) << metallic;
     EXPECT_NEAR(double(glass) / n, (1 - metallic) * transmission, 0.015) << metallic;
