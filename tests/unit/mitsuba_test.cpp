@@ -937,7 +937,9 @@ TEST(Mitsuba, PrincipledTexturesAreReadAsTheirLuminance) {
   RGB kd;
   BsdfParams at = metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd);
   EXPECT_NEAR(at.alpha, alphaFromRoughness(0.0722f), 1e-4f);
-  if (at.type == BsdfType::Plastic) EXPECT_NEAR(at.disneyRoughness, 0.0722f, 1e-4f);  // the base's roughness per point
+  if (at.type == BsdfType::Plastic) {
+    EXPECT_NEAR(at.disneyRoughness, 0.0722f, 1e-4f);  // the base's roughness per point
+  }
   const Material& diffuse = s.material(1);  // the shared texture is still green
   ASSERT_GE(diffuse.kdTexture, 0);
   EXPECT_FLOAT_EQ(s.textures[size_t(diffuse.kdTexture)].texels[0].g, 1.f);
