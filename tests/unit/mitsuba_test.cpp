@@ -932,14 +932,19 @@ TEST(Mitsuba, PrincipledTexturesAreReadAsTheirLuminance) {
   ASSERT_TRUE(s.material(0).metallicRoughness);
   EXPECT_NEAR(drawnShare(s, 0.3f, 0.3f, BsdfType::Conductor, 20000), 0.7152, 0.015);
   Vec3f p = s.pointAt(0, 0.3f, 0.3f);
-  Ray ray{Vec3f{p.x, p.y, 1.f}, Vec3f{0, 0, -1}};
-  Hit hit{1.f, 0, 0.3f, 0.3f};
-  RGB kd;
-  BsdfParams at = metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd);
-  EXPECT_NEAR(at.alpha, alphaFromRoughness(0.0722f), 1e-4f);
-  if (at.type == BsdfType::Plastic) {
-    EXPECT_NEAR(at.disneyRoughness, 0.0722f, 1e-4f);  // the base's roughness per point
+  int plastics = 0;
+  for (int i = 0; i < 64; ++i) {  // rays that draw the metal and rays that draw the plastic
+    Ray ray{Vec3f{p.x + 0.01f * float(i), p.y, 1.f}, normalize(p - Vec3f{p.x + 0.01f * float(i), p.y, 1.f})};
+    Hit hit{length(p - ray.o), 0, 0.3f, 0.3f};
+    RGB kd;
+    BsdfParams at = metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd);
+    EXPECT_NEAR(at.alpha, alphaFromRoughness(0.0722f), 1e-4f);
+    if (at.type == BsdfType::Plastic) {
+      ++plastics;
+      EXPECT_NEAR(at.disneyRoughness, 0.0722f, 1e-4f);  // the base's roughness per point
+    }
   }
+  EXPECT_GT(plastics, 0);
   const Material& diffuse = s.material(1);  // the shared texture is still green
   ASSERT_GE(diffuse.kdTexture, 0);
   EXPECT_FLOAT_EQ(s.textures[size_t(diffuse.kdTexture)].texels[0].g, 1.f);
