@@ -432,7 +432,8 @@ struct GltfReader {
     return texture(info.index, kind, uv);
   }
 
-  // kind 0: colour (sRGB), 1: data (linear), 2: the alpha channel (linear)
+  // kind 0: colour (sRGB), 1: data (linear), 2: the alpha channel (linear), 3: the red channel
+  // (linear)
   int texture(int gltfTexture, int kind, const std::array<float, 6>& uv = {1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) {
     if (gltfTexture < 0 || size_t(gltfTexture) >= model.textures.size()) return -1;
     int src = model.textures[size_t(gltfTexture)].source;
@@ -477,6 +478,7 @@ struct GltfReader {
       RGB v{ch(px, 0), ch(px, 1), ch(px, 2)};
       if (kind == 0) v = RGB{srgbDecode(v.r), srgbDecode(v.g), srgbDecode(v.b)};
       if (kind == 2) v = rgb(ch(px, 3));
+      if (kind == 3) v = rgb(ch(px, 0));
       t.texels.push_back(v);
     }
     std::copy(uv.begin(), uv.end(), t.uv);
@@ -485,6 +487,21 @@ struct GltfReader {
     t.wrapV = wrapT;
     scene->textures.push_back(std::move(t));
     return textures[key] = int(scene->textures.size()) - 1;
+  }
+
+  // KHR_materials_transmission's transmissionTexture as a grey texture of its red channel
+  // (linear), with its transform; -1 without one.
+  int transmissionTexture(const tinygltf::Material& g) {
+    auto tr = g.extensions.find("KHR_materials_transmission");
+    if (tr == g.extensions.end() || !tr->second.Has("transmissionTexture")) return -1;
+    const tinygltf::Value& v = tr->second.Get("transmissionTexture");
+    if (!v.IsObject() || !v.Has("index") || !v.Get("index").IsInt()) return -1;
+    tinygltf::TextureInfo info;
+    info.index = v.Get("index").GetNumberAsInt();
+    if (v.Has("texCoord") && v.Get("texCoord").IsInt()) info.texCoord = v.Get("texCoord").GetNumberAsInt();
+    if (v.Has("extensions") && v.Get("extensions").IsObject() && v.Get("extensions").Has("KHR_texture_transform"))
+      info.extensions["KHR_texture_transform"] = v.Get("extensions").Get("KHR_texture_transform");
+    return texture(info, 3);
   }
 
   // KHR_materials_transmission's factor, in [0, 1] (0 without the extension).
@@ -505,16 +522,28 @@ struct GltfReader {
     if (it != materials.end()) return it->second;
     std::string name;
     float partial = 0.f, opaqueMetallic = -1.f;
+    int weightTexture = -1;
     if (index >= 0 && size_t(index) < model.materials.size()) {
       const tinygltf::Material& g = model.materials[size_t(index)];
       const float t = transmissionFactor(g);
       const float metallic = std::clamp(float(g.pbrMetallicRoughness.metallicFactor), 0.f, 1.f);
+      // transmissionTexture: the factor times its red channel, per point (the mixture's weight).
+      if (t > 0.f && metallic < 1.f) weightTexture = transmissionTexture(g);
+      float mean = 1.f;
+      if (weightTexture >= 0) {
+        double sum = 0.0;
+        for (const RGB& x : scene->textures[size_t(weightTexture)].texels) sum += x.r;
+        mean = float(sum / double(std::max<size_t>(1, scene->textures[size_t(weightTexture)].texels.size())));
+      }
       if (g.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0 || metallic == 0.f) {
-        if (t > 0.f && t < 1.f && metallic < 0.5f) partial = t;
+        if (t > 0.f && (t < 1.f || weightTexture >= 0) && metallic < 0.5f) partial = t;
       } else if (t > 0.f && metallic < 1.f) {
         partial = (1.f - metallic) * t;
-        opaqueMetallic = metallic / (1.f - partial);
+        opaqueMetallic = metallic / (1.f - partial * mean);
+        if (weightTexture >= 0)
+          warn("material '" + g.name + "': with a fractional metallic and a transmissionTexture, the opaque part's metal share is taken at the texture's mean");
       }
+      if (!(partial > 0.f)) weightTexture = -1;
     }
     Material m = build(index, name, partial > 0.f ? 0 : -1, opaqueMetallic);
     if (partial > 0.f) {
@@ -529,6 +558,7 @@ struct GltfReader {
       scene->materials.push_back(glass);
       scene->materialNames.push_back(name + " (transmitting)");
       mix.mixOf(opaque, m, opaque + 1, glass, partial);  // one level deep
+      mix.mixWeightTexture = weightTexture;
       m = mix;
     }
     int idx = int(scene->materials.size());
@@ -625,7 +655,6 @@ struct GltfReader {
       float transmission = transmissionFactor(g);
       auto trExt = g.extensions.find("KHR_materials_transmission");
       if (trExt != g.extensions.end()) {
-        if (trExt->second.Has("transmissionTexture")) warn("material '" + name + "': transmissionTexture is ignored (the factor is used)");
         if (transmission > 0.f && transmission < 1.f && transmissionOverride < 0)
           warn("material '" + name + "': transmission " + std::to_string(transmission) + " is read as " + (transmission >= 0.5f ? "1" : "0"));
       }

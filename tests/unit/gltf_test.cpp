@@ -813,6 +813,48 @@ TEST(Gltf, FractionalMetallicIsTheMetalWithThatProbability) {
   }
 }
 
+// KHR_materials_transmission's transmissionTexture: the factor times the texture's red channel
+// is the glass's share at each point (an image of red 0 and 255, green and blue the other way
+// round: no glass on its left half, 80% on its right with a factor of 0.8).
+TEST(Gltf, TransmissionTextureIsTheGlassShareAtEachPoint) {
+  test::TempDir dir;
+  unsigned char px[6] = {0, 255, 255, 255, 0, 0};  // 2x1 RGB
+  ASSERT_NE(stbi_write_png(dir.file("t.png").c_str(), 2, 1, 3, px, 6), 0);
+  float data[15] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};  // positions, then uvs
+  std::string bytes(reinterpret_cast<const char*>(data), sizeof data);
+  test::writeFile(dir.file("t.gltf"), R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+    "nodes": [{"mesh": 0}, {"translation": [0, 0, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+    "extensionsUsed": ["KHR_lights_punctual", "KHR_materials_transmission"],
+    "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 1}]}},
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": 0}]}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24}],
+    "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,)" + base64(bytes) + R"("}],
+    "images": [{"uri": "t.png"}], "textures": [{"source": 0}],
+    "materials": [{"pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0.5},
+      "extensions": {"KHR_materials_transmission": {"transmissionFactor": 0.8, "transmissionTexture": {"index": 0}}}}]})");
+  LoadedScene ls = loadScene(dir.file("t.gltf"));
+  const Scene& s = ls.scene;
+  ASSERT_TRUE(s.material(0).mixed());
+  ASSERT_GE(s.material(0).mixWeightTexture, 0);
+  for (const std::string& w : ls.warnings) EXPECT_EQ(w.find("transmission"), std::string::npos) << w;
+  // The triangle's (u, v) at barycentrics (b1, b2) is (b1, b2): u 0.75 is the right texel's centre, 0.25 the left's.
+  for (auto [b1, want] : {std::pair{0.75f, 0.8}, std::pair{0.25f, 0.0}}) {  // the texels' centres
+    const int n = 20000;
+    int glass = 0;
+    Pcg32 rng;
+    rng.seed(5, 9);
+    Vec3f p = s.pointAt(0, b1, 0.1f);
+    for (int i = 0; i < n; ++i) {
+      Vec3f o{rng.next(), rng.next(), 1.f + rng.next()};
+      Hit hit{length(p - o), 0, b1, 0.1f};
+      glass += surfacePoint(s, Ray{o, normalize(p - o)}, hit).material->glass();
+    }
+    EXPECT_NEAR(double(glass) / n, want, 0.015) << "u " << b1;
+  }
+}
+
 // Vertex colours reach a mixture's metal (metallic 0.5, transmission 1: half metal, half
 // glass), which then reads its reflectance per point; signed normalized colours below 0 are 0.
 TEST(Gltf, VertexColoursReachAMixturesMetal) {
