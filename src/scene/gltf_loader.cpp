@@ -908,9 +908,21 @@ bool stashForTinygltf(nlohmann::json& j) {
 // JSON, or a .glb with its JSON chunk rewritten.
 std::string stashedForTinygltf(const std::string& path, bool binary) {
   std::ifstream f(path, std::ios::binary);
+  auto mentions = [](const std::string& text) {
+    return text.find("KHR_draco_mesh_compression") != std::string::npos || text.find("EXT_meshopt_compression") != std::string::npos;
+  };
+  if (binary) {  // the JSON chunk alone first: most files need nothing, and their BIN is not read twice
+    char head[20];
+    if (!f.read(head, 20)) return {};
+    uint32_t n;
+    std::memcpy(&n, head + 12, 4);
+    std::string json(std::min<size_t>(n, size_t(1) << 30), '\0');
+    if (!f.read(json.data(), std::streamsize(json.size())) || !mentions(json)) return {};
+    f.clear();
+    f.seekg(0);
+  }
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (bytes.find("KHR_draco_mesh_compression") == std::string::npos && bytes.find("EXT_meshopt_compression") == std::string::npos)
-    return {};
+  if (!mentions(bytes)) return {};
   size_t begin = 0, length = bytes.size();
   if (binary) {  // header (magic, version, length), then the JSON chunk (length, type, data)
     if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0 || bytes.compare(16, 4, "JSON") != 0) return {};
