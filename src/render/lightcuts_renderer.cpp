@@ -646,16 +646,21 @@ bool mayHaveSpecularLobe(const Scene& scene, size_t i) {
     for (const RGB& t : scene.textures[size_t(m.roughnessTexture)].texels) g = std::min(g, t.g);
     rough *= std::max(g, 0.f);
   }
-  if (!(alphaFromRoughness(rough) < kVeryGlossyAlpha)) return false;
   // A point is a metal with probability metallic (times the texture's blue), else the
-  // material's own type (plastic, or Lambertian Phong with KHR_materials_specular 0).
+  // material's own type (glTF's plastic or Lambertian Phong; a Mitsuba BSDF of textured alpha)
+  // at that roughness.
+  BsdfParams p = scene.bsdfParams[i];
+  p.alpha = alphaFromRoughness(rough);
+  p.alphaV = 0.f;
+  if (hasSpecularLobe(p)) return true;
+  if (!(p.alpha < kVeryGlossyAlpha)) return false;
   float metallic = m.metallic;
   if (m.metallicTexture >= 0) {
     float b = 0.f;
     for (const RGB& t : scene.textures[size_t(m.metallicTexture)].texels) b = std::max(b, t.b);
     metallic *= b;
   }
-  return metallic > 0.f || m.type == BsdfType::Plastic;
+  return metallic > 0.f;
 }
 
 }  // namespace

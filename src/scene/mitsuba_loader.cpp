@@ -496,6 +496,32 @@ struct Reader {
     return v;
   }
   void roughness(const pugi::xml_node& n, Material& m) {
+    pugi::xml_node ap = prop(n, "alpha");
+    if (ap && isTexture(ap) && !prop(n, "alphaU") && !prop(n, "alphaV") && m.ksTexture < 0) {
+      // A textured alpha is read per point (Material::metallicRoughness with no metal): its
+      // luminance times its scale is alpha, kept as the square root that metallicRoughnessAt
+      // squares. (With a textured specular reflectance, which that path does not read: its mean.)
+      float scale = 1.f;
+      int tex = greyCopy(texture(ap, scale));
+      if (tex >= 0) {
+        double sum = 0.0;
+        for (RGB& x : out->scene.textures[size_t(tex)].texels) {
+          const float a = std::clamp(x.r * scale, 1e-4f, 4.f);
+          sum += a;
+          x = rgb(std::sqrt(a));
+        }
+        const size_t count = std::max<size_t>(1, out->scene.textures[size_t(tex)].texels.size());
+        m.metallicRoughness = true;
+        m.metallic = 0.f;
+        m.metallicTexture = -1;
+        m.roughness = 1.f;
+        m.roughnessTexture = tex;
+        m.alpha = float(sum / double(count));  // the mean, for what reads the material as a whole
+        m.alphaV = 0.f;
+        distribution(n, m);
+        return;
+      }
+    }
     m.alpha = float(numOr(n, "alpha", 0.1));
     m.alphaV = 0.f;
     if (prop(n, "alphaU") || prop(n, "alphaV")) {
@@ -507,6 +533,9 @@ struct Reader {
       if (v != m.alpha) m.alphaV = v;
     }
     if (!(m.alpha > 0.f) || m.alpha > 4.f) throw err(n, "alpha must be in (0, 4]");
+    distribution(n, m);
+  }
+  void distribution(const pugi::xml_node& n, Material& m) {
     std::string d = str(n, "distribution", "beckmann");
     if (d == "ggx")
       m.distribution = Microfacet::GGX;

@@ -612,8 +612,10 @@ TEST(Mitsuba, TextureReferencesToUvMediaAndSpectrumFiles) {
       int cu = int(std::floor(2.f * um)), cv = int(std::floor(2.f * vm));
       EXPECT_FLOAT_EQ(checker.lookup(u, v).r, (cu + cv) % 2 == 0 ? 0.9f : 0.2f) << u << " " << v;
     }
-  // The red-blue image's mean: alpha 1/3 (its texels' mean: (1 + 0 + 0) / 3 and (0 + 0 + 1) / 3).
-  EXPECT_NEAR(s.material(1).alpha, 1.f / 3.f, 1e-5f);
+  // The red-blue image as alpha: read per point, its luminance (Mitsuba's eval_1), whose mean
+  // the material keeps.
+  EXPECT_TRUE(s.material(1).metallicRoughness);
+  EXPECT_NEAR(s.material(1).alpha, (0.2126f + 0.0722f) / 2.f, 1e-4f);
   // The conductor's specular reflectance is the texture (per point).
   EXPECT_GE(s.material(2).ksTexture, 0);
   EXPECT_FLOAT_EQ(s.material(2).ks.r, 1.f);
@@ -627,9 +629,9 @@ TEST(Mitsuba, TextureReferencesToUvMediaAndSpectrumFiles) {
     textured += w.find("a texture is not supported for this parameter") != std::string::npos;
     media += w.find("participating media are not supported") != std::string::npos;
   }
-  EXPECT_EQ(textured, 1) << ls.warnings.size();  // the alpha
+  EXPECT_EQ(textured, 0) << ls.warnings.size();  // the alpha is read per point
   EXPECT_EQ(media, 2);
-  EXPECT_EQ(ls.warnings.size(), 3u);
+  EXPECT_EQ(ls.warnings.size(), 2u);
 }
 
 // A textured specular reflectance at a point: the factor (a scale texture's 0.5) times the
@@ -690,7 +692,33 @@ TEST(Mitsuba, LoopingReferencesAreErrorsAndMeansKeepTheirReferencesValid) {
   ASSERT_GE(s.material(1).kdTexture, 0);
   ASSERT_LT(size_t(s.material(1).kdTexture), s.textures.size());
   EXPECT_EQ(s.textures[size_t(s.material(1).kdTexture)].width, 2);
-  EXPECT_NEAR(s.material(0).alpha, 0.5f / 3.f, 1e-5f);
+  EXPECT_NEAR(s.material(0).alpha, 0.5f * (0.2126f + 0.0722f) / 2.f, 1e-4f);  // the luminance's mean, scaled
+}
+
+// A textured alpha (Mitsuba's rough BSDFs) is read per point: the texture's luminance times
+// its scale at each texel's centre, the conductor keeping its own index (no base colour metal).
+TEST(Mitsuba, TexturedAlphaIsReadPerPoint) {
+  test::TempDir dir;
+  unsigned char px[2] = {51, 204};  // 0.2 and 0.8 (raw)
+  ASSERT_NE(stbi_write_png(dir.file("a.png").c_str(), 2, 1, 1, px, 2), 0);
+  LoadedScene ls = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughconductor">
+      <string name="material" value="Au"/><string name="distribution" value="ggx"/><texture type="scale" name="alpha">
+      <float name="scale" value="0.5"/><texture type="bitmap"><string name="filename" value="a.png"/><boolean name="raw" value="true"/>
+      </texture></texture></bsdf></shape>)"));
+  const Scene& s = ls.scene;
+  ASSERT_TRUE(s.material(0).metallicRoughness);
+  EXPECT_TRUE(ls.warnings.empty());
+  for (auto [u, want] : {std::pair{0.25f, 0.1f}, std::pair{0.75f, 0.4f}}) {
+    Vec3f p = s.pointAt(0, u, 0.1f);
+    Ray ray{Vec3f{p.x, p.y, 1.f}, Vec3f{0, 0, -1}};
+    Hit hit{1.f, 0, u, 0.1f};
+    RGB kd;
+    BsdfParams at = metallicRoughnessAt(s, surfacePoint(s, ray, hit), hit, kd);
+    EXPECT_EQ(at.type, BsdfType::Conductor);
+    EXPECT_EQ(at.distribution, Microfacet::GGX);
+    EXPECT_NEAR(at.alpha, want, 1e-3f) << u;
+    EXPECT_FLOAT_EQ(at.etaC.r, s.material(0).etaC.r);  // gold's index, not a base colour's
+  }
 }
 
 // Mitsuba's mixtures of BSDFs are mixtures (Material::mixA, mixB: each point draws one
