@@ -1372,8 +1372,13 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
   float stddev = 0.5f, filterRadius = 2.f;
   bool inFilm = true;
   for (pugi::xml_node f : n.children("film")) {
-    w = int(r.num(f, "width", 768));
-    h = int(r.num(f, "height", 576));
+    auto side = [&](const char* k, double def) {
+      const double v = r.num(f, k, def);
+      if (!(v >= 1.0 && v <= 16384.0)) throw r.err(f, std::string("the film's ") + k + " must be 1 to 16384 pixels");
+      return int(v);
+    };
+    w = side("width", 768);
+    h = side("height", 576);
     // Mitsuba samples only the film unless highQualityEdges (0.6) or sample_border (3).
     inFilm = !r.flag(f, "highQualityEdges", false) && !r.flag(f, "sampleBorder", false);
     for (pugi::xml_node rf : f.children("rfilter")) {
