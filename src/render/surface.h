@@ -161,11 +161,20 @@ inline RGB diffuseAlbedo(const Scene& scene, const SurfacePoint& sp, const Hit& 
   return kd * scene.textures[m.kdTexture].lookup(uv.x, uv.y);
 }
 
+// The specular reflectance at the point: ks times its texture's.
+inline RGB specularAt(const Scene& scene, const SurfacePoint& sp, const Hit& hit) {
+  const Material& m = *sp.material;
+  if (m.ksTexture < 0) return m.ks;
+  Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
+  return m.ks * scene.textures[size_t(m.ksTexture)].lookup(uv.x, uv.y);
+}
+
 // glTF's metallic-roughness textures at the point (Material::metallicRoughness): the BSDF
 // parameters there, and the diffuse albedo of a non-metal.
 inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp, const Hit& hit, RGB& kd) {
   const Material& m = *sp.material;
   BsdfParams p = m;
+  if (m.ksTexture >= 0) p.ks = specularAt(scene, sp, hit);  // Mitsuba's textured specular reflectance
   Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
   RGB base = rgbMin(diffuseAlbedo(scene, sp, hit), 1.f);
   // glTF packs both in one image: look it up once.
@@ -185,14 +194,6 @@ inline BsdfParams metallicRoughnessAt(const Scene& scene, const SurfacePoint& sp
     kd = RGB{};
   }
   return p;
-}
-
-// The specular reflectance at the point: ks times its texture's.
-inline RGB specularAt(const Scene& scene, const SurfacePoint& sp, const Hit& hit) {
-  const Material& m = *sp.material;
-  if (m.ksTexture < 0) return m.ks;
-  Vec2f uv = scene.uvAt(sp.prim, hit.b1, hit.b2);
-  return m.ks * scene.textures[size_t(m.ksTexture)].lookup(uv.x, uv.y);
 }
 
 // BSDF at the hit, with normals flipped toward wo (two-sided reflection, unless the material

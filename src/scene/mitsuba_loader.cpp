@@ -497,10 +497,10 @@ struct Reader {
   }
   void roughness(const pugi::xml_node& n, Material& m) {
     pugi::xml_node ap = prop(n, "alpha");
-    if (ap && isTexture(ap) && !prop(n, "alphaU") && !prop(n, "alphaV") && m.ksTexture < 0) {
+    if (ap && isTexture(ap) && !prop(n, "alphaU") && !prop(n, "alphaV")) {
       // A textured alpha is read per point (Material::metallicRoughness with no metal): its
       // luminance times its scale is alpha, kept as the square root that metallicRoughnessAt
-      // squares. (With a textured specular reflectance, which that path does not read: its mean.)
+      // squares.
       float scale = 1.f;
       int tex = greyCopy(texture(ap, scale));
       if (tex >= 0) {

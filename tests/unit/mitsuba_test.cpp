@@ -719,6 +719,22 @@ TEST(Mitsuba, TexturedAlphaIsReadPerPoint) {
     EXPECT_NEAR(at.alpha, want, 1e-3f) << u;
     EXPECT_FLOAT_EQ(at.etaC.r, s.material(0).etaC.r);  // gold's index, not a base colour's
   }
+  // Beside a textured specular reflectance, which the point reads too.
+  LoadedScene ks = load(dir, sceneXml(R"(<shape type="obj"><string name="filename" value="t.obj"/><bsdf type="roughconductor">
+      <texture type="bitmap" name="alpha"><string name="filename" value="a.png"/><boolean name="raw" value="true"/></texture>
+      <texture type="bitmap" name="specularReflectance"><string name="filename" value="a.png"/><boolean name="raw" value="true"/></texture>
+      </bsdf></shape>)"));
+  ASSERT_TRUE(ks.scene.material(0).metallicRoughness);
+  EXPECT_TRUE(ks.warnings.empty());
+  for (auto [u, want] : {std::pair{0.25f, 0.2f}, std::pair{0.75f, 0.8f}}) {
+    Vec3f p = ks.scene.pointAt(0, u, 0.1f);
+    Ray ray{Vec3f{p.x, p.y, 1.f}, Vec3f{0, 0, -1}};
+    Hit hit{1.f, 0, u, 0.1f};
+    RGB kd;
+    BsdfParams at = metallicRoughnessAt(ks.scene, surfacePoint(ks.scene, ray, hit), hit, kd);
+    EXPECT_NEAR(at.alpha, want, 1e-3f) << u;
+    EXPECT_NEAR(at.ks.g, want, 1e-3f) << u;
+  }
 }
 
 // Mitsuba's mixtures of BSDFs are mixtures (Material::mixA, mixB: each point draws one
