@@ -92,6 +92,14 @@ struct GltfReader {
     return v[size_t(i)];
   }
 
+  // A new buffer of `bytes` (decoded data): its index.
+  int newBuffer(std::vector<unsigned char> bytes) {
+    tinygltf::Buffer b;
+    b.data = std::move(bytes);
+    model.buffers.push_back(std::move(b));
+    return int(model.buffers.size()) - 1;
+  }
+
   // EXT_meshopt_compression: each compressed buffer view is decoded (meshoptimizer's decoders
   // and filters) into a new buffer, and the view pointed at it.
   // Only the views that accessors read are decoded, and all of them together to at most 64
@@ -128,7 +136,7 @@ struct GltfReader {
       };
       const std::string mode = text("mode", ""), filter = text("filter", "NONE");
       const tinygltf::Buffer& src = at(model.buffers, buffer, "buffer");
-      if (offset > src.data.size() || length > src.data.size() - offset) throw fileError(path, where + "runs past its buffer");
+      if (!fits(src.data.size(), offset, 0, 1, length)) throw fileError(path, where + "runs past its buffer");
       const bool attributes = mode == "ATTRIBUTES";
       if (attributes ? (stride == 0 || stride > 256 || stride % 4) : (stride != 2 && stride != 4))
         throw fileError(path, where + "byteStride " + std::to_string(stride) + " does not suit mode " + mode);
@@ -155,11 +163,8 @@ struct GltfReader {
         meshopt_decodeFilterExp(out.data(), count, stride);
       else if (filter != "NONE")
         throw fileError(path, where + "filter '" + filter + "' does not suit byteStride " + std::to_string(stride));
-      tinygltf::Buffer b;
-      b.data = std::move(out);
-      model.buffers.push_back(std::move(b));
       tinygltf::BufferView& bv = model.bufferViews[v];
-      bv.buffer = int(model.buffers.size()) - 1;
+      bv.buffer = newBuffer(std::move(out));
       bv.byteOffset = 0;
       bv.byteLength = count * stride;
       if (attributes) bv.byteStride = stride;
@@ -184,12 +189,11 @@ struct GltfReader {
         const int view = e.Get("bufferView").GetNumberAsInt();
         auto& dm = decoded[view];
         if (!dm) {
-          const tinygltf::BufferView& bv = at(model.bufferViews, view, "buffer view");
-          const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
-          if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset)
-            throw fileError(path, where + "its buffer view runs past its buffer");
+          const size_t length = at(model.bufferViews, view, "buffer view").byteLength;
+          size_t stride = length;  // the view as one element
+          const unsigned char* data = viewData(view, 0, stride, 1, length, where + "its buffer view runs past its buffer");
           draco::DecoderBuffer in;
-          in.Init(reinterpret_cast<const char*>(buf.data.data() + bv.byteOffset), bv.byteLength);
+          in.Init(reinterpret_cast<const char*>(data), length);
           draco::Decoder decoder;
           auto result = decoder.DecodeMeshFromBuffer(&in);
           if (!result.ok()) throw fileError(path, where + "the mesh does not decode (" + oneLine(result.status().error_msg_string()) + ")");
@@ -198,12 +202,9 @@ struct GltfReader {
         const draco::Mesh& d = *dm;
         // A new packed buffer and its view: the view's index.
         auto addView = [&](std::vector<unsigned char> bytes) {
-          tinygltf::Buffer b;
-          b.data = std::move(bytes);
           tinygltf::BufferView v;
-          v.buffer = int(model.buffers.size());
-          v.byteLength = b.data.size();
-          model.buffers.push_back(std::move(b));
+          v.byteLength = bytes.size();
+          v.buffer = newBuffer(std::move(bytes));
           model.bufferViews.push_back(v);
           return int(model.bufferViews.size()) - 1;
         };
@@ -287,6 +288,35 @@ struct GltfReader {
     return stride == 0 || count - 1 <= (bytes - offset - size) / stride;
   }
 
+  // The first of `count` elements of `size` bytes in buffer view `view`, from `offset` in it,
+  // `stride` apart (0: the view's stride, or packed; set to the one used), once fits() says
+  // they lie in its buffer; else the one-line error `fault`.
+  const unsigned char* viewData(int view, size_t offset, size_t& stride, size_t count, size_t size, const std::string& fault) const {
+    const tinygltf::BufferView& bv = at(model.bufferViews, view, "buffer view");
+    const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
+    if (!stride) stride = bv.byteStride ? bv.byteStride : size;
+    if (bv.byteOffset > buf.data.size() || !fits(buf.data.size() - bv.byteOffset, offset, stride, count, size))
+      throw fileError(path, fault);
+    return buf.data.data() + bv.byteOffset + offset;
+  }
+
+  // An unsigned index of component type `type` (unsigned byte, short or int) at p in k; false
+  // for another type.
+  static bool unsignedIndex(const unsigned char* p, int type, uint32_t& k) {
+    if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) {
+      k = *p;
+    } else if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+      uint16_t u;
+      std::memcpy(&u, p, 2);
+      k = u;
+    } else if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+      std::memcpy(&k, p, 4);
+    } else {
+      return false;
+    }
+    return true;
+  }
+
   // Element `i` of a float accessor of `n` components (normalized integers too).
   template <int N>
   std::vector<std::array<float, N>> read(int accessor, const char* what, bool alwaysNormalized = false) const {
@@ -297,17 +327,8 @@ struct GltfReader {
     const int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
     if (csize <= 0) throw fileError(path, std::string(what) + ": bad component type");
     const bool normalized = a.normalized || alwaysNormalized;
-    // Elements [0, count) of a buffer view from `offset`, `stride` bytes apart (0: packed),
-    // each through `f(i, bytes)`.
-    auto elements = [&](int view, size_t offset, size_t stride, size_t count, size_t size, const auto& f) {
-      const tinygltf::BufferView& bv = at(model.bufferViews, view, "buffer view");
-      const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
-      if (!stride) stride = bv.byteStride ? bv.byteStride : size;
-      if (bv.byteOffset > buf.data.size() || !fits(buf.data.size() - bv.byteOffset, offset, stride, count, size))
-        throw fileError(path, std::string(what) + ": accessor runs past its buffer");
-      const size_t base = bv.byteOffset + offset;
-      for (size_t i = 0; i < count; ++i) f(i, buf.data.data() + base + stride * i);
-    };
+    const size_t size = size_t(csize * N);
+    const std::string past = std::string(what) + ": accessor runs past its buffer";
     auto element = [&](const unsigned char* p) {
       std::array<float, N> e{};
       for (int k = 0; k < N; ++k) {
@@ -317,41 +338,33 @@ struct GltfReader {
       }
       return e;
     };
-    // Sizes are checked before anything is allocated for them (the check loops over nothing:
-    // f is not called for count 0).
-    if (a.bufferView >= 0) {
-      const tinygltf::BufferView& bv = at(model.bufferViews, a.bufferView, "buffer view");
-      const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
-      const size_t stride = bv.byteStride ? bv.byteStride : size_t(csize * N);
-      if (bv.byteOffset > buf.data.size() || !fits(buf.data.size() - bv.byteOffset, a.byteOffset, stride, a.count, size_t(csize * N)))
-        throw fileError(path, std::string(what) + ": accessor runs past its buffer");
-    } else if (a.count > (size_t(1) << 24)) {
+    // Sizes are checked before anything is allocated for them.
+    size_t stride = 0;
+    const unsigned char* data = a.bufferView >= 0 ? viewData(a.bufferView, a.byteOffset, stride, a.count, size, past) : nullptr;
+    if (!data && a.count > (size_t(1) << 24))
       throw fileError(path, std::string(what) + ": an accessor without a buffer view of " + std::to_string(a.count) + " elements");
-    }
     if (a.sparse.isSparse && (a.sparse.count < 0 || size_t(a.sparse.count) > a.count))
       throw fileError(path, std::string(what) + ": a sparse accessor's count is past the accessor's");
     std::vector<std::array<float, N>> out(a.count);  // all zeros without a buffer view
-    if (a.bufferView >= 0)
-      elements(a.bufferView, a.byteOffset, 0, a.count, size_t(csize * N), [&](size_t i, const unsigned char* p) { out[i] = element(p); });
+    if (data)
+      for (size_t i = 0; i < a.count; ++i) out[i] = element(data + stride * i);
     if (a.sparse.isSparse) {
       // Sparse substitution: `count` indices into the accessor, and as many packed values.
       const size_t n = size_t(a.sparse.count);
       const int itype = a.sparse.indices.componentType;
-      const int isize = tinygltf::GetComponentSizeInBytes(uint32_t(itype));
-      if (isize <= 0) throw fileError(path, std::string(what) + ": bad sparse index type");
+      size_t isize = size_t(std::max(0, tinygltf::GetComponentSizeInBytes(uint32_t(itype))));
+      if (isize == 0) throw fileError(path, std::string(what) + ": bad sparse index type");
+      const unsigned char* ip = viewData(a.sparse.indices.bufferView, size_t(std::max(0, a.sparse.indices.byteOffset)), isize, n, isize, past);
       std::vector<size_t> slot(n);
-      elements(a.sparse.indices.bufferView, size_t(std::max(0, a.sparse.indices.byteOffset)), size_t(isize), n, size_t(isize),
-               [&](size_t i, const unsigned char* p) {
-                 uint32_t k = 0;
-                 if (itype == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) k = *p;
-                 else if (itype == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) { uint16_t u; std::memcpy(&u, p, 2); k = u; }
-                 else if (itype == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) std::memcpy(&k, p, 4);
-                 else throw fileError(path, std::string(what) + ": bad sparse index type");
-                 if (k >= a.count) throw fileError(path, std::string(what) + ": a sparse index is past the accessor's count");
-                 slot[i] = k;
-               });
-      elements(a.sparse.values.bufferView, size_t(std::max(0, a.sparse.values.byteOffset)), size_t(csize * N), n,
-               size_t(csize * N), [&](size_t i, const unsigned char* p) { out[slot[i]] = element(p); });
+      for (size_t i = 0; i < n; ++i) {
+        uint32_t k = 0;
+        if (!unsignedIndex(ip + isize * i, itype, k)) throw fileError(path, std::string(what) + ": bad sparse index type");
+        if (k >= a.count) throw fileError(path, std::string(what) + ": a sparse index is past the accessor's count");
+        slot[i] = k;
+      }
+      size_t vstride = size;
+      const unsigned char* vp = viewData(a.sparse.values.bufferView, size_t(std::max(0, a.sparse.values.byteOffset)), vstride, n, size, past);
+      for (size_t i = 0; i < n; ++i) out[slot[i]] = element(vp + vstride * i);
     }
     return out;
   }
@@ -384,25 +397,14 @@ struct GltfReader {
   }
   std::vector<uint32_t> indices(int accessor) const {
     const tinygltf::Accessor& a = at(model.accessors, accessor, "accessor");
-    const tinygltf::BufferView& bv = at(model.bufferViews, a.bufferView, "buffer view");
-    const tinygltf::Buffer& buf = at(model.buffers, bv.buffer, "buffer");
+    at(model.buffers, at(model.bufferViews, a.bufferView, "buffer view").buffer, "buffer");  // named before the type
     int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
     if (csize <= 0) throw fileError(path, "indices of an unsupported type");
-    size_t stride = bv.byteStride ? bv.byteStride : size_t(csize);
-    if (bv.byteOffset > buf.data.size() || !fits(buf.data.size() - bv.byteOffset, a.byteOffset, stride, a.count, size_t(csize)))
-      throw fileError(path, "indices run past their buffer");
-    size_t base = bv.byteOffset + a.byteOffset;
+    size_t stride = 0;
+    const unsigned char* data = viewData(a.bufferView, a.byteOffset, stride, a.count, size_t(csize), "indices run past their buffer");
     std::vector<uint32_t> out(a.count);
-    for (size_t i = 0; i < a.count; ++i) {
-      const unsigned char* p = buf.data.data() + base + stride * i;
-      if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) out[i] = *p;
-      else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
-        uint16_t u;
-        std::memcpy(&u, p, 2);
-        out[i] = u;
-      } else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) std::memcpy(&out[i], p, 4);
-      else throw fileError(path, "indices of an unsupported type");
-    }
+    for (size_t i = 0; i < a.count; ++i)
+      if (!unsignedIndex(data + stride * i, a.componentType, out[i])) throw fileError(path, "indices of an unsupported type");
     return out;
   }
 
@@ -529,12 +531,7 @@ struct GltfReader {
       const float metallic = std::clamp(float(g.pbrMetallicRoughness.metallicFactor), 0.f, 1.f);
       // transmissionTexture: the factor times its red channel, per point (the mixture's weight).
       if (t > 0.f && metallic < 1.f) weightTexture = transmissionTexture(g);
-      float mean = 1.f;
-      if (weightTexture >= 0) {
-        double sum = 0.0;
-        for (const RGB& x : scene->textures[size_t(weightTexture)].texels) sum += x.r;
-        mean = float(sum / double(std::max<size_t>(1, scene->textures[size_t(weightTexture)].texels.size())));
-      }
+      const float mean = weightTexture >= 0 ? scene->textures[size_t(weightTexture)].mean().r : 1.f;
       if (g.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0 || metallic == 0.f) {
         if (t > 0.f && (t < 1.f || weightTexture >= 0) && metallic < 0.5f) partial = t;
       } else if (t > 0.f && metallic < 1.f) {
@@ -666,16 +663,10 @@ struct GltfReader {
         const size_t before = scene->textures.size();
         int mr = texture(pbr.metallicRoughnessTexture, 1);
         if (mr >= 0) {
-          const Texture& t = scene->textures[size_t(mr)];
-          double b = 0.0, gr = 0.0;
-          for (const RGB& c : t.texels) {
-            b += c.b;
-            gr += c.g;
-          }
-          const double n = double(std::max<size_t>(1, t.texels.size()));
-          metal = metallic * float(b / n) >= 0.5f;
+          const RGB mean = scene->textures[size_t(mr)].mean();
+          metal = metallic * mean.b >= 0.5f;
           if (!metal) {
-            m.alpha = alphaFromRoughness(rough * float(gr / n));
+            m.alpha = alphaFromRoughness(rough * mean.g);
             glassMeans = true;
           }
           // Read for its means only if the material is glass: then not kept.

@@ -331,10 +331,7 @@ struct Reader {
     size_t before = out->scene.textures.size();
     int i = texture(p, scale);
     if (i < 0) return rgb(scale);
-    const Texture& tex = out->scene.textures[size_t(i)];
-    RGB sum{};
-    for (const RGB& c : tex.texels) sum += c;
-    RGB mean = tex.texels.empty() ? rgb(1.f) : sum / float(tex.texels.size());
+    RGB mean = out->scene.textures[size_t(i)].mean();
     dropTexturesFrom(p, before);
     return mean * scale;
   }
@@ -581,14 +578,6 @@ struct Reader {
     }
     return float(v);
   }
-  // The mean of channel c of texture `tex` (an index into the scene's), times `scale`.
-  float channelMean(int tex, int c, float scale) const {
-    const Texture& t = out->scene.textures[size_t(tex)];
-    double sum = 0.0;
-    for (const RGB& x : t.texels) sum += x[c];
-    return t.texels.empty() ? scale : float(sum / double(t.texels.size())) * scale;
-  }
-
   // Texture `tex` with its channels each its luminance (-1 for -1): a top-level texture (which
   // other properties may read) copied, another changed where it is.
   int greyCopy(int tex) {
@@ -668,7 +657,7 @@ struct Reader {
     if (perPoint && aniso > 0.f)
       warn(prop(n, "anisotropic"), "anisotropic is ignored with a textured roughness or metallic, or a metal's textured base_color");
     // The glass's share: the non-metal's, times spec_trans.
-    const float metalMean = metalTex >= 0 ? std::min(1.f, channelMean(metalTex, 0, metallic)) : metallic;
+    const float metalMean = metalTex >= 0 ? std::min(1.f, out->scene.textures[size_t(metalTex)].mean().r * metallic) : metallic;
     const float glass = specTrans * (1.f - metalMean);
     Material a = m;
     alphas(a, rough);
@@ -700,13 +689,12 @@ struct Reader {
     RGB base = m.kd;
     if (m.kdTexture >= 0) {
       warn(prop(n, "base_color"), "a principled glass takes its base colour texture's mean");
-      base = rgbMin(RGB{channelMean(m.kdTexture, 0, m.kd.r), channelMean(m.kdTexture, 1, m.kd.g),
-                        channelMean(m.kdTexture, 2, m.kd.b)}, 1.f);
+      base = rgbMin(out->scene.textures[size_t(m.kdTexture)].mean() * m.kd, 1.f);
     }
     float r = rough;
     if (roughTex >= 0) {
       warn(prop(n, "roughness"), "a principled glass takes its roughness texture's mean");
-      r = std::min(1.f, channelMean(roughTex, 0, rough));
+      r = std::min(1.f, out->scene.textures[size_t(roughTex)].mean().r * rough);
     }
     alphas(g, r);
     g.type = g.alpha > 0.f ? BsdfType::RoughDielectric : BsdfType::Dielectric;

@@ -86,6 +86,18 @@ RGB Texture::lookup(float u, float v) const {
   });
 }
 
+RGB Texture::mean() const {
+  if (texels.empty()) return rgb(1.f);
+  double r = 0.0, g = 0.0, b = 0.0;
+  for (const RGB& c : texels) {
+    r += c.r;
+    g += c.g;
+    b += c.b;
+  }
+  const double n = double(texels.size());
+  return RGB{float(r / n), float(g / n), float(b / n)};
+}
+
 float Scene::triangleArea(size_t tri) const {
   return 0.5f * length(cross(vertex(tri, 1) - vertex(tri, 0), vertex(tri, 2) - vertex(tri, 0)));
 }

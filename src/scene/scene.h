@@ -125,6 +125,7 @@ struct Texture {
   enum class Wrap : uint8_t { Repeat, Mirror, Clamp, Zero, One };
   Wrap wrapU = Wrap::Repeat, wrapV = Wrap::Repeat;
   RGB lookup(float u, float v) const;  // bilinear, v = 0 at the bottom (OBJ)
+  RGB mean() const;                    // the texels' mean (white without texels, as lookup)
 };
 
 // One entry of the light-sampling distribution used by next-event estimation.
