@@ -10,9 +10,11 @@ unbiased methods, RMS(a) / RMS(b) at equal time tends to sqrt(cost(a) / cost(b))
 With --second-pass, the pass measured is each seed's second (iteration 1: with adaptive camera
 samples, the first that uses the counts the first one measured): its image is 2 a - b, a the
 two-iteration render and b the one-iteration render of the same seed, and its seconds those the
-two-iteration render's --log gives it.
+two-iteration render's --log gives it. --pass N measures pass N so (N + 1) a - N b, a the render
+of N + 1 iterations and b of N: --pass 2 is the first whose mean count lightcuts chose itself
+where the scene and the command line give no --spp.
 
-Usage: tools/seed_variance.py [--plc build/plc] [--seeds K] [--second-pass] [--label NAME] SCENE -- PLC_RENDER_ARGS...
+Usage: tools/seed_variance.py [--plc build/plc] [--seeds K] [--second-pass | --pass N] [--label NAME] SCENE -- PLC_RENDER_ARGS...
 Prints one JSON line: label, args, variance, rel_variance (each pixel's variance over its
 squared mean plus 0.01, as relMSE weighs errors), seconds, cost (= variance * seconds) and its
 standard error over the pixels (a rough one: pixels are not independent).
@@ -60,14 +62,19 @@ def main():
     ap.add_argument("--var-out", default="", help="also write the per-pixel variance (channel mean) as a PFM")
     ap.add_argument("--mean-out", default="", help="also write the mean of the seeds' images as a PFM")
     ap.add_argument("--second-pass", action="store_true", help="measure each seed's second pass (see above)")
+    ap.add_argument("--pass", dest="pass_index", type=int, default=0, help="measure each seed's pass N (0-based; see above)")
     a = ap.parse_args(argv)
+    if a.second_pass:
+        a.pass_index = max(a.pass_index, 1)
+    if a.pass_index < 0:
+        sys.exit("seed_variance: --pass must be 0 or more")
     images, secs = [], []
     read_pfm_size = (0, 0)
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(a.seeds):
             out = os.path.join(tmp, "s%d.pfm" % k)
-            cmd = [a.plc, "render", a.scene, "--iterations", "1", "--seed", str(a.first_seed + k), "-q", "--stats",
-                   "-o", out] + extra
+            cmd = [a.plc, "render", a.scene, "--iterations", str(max(1, a.pass_index)), "--seed", str(a.first_seed + k), "-q",
+                   "--stats", "-o", out] + extra
             t0 = time.time()
             r = subprocess.run(cmd, capture_output=True, text=True)
             wall = time.time() - t0
@@ -84,19 +91,20 @@ def main():
                         sec = float(st[key])
                         break
             pw, ph, _, data = read_pfm(out)
-            if a.second_pass:
+            if a.pass_index > 0:
+                nxt = a.pass_index + 1
                 two = os.path.join(tmp, "t%d.pfm" % k)
                 log = os.path.join(tmp, "t%d.csv" % k)
-                cmd2 = [a.plc, "render", a.scene, "--iterations", "2", "--seed", str(a.first_seed + k), "-q",
+                cmd2 = [a.plc, "render", a.scene, "--iterations", str(nxt), "--seed", str(a.first_seed + k), "-q",
                         "--log", log, "-o", two] + extra
                 r = subprocess.run(cmd2, capture_output=True, text=True)
                 if r.returncode != 0:
                     sys.exit("seed_variance: %s failed: %s" % (" ".join(cmd2), r.stderr.strip()))
                 _, _, _, both = read_pfm(two)
-                data = [2.0 * x - y for x, y in zip(both, data)]
+                data = [float(nxt) * x - float(nxt - 1) * y for x, y in zip(both, data)]
                 with open(log) as f:
                     rows = [line.split(",") for line in f.read().splitlines()[1:]]
-                sec = float(rows[1][1]) - float(rows[0][1])
+                sec = float(rows[nxt - 1][1]) - float(rows[nxt - 2][1])
             secs.append(sec)
             read_pfm_size = (pw, ph)
             images.append(data)

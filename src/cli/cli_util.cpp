@@ -112,6 +112,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.compensationSamples = opt.compensationSamples;
   ls.bruteForce = opt.integrator == "vpl";
   ls.spp = opt.spp;
+  ls.autoSpp = opt.autoSpp && opt.integrator == "lightcuts";
   ls.seed = opt.seed;
   using Aov = LightcutsSettings::Aov;
   ls.aov = opt.aov == "cutsize" ? Aov::CutSize : opt.aov == "samples" ? Aov::Samples : Aov::None;
@@ -119,7 +120,8 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
     // The budget holds one iteration's VPLs and trees and the render buffers; the count is
     // the same every iteration, so peak memory does not grow with iterations.
     size_t budget = parseByteSize(opt.memoryBudget);
-    size_t buffers = renderBufferBytes(scene.camera.width, scene.camera.height, opt.maxCut, ls.aov != Aov::None, threads);
+    size_t buffers =
+        renderBufferBytes(scene.camera.width, scene.camera.height, opt.maxCut, ls.aov != Aov::None, threads, ls.autoSpp);
     const double perVpl = peakBytesPerVpl(scene);
     size_t fits = budget > buffers ? size_t(double(budget - buffers) / perVpl) : 0;
     if (opt.vplsGiven) {

@@ -23,6 +23,9 @@ struct RenderOptions {
   std::string integrator = "path";
   int spp = 1;
   bool sppGiven = false;  // --spp was set (on the command line or in the scene); else kLightcutsSpp for VPLs
+  // lightcuts without a given --spp: kLightcutsSpp for iterations 0 and 1, then chosen from
+  // them (LightcutsSettings::autoSpp; with adaptive camera samples only)
+  bool autoSpp = false;
   int iterations = 0;  // 0: 16 passes unless --time is given
   double time = 0.0;
   uint64_t seed = 0;
@@ -72,6 +75,7 @@ struct RenderOptions {
 // integrators (the path tracer keeps its 1 a pass).
 inline void applyIntegratorSpp(RenderOptions& o) {
   if (o.integrator != "path" && !o.sppGiven) o.spp = kLightcutsSpp;
+  o.autoSpp = o.integrator == "lightcuts" && !o.sppGiven;
 }
 
 // The options that shape the image (a resumed render must use the same ones), and the

@@ -38,7 +38,7 @@ std::vector<bool> parseCompensation(const std::string& text, bool compensate) {
 void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sceneRequired = true) {
   CLI::Option* scene = app->add_option("scene", ro.scene, "Scene file (.json)");
   if (sceneRequired) scene->required();
-  app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration (default 1; lightcuts and vpl: 8)")->check(CLI::Range(1, 1 << 20));
+  app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration (default 1; vpl: 8; lightcuts: 8 in the first two iterations, then chosen from them, from 4 to 64, where the error at equal time is least)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--seed", ro.seed, "Random seed");
   app->add_option("--threads", ro.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
   app->add_option("--width", ro.width, "Image width (overrides the camera)")->check(CLI::Range(1, 16384));
@@ -170,6 +170,11 @@ int resumeRender(CLI::App& render, RenderOptions& ro) {
       throw plc::fileError(ro.resume, "--" + it.key() + " " + given[it.key()].dump() + " is incompatible with the checkpoint (" +
                                           it.value().dump() + ")");
   }
+  // A render whose camera samples are chosen per scene goes on with the chosen count.
+  CLI::Option* spp = render.get_option_no_throw("--spp");
+  if (spp && spp->count() > 0 && image.value("auto-spp", false))
+    throw plc::fileError(ro.resume, "--spp is incompatible with the checkpoint (its camera samples are chosen per scene; "
+                                    "resume without --spp)");
   // Outputs and stopping: what the command line says now wins over the checkpoint.
   nlohmann::json run = ck.options.at("run");
   std::vector<std::string> givenNow;

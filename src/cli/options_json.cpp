@@ -20,6 +20,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["cut-share"] = o.cutShare;
     j["emission-samples"] = o.emissionSamples;
     j["adaptive"] = o.adaptive;
+    j["auto-spp"] = o.autoSpp;
     j["sampled-reps"] = o.sampledReps;
     j["compensation-cut"] = o.compensationCut;
     j["compensation-samples"] = o.compensationSamples;
@@ -40,6 +41,7 @@ void addOptionsAddedSince(nlohmann::json& image) {
   if (!image.contains("vpls")) return;
   if (!image.contains("adaptive")) image["adaptive"] = false;
   if (!image.contains("sampled-reps")) image["sampled-reps"] = false;
+  if (!image.contains("auto-spp")) image["auto-spp"] = false;
 }
 
 void setOptions(const nlohmann::json& j, RenderOptions& o) {
@@ -65,6 +67,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("cut-share", o.cutShare);
   set("emission-samples", o.emissionSamples);
   set("adaptive", o.adaptive);
+  set("auto-spp", o.autoSpp);
   set("sampled-reps", o.sampledReps);
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);

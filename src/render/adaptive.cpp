@@ -10,15 +10,20 @@ namespace plc {
 // staircase and classroom within their noise.
 constexpr double kShadingCost = 4.0;
 
-std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int width, int height,
-                                      const SampleAllocation& a) {
+namespace {
+
+double positive(float v) { return std::isfinite(v) && v > 0.f ? double(v) : 0.0; }
+
+// Per pixel, the 3x3 means of the pilot's variances (sigma: their square root) and
+// luminances (mean), a sample's cost (its rays and kShadingCost); e, 1% of the mean luminance.
+struct Smoothed {
+  std::vector<double> sigma, cost, mean;
+  double e = 1.0;
+};
+
+Smoothed smoothed(const std::vector<PilotPixel>& pilot, int width, int height) {
   const size_t count = size_t(width) * size_t(height);
-  const int lo = std::max(1, std::min(a.minSpp, a.spp)), hi = std::max(a.spp, a.maxSpp);
-  std::vector<uint16_t> out(count, uint16_t(std::clamp(a.spp, lo, hi)));
-  if (pilot.size() != count || count == 0) return out;
-  auto positive = [](float v) { return std::isfinite(v) && v > 0.f ? double(v) : 0.0; };
-  // sigma: the 3x3 mean variance's square root times sqrt(w), w from the 3x3 mean luminance.
-  std::vector<double> sigma(count), cost(count), mean(count);
+  Smoothed s{std::vector<double>(count), std::vector<double>(count), std::vector<double>(count)};
   double meanSum = 0.0;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
@@ -32,12 +37,29 @@ std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int 
           ++k;
         }
       size_t i = size_t(y) * size_t(width) + size_t(x);
-      sigma[i] = std::sqrt(v / double(k));
-      mean[i] = m / double(k);
-      meanSum += mean[i];
-      cost[i] = kShadingCost + positive(pilot[i].raysPerSample);
+      s.sigma[i] = std::sqrt(v / double(k));
+      s.mean[i] = m / double(k);
+      meanSum += s.mean[i];
+      s.cost[i] = kShadingCost + positive(pilot[i].raysPerSample);
     }
-  const double e = meanSum > 0.0 ? 0.01 * meanSum / double(count) : 1.0;
+  s.e = meanSum > 0.0 ? 0.01 * meanSum / double(count) : 1.0;
+  return s;
+}
+
+}  // namespace
+
+std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int width, int height,
+                                      const SampleAllocation& a) {
+  const size_t count = size_t(width) * size_t(height);
+  const int lo = std::max(1, std::min(a.minSpp, a.spp)), hi = std::max(a.spp, a.maxSpp);
+  std::vector<uint16_t> out(count, uint16_t(std::clamp(a.spp, lo, hi)));
+  if (pilot.size() != count || count == 0) return out;
+  // sigma: the 3x3 mean variance's square root times sqrt(w), w from the 3x3 mean luminance.
+  Smoothed sm = smoothed(pilot, width, height);
+  std::vector<double>& sigma = sm.sigma;
+  const std::vector<double>& cost = sm.cost;
+  const std::vector<double>& mean = sm.mean;
+  const double e = sm.e;
   double costSum = 0.0, weightSum = 0.0;
   for (size_t i = 0; i < count; ++i) {
     if (a.brightness != 0.f) sigma[i] *= std::pow(mean[i] + e, -0.5 * double(a.brightness));
@@ -64,6 +86,44 @@ std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int 
     out[i] = uint16_t(std::clamp(int(std::lround(n)), lo, hi));
   }
   return out;
+}
+
+SppChoice chooseSpp(const std::vector<PilotPixel>& pilot, const std::vector<CutPilot>& first,
+                    const std::vector<CutPilot>& second, const std::vector<uint16_t>& counts0, int k0, int width, int height, float brightness,
+                    double fixedCost, int lo, int hi) {
+  const size_t count = size_t(width) * size_t(height);
+  lo = std::max(1, lo);
+  hi = std::max(lo, hi);
+  SppChoice c;
+  c.spp = std::clamp(k0, lo, hi);
+  if (pilot.size() != count || first.size() != count || second.size() != count || counts0.size() != count ||
+      count == 0 || k0 < 1)
+    return c;
+  const Smoothed sm = smoothed(pilot, width, height);
+  double vc = 0.0, s = 0.0, a = std::max(0.0, fixedCost), cs = 0.0;
+  for (size_t i = 0; i < count; ++i) {
+    const PilotPixel& q = pilot[i];
+    const double w = brightness != 0.f ? std::pow(sm.mean[i] + sm.e, -double(brightness)) : 1.0;
+    const double u = double(std::max<uint16_t>(counts0[i], 1)) / double(k0);
+    double d = double(first[i].luminance) - double(second[i].luminance);
+    if (std::isfinite(d)) vc += w * 0.5 * d * d;
+    s += w * positive(q.variance) / u;
+    a += positive(first[i].rays);
+    cs += u * sm.cost[i];
+  }
+  c.cutVariance = vc;
+  c.sampleVariance = s;
+  c.fixedCost = a;
+  c.sampleCost = cs;
+  if (!(s > 0.0) || !std::isfinite(s)) {
+    c.spp = lo;
+  } else if (!(vc > 0.0) || !std::isfinite(vc) || !(cs > 0.0)) {
+    c.spp = hi;
+  } else {
+    const double k = std::sqrt(s * a / (vc * cs));
+    c.spp = std::isfinite(k) ? int(std::lround(std::clamp(k, double(lo), double(hi)))) : hi;
+  }
+  return c;
 }
 
 }  // namespace plc

@@ -20,6 +20,14 @@ struct PilotPixel {
   float luminance = 0.f;      // the pixel's estimate in the pilot
 };
 
+// What a pixel's camera samples cannot average, in one iteration (autoSpp): its share of the
+// pixel's estimate (luminance) from its cut or cuts and from what its emission samples see,
+// and the rays those took.
+struct CutPilot {
+  float luminance = 0.f;
+  float rays = 0.f;
+};
+
 struct SampleAllocation {
   int spp = 8;     // the mean: the cost of the uniform count, sum_p spp c_p, is kept
   int minSpp = 2;  // every pixel takes at least this many
@@ -34,5 +42,26 @@ struct SampleAllocation {
 // variance, every pixel takes spp.
 std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int width, int height,
                                       const SampleAllocation& a);
+
+// The mean camera samples per pixel per iteration (--spp where neither the command line nor
+// the scene gives it), chosen from two iterations of k0 samples: the pilot (iteration 0, with
+// its cut parts `first`) and the next (its cut parts `second`). Per pixel, an
+// iteration's variance is V_c + s^2 / n: the cut's (the VPL set and the cut change every
+// iteration, whatever the samples), estimated as (c_0 - c_1)^2 / 2 from the two cut parts'
+// luminances, and the samples' own, s^2 from the pilot. With n_p = K u_p (u_p the
+// allocation's shape at k0, counts0 / k0), an iteration costs A + K C: A the VPLs and trees
+// (fixedCost) and the first cut parts' rays, C the samples' rays and shading (as
+// allocateSamples counts them) at K = 1. Summed
+// over pixels with the allocation's weights (brightness), variance times cost, (V_c + S / K)
+// (A + K C), the image's error at equal time, is least at K = sqrt(S A / (V_c C)), rounded
+// and clamped to [lo, hi] (hi where no cut varies, lo where no sample does).
+struct SppChoice {
+  int spp = 0;
+  double cutVariance = 0, sampleVariance = 0;  // V_c and S, weighted sums over pixels
+  double fixedCost = 0, sampleCost = 0;        // A and C, in rays
+};
+SppChoice chooseSpp(const std::vector<PilotPixel>& pilot, const std::vector<CutPilot>& first,
+                    const std::vector<CutPilot>& second, const std::vector<uint16_t>& counts0, int k0, int width, int height, float brightness,
+                    double fixedCost, int lo, int hi);
 
 }  // namespace plc

@@ -700,7 +700,7 @@ float defaultClamp(const Scene& scene, const Tracer& tracer, float distance) {
   return 1.f / sqr(distance * d);
 }
 
-size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads) {
+size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads, bool autoSpp) {
   size_t pixels = size_t(width) * size_t(height);
   size_t perPixel = 3 * sizeof(double) + 3 * sizeof(float);  // film sum + pass image
   if (aov) perPixel *= 2;
@@ -709,6 +709,7 @@ size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int thread
   perPixel += sizeof(uint8_t);
   // Adaptive camera samples: the counts, and during the first iteration its measurements.
   perPixel += sizeof(uint16_t) + sizeof(PilotPixel);
+  if (autoSpp) perPixel += 2 * sizeof(CutPilot);
   return pixels * perPixel + size_t(threads) * size_t(maxCut + 8) * sizeof(CutEntry);
 }
 
@@ -767,28 +768,67 @@ void LightcutsRenderer::findEmissionPixels() {
 }
 
 // With adaptive, the first iteration is also the pilot: what it measures sets the counts of
-// the iterations after it. A renderer whose first pass is a later one (a resumed render, an
-// MPI rank's) renders iteration 0 first for the same counts.
+// the iterations after it; with autoSpp, iteration 1 (at those counts) gives the cuts once
+// more, and the mean count of every later iteration is chosen from both. A renderer whose
+// first pass is a later one (a resumed render, an MPI rank's) renders iterations 0 (and 1)
+// first for the same counts.
 PassResult LightcutsRenderer::renderPass(int index) {
   // At spp 1 no pixel can take fewer samples, so none can take more: nothing to allocate.
-  if (!m_settings.adaptive || m_settings.spp < 2 || !m_pixelSpp.empty()) return iterate(index, nullptr);
+  if (!m_settings.adaptive || m_settings.spp < 2) return iterate(index, nullptr);
+  // Where every sample of the first two iterations gets a cut (--cut-samples 0 or at least
+  // spp), the cuts are the samples' own light: nothing to choose between.
+  const bool autoSpp = m_settings.autoSpp && m_settings.cutSamples > 0 && m_settings.cutSamples < m_settings.spp &&
+                       !m_settings.bruteForce;
+  const bool chosen = !autoSpp || m_sppChoice.spp > 0;
+  if (!m_pixelSpp.empty() && chosen) return iterate(index, nullptr);
   auto t = std::chrono::steady_clock::now();
   const Camera& cam = m_scene.camera;
-  std::vector<PilotPixel> pilot(size_t(cam.width) * size_t(cam.height));
-  PassResult first = iterate(0, pilot.data());
+  const size_t pixels = size_t(cam.width) * size_t(cam.height);
   SampleAllocation a;
   a.spp = m_settings.spp;
   a.minSpp = std::max(1, m_settings.spp / 2);
   a.maxSpp = 8 * m_settings.spp;
-  m_pixelSpp = allocateSamples(pilot, cam.width, cam.height, a);
-  if (index == 0) return first;
+  if (m_pixelSpp.empty()) {
+    m_pilot.assign(pixels, PilotPixel{});
+    if (autoSpp) m_firstCuts.assign(pixels, CutPilot{});
+    PassResult first = iterate(0, m_pilot.data(), autoSpp ? m_firstCuts.data() : nullptr);
+    m_pixelSpp = allocateSamples(m_pilot, cam.width, cam.height, a);
+    if (!autoSpp) m_pilot = std::vector<PilotPixel>();
+    if (index == 0) return first;
+  }
+  PassResult r;
+  if (autoSpp) {
+    const double pilotSeconds = index == 1 ? since(t) : 0.0;  // iteration 0's, rendered here
+    std::vector<CutPilot> cuts(pixels);
+    PassResult second = iterate(1, nullptr, cuts.data());
+    // An iteration's VPLs and trees, in rays: about 40 per VPL (their light paths and the
+    // build; 22 to 71 on the bundled and Bitterli scenes, against a camera sample's rays).
+    const double fixedCost = 40.0 * double(m_last.vpls());
+    // Brightness 0: the image's mean squared error (RMS, as the references are compared), while
+    // the counts' shape below keeps the allocation's weights. By the allocation's brightness
+    // the Cornell box took 17 samples: 13% more RMS cost at equal time than 8, 4% less relMSE
+    // (docs/lightcuts.md, "Camera samples chosen per scene").
+    m_sppChoice = chooseSpp(m_pilot, m_firstCuts, cuts, m_pixelSpp, m_settings.spp, cam.width, cam.height, 0.f, fixedCost,
+                            LightcutsSettings::kAutoSppMin, LightcutsSettings::kAutoSppMax);
+    a.spp = m_sppChoice.spp;
+    a.minSpp = std::max(1, a.spp / 2);
+    a.maxSpp = 8 * a.spp;
+    m_pixelSpp = allocateSamples(m_pilot, cam.width, cam.height, a);
+    m_pilot = std::vector<PilotPixel>();
+    m_firstCuts = std::vector<CutPilot>();
+    // The chosen count is reported by the iterations that use it (from 2 on).
+    if (index == 1) {
+      m_last.pilotSeconds = pilotSeconds;
+      return second;
+    }
+  }
   double pilotSeconds = since(t);
-  PassResult r = iterate(index, nullptr);
+  r = iterate(index, nullptr);
   m_last.pilotSeconds = pilotSeconds;
   return r;
 }
 
-PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
+PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cutParts) {
   auto t0 = std::chrono::steady_clock::now();
   IterationStats st;
   const uint64_t passKey = uint64_t(index);
@@ -965,12 +1005,16 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
     const uint64_t pilotRays = n.rays - pilotRays0;
     int cuts = std::min(hits, cutsPerPixel);
     float weight = cuts > 0 ? float(hits) / float(cuts) : 0.f;
+    RGB cutSum{};  // the cuts' light (for the pilot and autoSpp)
     for (int j = 0; j < cuts; ++j) {
       const float before = pilot ? luminance(sum) : 0.f;
-      add(cameraCut(ctx, chosen[j], ws, shared, cam.eye, n) * chosenBeta[j] * weight);
+      RGB L = cameraCut(ctx, chosen[j], ws, shared, cam.eye, n) * chosenBeta[j] * weight;
+      add(L);
+      if (isFinite(L)) cutSum += L;
       // Where every sample gets a cut (--cut-samples 0), a sample's cut is its own light too.
       if (pilot && cuts == hits) buffers.sampleLum[size_t(buffers.chosenSample[size_t(j)])] += luminance(sum) - before;
     }
+    float cutPart = luminance(cutSum) / float(spp);  // the pixel's light that its samples do not average
     if (split) {
       Pcg32 er = makeRng(m_settings.seed, passKey, pixel, kEmissionStream);
       for (int e = 0; e < emissionSamples; ++e) {
@@ -983,9 +1027,14 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
         seen += seenDirectly(m_scene, ray, found, hit);
       }
       out.image.at(x, y) = sum / float(spp) + seen / float(spp + emissionSamples);
+      // What the camera sees directly here is mostly the emission samples': for the samples'
+      // count it is like the cut, a part that more samples hardly change.
+      cutPart += luminance(seen) / float(spp + emissionSamples);
     } else {
       out.image.at(x, y) = sum / float(spp);
     }
+    // The cuts' and the emission samples' rays.
+    if (cutParts) cutParts[pixel] = CutPilot{cutPart, float(n.rays - pilotRays0 - pilotRays)};
     if (m_settings.aov == Aov::CutSize) m_aov.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     if (m_settings.aov == Aov::Samples) m_aov.at(x, y) = rgb(float(spp));
     if (pilot) {
@@ -1032,6 +1081,12 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot) {
   st.emissionPixels = m_emissionPixels;
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
   st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;
+  // autoSpp: an iteration that renders at the chosen count reports it.
+  if (!pilot && !cutParts && m_sppChoice.spp > 0) {
+    st.chosenSpp = m_sppChoice.spp;
+    st.cutVariance = m_sppChoice.cutVariance;
+    st.sampleVariance = m_sppChoice.sampleVariance;
+  }
   m_last = st;
   return out;
 }

@@ -86,6 +86,14 @@ struct LightcutsSettings {
   // renders iteration 0 first for the same counts. At spp 1 nothing can move (no pixel can
   // take fewer): off.
   bool adaptive = false;
+  // With adaptive (and cutSamples > 0, spp >= 2): spp is only the first two iterations' mean
+  // count; from iteration 2 on the mean is chosen from them (chooseSpp in render/adaptive.h),
+  // between kAutoSppMin and kAutoSppMax, where the error at equal time is least: more samples
+  // where their own light is the noise, fewer where the cut's is. The counts depend on
+  // iterations 0 and 1 alone; a renderer whose first pass is a later one renders both first.
+  bool autoSpp = false;
+  static constexpr int kAutoSppMin = 4;
+  static constexpr int kAutoSppMax = 64;
   // The cut's clusters of glossy VPLs shaded by a light drawn at each shading point
   // (lightcut.h, detail::sampleClusterLight: down the tree by the children's error bounds),
   // not by the build-time shadingRep; off: the build-time representative.
@@ -113,8 +121,12 @@ struct IterationStats {
   uint64_t gatherPathRays = 0;
   uint64_t emissionPixels = 0;  // pixels that take emission samples
   // Adaptive: iteration 0 rendered again as the pilot, where a renderer's first pass is a
-  // later one (in that pass's time).
+  // later one (in that pass's time), and with autoSpp iteration 1 too.
   double pilotSeconds = 0;
+  // With autoSpp: the mean camera samples per pixel chosen from iterations 0 and 1 (0 until
+  // then), and what it was chosen from (render/adaptive.h).
+  int chosenSpp = 0;
+  double cutVariance = 0, sampleVariance = 0;
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
   // times add up, the cut's mean is averaged over iterations (`it` stands for `count` of them,
@@ -139,6 +151,11 @@ struct IterationStats {
     emissionPixels = it.emissionPixels;
     pilotSeconds += it.pilotSeconds;
     clamp = it.clamp;
+    if (it.chosenSpp > 0) {
+      chosenSpp = it.chosenSpp;
+      cutVariance = it.cutVariance;
+      sampleVariance = it.sampleVariance;
+    }
   }
 };
 
@@ -165,7 +182,8 @@ constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(Ligh
 double peakBytesPerVpl(const Scene& scene);
 
 // Bytes of the per-iteration and film buffers of a width x height render.
-size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads);
+// autoSpp: with the cut parts of the two iterations the count is chosen from.
+size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads, bool autoSpp = false);
 
 class LightcutsRenderer : public PassRenderer {
  public:
@@ -201,9 +219,16 @@ class LightcutsRenderer : public PassRenderer {
   uint64_t m_emissionPixels = 0;
   int m_emissionSamples = 0;  // per marked pixel per iteration
   std::vector<uint16_t> m_pixelSpp;  // adaptive: per pixel; empty: spp everywhere
+  // autoSpp: the pilot's measurements, kept until iteration 1 has given the cuts once more;
+  // then the choice (its spp 0 before).
+  std::vector<PilotPixel> m_pilot;
+  std::vector<CutPilot> m_firstCuts;
+  SppChoice m_sppChoice;
   void findEmissionPixels();
   // One iteration; with pilot non-null, with spp samples everywhere and pilot[pixel] filled.
-  PassResult iterate(int index, PilotPixel* pilot);
+  // pilot: iteration 0's measurements (adaptive); cuts: each pixel's cut part (autoSpp's
+  // iterations 0 and 1).
+  PassResult iterate(int index, PilotPixel* pilot, CutPilot* cuts = nullptr);
 };
 
 }  // namespace plc

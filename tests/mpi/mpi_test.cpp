@@ -189,6 +189,29 @@ bool waitForCheckpoint(const std::string& path, int passes, double seconds) {
 // kill -9 of rank 1: the job ends with an error; the checkpoint and the image on disk are
 // whole; --resume continues on one process and on two ranks to the image of an
 // uninterrupted single-process render.
+// Without --spp anywhere, lightcuts chooses the mean count from iterations 0 and 1; a rank
+// whose first pass is a later one renders both first, so every rank chooses the same count
+// and the film is the single process's, bit for bit.
+TEST(Mpi, TheChosenSampleCountIsEveryRanks) {
+  REQUIRE_MPIRUN();
+  test::TempDir dir;
+  for (const char* f : {"cornell_diffuse_area.obj", "cornell_diffuse_area.mtl"})
+    std::filesystem::copy(test::sourcePath(std::string("scenes/cornell-box/") + f), dir.file(f));
+  nlohmann::json box = nlohmann::json::parse(test::readFile(scene()));
+  box.erase("render");
+  test::writeFile(dir.file("box.json"), box.dump());
+  std::string common = dir.file("box.json") + kArgs + " --iterations 6 --stats";
+  ASSERT_EQ(shell(std::string(PLC_BINARY) + " render " + common + " --threads 2 -o " + dir.file("one.exr") + " > " +
+                  dir.file("one.json")),
+            0);
+  ASSERT_EQ(shell(mpirun(2) + " render " + common + " --threads 1 -o " + dir.file("two.exr") + " > " + dir.file("two.json")),
+            0);
+  EXPECT_EQ(maxRelativeDifference(readImage(dir.file("two.exr")), readImage(dir.file("one.exr"))), 0.0);
+  nlohmann::json one = nlohmann::json::parse(test::readFile(dir.file("one.json")));
+  EXPECT_GE(one.at("spp_chosen").get<int>(), 4);
+  EXPECT_EQ(nlohmann::json::parse(test::readFile(dir.file("two.json"))).at("spp_chosen"), one.at("spp_chosen"));
+}
+
 TEST(Mpi, AKilledRankEndsTheJobAndItsCheckpointResumesOnAnyRankCount) {
   REQUIRE_MPIRUN();
   test::TempDir dir;

@@ -249,6 +249,44 @@ TEST(MaterialBox, AdaptiveCameraSamples) {
   expectAgreement("adaptive camera samples", lightcutsStats(s, ls, 100), pathStats(s, 32, 24, 3), 0.015);
 }
 
+// The mean count chosen from iterations 0 and 1 (autoSpp): within its bounds from iteration 2
+// on, the same whichever pass a renderer starts at (a resumed render, an MPI rank), and the
+// image still the path tracer's.
+TEST(MaterialBox, ChosenCameraSamples) {
+  Scene s = box(glass(BsdfType::Dielectric), plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f));
+  LightcutsSettings ls = defaultsShape(true);
+  ls.adaptive = true;
+  ls.autoSpp = true;
+  ls.spp = 8;
+  Tracer tracer(s);
+  LightcutsRenderer first(s, tracer, ls);
+  first.renderPass(0);
+  Image second = first.renderPass(1).image;
+  EXPECT_EQ(first.lastStats().chosenSpp, 0);  // chosen now, used from iteration 2 on
+  Image thirdPass = first.renderPass(2).image;
+  const int k = first.lastStats().chosenSpp;
+  RecordProperty("chosen", k);
+  EXPECT_GE(k, LightcutsSettings::kAutoSppMin);
+  EXPECT_LE(k, LightcutsSettings::kAutoSppMax);
+  // The counts now have the chosen mean (by cost; at least k / 2 everywhere).
+  int lowest = 1 << 20;
+  for (uint16_t c : first.pixelSamples()) lowest = std::min(lowest, int(c));
+  EXPECT_EQ(lowest, std::max(1, k / 2));
+  Image fourth = first.renderPass(3).image;
+  // Renderers that start later (resumed, an MPI rank's), or that skip from pass 0 to pass 2.
+  for (int start : {1, 2, 3, -2}) {
+    LightcutsRenderer fresh(s, tracer, ls);
+    if (start < 0) fresh.renderPass(0);
+    const int pass = start < 0 ? -start : start;
+    Image again = fresh.renderPass(pass).image;
+    const Image& want = pass == 1 ? second : pass == 2 ? thirdPass : fourth;
+    ASSERT_EQ(want.pixels.size(), again.pixels.size());
+    EXPECT_EQ(std::memcmp(want.pixels.data(), again.pixels.data(), want.pixels.size() * sizeof(RGB)), 0) << start;
+    EXPECT_EQ(fresh.lastStats().chosenSpp, pass == 1 ? 0 : k) << start;
+  }
+  expectAgreement("chosen camera samples", lightcutsStats(s, ls, 60), pathStats(s, 32, 24, 3), 0.015);
+}
+
 // Just below the very-glossy threshold the plastic and the metal are passed through (sampled,
 // with next-event estimation at them); just above it, shaded with glossy VPLs. The two images
 // agree within their noise: the image does not jump at the threshold. (Each side against the

@@ -104,5 +104,81 @@ TEST(AdaptiveSamples, BoundsAndBudgetHold) {
   }
 }
 
+// The mean count (chooseSpp): per pixel, an iteration's variance V_c + s^2 / n and cost
+// A + n C; the image's (V_c + S / K) (A + K C) is least at K = sqrt(S A / (V_c C)).
+struct ChoiceInput {
+  std::vector<PilotPixel> pilot = uniformPilot(2.f, 6.f);  // s^2 = 2, C = 6 + 4 a sample
+  // Cut parts of luminance 1 and 1.5: V_c = 0.5^2 / 2 = 0.125; the first's 100 rays are A.
+  std::vector<CutPilot> first = std::vector<CutPilot>(size_t(kW * kH), CutPilot{1.f, 100.f});
+  std::vector<CutPilot> second = std::vector<CutPilot>(size_t(kW * kH), CutPilot{1.5f, 70.f});
+  std::vector<uint16_t> counts = std::vector<uint16_t>(size_t(kW * kH), 8);
+  ChoiceInput() {
+    for (PilotPixel& q : pilot) q.luminance = 1.f;
+  }
+  SppChoice choose(double fixed = 0.0, float brightness = 0.f, int lo = 1, int hi = 64) const {
+    return chooseSpp(pilot, first, second, counts, 8, kW, kH, brightness, fixed, lo, hi);
+  }
+};
+
+TEST(ChosenSpp, LeastVarianceTimesCost) {
+  const double n = double(kW * kH);
+  ChoiceInput in;
+  SppChoice c = in.choose();
+  EXPECT_NEAR(c.cutVariance, 0.125 * n, 1e-6 * n);
+  EXPECT_NEAR(c.sampleVariance, 2.0 * n, 1e-6 * n);
+  EXPECT_NEAR(c.fixedCost, 100.0 * n, 1e-6 * n);
+  EXPECT_NEAR(c.sampleCost, 10.0 * n, 1e-6 * n);
+  // sqrt(2 * 100 / (0.125 * 10)) = 12.65; of the integers, 13 has the least variance times cost.
+  EXPECT_EQ(c.spp, 13);
+  auto objective = [](double k, double fixed) { return (0.125 + 2.0 / k) * (100.0 + fixed + 10.0 * k); };
+  for (int k = 1; k <= 64; ++k) EXPECT_LE(objective(13, 0), objective(k, 0)) << k;
+  // The VPLs' and trees' cost adds to the cuts': sqrt(2 * 400 / 1.25) = 25.3.
+  SppChoice f = in.choose(300.0 * n);
+  EXPECT_EQ(f.spp, 25);
+  for (int k = 1; k <= 64; ++k) EXPECT_LE(objective(25, 300), objective(k, 300)) << k;
+  // A uniform brightness weighs both parts alike: the same count.
+  EXPECT_EQ(in.choose(0.0, 1.f).spp, 13);
+  // Within the bounds.
+  EXPECT_EQ(in.choose(0.0, 0.f, 16, 64).spp, 16);
+  EXPECT_EQ(in.choose(0.0, 0.f, 1, 10).spp, 10);
+}
+
+// The samples' variance counts at the pilot's allocation: a pixel that had twice the mean count
+// has half its sample variance per unit of K, and costs twice as much per unit.
+TEST(ChosenSpp, TheAllocationsShapeIsCounted) {
+  const double n = double(kW * kH);
+  ChoiceInput in;
+  for (size_t i = 0; i < in.counts.size(); ++i) in.counts[i] = i % 2 ? 16 : 4;  // u = 2 and 0.5
+  SppChoice c = in.choose();
+  EXPECT_NEAR(c.sampleVariance, n / 2 * (2.0 / 2.0 + 2.0 / 0.5), 1e-6 * n);
+  EXPECT_NEAR(c.sampleCost, n / 2 * (10.0 * 2.0 + 10.0 * 0.5), 1e-6 * n);
+  EXPECT_EQ(c.spp, int(std::lround(std::sqrt(c.sampleVariance * c.fixedCost / (c.cutVariance * c.sampleCost)))));
+}
+
+// Where the cut never varies the samples are all the noise (the most); where the samples never
+// vary, the cuts are (the fewest). A pixel whose cut is not finite counts for nothing.
+TEST(ChosenSpp, OnePartWithoutVariance) {
+  ChoiceInput still;
+  for (CutPilot& c : still.second) c.luminance = 1.f;
+  EXPECT_EQ(still.choose(0.0, 0.f, 4, 64).spp, 64);
+  ChoiceInput quiet;
+  for (PilotPixel& q : quiet.pilot) q.variance = 0.f;
+  EXPECT_EQ(quiet.choose(0.0, 0.f, 4, 64).spp, 4);
+  ChoiceInput odd;
+  odd.second[7].luminance = NAN;
+  odd.pilot[9].variance = INFINITY;
+  SppChoice c = odd.choose();
+  EXPECT_TRUE(std::isfinite(c.cutVariance) && std::isfinite(c.sampleVariance));
+  EXPECT_EQ(c.spp, 13);
+  // Inputs of the wrong size: the pilot's count, within the bounds.
+  EXPECT_EQ(chooseSpp({}, {}, {}, {}, 8, kW, kH, 0.f, 0.0, 4, 64).spp, 8);
+  // Where the sum is out of range, the bound: Vc near 0 is the largest count, as Vc = 0 is.
+  ChoiceInput tiny;
+  for (CutPilot& c : tiny.first) c.luminance = 0.f;
+  for (CutPilot& c : tiny.second) c.luminance = 1e-20f;  // K about 1e30
+  for (PilotPixel& q : tiny.pilot) q.variance = 1e19f;
+  EXPECT_EQ(tiny.choose(0.0, 0.f, 4, 64).spp, 64);
+}
+
 }  // namespace
 }  // namespace plc

@@ -126,6 +126,44 @@ TEST(Interrupt, SecondSigintExitsAtOnceLeavingGoodFiles) {
   }
 }
 
+// Without --spp in the scene or on the command line, lightcuts chooses the mean count from
+// iterations 0 and 1: a render resumed at iteration 3 renders both again and gets the same
+// count, so the same image bit for bit. A checkpoint from before the choice (no auto-spp key)
+// keeps the count it had.
+TEST(Interrupt, AChosenSampleCountResumesBitIdentically) {
+  TempDir dir;
+  for (const char* f : {"cornell_diffuse_area.obj", "cornell_diffuse_area.mtl"})
+    std::filesystem::copy(test::sourcePath(std::string("scenes/cornell-box/") + f), dir.file(f));
+  nlohmann::json scene = nlohmann::json::parse(test::readFile(test::sourcePath("scenes/cornell-box/cornell-box.json")));
+  scene.erase("render");
+  test::writeFile(dir.file("box.json"), scene.dump());
+  std::string args = "render " + dir.file("box.json") + " --integrator lightcuts --vpls 2000 --width 24 --height 24 -q";
+  auto full = test::runPlc(args + " --iterations 5 --stats -o " + dir.file("full.pfm"));
+  ASSERT_EQ(full.exitCode, 0) << full.err;
+  nlohmann::json stats = nlohmann::json::parse(full.out);
+  EXPECT_GT(stats.at("spp_chosen").get<int>(), 0);  // chosen, and used from iteration 2 on
+  // Two iterations use no chosen count: none is reported.
+  auto two = test::runPlc(args + " --iterations 2 --stats -o " + dir.file("two.pfm"));
+  ASSERT_EQ(two.exitCode, 0) << two.err;
+  EXPECT_EQ(nlohmann::json::parse(two.out).at("spp_chosen"), 0);
+  ASSERT_EQ(test::runPlc(args + " --iterations 3 --checkpoint " + dir.file("a.ckpt") + " -o " + dir.file("part.pfm")).exitCode, 0);
+  Checkpoint ck = readCheckpoint(dir.file("a.ckpt"));
+  EXPECT_EQ(ck.options.at("image").at("auto-spp"), true);
+  auto resumed = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 5 --stats -o " + dir.file("resumed.pfm"));
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+  EXPECT_EQ(nlohmann::json::parse(resumed.out).at("spp_chosen"), stats.at("spp_chosen"));
+  EXPECT_EQ(test::readFile(dir.file("full.pfm")), test::readFile(dir.file("resumed.pfm")));
+  // --spp now would mix counts in one render: refused.
+  auto spp = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 5 --spp 8 -o " + dir.file("x.pfm"));
+  EXPECT_EQ(spp.exitCode, 2);
+  EXPECT_NE(spp.err.find("--spp is incompatible with the checkpoint"), std::string::npos) << spp.err;
+  ck.options["image"].erase("auto-spp");
+  writeCheckpoint(dir.file("old.ckpt"), ck);
+  auto old = test::runPlc("render --resume " + dir.file("old.ckpt") + " --iterations 5 --stats -o " + dir.file("old.pfm"));
+  ASSERT_EQ(old.exitCode, 0) << old.err;
+  EXPECT_EQ(nlohmann::json::parse(old.out).at("spp_chosen"), 0);
+}
+
 TEST(Interrupt, ResumeRefusesAChangedSceneOrIncompatibleOptions) {
   TempDir dir;
   for (const char* f : {"furnace.json", "furnace.obj", "furnace.mtl"})
