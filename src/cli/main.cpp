@@ -186,6 +186,10 @@ int resumeRender(CLI::App& render, RenderOptions& ro) {
   plc::cli::RenderOptions resumed = ro;
   plc::cli::setOptions(image, resumed);
   plc::cli::setOptions(run, resumed);
+  // A path-traced checkpoint has no compensation key (a VPL option); the default must not
+  // reach the path tracer, as in a fresh render (--compensate given now still is an error).
+  CLI::Option* compensate = render.get_option_no_throw("--compensate");
+  if (resumed.integrator == "path" && !(compensate && compensate->count() > 0)) resumed.compensate = false;
   plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(resumed.scene);
   return plc::cli::runRender(resumed, loaded, &ck);
 }

@@ -162,6 +162,29 @@ TEST(Interrupt, AChosenSampleCountResumesBitIdentically) {
   auto old = test::runPlc("render --resume " + dir.file("old.ckpt") + " --iterations 5 --stats -o " + dir.file("old.pfm"));
   ASSERT_EQ(old.exitCode, 0) << old.err;
   EXPECT_EQ(nlohmann::json::parse(old.out).at("spp_chosen"), 0);
+  // Where nothing is chosen (--no-adaptive), the render is the one --spp 8 gives: the same VPLs
+  // for a memory budget, no auto-spp in its checkpoint, and --spp 8 accepted on resume.
+  std::string fixed = args + " --no-adaptive --memory-budget 3M --iterations 3 --stats";
+  auto a = test::runPlc(fixed + " --checkpoint " + dir.file("f.ckpt") + " -o " + dir.file("f.pfm"));
+  auto b = test::runPlc(fixed + " --spp 8 -o " + dir.file("g.pfm"));
+  ASSERT_EQ(a.exitCode, 0) << a.err;
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out).at("vpls"), nlohmann::json::parse(b.out).at("vpls"));
+  EXPECT_EQ(test::readFile(dir.file("f.pfm")), test::readFile(dir.file("g.pfm")));
+  EXPECT_EQ(readCheckpoint(dir.file("f.ckpt")).options.at("image").at("auto-spp"), false);
+  EXPECT_EQ(test::runPlc("render --resume " + dir.file("f.ckpt") + " --iterations 4 --spp 8 -o " + dir.file("h.pfm")).exitCode, 0);
+}
+
+// A path-traced render resumes (the VPL integrators' compensation, on by default, is not
+// the path tracer's).
+TEST(Interrupt, APathTracedRenderResumes) {
+  TempDir dir;
+  std::string args = "render " + kScene + " --integrator path --spp 2 --width 16 --height 16 --seed 3 -q";
+  ASSERT_EQ(test::runPlc(args + " --iterations 4 -o " + dir.file("full.pfm")).exitCode, 0);
+  ASSERT_EQ(test::runPlc(args + " --iterations 2 --checkpoint " + dir.file("p.ckpt") + " -o " + dir.file("part.pfm")).exitCode, 0);
+  auto resumed = test::runPlc("render --resume " + dir.file("p.ckpt") + " --iterations 4 -o " + dir.file("resumed.pfm"));
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+  EXPECT_EQ(test::readFile(dir.file("full.pfm")), test::readFile(dir.file("resumed.pfm")));
 }
 
 TEST(Interrupt, ResumeRefusesAChangedSceneOrIncompatibleOptions) {
