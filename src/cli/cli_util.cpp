@@ -112,7 +112,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.compensationSamples = opt.compensationSamples;
   ls.bruteForce = opt.integrator == "vpl";
   ls.spp = opt.spp;
-  ls.autoSpp = opt.autoSpp && opt.integrator == "lightcuts";
+  ls.autoSpp = opt.autoSpp;  // lightcuts only (applyIntegratorSpp)
   ls.seed = opt.seed;
   using Aov = LightcutsSettings::Aov;
   ls.aov = opt.aov == "cutsize" ? Aov::CutSize : opt.aov == "samples" ? Aov::Samples : Aov::None;

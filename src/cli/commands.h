@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "render/adaptive.h"
+
 namespace plc {
 struct LoadedScene;
 struct Checkpoint;
@@ -75,10 +77,8 @@ struct RenderOptions {
 // integrators (the path tracer keeps its 1 a pass).
 inline void applyIntegratorSpp(RenderOptions& o) {
   if (o.integrator != "path" && !o.sppGiven) o.spp = kLightcutsSpp;
-  // Where the renderer chooses (LightcutsSettings::autoSpp): adaptive camera samples, and
-  // cuts at some of the first two iterations' samples, not all.
-  o.autoSpp = o.integrator == "lightcuts" && !o.sppGiven && o.adaptive && o.spp >= 2 && o.cutSamples > 0 &&
-              o.cutSamples < o.spp;
+  // Where the renderer chooses (LightcutsSettings::autoSpp).
+  o.autoSpp = o.integrator == "lightcuts" && !o.sppGiven && sppCanBeChosen(o.adaptive, o.spp, o.cutSamples);
 }
 
 // The options that shape the image (a resumed render must use the same ones), and the

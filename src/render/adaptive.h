@@ -55,6 +55,12 @@ std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int 
 // over pixels with the allocation's weights (brightness), variance times cost, (V_c + S / K)
 // (A + K C), the image's error at equal time, is least at K = sqrt(S A / (V_c C)), rounded
 // and clamped to [lo, hi] (hi where no cut varies, lo where no sample does).
+// Whether the mean count can be chosen (chooseSpp): with adaptive samples, at least 2 of them
+// in the first two iterations, and a cut at some of them but not at all.
+inline bool sppCanBeChosen(bool adaptive, int spp, int cutSamples) {
+  return adaptive && spp >= 2 && cutSamples > 0 && cutSamples < spp;
+}
+
 struct SppChoice {
   int spp = 0;
   double cutVariance = 0, sampleVariance = 0;  // V_c and S, weighted sums over pixels

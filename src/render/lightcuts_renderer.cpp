@@ -777,8 +777,8 @@ PassResult LightcutsRenderer::renderPass(int index) {
   if (!m_settings.adaptive || m_settings.spp < 2) return iterate(index, nullptr);
   // Where every sample of the first two iterations gets a cut (--cut-samples 0 or at least
   // spp), the cuts are the samples' own light: nothing to choose between.
-  const bool autoSpp = m_settings.autoSpp && m_settings.cutSamples > 0 && m_settings.cutSamples < m_settings.spp &&
-                       !m_settings.bruteForce;
+  const bool autoSpp = m_settings.autoSpp && !m_settings.bruteForce &&
+                       sppCanBeChosen(m_settings.adaptive, m_settings.spp, m_settings.cutSamples);
   const bool chosen = !autoSpp || m_sppChoice.spp > 0;
   if (!m_pixelSpp.empty() && chosen) return iterate(index, nullptr);
   auto t = std::chrono::steady_clock::now();
@@ -796,7 +796,6 @@ PassResult LightcutsRenderer::renderPass(int index) {
     if (!autoSpp) m_pilot = std::vector<PilotPixel>();
     if (index == 0) return first;
   }
-  PassResult r;
   if (autoSpp) {
     const double pilotSeconds = index == 1 ? since(t) : 0.0;  // iteration 0's, rendered here
     std::vector<CutPilot> cuts(pixels);
@@ -823,7 +822,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
     }
   }
   double pilotSeconds = since(t);
-  r = iterate(index, nullptr);
+  PassResult r = iterate(index, nullptr);
   m_last.pilotSeconds = pilotSeconds;
   return r;
 }
@@ -1082,11 +1081,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
   st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;
   // autoSpp: an iteration that renders at the chosen count reports it.
-  if (!pilot && !cutParts && m_sppChoice.spp > 0) {
-    st.chosenSpp = m_sppChoice.spp;
-    st.cutVariance = m_sppChoice.cutVariance;
-    st.sampleVariance = m_sppChoice.sampleVariance;
-  }
+  if (!pilot && !cutParts) st.chosenSpp = m_sppChoice.spp;  // 0 where none was chosen
   m_last = st;
   return out;
 }

@@ -86,7 +86,7 @@ struct LightcutsSettings {
   // renders iteration 0 first for the same counts. At spp 1 nothing can move (no pixel can
   // take fewer): off.
   bool adaptive = false;
-  // With adaptive (and cutSamples > 0, spp >= 2): spp is only the first two iterations' mean
+  // Where sppCanBeChosen (render/adaptive.h): spp is only the first two iterations' mean
   // count; from iteration 2 on the mean is chosen from them (chooseSpp in render/adaptive.h),
   // between kAutoSppMin and kAutoSppMax, where the error at equal time is least: more samples
   // where their own light is the noise, fewer where the cut's is. The counts depend on
@@ -123,10 +123,9 @@ struct IterationStats {
   // Adaptive: iteration 0 rendered again as the pilot, where a renderer's first pass is a
   // later one (in that pass's time), and with autoSpp iteration 1 too.
   double pilotSeconds = 0;
-  // With autoSpp: the mean camera samples per pixel chosen from iterations 0 and 1 (0 until
-  // then), and what it was chosen from (render/adaptive.h).
+  // With autoSpp: the mean camera samples per pixel chosen from iterations 0 and 1, in the
+  // iterations that render at it (0 in others).
   int chosenSpp = 0;
-  double cutVariance = 0, sampleVariance = 0;
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
   // times add up, the cut's mean is averaged over iterations (`it` stands for `count` of them,
@@ -151,11 +150,7 @@ struct IterationStats {
     emissionPixels = it.emissionPixels;
     pilotSeconds += it.pilotSeconds;
     clamp = it.clamp;
-    if (it.chosenSpp > 0) {
-      chosenSpp = it.chosenSpp;
-      cutVariance = it.cutVariance;
-      sampleVariance = it.sampleVariance;
-    }
+    if (it.chosenSpp > 0) chosenSpp = it.chosenSpp;
   }
 };
 

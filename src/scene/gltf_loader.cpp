@@ -913,7 +913,7 @@ std::string stashedForTinygltf(const std::string& path, bool binary) {
     f.seekg(0);
   }
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (!mentions(bytes)) return {};
+  if (!binary && !mentions(bytes)) return {};  // a .glb's JSON chunk was looked at above
   size_t begin = 0, length = bytes.size();
   if (binary) {  // header (magic, version, length), then the JSON chunk (length, type, data)
     if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0 || bytes.compare(16, 4, "JSON") != 0) return {};

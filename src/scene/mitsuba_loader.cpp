@@ -1362,7 +1362,10 @@ void readSensor(Reader& r, const pugi::xml_node& n) {
   for (pugi::xml_node f : n.children("film")) {
     auto side = [&](const char* k, double def) {
       const double v = r.num(f, k, def);
-      if (!(v >= 1.0 && v <= 16384.0)) throw r.err(f, std::string("the film's ") + k + " must be 1 to 16384 pixels");
+      // Checked before the conversion to int, which a value out of its range would not survive
+      // (checkResolution, below, then has nothing left to refuse here).
+      if (!(v >= 1.0 && v <= double(kMaxResolution)))
+        throw r.err(f, fmt::format("the film's {} must be 1 to {} pixels", k, kMaxResolution));
       return int(v);
     };
     w = side("width", 768);

@@ -24,8 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr int kMaxResolution = 16384;
-
 struct JsonReader {
   std::string path;
 

@@ -19,7 +19,10 @@ struct LoadedScene {
 // strict applies to them.
 LoadedScene loadScene(const std::string& path, bool strict = false);
 
-// Throws plc::Error naming path unless 1 <= width, height <= 16384.
+// The largest image width or height.
+constexpr int kMaxResolution = 16384;
+
+// Throws plc::Error naming path unless 1 <= width, height <= kMaxResolution.
 void checkResolution(const std::string& path, int width, int height);
 
 // Loads an image as linear RGB texels: EXR, PFM and Radiance HDR as they are, 8-bit formats
