@@ -113,6 +113,7 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
   ls.bruteForce = opt.integrator == "vpl";
   ls.spp = opt.spp;
   ls.autoSpp = opt.autoSpp;  // lightcuts only (applyIntegratorSpp)
+  ls.autoCompensationSamples = opt.autoCompensationSamples;
   ls.seed = opt.seed;
   using Aov = LightcutsSettings::Aov;
   ls.aov = opt.aov == "cutsize" ? Aov::CutSize : opt.aov == "samples" ? Aov::Samples : Aov::None;
@@ -121,7 +122,8 @@ RendererSetup makeRenderer(const RenderOptions& opt, const Scene& scene, const T
     // the same every iteration, so peak memory does not grow with iterations.
     size_t budget = parseByteSize(opt.memoryBudget);
     size_t buffers =
-        renderBufferBytes(scene.camera.width, scene.camera.height, opt.maxCut, ls.aov != Aov::None, threads, ls.autoSpp);
+        renderBufferBytes(scene.camera.width, scene.camera.height, opt.maxCut, ls.aov != Aov::None, threads, ls.autoSpp,
+                          ls.autoCompensationSamples);
     const double perVpl = peakBytesPerVpl(scene);
     size_t fits = budget > buffers ? size_t(double(budget - buffers) / perVpl) : 0;
     if (opt.vplsGiven) {

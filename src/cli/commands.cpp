@@ -41,11 +41,11 @@ std::string statsJson(const std::string& name, const IterationStats& t, const Pr
       "\"compensation_shadow_rays\": {}, \"direct_rays\": {}, \"emission_rays\": {}, \"emission_pixels\": {}, \"gather_path_rays\": {}, \"rays\": {}, \"rays_per_render_second\": {:.4g}, "
       "\"vpl_seconds\": {:.4f}, \"tree_build_seconds\": {:.4f}, \"tree_bytes\": {}, \"bytes_per_vpl\": {:.1f}, "
       "\"mean_cut\": {:.2f}, \"max_cut\": {}, \"shadow_rays\": {}, \"render_seconds\": {:.4f}, "
-      "\"pilot_seconds\": {:.4f}, \"spp_chosen\": {}, \"total_seconds\": {:.4f}, \"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}",
+      "\"pilot_seconds\": {:.4f}, \"spp_chosen\": {}, \"compensation_samples_chosen\": {}, \"total_seconds\": {:.4f}, \"nonfinite_samples\": {}, \"peak_rss_bytes\": {}}}",
       name, res.passes, vpls, t.vplsByKind[0], t.vplsByKind[1], t.vplsByKind[2], t.vplsByKind[3], t.indirectVpls, b1,
       t.clamp, compensate, t.compensationRays, t.compensationHits, t.compensationShadowRays, t.directRays, t.emissionRays, t.emissionPixels, t.gatherPathRays, res.rays,
       t.renderSeconds > 0 ? double(res.rays) / t.renderSeconds : 0.0, t.vplSeconds, t.buildSeconds, t.treeBytes, vpls > 0 ? double(t.treeBytes) / double(vpls) : 0.0, t.meanCut,
-      t.maxCut, t.shadowRays, t.renderSeconds, t.pilotSeconds, t.chosenSpp, res.seconds, res.nonFinite, peakRssBytes());
+      t.maxCut, t.shadowRays, t.renderSeconds, t.pilotSeconds, t.chosenSpp, t.chosenCompensationSamples, res.seconds, res.nonFinite, peakRssBytes());
 }
 
 // out/x.exr + cutsize -> out/x_cutsize.exr
@@ -293,9 +293,14 @@ int runRender(const RenderOptions& opt, LoadedScene& loaded, const Checkpoint* r
     fmt::print(stderr, "plc: {} ranks of {} threads; passes rendered by each rank: {}\n", world.size, threadCount, perRank);
   if (!opt.quiet) {
     // With the count chosen (autoSpp): the chosen mean, and the first two iterations' spp.
-    std::string spp = lightcuts && total.chosenSpp > 0 ? fmt::format("{} (chosen; {} in the first two)", total.chosenSpp, opt.spp)
-                                                       : std::to_string(opt.spp);
-    fmt::print(stderr, "{}: {} {} x {} spp in {:.2f}s, {:.2f} Mrays/s; wrote", renderer.name(), res.passes,
+    std::string spp = lightcuts && total.chosenSpp > 0
+                          ? fmt::format("{} spp (chosen; {} in the first two)", total.chosenSpp, opt.spp)
+                          : std::to_string(opt.spp) + " spp";
+    // And the compensation rays chosen with it.
+    if (lightcuts && total.chosenCompensationSamples > 0)
+      spp += fmt::format(" and {} compensation rays a sample (chosen; {} in the first two)",
+                         total.chosenCompensationSamples, LightcutsSettings::kAutoCompensationPilot);
+    fmt::print(stderr, "{}: {} {} x {} in {:.2f}s, {:.2f} Mrays/s; wrote", renderer.name(), res.passes,
                lightcuts ? "iterations" : "passes", spp, res.seconds,
                res.seconds > 0 ? double(res.rays) / res.seconds * 1e-6 : 0.0);
     for (const std::string& o : outputs) fmt::print(stderr, " {}", o);

@@ -28,6 +28,10 @@ struct RenderOptions {
   // lightcuts without a given --spp: kLightcutsSpp for iterations 0 and 1, then chosen from
   // them (LightcutsSettings::autoSpp; with adaptive camera samples only)
   bool autoSpp = false;
+  // With autoSpp, compensation on and no --compensation-samples given (on the command line or
+  // in the scene): the compensation rays are chosen with the count (autoCompensationSamples).
+  bool compensationSamplesGiven = false;
+  bool autoCompensationSamples = false;
   int iterations = 0;  // 0: 16 passes unless --time is given
   double time = 0.0;
   uint64_t seed = 0;
@@ -79,6 +83,7 @@ inline void applyIntegratorSpp(RenderOptions& o) {
   if (o.integrator != "path" && !o.sppGiven) o.spp = kLightcutsSpp;
   // Where the renderer chooses (LightcutsSettings::autoSpp).
   o.autoSpp = o.integrator == "lightcuts" && !o.sppGiven && sppCanBeChosen(o.adaptive, o.spp, o.cutSamples);
+  o.autoCompensationSamples = o.autoSpp && o.compensate && !o.compensationSamplesGiven;
 }
 
 // The options that shape the image (a resumed render must use the same ones), and the

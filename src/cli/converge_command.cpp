@@ -56,9 +56,9 @@ int runConverge(const ConvergeOptions& opt, LoadedScene& loaded) {
     for (float a : opt.alphas) {
       Config c{fmt::format("alpha={:.3g}{}", a, comp ? " compensated" : ""), opt.render};
       c.ro.integrator = "lightcuts";
-      applyIntegratorSpp(c.ro);
       c.ro.alpha = a;
       c.ro.compensate = comp;
+      applyIntegratorSpp(c.ro);  // after compensate: the compensation rays are chosen only with it
       configs.push_back(c);
     }
   if (opt.withPath) {

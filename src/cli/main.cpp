@@ -75,7 +75,8 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
       ->check(CLI::Range(0, 1 << 20));
   app->add_option("--compensation-samples", ro.compensationSamples,
                   "With --compensate: compensation rays per camera sample at its first shading point (the first "
-                  "shares the direct light's BSDF ray)")
+                  "shares the direct light's BSDF ray; default: chosen with the camera samples where those are "
+                  "chosen, else 1)")
       ->check(CLI::Range(1, 1 << 16));
   app->add_option("--cut-samples", ro.cutSamples,
                   "Lightcuts per pixel per iteration: of the --spp camera samples, this many (at random among the "
@@ -132,6 +133,12 @@ bool sppGiven(const CLI::App& app) {
   return spp && spp->count() > 0;
 }
 
+// The same for --compensation-samples.
+bool compensationSamplesGiven(const CLI::App& app) {
+  const CLI::Option* k = app.get_option_no_throw("--compensation-samples");
+  return k && k->count() > 0;
+}
+
 std::vector<float> parseAlphas(const std::string& text) {
   std::vector<float> out;
   std::stringstream ss(text);
@@ -164,17 +171,24 @@ int resumeRender(CLI::App& render, RenderOptions& ro) {
   if (!(integrator && integrator->count() > 0) && image.contains("integrator"))
     probe.integrator = image["integrator"].get<std::string>();
   nlohmann::json given = plc::cli::imageOptions(probe);
+  // A render whose camera samples are chosen per scene goes on with the chosen count (checked
+  // first: the check below would name the first two iterations' count as the checkpoint's).
+  CLI::Option* spp = render.get_option_no_throw("--spp");
+  if (spp && spp->count() > 0 && image.value("auto-spp", false))
+    throw plc::fileError(ro.resume, "--spp is incompatible with the checkpoint (its camera samples are chosen per scene; "
+                                    "resume without --spp)");
+  // And one whose compensation rays are chosen with it.
+  CLI::Option* comp = render.get_option_no_throw("--compensation-samples");
+  if (comp && comp->count() > 0 && image.value("auto-compensation-samples", false))
+    throw plc::fileError(ro.resume,
+                         "--compensation-samples is incompatible with the checkpoint (its compensation rays are chosen per "
+                         "scene; resume without --compensation-samples)");
   for (auto it = image.begin(); it != image.end(); ++it) {
     CLI::Option* opt = render.get_option_no_throw("--" + it.key());
     if (opt && opt->count() > 0 && given.contains(it.key()) && given[it.key()] != it.value())
       throw plc::fileError(ro.resume, "--" + it.key() + " " + given[it.key()].dump() + " is incompatible with the checkpoint (" +
                                           it.value().dump() + ")");
   }
-  // A render whose camera samples are chosen per scene goes on with the chosen count.
-  CLI::Option* spp = render.get_option_no_throw("--spp");
-  if (spp && spp->count() > 0 && image.value("auto-spp", false))
-    throw plc::fileError(ro.resume, "--spp is incompatible with the checkpoint (its camera samples are chosen per scene; "
-                                    "resume without --spp)");
   // Outputs and stopping: what the command line says now wins over the checkpoint.
   nlohmann::json run = ck.options.at("run");
   std::vector<std::string> givenNow;
@@ -297,6 +311,7 @@ int run(int argc, char** argv) {
       applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
       if (*reference) o.integrator = "path";  // whatever the scene's render block says
       o.sppGiven = sppGiven(*sub);
+      o.compensationSamplesGiven = compensationSamplesGiven(*sub);
       plc::cli::applyIntegratorSpp(o);
       // A render block's compensation is for the VPL integrators; the path tracer ignores it
       // (on the command line, --compensate with the path tracer is an error).
@@ -308,6 +323,7 @@ int run(int argc, char** argv) {
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene, co.render.strict);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
       co.render.sppGiven = sppGiven(*converge);  // each lightcuts configuration applies kLightcutsSpp
+      co.render.compensationSamplesGiven = compensationSamplesGiven(*converge);
       // After the scene's defaults: its render block may turn compensation on.
       co.compensation = parseCompensation(compensation, co.render.compensate);
       return plc::cli::runConverge(co, loaded);

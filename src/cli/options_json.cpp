@@ -21,6 +21,7 @@ nlohmann::json imageOptions(const RenderOptions& o) {
     j["emission-samples"] = o.emissionSamples;
     j["adaptive"] = o.adaptive;
     j["auto-spp"] = o.autoSpp;
+    j["auto-compensation-samples"] = o.autoCompensationSamples;
     j["sampled-reps"] = o.sampledReps;
     j["compensation-cut"] = o.compensationCut;
     j["compensation-samples"] = o.compensationSamples;
@@ -42,6 +43,7 @@ void addOptionsAddedSince(nlohmann::json& image) {
   if (!image.contains("adaptive")) image["adaptive"] = false;
   if (!image.contains("sampled-reps")) image["sampled-reps"] = false;
   if (!image.contains("auto-spp")) image["auto-spp"] = false;
+  if (!image.contains("auto-compensation-samples")) image["auto-compensation-samples"] = false;
 }
 
 void setOptions(const nlohmann::json& j, RenderOptions& o) {
@@ -68,6 +70,7 @@ void setOptions(const nlohmann::json& j, RenderOptions& o) {
   set("emission-samples", o.emissionSamples);
   set("adaptive", o.adaptive);
   set("auto-spp", o.autoSpp);
+  set("auto-compensation-samples", o.autoCompensationSamples);
   set("sampled-reps", o.sampledReps);
   set("compensation-cut", o.compensationCut);
   set("compensation-samples", o.compensationSamples);

@@ -46,6 +46,19 @@ Smoothed smoothed(const std::vector<PilotPixel>& pilot, int width, int height) {
   return s;
 }
 
+// A pixel's compensation variance that Kc divides (CompPilot: its variance plus twice its
+// covariance; non-finite parts count as 0), and one more compensation ray's cost: its rays at
+// the sample's cost per ray (its shading), kShadingCost + raysPerSample over raysPerSample.
+double compVariance(const CompPilot& p) {
+  const double v = positive(p.variance), cov = std::isfinite(p.covariance) ? double(p.covariance) : 0.0;
+  return v + 2.0 * cov;
+}
+
+double compCost(const PilotPixel& q, const CompPilot& p) {
+  const double rays = positive(q.raysPerSample);
+  return positive(p.rays) * (rays > 0.0 ? (kShadingCost + rays) / rays : 1.0);
+}
+
 }  // namespace
 
 std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int width, int height,
@@ -90,17 +103,20 @@ std::vector<uint16_t> allocateSamples(const std::vector<PilotPixel>& pilot, int 
 
 SppChoice chooseSpp(const std::vector<PilotPixel>& pilot, const std::vector<CutPilot>& first,
                     const std::vector<CutPilot>& second, const std::vector<uint16_t>& counts0, int k0, int width, int height, float brightness,
-                    double fixedCost, int lo, int hi) {
+                    double fixedCost, int lo, int hi, const CompChoiceInput& comp) {
   const size_t count = size_t(width) * size_t(height);
   lo = std::max(1, lo);
   hi = std::max(lo, hi);
   SppChoice c;
   c.spp = std::clamp(k0, lo, hi);
+  const bool chooseComp = comp.pixels && comp.pixels->size() == count && comp.kp >= 1;
+  const int compLo = std::max(1, comp.lo), compHi = std::max(compLo, comp.hi);
+  if (chooseComp) c.compensationSamples = std::clamp(comp.kp, compLo, compHi);
   if (pilot.size() != count || first.size() != count || second.size() != count || counts0.size() != count ||
       count == 0 || k0 < 1)
     return c;
   const Smoothed sm = smoothed(pilot, width, height);
-  double vc = 0.0, s = 0.0, a = std::max(0.0, fixedCost), cs = 0.0;
+  double vc = 0.0, s = 0.0, a = std::max(0.0, fixedCost), cs = 0.0, sc = 0.0, cc = 0.0;
   for (size_t i = 0; i < count; ++i) {
     const PilotPixel& q = pilot[i];
     const double w = brightness != 0.f ? std::pow(sm.mean[i] + sm.e, -double(brightness)) : 1.0;
@@ -110,20 +126,63 @@ SppChoice chooseSpp(const std::vector<PilotPixel>& pilot, const std::vector<CutP
     s += w * positive(q.variance) / u;
     a += positive(first[i].rays);
     cs += u * sm.cost[i];
+    if (chooseComp) {
+      const CompPilot& p = (*comp.pixels)[i];
+      sc += w * compVariance(p) / u;
+      cc += u * compCost(q, p);
+    }
   }
   c.cutVariance = vc;
   c.sampleVariance = s;
   c.fixedCost = a;
   c.sampleCost = cs;
-  if (!(s > 0.0) || !std::isfinite(s)) {
-    c.spp = lo;
-  } else if (!(vc > 0.0) || !std::isfinite(vc) || !(cs > 0.0)) {
-    c.spp = hi;
-  } else {
-    const double k = std::sqrt(s * a / (vc * cs));
-    c.spp = std::isfinite(k) ? int(std::lround(std::clamp(k, double(lo), double(hi)))) : hi;
+  // K for a sample variance S and cost C, and the variance times cost there.
+  auto best = [&](double S, double C, double& objective) {
+    int k;
+    if (!(S > 0.0) || !std::isfinite(S)) {
+      k = lo;
+    } else if (!(vc > 0.0) || !std::isfinite(vc) || !(C > 0.0)) {
+      k = hi;
+    } else {
+      const double kk = std::sqrt(S * a / (vc * C));
+      k = std::isfinite(kk) ? int(std::lround(std::clamp(kk, double(lo), double(hi)))) : hi;
+    }
+    objective = (vc + S / double(k)) * (a + double(k) * C);
+    return k;
+  };
+  double objective = 0.0;
+  c.spp = best(s, cs, objective);
+  if (!chooseComp || !std::isfinite(sc) || !std::isfinite(cc)) return c;
+  // The samples' variance and cost at Kc compensation rays (above); the least objective wins,
+  // the fewer rays at a tie.
+  double rest = s - sc / double(comp.kp);
+  if (sc > 0.0) rest = std::max(0.0, rest);
+  double least = 0.0;
+  for (int kc = compLo; kc <= compHi; ++kc) {
+    const double S = std::max(0.0, rest + sc / double(kc)), C = std::max(0.0, cs + double(kc - comp.kp) * cc);
+    double f = 0.0;
+    const int k = best(S, C, f);
+    if (kc == compLo || f < least) {
+      least = f;
+      c.spp = k;
+      c.compensationSamples = kc;
+      c.sampleVariance = S;
+      c.sampleCost = C;
+    }
   }
   return c;
+}
+
+void applyCompensationChoice(std::vector<PilotPixel>& pilot, const std::vector<CompPilot>& comp, int kp, int kc) {
+  if (comp.size() != pilot.size() || kp < 1 || kc < 1) return;
+  for (size_t i = 0; i < pilot.size(); ++i) {
+    PilotPixel& q = pilot[i];
+    const double v = double(q.variance) + compVariance(comp[i]) * (1.0 / double(kc) - 1.0 / double(kp));
+    // The allocation's cost of a sample is kShadingCost + raysPerSample, as chooseSpp's C.
+    const double r = positive(q.raysPerSample) + double(kc - kp) * compCost(q, comp[i]);
+    if (std::isfinite(v)) q.variance = float(std::max(0.0, v));
+    if (std::isfinite(r)) q.raysPerSample = float(std::max(0.0, r));
+  }
 }
 
 }  // namespace plc

@@ -28,6 +28,19 @@ struct CutPilot {
   float rays = 0.f;
 };
 
+// A pixel's compensation in the pilot (with the compensation rays chosen too, autoSpp), per
+// camera sample: the variance of one compensation ray at its shading point, (c_1 - c_2)^2 / 2
+// from its first two rays' luminances (times the sample's throughput); the covariance of the
+// first ray, which shares the direct light's BSDF ray, with the rest of the sample's light L_o,
+// L_o (c_1 - c_2) (c_2 is independent of L_o, with c_1's mean); and the rays one more
+// compensation ray takes (its own and its path's). At Kc rays a sample's variance is
+// Var(L_o) + (variance + 2 covariance) / Kc.
+struct CompPilot {
+  float variance = 0.f;
+  float covariance = 0.f;
+  float rays = 0.f;
+};
+
 struct SampleAllocation {
   int spp = 8;     // the mean: the cost of the uniform count, sum_p spp c_p, is kept
   int minSpp = 2;  // every pixel takes at least this many
@@ -61,13 +74,31 @@ inline bool sppCanBeChosen(bool adaptive, int spp, int cutSamples) {
   return adaptive && spp >= 2 && cutSamples > 0 && cutSamples < spp;
 }
 
+// With `comp` (one CompPilot per pixel, from the pilot at kp compensation rays per sample),
+// the compensation rays Kc are chosen with K: summed over pixels as S is, with v_c the
+// CompPilot variance plus twice its covariance, the samples' variance is then S - V / kp +
+// V / Kc (S - V / kp held at 0 or more where V > 0; the whole at 0 or more) and their cost
+// C + (Kc - kp) R, R the CompPilot rays scaled by the sample's cost per ray (its shading); (K,
+// Kc) is the pair of least variance times cost, Kc in [lo, hi], K as above for each, the fewer
+// rays at a tie.
+struct CompChoiceInput {
+  const std::vector<CompPilot>* pixels = nullptr;
+  int kp = 2;
+  int lo = 1, hi = 8;
+};
+
 struct SppChoice {
   int spp = 0;
+  int compensationSamples = 0;                 // Kc where chosen (CompChoiceInput), else 0
   double cutVariance = 0, sampleVariance = 0;  // V_c and S, weighted sums over pixels
   double fixedCost = 0, sampleCost = 0;        // A and C, in rays
 };
 SppChoice chooseSpp(const std::vector<PilotPixel>& pilot, const std::vector<CutPilot>& first,
                     const std::vector<CutPilot>& second, const std::vector<uint16_t>& counts0, int k0, int width, int height, float brightness,
-                    double fixedCost, int lo, int hi);
+                    double fixedCost, int lo, int hi, const CompChoiceInput& comp = CompChoiceInput{});
+
+// The pilot's per-pixel variances and rays per sample as they are at kc compensation rays a
+// sample instead of the pilot's kp (the model above), for the allocation at the chosen pair.
+void applyCompensationChoice(std::vector<PilotPixel>& pilot, const std::vector<CompPilot>& comp, int kp, int kc);
 
 }  // namespace plc

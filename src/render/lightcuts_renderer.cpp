@@ -64,10 +64,17 @@ RGB shadePoint(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace
                ShadeCounts& n);
 RGB cutRadiance(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, int depth, ShadeCounts& n,
                 float* maxBound = nullptr);
+// A camera sample's compensation, for the pilot's choice of compensation rays: its first two
+// rays' estimates (each unweighted) and the rays that the rays after the first took.
+struct CompSplit {
+  RGB first, second;
+  uint64_t extraRays = 0;
+};
 // `base`: sp is a very glossy plastic's base whose sampled direct light was estimated already
 // (specularStep), with that estimate's BSDF sample, if it drew one, as the base's own.
+// `split`: filled where the compensation runs (depth 0 only).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n, const Vec2f* strata, const TracedBsdfSample* base = nullptr);
+                ShadeCounts& n, const Vec2f* strata, const TracedBsdfSample* base = nullptr, CompSplit* split = nullptr);
 
 constexpr uint64_t kCutPickStream = 0x4375745069636b21ull;  // "CutPick!"
 constexpr uint64_t kEmissionStream = 0x456d697373696f6eull;  // "Emission"
@@ -567,7 +574,7 @@ RGB cameraCut(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace&
 // very glossy bounces (specularGather). `strata`: three 2D numbers
 // stratified over the pixel's camera samples (light point, BSDF direction, gather direction).
 RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspace& ws, Pcg32& rng, int depth,
-                ShadeCounts& n, const Vec2f* strata, const TracedBsdfSample* base) {
+                ShadeCounts& n, const Vec2f* strata, const TracedBsdfSample* base, CompSplit* split) {
   RGB L{};
   // The direct light's BSDF ray doubles as the first compensation ray and as the gather's.
   TracedBsdfSample traced;
@@ -587,7 +594,14 @@ RGB shadeSample(const ShadeContext& c, const ShadingPoint& sp, const CutWorkspac
       const bool shared = i == 0 && traced.sampled;
       // The pixel's stratified gather direction goes to the first ray of its own.
       const Vec2f* st = strata && i == (traced.sampled ? 1 : 0) ? strata + 2 : nullptr;
-      sum += compensation(c, sp, ws, rng, depth, n, st, shared ? &traced : nullptr);
+      const uint64_t rays0 = n.rays;
+      const RGB ci = compensation(c, sp, ws, rng, depth, n, st, shared ? &traced : nullptr);
+      sum += ci;
+      if (split && depth == 0) {
+        if (i == 0) split->first = ci;
+        if (i == 1) split->second = ci;
+        if (i > 0) split->extraRays += n.rays - rays0;
+      }
     }
     L += sum / float(k);
   }
@@ -700,7 +714,7 @@ float defaultClamp(const Scene& scene, const Tracer& tracer, float distance) {
   return 1.f / sqr(distance * d);
 }
 
-size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads, bool autoSpp) {
+size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads, bool autoSpp, bool autoComp) {
   size_t pixels = size_t(width) * size_t(height);
   size_t perPixel = 3 * sizeof(double) + 3 * sizeof(float);  // film sum + pass image
   if (aov) perPixel *= 2;
@@ -710,6 +724,7 @@ size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int thread
   // Adaptive camera samples: the counts, and during the first iteration its measurements.
   perPixel += sizeof(uint16_t) + sizeof(PilotPixel);
   if (autoSpp) perPixel += 2 * sizeof(CutPilot);
+  if (autoSpp && autoComp) perPixel += sizeof(CompPilot);
   return pixels * perPixel + size_t(threads) * size_t(maxCut + 8) * sizeof(CutEntry);
 }
 
@@ -772,6 +787,17 @@ void LightcutsRenderer::findEmissionPixels() {
 // more, and the mean count of every later iteration is chosen from both. A renderer whose
 // first pass is a later one (a resumed render, an MPI rank's) renders iterations 0 (and 1)
 // first for the same counts.
+bool LightcutsRenderer::choosesCompensation() const {
+  return m_settings.autoCompensationSamples && m_settings.compensate && m_settings.autoSpp && !m_settings.bruteForce &&
+         sppCanBeChosen(m_settings.adaptive, m_settings.spp, m_settings.cutSamples);
+}
+
+int LightcutsRenderer::compensationSamplesAt(int index) const {
+  if (!choosesCompensation()) return std::max(1, m_settings.compensationSamples);
+  return index < 2 || m_sppChoice.compensationSamples < 1 ? LightcutsSettings::kAutoCompensationPilot
+                                                          : m_sppChoice.compensationSamples;
+}
+
 PassResult LightcutsRenderer::renderPass(int index) {
   // At spp 1 no pixel can take fewer samples, so none can take more: nothing to allocate.
   if (!m_settings.adaptive || m_settings.spp < 2) return iterate(index, nullptr);
@@ -791,7 +817,9 @@ PassResult LightcutsRenderer::renderPass(int index) {
   if (m_pixelSpp.empty()) {
     m_pilot.assign(pixels, PilotPixel{});
     if (autoSpp) m_firstCuts.assign(pixels, CutPilot{});
-    PassResult first = iterate(0, m_pilot.data(), autoSpp ? m_firstCuts.data() : nullptr);
+    if (autoSpp && choosesCompensation()) m_compPilot.assign(pixels, CompPilot{});
+    PassResult first = iterate(0, m_pilot.data(), autoSpp ? m_firstCuts.data() : nullptr,
+                               m_compPilot.empty() ? nullptr : m_compPilot.data());
     m_pixelSpp = allocateSamples(m_pilot, cam.width, cam.height, a);
     if (!autoSpp) m_pilot = std::vector<PilotPixel>();
     if (index == 0) return first;
@@ -807,14 +835,25 @@ PassResult LightcutsRenderer::renderPass(int index) {
     // the counts' shape below keeps the allocation's weights. By the allocation's brightness
     // the Cornell box took 17 samples: 13% more RMS cost at equal time than 8, 4% less relMSE
     // (docs/lightcuts.md, "Camera samples chosen per scene").
+    CompChoiceInput comp;
+    if (!m_compPilot.empty()) {
+      comp.pixels = &m_compPilot;
+      comp.kp = LightcutsSettings::kAutoCompensationPilot;
+      comp.lo = 1;
+      comp.hi = LightcutsSettings::kAutoCompensationMax;
+    }
     m_sppChoice = chooseSpp(m_pilot, m_firstCuts, cuts, m_pixelSpp, m_settings.spp, cam.width, cam.height, 0.f, fixedCost,
-                            LightcutsSettings::kAutoSppMin, LightcutsSettings::kAutoSppMax);
+                            LightcutsSettings::kAutoSppMin, LightcutsSettings::kAutoSppMax, comp);
+    // The samples' variances and costs at the chosen compensation rays, for the allocation.
+    if (!m_compPilot.empty() && m_sppChoice.compensationSamples > 0)
+      applyCompensationChoice(m_pilot, m_compPilot, comp.kp, m_sppChoice.compensationSamples);
     a.spp = m_sppChoice.spp;
     a.minSpp = std::max(1, a.spp / 2);
     a.maxSpp = 8 * a.spp;
     m_pixelSpp = allocateSamples(m_pilot, cam.width, cam.height, a);
     m_pilot = std::vector<PilotPixel>();
     m_firstCuts = std::vector<CutPilot>();
+    m_compPilot = std::vector<CompPilot>();
     // The chosen count is reported by the iterations that use it (from 2 on).
     if (index == 1) {
       m_last.pilotSeconds = pilotSeconds;
@@ -827,7 +866,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   return r;
 }
 
-PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cutParts) {
+PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cutParts, CompPilot* compParts) {
   auto t0 = std::chrono::steady_clock::now();
   IterationStats st;
   const uint64_t passKey = uint64_t(index);
@@ -859,7 +898,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
   if (m_settings.aov != Aov::None) m_aov = Image(cam.width, cam.height);
   ShadeContext ctx{m_scene, m_tracer, trees.view, CutSettings{}, m_settings.bruteForce, m_settings.compensate,
                    m_settings.compensationDepth, sampleDirect ? &m_direct : nullptr, m_settings.directSamples,
-                   m_settings.nestedMaxCut, m_specular, &m_direct, std::max(1, m_settings.compensationSamples)};
+                   m_settings.nestedMaxCut, m_specular, &m_direct, compensationSamplesAt(index)};
   ctx.cut.errorRatio = m_settings.errorRatio;
   ctx.cut.maxCut = m_settings.maxCut;
   ctx.cut.clamp = clamp;
@@ -940,8 +979,11 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
       else
         ++nonFinite;  // never enters the film
     };
-    // The pilot: each sample's luminance (sampleLum) and the samples' rays.
+    // The pilot: each sample's luminance (sampleLum) and the samples' rays; with compParts, the
+    // variance its compensation rays average away and the rays of those after the first.
     const uint64_t pilotRays0 = n.rays;
+    double compVariance = 0.0, compCovariance = 0.0;
+    uint64_t compExtraRays = 0;
     for (int s = 0; s < spp; ++s) {
       const float before = pilot ? luminance(sum) : 0.f;
       Pcg32 rng = makeRng(m_settings.seed, passKey, pixel, uint64_t(s));
@@ -988,8 +1030,19 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
         if (step == SpecularStep::ShadeBase) base = &next;
         break;
       }
-      if (shade) add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base));
+      CompSplit split;
+      if (shade) add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base, compParts ? &split : nullptr));
       if (pilot) buffers.sampleLum[size_t(s)] = luminance(sum) - before;
+      if (compParts && pilot && shade) {
+        // The two rays' luminances, and the rest of the sample's light (its mean over them).
+        const double l1 = double(luminance(beta * split.first)), l2 = double(luminance(beta * split.second));
+        const double rest = double(buffers.sampleLum[size_t(s)]) - 0.5 * (l1 + l2);
+        if (std::isfinite(l1 - l2) && std::isfinite(rest)) {
+          compVariance += 0.5 * (l1 - l2) * (l1 - l2);
+          compCovariance += rest * (l1 - l2);
+        }
+        compExtraRays += split.extraRays;
+      }
       if (!shade) continue;
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
       // cutsPerPixel / k.
@@ -1034,6 +1087,9 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
     }
     // The cuts' and the emission samples' rays.
     if (cutParts) cutParts[pixel] = CutPilot{cutPart, float(n.rays - pilotRays0 - pilotRays)};
+    if (compParts)
+      compParts[pixel] = CompPilot{float(compVariance / double(spp)), float(compCovariance / double(spp)),
+                                   float(double(compExtraRays) / double(spp * std::max(1, ctx.compensationSamples - 1)))};
     if (m_settings.aov == Aov::CutSize) m_aov.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     if (m_settings.aov == Aov::Samples) m_aov.at(x, y) = rgb(float(spp));
     if (pilot) {
@@ -1081,7 +1137,10 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
   // Per shading point, as Walter 2005 reports it (sky and emitter hits have no cut).
   st.meanCut = total.shaded > 0 ? double(total.cutSum) / double(total.shaded) : 0.0;
   // autoSpp: an iteration that renders at the chosen count reports it.
-  if (!pilot && !cutParts) st.chosenSpp = m_sppChoice.spp;  // 0 where none was chosen
+  if (!pilot && !cutParts) {
+    st.chosenSpp = m_sppChoice.spp;  // 0 where none was chosen
+    st.chosenCompensationSamples = m_sppChoice.compensationSamples;
+  }
   m_last = st;
   return out;
 }

@@ -94,6 +94,13 @@ struct LightcutsSettings {
   bool autoSpp = false;
   static constexpr int kAutoSppMin = 4;
   static constexpr int kAutoSppMax = 64;
+  // With autoSpp and compensate: compensationSamples is chosen with the mean count (Kc in
+  // chooseSpp) between 1 and kAutoCompensationMax, from the pilot's measure of the variance
+  // that a second compensation ray at a camera sample's shading point averages away and of
+  // that ray's rays. Iterations 0 and 1 trace kAutoCompensationPilot rays there.
+  bool autoCompensationSamples = false;
+  static constexpr int kAutoCompensationPilot = 2;
+  static constexpr int kAutoCompensationMax = 8;
   // The cut's clusters of glossy VPLs shaded by a light drawn at each shading point
   // (lightcut.h, detail::sampleClusterLight: down the tree by the children's error bounds),
   // not by the build-time shadingRep; off: the build-time representative.
@@ -126,6 +133,8 @@ struct IterationStats {
   // With autoSpp: the mean camera samples per pixel chosen from iterations 0 and 1, in the
   // iterations that render at it (0 in others).
   int chosenSpp = 0;
+  // With autoCompensationSamples too: the compensation rays chosen with it (0 in others).
+  int chosenCompensationSamples = 0;
 
   // Running totals over iterations (--stats, and a block of passes under MPI): counts and
   // times add up, the cut's mean is averaged over iterations (`it` stands for `count` of them,
@@ -151,6 +160,7 @@ struct IterationStats {
     pilotSeconds += it.pilotSeconds;
     clamp = it.clamp;
     if (it.chosenSpp > 0) chosenSpp = it.chosenSpp;
+    if (it.chosenCompensationSamples > 0) chosenCompensationSamples = it.chosenCompensationSamples;
   }
 };
 
@@ -177,8 +187,10 @@ constexpr double kPeakBytesPerVpl = 1.1 * double(sizeof(GlossyVpl) + sizeof(Ligh
 double peakBytesPerVpl(const Scene& scene);
 
 // Bytes of the per-iteration and film buffers of a width x height render.
-// autoSpp: with the cut parts of the two iterations the count is chosen from.
-size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads, bool autoSpp = false);
+// autoSpp: with the cut parts of the two iterations the count is chosen from; autoComp: with
+// the pilot's compensation measurements (autoCompensationSamples).
+size_t renderBufferBytes(int width, int height, int maxCut, bool aov, int threads, bool autoSpp = false,
+                         bool autoComp = false);
 
 class LightcutsRenderer : public PassRenderer {
  public:
@@ -218,12 +230,18 @@ class LightcutsRenderer : public PassRenderer {
   // then the choice (its spp 0 before).
   std::vector<PilotPixel> m_pilot;
   std::vector<CutPilot> m_firstCuts;
+  std::vector<CompPilot> m_compPilot;  // with autoCompensationSamples
   SppChoice m_sppChoice;
+  // Whether the compensation rays are chosen (autoCompensationSamples where it applies), and
+  // the compensation rays at a camera sample's shading point in iteration `index`.
+  bool choosesCompensation() const;
+  int compensationSamplesAt(int index) const;
   void findEmissionPixels();
   // One iteration; with pilot non-null, with spp samples everywhere and pilot[pixel] filled.
   // pilot: iteration 0's measurements (adaptive); cuts: each pixel's cut part (autoSpp's
-  // iterations 0 and 1).
-  PassResult iterate(int index, PilotPixel* pilot, CutPilot* cuts = nullptr);
+  // iterations 0 and 1); comp: each pixel's compensation measurements (the pilot's, with
+  // choosesCompensation).
+  PassResult iterate(int index, PilotPixel* pilot, CutPilot* cuts = nullptr, CompPilot* comp = nullptr);
 };
 
 }  // namespace plc

@@ -210,6 +210,9 @@ TEST(Mpi, TheChosenSampleCountIsEveryRanks) {
   nlohmann::json one = nlohmann::json::parse(test::readFile(dir.file("one.json")));
   EXPECT_GE(one.at("spp_chosen").get<int>(), 4);
   EXPECT_EQ(nlohmann::json::parse(test::readFile(dir.file("two.json"))).at("spp_chosen"), one.at("spp_chosen"));
+  EXPECT_GE(one.at("compensation_samples_chosen").get<int>(), 1);  // and the compensation rays with it
+  EXPECT_EQ(nlohmann::json::parse(test::readFile(dir.file("two.json"))).at("compensation_samples_chosen"),
+            one.at("compensation_samples_chosen"));
 }
 
 TEST(Mpi, AKilledRankEndsTheJobAndItsCheckpointResumesOnAnyRankCount) {

@@ -287,6 +287,57 @@ TEST(MaterialBox, ChosenCameraSamples) {
   expectAgreement("chosen camera samples", lightcutsStats(s, ls, 60), pathStats(s, 32, 24, 3), 0.015);
 }
 
+// The compensation rays chosen with the count (autoCompensationSamples): 2 in iterations 0 and
+// 1, then the chosen Kc within its bounds; a renderer that starts later gets the same Kc and
+// image bit for bit, and the image is still the path tracer's.
+TEST(MaterialBox, ChosenCompensationRays) {
+  Scene s = box(plastic(RGB{0.5f, 0.5f, 0.5f}, 0.2f), plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f));
+  LightcutsSettings ls = defaultsShape(true);
+  ls.adaptive = true;
+  ls.autoSpp = true;
+  ls.autoCompensationSamples = true;
+  ls.spp = 8;
+  Tracer tracer(s);
+  LightcutsRenderer first(s, tracer, ls);
+  first.renderPass(0);
+  EXPECT_EQ(first.lastStats().chosenCompensationSamples, 0);
+  // Compensation rays per camera sample: 2 in iteration 0 (8 samples a pixel), Kc from 2 on.
+  const double perSample0 = double(first.lastStats().compensationRays) / (8.0 * s.camera.width * s.camera.height);
+  first.renderPass(1);
+  EXPECT_EQ(first.lastStats().chosenCompensationSamples, 0);
+  Image third = first.renderPass(2).image;
+  const int kc = first.lastStats().chosenCompensationSamples, k = first.lastStats().chosenSpp;
+  double samples2 = 0.0;
+  for (uint16_t c : first.pixelSamples()) samples2 += c;
+  const double perSample2 = double(first.lastStats().compensationRays) / samples2;
+  EXPECT_NEAR(perSample2 / perSample0, kc / 2.0, 0.2 * kc / 2.0) << perSample0 << " " << perSample2;
+  RecordProperty("chosen_compensation_rays", kc);
+  RecordProperty("chosen_spp", k);
+  EXPECT_GE(kc, 1);
+  EXPECT_LE(kc, LightcutsSettings::kAutoCompensationMax);
+  EXPECT_GE(k, LightcutsSettings::kAutoSppMin);
+  Image fourth = first.renderPass(3).image;
+  for (int start : {2, 3, -3}) {
+    LightcutsRenderer fresh(s, tracer, ls);
+    if (start < 0) fresh.renderPass(0);
+    const int pass = start < 0 ? -start : start;
+    Image again = fresh.renderPass(pass).image;
+    const Image& want = pass == 2 ? third : fourth;
+    ASSERT_EQ(want.pixels.size(), again.pixels.size());
+    EXPECT_EQ(std::memcmp(want.pixels.data(), again.pixels.data(), want.pixels.size() * sizeof(RGB)), 0) << start;
+    EXPECT_EQ(fresh.lastStats().chosenCompensationSamples, kc) << start;
+    EXPECT_EQ(fresh.lastStats().chosenSpp, k) << start;
+  }
+  // Off without compensation (nothing to choose).
+  LightcutsSettings plain = ls;
+  plain.compensate = false;
+  LightcutsRenderer without(s, tracer, plain);
+  without.renderPass(2);
+  EXPECT_EQ(without.lastStats().chosenCompensationSamples, 0);
+  EXPECT_GT(without.lastStats().chosenSpp, 0);
+  expectAgreement("chosen compensation rays", lightcutsStats(s, ls, 60), pathStats(s, 32, 24, 3), 0.015);
+}
+
 // Just below the very-glossy threshold the plastic and the metal are passed through (sampled,
 // with next-event estimation at them); just above it, shaded with glossy VPLs. The two images
 // agree within their noise: the image does not jump at the threshold. (Each side against the

@@ -180,5 +180,91 @@ TEST(ChosenSpp, OnePartWithoutVariance) {
   EXPECT_EQ(tiny.choose(0.0, 0.f, 4, 64).spp, 64);
 }
 
+// The compensation rays chosen with the count: per sample, s^2 = 2 at the pilot's 2 rays, of
+// which v / 2 is what more rays average away; one more ray takes r rays, at the sample's cost
+// per ray (10 / 6). (K, Kc) is the pair of least (V_c + S / K) (A + K C), S = 2 - v / 2 + v / Kc,
+// C = 10 + (Kc - 2) r 10 / 6.
+TEST(ChosenSpp, CompensationRaysWithTheCount) {
+  ChoiceInput in;
+  auto choose = [&in](float v, float r, int lo = 1, int hi = 8, float cov = 0.f) {
+    std::vector<CompPilot> comp(in.pilot.size(), CompPilot{v, cov, r});
+    CompChoiceInput c;
+    c.pixels = &comp;
+    c.kp = 2;
+    c.lo = lo;
+    c.hi = hi;
+    return chooseSpp(in.pilot, in.first, in.second, in.counts, 8, kW, kH, 0.f, 0.0, 1, 64, c);
+  };
+  auto objective = [](int k, int kc, double v, double r) {
+    const double S = std::max(0.0, 2.0 - v / 2.0) + v / kc, C = 10.0 + (kc - 2) * r * 10.0 / 6.0;
+    return (0.125 + S / k) * (100.0 + k * C);
+  };
+  // Most of a sample's variance is its compensation's and a ray costs an eighth of a sample:
+  // 5 rays, 7 samples, the least of every integer pair.
+  SppChoice c = choose(3.2f, 1.2f);
+  EXPECT_EQ(c.compensationSamples, 5);
+  EXPECT_EQ(c.spp, 7);
+  for (int k = 1; k <= 64; ++k)
+    for (int kc = 1; kc <= 8; ++kc) EXPECT_LE(objective(7, 5, 3.2, 1.2), objective(k, kc, 3.2, 1.2) + 1e-9) << k << " " << kc;
+  // A dear ray, half a sample, and a smaller share: one ray, and more samples instead (21).
+  SppChoice dear = choose(1.6f, 3.f);
+  EXPECT_EQ(dear.compensationSamples, 1);
+  EXPECT_EQ(dear.spp, 21);
+  // Nothing to average away: one ray. Within the bounds.
+  EXPECT_EQ(choose(0.f, 1.2f).compensationSamples, 1);
+  EXPECT_EQ(choose(3.2f, 1.2f, 1, 3).compensationSamples, 3);
+  EXPECT_EQ(choose(1.6f, 3.f, 2, 8).compensationSamples, 2);
+  // A compensation variance above the sample's (a noisy pilot) leaves no negative rest.
+  SppChoice over = choose(100.f, 1.2f);
+  EXPECT_GE(over.compensationSamples, 1);
+  EXPECT_LE(over.compensationSamples, 8);
+  EXPECT_GE(over.spp, 1);
+  // Without compensation measurements, nothing is chosen for it; the count is as before.
+  SppChoice none = in.choose();
+  EXPECT_EQ(none.compensationSamples, 0);
+  EXPECT_EQ(none.spp, 13);
+  // The first ray's covariance with the rest of the sample counts twice, divided by Kc as the
+  // variance is: v = 2.4 with covariance 0.4 is v = 3.2 without; a negative one, -1.2 with v
+  // = 2.4 (nothing left for more rays to average), gives one ray.
+  SppChoice withCov = choose(2.4f, 1.2f, 1, 8, 0.4f);
+  EXPECT_EQ(withCov.compensationSamples, c.compensationSamples);
+  EXPECT_EQ(withCov.spp, c.spp);
+  EXPECT_EQ(choose(2.4f, 1.2f, 1, 8, -1.2f).compensationSamples, 1);
+  // The reported sample variance and cost are those at the chosen pair.
+  EXPECT_NEAR(c.sampleVariance, double(kW * kH) * (2.0 - 1.6 + 3.2 / 5.0), 1e-4 * double(kW * kH));
+  EXPECT_NEAR(c.sampleCost, double(kW * kH) * (10.0 + 3.0 * 1.2 * 10.0 / 6.0), 1e-4 * double(kW * kH));
+  // At the pilot's allocation (half the pixels took twice the mean count, half half of it),
+  // the compensation sums weigh as the samples' do: the same pair as the sums' closed form.
+  ChoiceInput shaped;
+  for (size_t i = 0; i < shaped.counts.size(); ++i) shaped.counts[i] = i % 2 ? 16 : 4;
+  std::vector<CompPilot> sc(shaped.pilot.size(), CompPilot{3.2f, 0.f, 1.2f});
+  CompChoiceInput shapedIn;
+  shapedIn.pixels = &sc;
+  SppChoice sh = chooseSpp(shaped.pilot, shaped.first, shaped.second, shaped.counts, 8, kW, kH, 0.f, 0.0, 1, 64, shapedIn);
+  {
+    const double n = double(kW * kH) / 2, S0 = n * (2.0 / 2.0 + 2.0 / 0.5), V = n * (3.2 / 2.0 + 3.2 / 0.5);
+    const double C0 = n * (10.0 * 2.0 + 10.0 * 0.5), R = n * (2.0 + 0.5) * 1.2 * 10.0 / 6.0, A = 100.0 * 2 * n,
+                 Vc = 0.125 * 2 * n;
+    double least = 1e300;
+    int bestK = 0, bestKc = 0;
+    for (int kc = 1; kc <= 8; ++kc) {
+      const double S = std::max(0.0, S0 - V / 2.0) + V / kc, C = C0 + (kc - 2) * R;
+      const int k = int(std::lround(std::clamp(std::sqrt(S * A / (Vc * C)), 1.0, 64.0)));
+      const double f = (Vc + S / k) * (A + k * C);
+      if (f < least) least = f, bestK = k, bestKc = kc;
+    }
+    EXPECT_EQ(sh.compensationSamples, bestKc);
+    EXPECT_EQ(sh.spp, bestK);
+  }
+  // Non-finite measurements count for nothing.
+  std::vector<CompPilot> odd(in.pilot.size(), CompPilot{3.2f, 0.f, 1.2f});
+  odd[3].variance = NAN;
+  odd[5].rays = INFINITY;
+  CompChoiceInput oc;
+  oc.pixels = &odd;
+  SppChoice o = chooseSpp(in.pilot, in.first, in.second, in.counts, 8, kW, kH, 0.f, 0.0, 1, 64, oc);
+  EXPECT_EQ(o.compensationSamples, 5);
+}
+
 }  // namespace
 }  // namespace plc

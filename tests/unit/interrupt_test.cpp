@@ -128,8 +128,8 @@ TEST(Interrupt, SecondSigintExitsAtOnceLeavingGoodFiles) {
 
 // Without --spp in the scene or on the command line, lightcuts chooses the mean count from
 // iterations 0 and 1: a render resumed at iteration 3 renders both again and gets the same
-// count, so the same image bit for bit. A checkpoint from before the choice (no auto-spp key)
-// keeps the count it had.
+// count, and the same compensation rays chosen with it, so the same image bit for bit. A
+// checkpoint from before the choice (no auto-spp key) keeps the count it had.
 TEST(Interrupt, AChosenSampleCountResumesBitIdentically) {
   TempDir dir;
   for (const char* f : {"cornell_diffuse_area.obj", "cornell_diffuse_area.mtl"})
@@ -142,6 +142,7 @@ TEST(Interrupt, AChosenSampleCountResumesBitIdentically) {
   ASSERT_EQ(full.exitCode, 0) << full.err;
   nlohmann::json stats = nlohmann::json::parse(full.out);
   EXPECT_GT(stats.at("spp_chosen").get<int>(), 0);  // chosen, and used from iteration 2 on
+  EXPECT_GT(stats.at("compensation_samples_chosen").get<int>(), 0);  // and the compensation rays with it
   // Two iterations use no chosen count: none is reported.
   auto two = test::runPlc(args + " --iterations 2 --stats -o " + dir.file("two.pfm"));
   ASSERT_EQ(two.exitCode, 0) << two.err;
@@ -149,19 +150,51 @@ TEST(Interrupt, AChosenSampleCountResumesBitIdentically) {
   ASSERT_EQ(test::runPlc(args + " --iterations 3 --checkpoint " + dir.file("a.ckpt") + " -o " + dir.file("part.pfm")).exitCode, 0);
   Checkpoint ck = readCheckpoint(dir.file("a.ckpt"));
   EXPECT_EQ(ck.options.at("image").at("auto-spp"), true);
+  EXPECT_EQ(ck.options.at("image").at("auto-compensation-samples"), true);
   auto resumed = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 5 --stats -o " + dir.file("resumed.pfm"));
   ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
   EXPECT_EQ(nlohmann::json::parse(resumed.out).at("spp_chosen"), stats.at("spp_chosen"));
+  EXPECT_EQ(nlohmann::json::parse(resumed.out).at("compensation_samples_chosen"), stats.at("compensation_samples_chosen"));
   EXPECT_EQ(test::readFile(dir.file("full.pfm")), test::readFile(dir.file("resumed.pfm")));
   // --spp now would mix counts in one render: refused.
   auto spp = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 5 --spp 8 -o " + dir.file("x.pfm"));
   EXPECT_EQ(spp.exitCode, 2);
   EXPECT_NE(spp.err.find("--spp is incompatible with the checkpoint"), std::string::npos) << spp.err;
+  auto comp = test::runPlc("render --resume " + dir.file("a.ckpt") + " --iterations 5 --compensation-samples 2 -o " +
+                           dir.file("x.pfm"));
+  EXPECT_EQ(comp.exitCode, 2);
+  EXPECT_NE(comp.err.find("--compensation-samples is incompatible with the checkpoint"), std::string::npos) << comp.err;
+  // Given --compensation-samples, only the count is chosen, and the checkpoint says so.
+  auto given = test::runPlc(args + " --iterations 3 --compensation-samples 1 --stats --checkpoint " + dir.file("c.ckpt") +
+                            " -o " + dir.file("c.pfm"));
+  ASSERT_EQ(given.exitCode, 0) << given.err;
+  EXPECT_EQ(nlohmann::json::parse(given.out).at("compensation_samples_chosen"), 0);
+  EXPECT_GT(nlohmann::json::parse(given.out).at("spp_chosen").get<int>(), 0);
+  EXPECT_EQ(readCheckpoint(dir.file("c.ckpt")).options.at("image").at("auto-compensation-samples"), false);
   ck.options["image"].erase("auto-spp");
+  ck.options["image"].erase("auto-compensation-samples");
   writeCheckpoint(dir.file("old.ckpt"), ck);
   auto old = test::runPlc("render --resume " + dir.file("old.ckpt") + " --iterations 5 --stats -o " + dir.file("old.pfm"));
   ASSERT_EQ(old.exitCode, 0) << old.err;
   EXPECT_EQ(nlohmann::json::parse(old.out).at("spp_chosen"), 0);
+  EXPECT_EQ(nlohmann::json::parse(old.out).at("compensation_samples_chosen"), 0);
+  // Sunpatch's near field (a sunlit floor patch under a wall) takes more than one compensation
+  // ray: a render resumed at iteration 3 chooses the same and is the same bit for bit.
+  for (const char* f : {"sunpatch.obj", "sunpatch.mtl"})
+    std::filesystem::copy(test::sourcePath(std::string("scenes/sunpatch/") + f), dir.file(f));
+  nlohmann::json sun = nlohmann::json::parse(test::readFile(test::sourcePath("scenes/sunpatch/sunpatch.json")));
+  sun.erase("render");
+  test::writeFile(dir.file("sun.json"), sun.dump());
+  std::string sunArgs = "render " + dir.file("sun.json") + " --integrator lightcuts --vpls 2000 --width 24 --height 24 -q";
+  auto sunFull = test::runPlc(sunArgs + " --iterations 5 --stats -o " + dir.file("sun_full.pfm"));
+  ASSERT_EQ(sunFull.exitCode, 0) << sunFull.err;
+  const int sunKc = nlohmann::json::parse(sunFull.out).at("compensation_samples_chosen").get<int>();
+  EXPECT_GE(sunKc, 2);
+  ASSERT_EQ(test::runPlc(sunArgs + " --iterations 3 --checkpoint " + dir.file("sun.ckpt") + " -o " + dir.file("sun_part.pfm")).exitCode, 0);
+  auto sunResumed = test::runPlc("render --resume " + dir.file("sun.ckpt") + " --iterations 5 --stats -o " + dir.file("sun_resumed.pfm"));
+  ASSERT_EQ(sunResumed.exitCode, 0) << sunResumed.err;
+  EXPECT_EQ(nlohmann::json::parse(sunResumed.out).at("compensation_samples_chosen"), sunKc);
+  EXPECT_EQ(test::readFile(dir.file("sun_full.pfm")), test::readFile(dir.file("sun_resumed.pfm")));
   // Where nothing is chosen (--no-adaptive), the render is the one --spp 8 gives: the same VPLs
   // for a memory budget, no auto-spp in its checkpoint, and --spp 8 accepted on resume.
   std::string fixed = args + " --no-adaptive --memory-budget 3M --iterations 3 --stats";
