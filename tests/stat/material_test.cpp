@@ -252,12 +252,18 @@ TEST(MaterialBox, AdaptiveCameraSamples) {
 // The mean count chosen from iterations 0 and 1 (autoSpp): within its bounds from iteration 2
 // on, the same whichever pass a renderer starts at (a resumed render, an MPI rank), and the
 // image still the path tracer's.
-TEST(MaterialBox, ChosenCameraSamples) {
-  Scene s = box(glass(BsdfType::Dielectric), plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f));
+// The defaults' shape with the camera samples chosen (8 in iterations 0 and 1).
+LightcutsSettings chosenShape() {
   LightcutsSettings ls = defaultsShape(true);
   ls.adaptive = true;
   ls.autoSpp = true;
   ls.spp = 8;
+  return ls;
+}
+
+TEST(MaterialBox, ChosenCameraSamples) {
+  Scene s = box(glass(BsdfType::Dielectric), plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f));
+  LightcutsSettings ls = chosenShape();
   Tracer tracer(s);
   LightcutsRenderer first(s, tracer, ls);
   first.renderPass(0);
@@ -292,11 +298,8 @@ TEST(MaterialBox, ChosenCameraSamples) {
 // image bit for bit, and the image is still the path tracer's.
 TEST(MaterialBox, ChosenCompensationRays) {
   Scene s = box(plastic(RGB{0.5f, 0.5f, 0.5f}, 0.2f), plastic(RGB{0.6f, 0.45f, 0.3f}, 0.1f));
-  LightcutsSettings ls = defaultsShape(true);
-  ls.adaptive = true;
-  ls.autoSpp = true;
+  LightcutsSettings ls = chosenShape();
   ls.autoCompensationSamples = true;
-  ls.spp = 8;
   Tracer tracer(s);
   LightcutsRenderer first(s, tracer, ls);
   first.renderPass(0);

@@ -126,18 +126,24 @@ TEST(Interrupt, SecondSigintExitsAtOnceLeavingGoodFiles) {
   }
 }
 
+// A bundled scene's copy in dir without its render block (as a user's scene has none), and
+// the arguments of a small lightcuts render of it.
+std::string withoutRenderBlock(const TempDir& dir, const std::string& folder, const std::string& name,
+                               std::initializer_list<const char*> files) {
+  for (const char* f : files) std::filesystem::copy(test::sourcePath("scenes/" + folder + "/" + f), dir.file(f));
+  nlohmann::json scene = nlohmann::json::parse(test::readFile(test::sourcePath("scenes/" + folder + "/" + name + ".json")));
+  scene.erase("render");
+  test::writeFile(dir.file(name + ".json"), scene.dump());
+  return "render " + dir.file(name + ".json") + " --integrator lightcuts --vpls 2000 --width 24 --height 24 -q";
+}
+
 // Without --spp in the scene or on the command line, lightcuts chooses the mean count from
 // iterations 0 and 1: a render resumed at iteration 3 renders both again and gets the same
 // count, and the same compensation rays chosen with it, so the same image bit for bit. A
 // checkpoint from before the choice (no auto-spp key) keeps the count it had.
 TEST(Interrupt, AChosenSampleCountResumesBitIdentically) {
   TempDir dir;
-  for (const char* f : {"cornell_diffuse_area.obj", "cornell_diffuse_area.mtl"})
-    std::filesystem::copy(test::sourcePath(std::string("scenes/cornell-box/") + f), dir.file(f));
-  nlohmann::json scene = nlohmann::json::parse(test::readFile(test::sourcePath("scenes/cornell-box/cornell-box.json")));
-  scene.erase("render");
-  test::writeFile(dir.file("box.json"), scene.dump());
-  std::string args = "render " + dir.file("box.json") + " --integrator lightcuts --vpls 2000 --width 24 --height 24 -q";
+  std::string args = withoutRenderBlock(dir, "cornell-box", "cornell-box", {"cornell_diffuse_area.obj", "cornell_diffuse_area.mtl"});
   auto full = test::runPlc(args + " --iterations 5 --stats -o " + dir.file("full.pfm"));
   ASSERT_EQ(full.exitCode, 0) << full.err;
   nlohmann::json stats = nlohmann::json::parse(full.out);
@@ -180,12 +186,7 @@ TEST(Interrupt, AChosenSampleCountResumesBitIdentically) {
   EXPECT_EQ(nlohmann::json::parse(old.out).at("compensation_samples_chosen"), 0);
   // Sunpatch's near field (a sunlit floor patch under a wall) takes more than one compensation
   // ray: a render resumed at iteration 3 chooses the same and is the same bit for bit.
-  for (const char* f : {"sunpatch.obj", "sunpatch.mtl"})
-    std::filesystem::copy(test::sourcePath(std::string("scenes/sunpatch/") + f), dir.file(f));
-  nlohmann::json sun = nlohmann::json::parse(test::readFile(test::sourcePath("scenes/sunpatch/sunpatch.json")));
-  sun.erase("render");
-  test::writeFile(dir.file("sun.json"), sun.dump());
-  std::string sunArgs = "render " + dir.file("sun.json") + " --integrator lightcuts --vpls 2000 --width 24 --height 24 -q";
+  std::string sunArgs = withoutRenderBlock(dir, "sunpatch", "sunpatch", {"sunpatch.obj", "sunpatch.mtl"});
   auto sunFull = test::runPlc(sunArgs + " --iterations 5 --stats -o " + dir.file("sun_full.pfm"));
   ASSERT_EQ(sunFull.exitCode, 0) << sunFull.err;
   const int sunKc = nlohmann::json::parse(sunFull.out).at("compensation_samples_chosen").get<int>();
