@@ -929,10 +929,15 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
     std::vector<int> order;
     std::vector<float> sampleLum;  // the pilot: each sample's luminance
     std::vector<int> chosenSample;  // the pilot: the sample in each cut slot
+    // The pilot with compParts: each sample's light besides its compensation (L_o), and its
+    // two compensation rays' difference c_1 - c_2 (0 where it has none).
+    std::vector<float> compRest, compDiff;
   };
-  tbb::enumerable_thread_specific<StrataBuffers> strataBuffers([maxSpp] {
+  tbb::enumerable_thread_specific<StrataBuffers> strataBuffers([maxSpp, compParts] {
+    const size_t comp = compParts ? size_t(maxSpp) : 0;
     return StrataBuffers{std::vector<Vec2f>(size_t(maxSpp) * PixelStrata::kPairs), std::vector<int>(size_t(maxSpp)),
-                         std::vector<float>(size_t(maxSpp)), std::vector<int>(size_t(maxSpp))};
+                         std::vector<float>(size_t(maxSpp)), std::vector<int>(size_t(maxSpp)), std::vector<float>(comp),
+                         std::vector<float>(comp)};
   });
   // Cut sharing in blocks of `share` x `share` pixels, each block shaded in one task.
   const int share = !m_settings.bruteForce && m_settings.independentShadingReps ? std::max(1, m_settings.cutShare) : 1;
@@ -982,7 +987,7 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
     // The pilot: each sample's luminance (sampleLum) and the samples' rays; with compParts, the
     // variance its compensation rays average away and the rays of those after the first.
     const uint64_t pilotRays0 = n.rays;
-    double compVariance = 0.0, compCovariance = 0.0;
+    double compVariance = 0.0;
     uint64_t compExtraRays = 0;
     for (int s = 0; s < spp; ++s) {
       const float before = pilot ? luminance(sum) : 0.f;
@@ -1030,18 +1035,23 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
         if (step == SpecularStep::ShadeBase) base = &next;
         break;
       }
-      CompSplit split;
-      if (shade) add(beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base, compParts ? &split : nullptr));
+      CompSplit compSplit;
+      RGB shaded{};
+      if (shade) {
+        shaded = beta * shadeSample(ctx, sp, ws, rng, 0, n, shadeStrata, base, compParts ? &compSplit : nullptr);
+        add(shaded);
+      }
       if (pilot) buffers.sampleLum[size_t(s)] = luminance(sum) - before;
-      if (compParts && pilot && shade) {
-        // The two rays' luminances, and the rest of the sample's light (its mean over them).
-        const double l1 = double(luminance(beta * split.first)), l2 = double(luminance(beta * split.second));
-        const double rest = double(buffers.sampleLum[size_t(s)]) - 0.5 * (l1 + l2);
-        if (std::isfinite(l1 - l2) && std::isfinite(rest)) {
-          compVariance += 0.5 * (l1 - l2) * (l1 - l2);
-          compCovariance += rest * (l1 - l2);
-        }
-        compExtraRays += split.extraRays;
+      if (compParts && pilot) {
+        // The two rays' luminances, and the rest of the sample's light (its mean over them);
+        // a sample whose light the film drops (non-finite) counts as one without compensation.
+        const double l1 = double(luminance(beta * compSplit.first)), l2 = double(luminance(beta * compSplit.second));
+        const bool counts = shade && isFinite(shaded) && std::isfinite(l1 - l2);
+        const double rest = double(buffers.sampleLum[size_t(s)]) - (counts ? 0.5 * (l1 + l2) : 0.0);
+        buffers.compRest[size_t(s)] = std::isfinite(rest) ? float(rest) : 0.f;
+        buffers.compDiff[size_t(s)] = counts ? float(l1 - l2) : 0.f;
+        if (counts) compVariance += 0.5 * (l1 - l2) * (l1 - l2);
+        if (shade) compExtraRays += compSplit.extraRays;
       }
       if (!shade) continue;
       // Reservoir: the first cutsPerPixel hits, then hit k replaces one with probability
@@ -1087,9 +1097,18 @@ PassResult LightcutsRenderer::iterate(int index, PilotPixel* pilot, CutPilot* cu
     }
     // The cuts' and the emission samples' rays.
     if (cutParts) cutParts[pixel] = CutPilot{cutPart, float(n.rays - pilotRays0 - pilotRays)};
-    if (compParts)
-      compParts[pixel] = CompPilot{float(compVariance / double(spp)), float(compCovariance / double(spp)),
+    if (compParts && pilot) {
+      // The covariance of L_o and c_1 per sample: the mean of (L_o - its pixel mean)(c_1 - c_2),
+      // n - 1 in the denominator (c_1 - c_2 has mean 0; centring L_o removes its mean's noise).
+      const float* rest = buffers.compRest.data();
+      const float* diff = buffers.compDiff.data();
+      double mean = 0.0, cov = 0.0;
+      for (int s = 0; s < spp; ++s) mean += double(rest[s]);
+      mean /= double(spp);
+      for (int s = 0; s < spp; ++s) cov += (double(rest[s]) - mean) * double(diff[s]);
+      compParts[pixel] = CompPilot{float(compVariance / double(spp)), float(cov / double(std::max(1, spp - 1))),
                                    float(double(compExtraRays) / double(spp * std::max(1, ctx.compensationSamples - 1)))};
+    }
     if (m_settings.aov == Aov::CutSize) m_aov.at(x, y) = rgb(cuts > 0 ? float(n.cutSum - cut0) / float(cuts) : 0.f);
     if (m_settings.aov == Aov::Samples) m_aov.at(x, y) = rgb(float(spp));
     if (pilot) {

@@ -314,6 +314,9 @@ TEST(MaterialBox, ChosenCompensationRays) {
   for (uint16_t c : first.pixelSamples()) samples2 += c;
   const double perSample2 = double(first.lastStats().compensationRays) / samples2;
   EXPECT_NEAR(perSample2 / perSample0, kc / 2.0, 0.2 * kc / 2.0) << perSample0 << " " << perSample2;
+  // This box chooses other than the pilot's 2 (1: its near field is not its noise), so the
+  // check above sees the chosen count used.
+  EXPECT_NE(kc, LightcutsSettings::kAutoCompensationPilot);
   RecordProperty("chosen_compensation_rays", kc);
   RecordProperty("chosen_spp", k);
   EXPECT_GE(kc, 1);

@@ -214,11 +214,12 @@ TEST(ChosenSpp, CompensationRaysWithTheCount) {
   EXPECT_EQ(choose(0.f, 1.2f).compensationSamples, 1);
   EXPECT_EQ(choose(3.2f, 1.2f, 1, 3).compensationSamples, 3);
   EXPECT_EQ(choose(1.6f, 3.f, 2, 8).compensationSamples, 2);
-  // A compensation variance above the sample's (a noisy pilot) leaves no negative rest.
+  // A compensation variance above the sample's (a noisy pilot) leaves no negative rest: S =
+  // 100 / Kc, the most rays (8) and sqrt(12.5 * 100 / (0.125 * 22)) = 21 samples. (A negative
+  // rest would make fewer rays look better: 3 rays and 1 sample.)
   SppChoice over = choose(100.f, 1.2f);
-  EXPECT_GE(over.compensationSamples, 1);
-  EXPECT_LE(over.compensationSamples, 8);
-  EXPECT_GE(over.spp, 1);
+  EXPECT_EQ(over.compensationSamples, 8);
+  EXPECT_EQ(over.spp, 21);
   // Without compensation measurements, nothing is chosen for it; the count is as before.
   SppChoice none = in.choose();
   EXPECT_EQ(none.compensationSamples, 0);
@@ -230,6 +231,11 @@ TEST(ChosenSpp, CompensationRaysWithTheCount) {
   EXPECT_EQ(withCov.compensationSamples, c.compensationSamples);
   EXPECT_EQ(withCov.spp, c.spp);
   EXPECT_EQ(choose(2.4f, 1.2f, 1, 8, -1.2f).compensationSamples, 1);
+  // v + 2 Cov below 0 (more rays would add variance): the rest is 2 + 1.6 / 2, one ray, and
+  // sqrt(1.2 * 100 / (0.125 * 8)) = 11 samples.
+  SppChoice negative = choose(2.4f, 1.2f, 1, 8, -2.f);
+  EXPECT_EQ(negative.compensationSamples, 1);
+  EXPECT_EQ(negative.spp, 11);
   // The reported sample variance and cost are those at the chosen pair.
   EXPECT_NEAR(c.sampleVariance, double(kW * kH) * (2.0 - 1.6 + 3.2 / 5.0), 1e-4 * double(kW * kH));
   EXPECT_NEAR(c.sampleCost, double(kW * kH) * (10.0 + 3.0 * 1.2 * 10.0 / 6.0), 1e-4 * double(kW * kH));
