@@ -32,7 +32,8 @@ struct CutPilot {
 // camera sample: the variance of one compensation ray at its shading point, (c_1 - c_2)^2 / 2
 // from its first two rays' luminances (times the sample's throughput); the covariance of the
 // first ray, which shares the direct light's BSDF ray, with the rest of the sample's light L_o,
-// L_o (c_1 - c_2) (c_2 is independent of L_o, with c_1's mean); and the rays one more
+// from (L_o - the pixel's mean L_o)(c_1 - c_2) over n - 1 (c_2 is independent of L_o, with
+// c_1's mean); and the rays one more
 // compensation ray takes (its own and its path's). At Kc rays a sample's variance is
 // Var(L_o) + (variance + 2 covariance) / Kc.
 struct CompPilot {
