@@ -41,8 +41,8 @@ void addRenderOptions(CLI::App* app, RenderOptions& ro, bool lightcuts, bool sce
   app->add_option("--spp", ro.spp, "Samples per pixel per pass / iteration (default 1; vpl: 8; lightcuts: 8 in the first two iterations, then chosen from them, from 4 to 64, where the error at equal time is least)")->check(CLI::Range(1, 1 << 20));
   app->add_option("--seed", ro.seed, "Random seed");
   app->add_option("--threads", ro.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
-  app->add_option("--width", ro.width, "Image width (overrides the camera)")->check(CLI::Range(1, 16384));
-  app->add_option("--height", ro.height, "Image height (overrides the camera)")->check(CLI::Range(1, 16384));
+  app->add_option("--width", ro.width, "Image width (overrides the camera)")->check(CLI::Range(1, plc::kMaxResolution));
+  app->add_option("--height", ro.height, "Image height (overrides the camera)")->check(CLI::Range(1, plc::kMaxResolution));
   app->add_option("--max-depth", ro.maxDepth, "Path tracer: maximum bounces (-1 = unlimited, Russian roulette)")
       ->check(CLI::Range(-1, 1 << 20));
   app->add_option("--sampling", ro.sampling,

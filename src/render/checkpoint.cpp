@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "scene/camera.h"
 
 namespace plc {
 namespace {
@@ -72,7 +73,7 @@ Checkpoint readCheckpoint(const std::string& path) {
   c.width = r.get<int32_t>();
   c.height = r.get<int32_t>();
   bool hasCut = r.get<uint8_t>() != 0;
-  if (c.passes < 1 || c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
+  if (c.passes < 1 || c.width < 1 || c.height < 1 || c.width > kMaxResolution || c.height > kMaxResolution)
     throw fileError(path, "corrupt checkpoint (pass count or resolution)");
   size_t n = size_t(c.width) * size_t(c.height) * 3;
   size_t expected = r.pos + n * sizeof(double) * (hasCut ? 2 : 1);

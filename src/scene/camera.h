@@ -16,6 +16,9 @@
 
 namespace plc {
 
+// The largest image width or height (scene files, the command line, checkpoints).
+constexpr int kMaxResolution = 16384;
+
 enum class PixelFilter : uint8_t { Box, Tent, Gaussian };
 
 struct Camera {

@@ -19,9 +19,6 @@ struct LoadedScene {
 // strict applies to them.
 LoadedScene loadScene(const std::string& path, bool strict = false);
 
-// The largest image width or height.
-constexpr int kMaxResolution = 16384;
-
 // Throws plc::Error naming path unless 1 <= width, height <= kMaxResolution.
 void checkResolution(const std::string& path, int width, int height);
 
