@@ -126,17 +126,11 @@ void applySceneDefaults(CLI::App& app, const CLI::App& render, const nlohmann::j
   }
 }
 
-// Whether the command line or the scene's render block gave --spp (applySceneDefaults counts
-// as given).
-bool sppGiven(const CLI::App& app) {
-  const CLI::Option* spp = app.get_option_no_throw("--spp");
-  return spp && spp->count() > 0;
-}
-
-// The same for --compensation-samples.
-bool compensationSamplesGiven(const CLI::App& app) {
-  const CLI::Option* k = app.get_option_no_throw("--compensation-samples");
-  return k && k->count() > 0;
+// Whether the command line (or, after applySceneDefaults, the scene's render block) gave the
+// option `name` ("--spp") to this command.
+bool optionGiven(const CLI::App& app, const std::string& name) {
+  const CLI::Option* opt = app.get_option_no_throw(name);
+  return opt && opt->count() > 0;
 }
 
 std::vector<float> parseAlphas(const std::string& text) {
@@ -167,43 +161,39 @@ int resumeRender(CLI::App& render, RenderOptions& ro) {
   // What the command line gives now, with the checkpoint's integrator where it gives none (the
   // VPL integrators' options are compared only for them).
   plc::cli::RenderOptions probe = ro;
-  CLI::Option* integrator = render.get_option_no_throw("--integrator");
-  if (!(integrator && integrator->count() > 0) && image.contains("integrator"))
+  if (!optionGiven(render, "--integrator") && image.contains("integrator"))
     probe.integrator = image["integrator"].get<std::string>();
   nlohmann::json given = plc::cli::imageOptions(probe);
-  // A render whose camera samples are chosen per scene goes on with the chosen count (checked
-  // first: the check below would name the first two iterations' count as the checkpoint's).
-  CLI::Option* spp = render.get_option_no_throw("--spp");
-  if (spp && spp->count() > 0 && image.value("auto-spp", false))
-    throw plc::fileError(ro.resume, "--spp is incompatible with the checkpoint (its camera samples are chosen per scene; "
-                                    "resume without --spp)");
-  // And one whose compensation rays are chosen with it.
-  CLI::Option* comp = render.get_option_no_throw("--compensation-samples");
-  if (comp && comp->count() > 0 && image.value("auto-compensation-samples", false))
-    throw plc::fileError(ro.resume,
-                         "--compensation-samples is incompatible with the checkpoint (its compensation rays are chosen per "
-                         "scene; resume without --compensation-samples)");
+  // A render whose camera samples (and compensation rays) are chosen per scene goes on with the
+  // chosen counts (checked first: the check below would name the first two iterations' count
+  // as the checkpoint's).
+  struct Chosen {
+    const char* option;
+    const char* key;
+    const char* what;
+  };
+  for (const Chosen& c : {Chosen{"--spp", "auto-spp", "camera samples"},
+                          Chosen{"--compensation-samples", "auto-compensation-samples", "compensation rays"}})
+    if (optionGiven(render, c.option) && image.value(c.key, false))
+      throw plc::fileError(ro.resume, std::string(c.option) + " is incompatible with the checkpoint (its " + c.what +
+                                          " are chosen per scene; resume without " + c.option + ")");
   for (auto it = image.begin(); it != image.end(); ++it) {
-    CLI::Option* opt = render.get_option_no_throw("--" + it.key());
-    if (opt && opt->count() > 0 && given.contains(it.key()) && given[it.key()] != it.value())
+    if (optionGiven(render, "--" + it.key()) && given.contains(it.key()) && given[it.key()] != it.value())
       throw plc::fileError(ro.resume, "--" + it.key() + " " + given[it.key()].dump() + " is incompatible with the checkpoint (" +
                                           it.value().dump() + ")");
   }
   // Outputs and stopping: what the command line says now wins over the checkpoint.
   nlohmann::json run = ck.options.at("run");
   std::vector<std::string> givenNow;
-  for (auto it = run.begin(); it != run.end(); ++it) {
-    CLI::Option* opt = render.get_option_no_throw("--" + it.key());
-    if (opt && opt->count() > 0) givenNow.push_back(it.key());
-  }
+  for (auto it = run.begin(); it != run.end(); ++it)
+    if (optionGiven(render, "--" + it.key())) givenNow.push_back(it.key());
   for (const std::string& k : givenNow) run.erase(k);
   plc::cli::RenderOptions resumed = ro;
   plc::cli::setOptions(image, resumed);
   plc::cli::setOptions(run, resumed);
   // A path-traced checkpoint has no compensation key (a VPL option); the default must not
   // reach the path tracer, as in a fresh render (--compensate given now still is an error).
-  CLI::Option* compensate = render.get_option_no_throw("--compensate");
-  if (resumed.integrator == "path" && !(compensate && compensate->count() > 0)) resumed.compensate = false;
+  if (resumed.integrator == "path" && !optionGiven(render, "--compensate")) resumed.compensate = false;
   plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(resumed.scene);
   return plc::cli::runRender(resumed, loaded, &ck);
 }
@@ -306,12 +296,11 @@ int run(int argc, char** argv) {
       RenderOptions& o = *render ? ro : refo;
       if (*reference) o.integrator = "path";
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(o.scene, o.strict);
-      CLI::Option* compensateOption = sub->get_option_no_throw("--compensate");
-      bool compensateOnCommandLine = compensateOption && compensateOption->count() > 0;
+      const bool compensateOnCommandLine = optionGiven(*sub, "--compensate");
       applySceneDefaults(*sub, *render, loaded.renderDefaults, o.scene);
       if (*reference) o.integrator = "path";  // whatever the scene's render block says
-      o.sppGiven = sppGiven(*sub);
-      o.compensationSamplesGiven = compensationSamplesGiven(*sub);
+      o.sppGiven = optionGiven(*sub, "--spp");
+      o.compensationSamplesGiven = optionGiven(*sub, "--compensation-samples");
       plc::cli::applyIntegratorSpp(o);
       // A render block's compensation is for the VPL integrators; the path tracer ignores it
       // (on the command line, --compensate with the path tracer is an error).
@@ -322,8 +311,8 @@ int run(int argc, char** argv) {
       co.alphas = parseAlphas(alphas);
       plc::LoadedScene loaded = plc::cli::loadSceneWithWarnings(co.render.scene, co.render.strict);
       applySceneDefaults(*converge, *render, loaded.renderDefaults, co.render.scene);
-      co.render.sppGiven = sppGiven(*converge);  // each lightcuts configuration applies kLightcutsSpp
-      co.render.compensationSamplesGiven = compensationSamplesGiven(*converge);
+      co.render.sppGiven = optionGiven(*converge, "--spp");  // each lightcuts configuration applies kLightcutsSpp
+      co.render.compensationSamplesGiven = optionGiven(*converge, "--compensation-samples");
       // After the scene's defaults: its render block may turn compensation on.
       co.compensation = parseCompensation(compensation, co.render.compensate);
       return plc::cli::runConverge(co, loaded);
