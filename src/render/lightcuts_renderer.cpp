@@ -787,9 +787,15 @@ void LightcutsRenderer::findEmissionPixels() {
 // more, and the mean count of every later iteration is chosen from both. A renderer whose
 // first pass is a later one (a resumed render, an MPI rank's) renders iterations 0 (and 1)
 // first for the same counts.
-bool LightcutsRenderer::choosesCompensation() const {
-  return m_settings.autoCompensationSamples && m_settings.compensate && m_settings.autoSpp && !m_settings.bruteForce &&
+// Where every sample of the first two iterations gets a cut (--cut-samples 0 or at least
+// spp), the cuts are the samples' own light: nothing to choose between.
+bool LightcutsRenderer::choosesSpp() const {
+  return m_settings.autoSpp && !m_settings.bruteForce &&
          sppCanBeChosen(m_settings.adaptive, m_settings.spp, m_settings.cutSamples);
+}
+
+bool LightcutsRenderer::choosesCompensation() const {
+  return choosesSpp() && m_settings.autoCompensationSamples && m_settings.compensate;
 }
 
 int LightcutsRenderer::compensationSamplesAt(int index) const {
@@ -801,10 +807,7 @@ int LightcutsRenderer::compensationSamplesAt(int index) const {
 PassResult LightcutsRenderer::renderPass(int index) {
   // At spp 1 no pixel can take fewer samples, so none can take more: nothing to allocate.
   if (!m_settings.adaptive || m_settings.spp < 2) return iterate(index, nullptr);
-  // Where every sample of the first two iterations gets a cut (--cut-samples 0 or at least
-  // spp), the cuts are the samples' own light: nothing to choose between.
-  const bool autoSpp = m_settings.autoSpp && !m_settings.bruteForce &&
-                       sppCanBeChosen(m_settings.adaptive, m_settings.spp, m_settings.cutSamples);
+  const bool autoSpp = choosesSpp();
   const bool chosen = !autoSpp || m_sppChoice.spp > 0;
   if (!m_pixelSpp.empty() && chosen) return iterate(index, nullptr);
   auto t = std::chrono::steady_clock::now();
@@ -817,7 +820,7 @@ PassResult LightcutsRenderer::renderPass(int index) {
   if (m_pixelSpp.empty()) {
     m_pilot.assign(pixels, PilotPixel{});
     if (autoSpp) m_firstCuts.assign(pixels, CutPilot{});
-    if (autoSpp && choosesCompensation()) m_compPilot.assign(pixels, CompPilot{});
+    if (choosesCompensation()) m_compPilot.assign(pixels, CompPilot{});
     PassResult first = iterate(0, m_pilot.data(), autoSpp ? m_firstCuts.data() : nullptr,
                                m_compPilot.empty() ? nullptr : m_compPilot.data());
     m_pixelSpp = allocateSamples(m_pilot, cam.width, cam.height, a);

@@ -232,8 +232,10 @@ class LightcutsRenderer : public PassRenderer {
   std::vector<CutPilot> m_firstCuts;
   std::vector<CompPilot> m_compPilot;  // with autoCompensationSamples
   SppChoice m_sppChoice;
-  // Whether the compensation rays are chosen (autoCompensationSamples where it applies), and
-  // the compensation rays at a camera sample's shading point in iteration `index`.
+  // Whether the mean count is chosen (autoSpp where it applies), whether the compensation rays
+  // are chosen with it (autoCompensationSamples where it applies), and the compensation rays at
+  // a camera sample's shading point in iteration `index`.
+  bool choosesSpp() const;
   bool choosesCompensation() const;
   int compensationSamplesAt(int index) const;
   void findEmissionPixels();
